@@ -1,0 +1,61 @@
+// Stage 2: connected bright regions (8-connected, pixels >= threshold) with a sub-pixel,
+// intensity-weighted centroid. Run-length based: dark 64-pixel blocks are skipped with SIMD, bright
+// pixels become runs, runs are joined with union-find, moments are summed per component.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <vector>
+
+namespace irpos::vision {
+
+struct Blob {
+  // Intensity-weighted centroid (weight = I - threshold + 1), pixels; pixel centres at integers.
+  cv::Point2d centroid_px;
+  double radius_px = 0;  // radius of the disc of equal area, sqrt(area / pi), pixels
+  int area_px = 0;       // number of pixels >= threshold
+  int peak_dn = 0;       // brightest pixel, DN
+  double flux_dn = 0;    // sum of (I - background) over the blob, DN * pixels
+  cv::Rect bbox;         // bounding box, pixels
+};
+
+struct BlobParams {
+  int max_runs = 20000;     // bright runs per frame before giving up (a frame of noise, not LEDs)
+  int max_blobs = 512;      // components kept; more gives TooMany
+};
+
+enum class BlobStatus {
+  Ok,       // all components found (possibly none)
+  TooMany,  // more than max_runs runs or max_blobs components: the frame is not usable
+};
+
+// Reusable buffers so that a frame allocates nothing once they have grown.
+struct BlobWorkspace {
+  struct Run {
+    int y, x0, x1;            // row and [x0, x1] inclusive
+    double w, wx;             // sum of weights and of weight * x over the run
+    int peak;                 // brightest pixel of the run
+    double flux;              // sum of (I - background)
+  };
+  std::vector<Run> runs;
+  std::vector<int> parent;    // union-find over runs
+  std::vector<int> row_start; // index of the first run of each row (+1 sentinel)
+  std::vector<int> component; // run root -> blob index
+  struct Moments {
+    double w, wx, wy, flux;     // sums of weight, weight * x, weight * y, I - background
+    int area, peak;             // pixel count, brightest pixel
+    int x0, y0, x1, y1;         // bounding box, inclusive
+  };
+  std::vector<Moments> moments;  // per component
+};
+
+// `gray` CV_8UC1; roi clipped to the image. Appends nothing on TooMany (out is cleared first).
+BlobStatus findBlobs(const cv::Mat& gray, const cv::Rect& roi, int threshold_dn, int background_dn,
+                     const BlobParams& params, BlobWorkspace& workspace, std::vector<Blob>& out);
+
+// Intensity-weighted centroid over the blob's box grown by pad_px, weight = I - level_dn for the
+// pixels above level_dn. A saturated LED core has a sharp edge, so the centroid of the pixels
+// above the (high) threshold locks to the pixel grid by up to ~0.05 px; the smooth halo below the
+// threshold carries the sub-pixel position. Falls back to the blob's centroid if nothing is above.
+cv::Point2d refineCentroid(const cv::Mat& gray, const Blob& blob, int level_dn, int pad_px);
+
+}  // namespace irpos::vision

@@ -1,0 +1,54 @@
+// Pinhole camera with OpenCV lens distortion, and loading it from calibration files.
+#pragma once
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace irpos::vision {
+
+struct CameraModel {
+  int width_px = 0;   // image width the calibration is valid for
+  int height_px = 0;  // image height
+  double fx_px = 0;   // focal length in x, pixels
+  double fy_px = 0;   // focal length in y, pixels
+  double cx_px = 0;   // principal point x, pixels (pixel centres at integer coordinates)
+  double cy_px = 0;   // principal point y, pixels
+  // OpenCV distortion coefficients in OpenCV order (k1, k2, p1, p2[, k3[, k4, k5, k6]]);
+  // 0, 4, 5 or 8 values. Empty means no distortion.
+  std::vector<double> distortion;
+
+  cv::Matx33d cameraMatrix() const { return {fx_px, 0, cx_px, 0, fy_px, cy_px, 0, 0, 1}; }
+
+  // The reference camera of the accuracy figures: 752x480, fx = fy = 345 px (94.9 deg horizontal
+  // angle of view, as in the paper), principal point at the image centre, k1 = -0.28, k2 = 0.08.
+  static CameraModel reference();
+};
+
+// Why a camera model is unusable (non-positive size or focal length, non-finite value, principal
+// point outside the image, unsupported number of coefficients); nullopt if it is fine.
+std::optional<std::string> validate(const CameraModel& camera);
+
+// Pixel coordinates of a point given in the camera (optical) frame, lens distortion applied.
+// nullopt for a point on or behind the image plane (z <= 1 mm).
+std::optional<cv::Point2d> project(const CameraModel& camera, const Eigen::Vector3d& p_camera);
+
+// Error from loading a calibration: the message names the file and the field.
+class CalibrationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Reads a calibration file, either OpenCV FileStorage YAML/XML (camera_matrix and
+// distortion_coefficients as opencv-matrix, image_width, image_height) or a ROS camera_info YAML
+// (camera_matrix/distortion_coefficients as {rows, cols, data}, distortion_model plumb_bob or
+// rational_polynomial). Throws CalibrationError naming the file and the missing or invalid field.
+CameraModel loadCameraModel(const std::string& path);
+
+// Writes OpenCV FileStorage YAML that loadCameraModel reads back unchanged.
+void saveCameraModel(const CameraModel& camera, const std::string& path);
+
+}  // namespace irpos::vision

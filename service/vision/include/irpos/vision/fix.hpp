@@ -1,0 +1,67 @@
+// The pipeline's output for one frame: a position fix or the reason there is none.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <string_view>
+
+namespace irpos::vision {
+
+// Stable numeric codes: they go on the wire (DDS, CAN) unchanged.
+enum class FixStatus : std::uint8_t {
+  Ok = 0,            // valid fix
+  NoLeds = 1,        // no bright peak: nothing that could be an LED
+  Saturated = 2,     // the frame is mostly saturated (flash, lamp in view)
+  NoTriplet = 3,     // bright blobs, but no three with the LEDs' size and geometry
+  Ambiguous = 4,     // two different triples fit about equally well
+  NoSolution = 5,    // the resection did not converge to an admissible pose
+  Implausible = 6,   // a pose, but outside the flight volume, too fast or a poor fit
+  BadInput = 7,      // the frame itself is unusable (empty, wrong type or size)
+  TooManyBlobs = 8,  // so many bright regions that the frame is noise, not LEDs
+};
+
+std::string_view toString(FixStatus status);
+
+// Wall-clock time spent per stage on this frame, microseconds.
+struct StageTimings {
+  double threshold_us = 0;     // histogram threshold
+  double blobs_us = 0;         // connected components and centroids
+  double triplet_us = 0;       // LED triple selection
+  double undistort_us = 0;     // cv::undistortPoints of the three centres
+  double resection_us = 0;     // Newton (and AP3P cross-check / fallback)
+  double pose_us = 0;          // orientation, covariance, residual
+  double plausibility_us = 0;  // plausibility checks
+  double total_us = 0;         // the whole frame, including the above
+};
+
+struct Fix {
+  FixStatus status = FixStatus::NoLeds;
+  std::string_view detail;    // why, for a non-Ok status (static text)
+  std::uint64_t sequence = 0; // the source's frame sequence number
+  std::int64_t stamp_ns = 0;  // the source's capture timestamp, nanoseconds
+
+  // Valid when status is Ok (and also filled for Implausible, for diagnosis):
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  // camera optical centre, world frame
+  // world_from_camera rotation of the camera optical frame (x right, y down, z forward).
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
+  Eigen::Matrix3d position_cov_m2 = Eigen::Matrix3d::Zero();  // position covariance, world, m^2
+  double residual_px = 0;  // RMS reprojection error of the three LEDs with the full pose, pixels
+  double range_m = 0;      // distance from the tripod origin to the camera, metres
+
+  // Detector output (valid from NoTriplet on):
+  std::array<cv::Point2d, 3> image_points_px{};  // centroids of A, B, C, distorted pixels
+  int threshold_dn = 0;    // binarisation threshold used
+  int background_dn = 0;   // background level found
+  int blob_count = 0;      // bright regions found
+  bool tracking = false;   // found by the tracking search near the last fix
+  int newton_iterations = 0;        // Newton steps of the final resection
+  double p3p_disagreement_m = -1;   // |Newton - matching AP3P solution|, -1 if not checked
+  StageTimings timings;
+
+  bool valid() const { return status == FixStatus::Ok; }
+};
+
+}  // namespace irpos::vision

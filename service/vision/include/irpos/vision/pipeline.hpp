@@ -1,0 +1,84 @@
+// The vision core's per-frame pipeline: threshold -> blobs -> triplet -> undistort -> resection ->
+// full pose -> plausibility -> Fix. Stateful only where the paper and tracking need it: the last
+// fix (Newton start, tracking window, speed check).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "irpos/vision/blobs.hpp"
+#include "irpos/vision/camera_model.hpp"
+#include "irpos/vision/fix.hpp"
+#include "irpos/vision/geometry.hpp"
+#include "irpos/vision/plausibility.hpp"
+#include "irpos/vision/resection.hpp"
+#include "irpos/vision/threshold.hpp"
+#include "irpos/vision/triplet.hpp"
+
+namespace irpos::vision {
+
+struct TrackingParams {
+  bool enabled = true;            // search near the last fix first (WhyCon-style)
+  int max_age_frames = 3;         // the last fix is used for tracking this many frames later
+  double margin_px = 24.0;        // the window around the last LED points grows by this...
+  double margin_span_fraction = 0.5;  // ...or by this fraction of |AC|, whichever is larger
+};
+
+struct VisionConfig {
+  CameraModel camera = CameraModel::reference();  // calibration of the input frames
+  LedLayout leds;                                 // LED positions, tripod frame
+  Pose world_from_tripod;                         // tripod pose in the world frame
+  ThresholdParams threshold;
+  BlobParams blobs;
+  TripletParams triplet;
+  NewtonParams newton;
+  PlausibilityParams plausibility;  // flight volume in the world frame
+  TrackingParams tracking;
+  bool cross_check_p3p = true;      // also solve AP3P each frame and report the disagreement
+  double max_p3p_disagreement_m = 0.05;  // Newton off the matching AP3P solution: redo from AP3P
+  double centroid_sigma_px = 0.05;  // 1-sigma centroid noise for the covariance, pixels
+};
+
+// Every problem with the configuration, one per line; empty if it is usable.
+std::string validate(const VisionConfig& config);
+
+struct FrameInfo {
+  std::uint64_t sequence = 0;  // source frame counter
+  std::int64_t stamp_ns = 0;   // capture timestamp, nanoseconds (monotonic clock of the source)
+};
+
+class Pipeline {
+ public:
+  // Throws std::invalid_argument with validate()'s text for an unusable configuration.
+  explicit Pipeline(VisionConfig config);
+
+  // Any frame is accepted: 8-bit mono, or 8-bit BGR/BGRA (converted); anything else, or a size
+  // other than the calibration's, gives status BadInput.
+  Fix process(const cv::Mat& frame, const FrameInfo& info);
+
+  // Forget the last fix (a new flight, or a jump in the source).
+  void reset();
+
+  const VisionConfig& config() const { return config_; }
+  // Blobs found in the last processed frame (full search or tracking window), for annotation.
+  const std::vector<Blob>& lastBlobs() const { return blobs_; }
+
+ private:
+  struct Detection;
+  Fix locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking, const FrameInfo& info);
+
+  VisionConfig config_;
+  Pose tripod_from_world_;
+  cv::Mat gray_;  // conversion buffer for colour input
+  BlobWorkspace workspace_;
+  std::vector<Blob> blobs_;
+  struct Last {
+    Fix fix;                        // the last valid fix
+    Eigen::Vector3d tripod_position_m;  // its position in the tripod frame
+    std::uint64_t frames_since = 0; // frames processed since it
+  };
+  std::optional<Last> last_;
+};
+
+}  // namespace irpos::vision

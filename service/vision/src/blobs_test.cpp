@@ -1,0 +1,125 @@
+#include "irpos/vision/blobs.hpp"
+
+#include <gtest/gtest.h>
+
+#include <numbers>
+#include <opencv2/imgproc.hpp>
+#include <random>
+
+#include "test_frames.hpp"
+
+namespace irpos::vision {
+namespace {
+
+const cv::Rect kAll(0, 0, 752, 480);
+
+TEST(Blobs, SubPixelCentroidsOfSpots) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0, 1);
+  double sq_plain = 0, sq_refined = 0;
+  const int trials = 40;
+  for (int trial = 0; trial < trials; ++trial) {
+    cv::Mat img = testing::darkFrame(752, 480, 10, 2.0, 100 + trial);
+    const cv::Point2d c(100.0 + 500 * u(rng), 50.0 + 380 * u(rng));
+    testing::addSpot(img, c, 1.4, 1500);
+    BlobWorkspace ws;
+    std::vector<Blob> blobs;
+    ASSERT_EQ(findBlobs(img, kAll, 130, 10, {}, ws, blobs), BlobStatus::Ok);
+    ASSERT_EQ(blobs.size(), 1u);
+    EXPECT_EQ(blobs[0].peak_dn, 255);
+    EXPECT_GT(blobs[0].flux_dn, 0);
+    const cv::Point2d plain = blobs[0].centroid_px - c;
+    const cv::Point2d refined = refineCentroid(img, blobs[0], 40, 3) - c;
+    EXPECT_LT(cv::norm(plain), 0.12);
+    EXPECT_LT(cv::norm(refined), 0.04);
+    sq_plain += plain.dot(plain);
+    sq_refined += refined.dot(refined);
+  }
+  // The thresholded centroid of a saturated core locks to the pixel grid; the refined one, which
+  // also weighs the halo below the threshold, much less.
+  const double rms_plain = std::sqrt(sq_plain / trials);
+  const double rms_refined = std::sqrt(sq_refined / trials);
+  std::printf("centroid RMS error: thresholded %.4f px, refined %.4f px\n", rms_plain, rms_refined);
+  EXPECT_LT(rms_refined, 0.5 * rms_plain);
+  EXPECT_LT(rms_refined, 0.02);
+}
+
+TEST(Blobs, AreaRadiusAndBoundingBoxOfADisc) {
+  cv::Mat img(480, 752, CV_8UC1, cv::Scalar(0));
+  cv::circle(img, {300, 200}, 10, cv::Scalar(255), cv::FILLED);
+  BlobWorkspace ws;
+  std::vector<Blob> blobs;
+  ASSERT_EQ(findBlobs(img, kAll, 128, 0, {}, ws, blobs), BlobStatus::Ok);
+  ASSERT_EQ(blobs.size(), 1u);
+  EXPECT_EQ(blobs[0].area_px, cv::countNonZero(img));
+  EXPECT_NEAR(blobs[0].radius_px, 10.0, 0.5);
+  EXPECT_EQ(blobs[0].bbox, cv::Rect(290, 190, 21, 21));
+  EXPECT_NEAR(blobs[0].centroid_px.x, 300.0, 1e-9);
+  EXPECT_NEAR(blobs[0].centroid_px.y, 200.0, 1e-9);
+}
+
+TEST(Blobs, EightConnectivityAndSeparateComponents) {
+  cv::Mat img(40, 100, CV_8UC1, cv::Scalar(0));
+  img.at<std::uint8_t>(10, 10) = 255;  // diagonal pair: one blob
+  img.at<std::uint8_t>(11, 11) = 255;
+  img.at<std::uint8_t>(10, 20) = 255;  // a gap of one pixel: two blobs
+  img.at<std::uint8_t>(10, 22) = 255;
+  // A U shape whose arms join only at the bottom row.
+  for (int y = 20; y < 30; ++y) img.at<std::uint8_t>(y, 60) = img.at<std::uint8_t>(y, 70) = 255;
+  for (int x = 60; x <= 70; ++x) img.at<std::uint8_t>(29, x) = 255;
+  BlobWorkspace ws;
+  std::vector<Blob> blobs;
+  ASSERT_EQ(findBlobs(img, {0, 0, 100, 40}, 100, 0, {}, ws, blobs), BlobStatus::Ok);
+  ASSERT_EQ(blobs.size(), 4u);
+  EXPECT_EQ(blobs[0].area_px, 2);
+  EXPECT_EQ(blobs[3].area_px, 10 + 10 + 9);
+}
+
+TEST(Blobs, RunsCrossingSimdBlockBoundariesJoin) {
+  cv::Mat img(10, 200, CV_8UC1, cv::Scalar(0));
+  cv::rectangle(img, cv::Rect(50, 2, 100, 3), cv::Scalar(200), cv::FILLED);  // spans 64, 128
+  BlobWorkspace ws;
+  std::vector<Blob> blobs;
+  ASSERT_EQ(findBlobs(img, {0, 0, 200, 10}, 100, 0, {}, ws, blobs), BlobStatus::Ok);
+  ASSERT_EQ(blobs.size(), 1u);
+  EXPECT_EQ(blobs[0].area_px, 300);
+  EXPECT_NEAR(blobs[0].centroid_px.x, 99.5, 1e-9);
+}
+
+TEST(Blobs, RegionOfInterestAndImageEdges) {
+  cv::Mat img(480, 752, CV_8UC1, cv::Scalar(0));
+  cv::circle(img, {0, 0}, 5, cv::Scalar(255), cv::FILLED);
+  cv::circle(img, {751, 479}, 5, cv::Scalar(255), cv::FILLED);
+  cv::circle(img, {400, 240}, 5, cv::Scalar(255), cv::FILLED);
+  BlobWorkspace ws;
+  std::vector<Blob> blobs;
+  ASSERT_EQ(findBlobs(img, kAll, 128, 0, {}, ws, blobs), BlobStatus::Ok);
+  EXPECT_EQ(blobs.size(), 3u);
+  ASSERT_EQ(findBlobs(img, {350, 200, 100, 100}, 128, 0, {}, ws, blobs), BlobStatus::Ok);
+  ASSERT_EQ(blobs.size(), 1u);
+  EXPECT_NEAR(blobs[0].centroid_px.x, 400, 1e-9);
+}
+
+TEST(Blobs, NoiseFrameIsTooMany) {
+  cv::Mat img(480, 752, CV_8UC1);
+  cv::randu(img, 0, 256);
+  BlobWorkspace ws;
+  std::vector<Blob> blobs;
+  EXPECT_EQ(findBlobs(img, kAll, 128, 0, {}, ws, blobs), BlobStatus::TooMany);
+  EXPECT_TRUE(blobs.empty());
+}
+
+TEST(Blobs, NothingAboveThresholdAndDegenerateInput) {
+  const cv::Mat img = testing::darkFrame();
+  BlobWorkspace ws;
+  std::vector<Blob> blobs;
+  EXPECT_EQ(findBlobs(img, kAll, 200, 10, {}, ws, blobs), BlobStatus::Ok);
+  EXPECT_TRUE(blobs.empty());
+  EXPECT_EQ(findBlobs(img, {}, 200, 10, {}, ws, blobs), BlobStatus::Ok);
+  const cv::Mat one(1, 1, CV_8UC1, cv::Scalar(255));
+  ASSERT_EQ(findBlobs(one, {0, 0, 1, 1}, 100, 0, {}, ws, blobs), BlobStatus::Ok);
+  EXPECT_EQ(blobs.size(), 1u);
+}
+
+}  // namespace
+}  // namespace irpos::vision

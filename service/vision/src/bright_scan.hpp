@@ -1,0 +1,28 @@
+// Internal: skipping dark pixels fast. Both the threshold histogram and the blob scan visit only
+// the 64-pixel blocks of a row that hold a pixel >= a level; finding those blocks is one SIMD max
+// per 16 pixels (OpenCV universal intrinsics: SSE2 on x86, NEON on ARM).
+#pragma once
+
+#include <cstdint>
+#include <opencv2/core/hal/intrin.hpp>
+
+namespace irpos::vision::detail {
+
+// Calls visit(x_begin, x_end) for every block [x_begin, x_end) of row[0, width) that may hold a
+// pixel >= level (blocks are 64 pixels wide; the tail is one block of its own).
+template <typename Visit>
+inline void forEachBrightBlock(const std::uint8_t* row, int width, std::uint8_t level,
+                               Visit&& visit) {
+  int x = 0;
+#if CV_SIMD128
+  const cv::v_uint8x16 lv = cv::v_setall_u8(level);
+  for (; x + 64 <= width; x += 64) {
+    const cv::v_uint8x16 m = cv::v_max(cv::v_max(cv::v_load(row + x), cv::v_load(row + x + 16)),
+                                       cv::v_max(cv::v_load(row + x + 32), cv::v_load(row + x + 48)));
+    if (cv::v_check_any(m >= lv)) visit(x, x + 64);
+  }
+#endif
+  if (x < width) visit(x, width);
+}
+
+}  // namespace irpos::vision::detail

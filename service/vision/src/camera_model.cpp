@@ -1,0 +1,163 @@
+#include "irpos/vision/camera_model.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <opencv2/core/persistence.hpp>
+#include <sstream>
+
+namespace irpos::vision {
+
+CameraModel CameraModel::reference() {
+  CameraModel c;
+  c.width_px = 752;
+  c.height_px = 480;
+  c.fx_px = 345.0;
+  c.fy_px = 345.0;
+  c.cx_px = 375.5;
+  c.cy_px = 239.5;
+  c.distortion = {-0.28, 0.08, 0.0, 0.0, 0.0};
+  return c;
+}
+
+std::optional<std::string> validate(const CameraModel& c) {
+  std::ostringstream why;
+  if (c.width_px <= 0 || c.height_px <= 0) {
+    why << "image size " << c.width_px << "x" << c.height_px << " is not positive";
+  } else if (!(std::isfinite(c.fx_px) && std::isfinite(c.fy_px) && c.fx_px > 0 && c.fy_px > 0)) {
+    why << "focal length (" << c.fx_px << ", " << c.fy_px << ") must be finite and positive";
+  } else if (!(std::isfinite(c.cx_px) && std::isfinite(c.cy_px)) || c.cx_px < 0 ||
+             c.cy_px < 0 || c.cx_px > c.width_px || c.cy_px > c.height_px) {
+    why << "principal point (" << c.cx_px << ", " << c.cy_px << ") is outside the "
+        << c.width_px << "x" << c.height_px << " image";
+  } else if (const auto n = c.distortion.size(); n != 0 && n != 4 && n != 5 && n != 8) {
+    why << "distortion has " << n << " coefficients; 0, 4, 5 or 8 are supported";
+  } else {
+    for (const double d : c.distortion) {
+      if (!std::isfinite(d)) {
+        why << "distortion coefficient " << d << " is not finite";
+        break;
+      }
+    }
+  }
+  const std::string s = why.str();
+  if (s.empty()) return std::nullopt;
+  return s;
+}
+
+std::optional<cv::Point2d> project(const CameraModel& c, const Eigen::Vector3d& p) {
+  if (!(p.z() > 1e-3)) return std::nullopt;
+  const double x = p.x() / p.z();
+  const double y = p.y() / p.z();
+  // OpenCV's rational model: radial (k1..k6) and tangential (p1, p2).
+  const auto k = [&](std::size_t i) { return i < c.distortion.size() ? c.distortion[i] : 0.0; };
+  const double r2 = x * x + y * y;
+  const double radial = (1 + r2 * (k(0) + r2 * (k(1) + r2 * k(4)))) /
+                        (1 + r2 * (k(5) + r2 * (k(6) + r2 * k(7))));
+  const double xd = x * radial + 2 * k(2) * x * y + k(3) * (r2 + 2 * x * x);
+  const double yd = y * radial + k(2) * (r2 + 2 * y * y) + 2 * k(3) * x * y;
+  return cv::Point2d(c.fx_px * xd + c.cx_px, c.fy_px * yd + c.cy_px);
+}
+
+namespace {
+
+[[noreturn]] void fail(const std::string& path, const std::string& field, const std::string& what) {
+  throw CalibrationError("calibration '" + path + "': field '" + field + "' " + what);
+}
+
+// A matrix stored either as an opencv-matrix (OpenCV FileStorage) or as ROS's {rows, cols, data}.
+cv::Mat readMatrix(const cv::FileNode& node, const std::string& path, const std::string& field) {
+  if (node.empty() || node.isNone()) fail(path, field, "is missing");
+  cv::Mat m;
+  try {
+    if (!node["dt"].empty()) {
+      node >> m;
+    } else if (node.isMap()) {
+      const int rows = static_cast<int>(node["rows"]);
+      const int cols = static_cast<int>(node["cols"]);
+      std::vector<double> data;
+      node["data"] >> data;
+      if (rows <= 0 || cols <= 0 || data.size() != static_cast<std::size_t>(rows * cols)) {
+        fail(path, field,
+             "has rows=" + std::to_string(rows) + ", cols=" + std::to_string(cols) + " but " +
+                 std::to_string(data.size()) + " data values");
+      }
+      m = cv::Mat(rows, cols, CV_64F, data.data()).clone();
+    } else if (node.isSeq()) {
+      std::vector<double> data;
+      node >> data;
+      m = cv::Mat(data, true).reshape(1, 1);
+    }
+  } catch (const cv::Exception& e) {
+    fail(path, field, std::string("cannot be read: ") + e.what());
+  }
+  if (m.empty()) fail(path, field, "is not a matrix");
+  m.convertTo(m, CV_64F);
+  return m;
+}
+
+int readPositiveInt(const cv::FileNode& node, const std::string& path, const std::string& field) {
+  if (node.empty() || node.isNone()) fail(path, field, "is missing");
+  if (!node.isInt()) fail(path, field, "is not an integer");
+  const int v = static_cast<int>(node);
+  if (v <= 0) fail(path, field, "must be positive, got " + std::to_string(v));
+  return v;
+}
+
+}  // namespace
+
+CameraModel loadCameraModel(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw CalibrationError("calibration '" + path + "': cannot open the file");
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  std::string text = buffer.str();
+  // ROS camera_info files are plain YAML; OpenCV's parser wants its "%YAML:1.0" directive.
+  const bool xml = text.starts_with("<?xml") || text.starts_with("<opencv_storage");
+  const bool json = !text.empty() && text.front() == '{' && text.find("\"") != std::string::npos;
+  if (!xml && !json && !text.starts_with("%YAML")) text = "%YAML:1.0\n" + text;
+  cv::FileStorage fs;
+  try {
+    if (!fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY)) {
+      throw CalibrationError("calibration '" + path + "': cannot parse the file");
+    }
+  } catch (const cv::Exception& e) {
+    throw CalibrationError("calibration '" + path + "': cannot parse: " + e.err);
+  }
+  CameraModel c;
+  c.width_px = readPositiveInt(fs["image_width"], path, "image_width");
+  c.height_px = readPositiveInt(fs["image_height"], path, "image_height");
+
+  const cv::Mat k = readMatrix(fs["camera_matrix"], path, "camera_matrix");
+  if (k.rows != 3 || k.cols != 3) fail(path, "camera_matrix", "must be 3x3");
+  c.fx_px = k.at<double>(0, 0);
+  c.fy_px = k.at<double>(1, 1);
+  c.cx_px = k.at<double>(0, 2);
+  c.cy_px = k.at<double>(1, 2);
+
+  const cv::FileNode model = fs["distortion_model"];
+  if (!model.empty() && model.isString()) {
+    const std::string name = static_cast<std::string>(model);
+    if (name != "plumb_bob" && name != "rational_polynomial") {
+      fail(path, "distortion_model", "'" + name + "' is not supported (plumb_bob, rational_polynomial)");
+    }
+  }
+  const cv::Mat d = readMatrix(fs["distortion_coefficients"], path, "distortion_coefficients");
+  if (d.rows != 1 && d.cols != 1) fail(path, "distortion_coefficients", "must be a vector");
+  c.distortion.assign(d.begin<double>(), d.end<double>());
+  // Trailing zero coefficients beyond k3 change nothing; drop them so 14-value ROS files load.
+  while (c.distortion.size() > 5 && c.distortion.back() == 0.0) c.distortion.pop_back();
+  if (c.distortion.size() > 5 && c.distortion.size() < 8) c.distortion.resize(8, 0.0);
+
+  if (const auto why = validate(c)) throw CalibrationError("calibration '" + path + "': " + *why);
+  return c;
+}
+
+void saveCameraModel(const CameraModel& c, const std::string& path) {
+  cv::FileStorage fs(path, cv::FileStorage::WRITE);
+  if (!fs.isOpened()) throw CalibrationError("calibration '" + path + "': cannot write the file");
+  fs << "image_width" << c.width_px << "image_height" << c.height_px;
+  fs << "camera_matrix" << cv::Mat(c.cameraMatrix());
+  fs << "distortion_coefficients" << cv::Mat(c.distortion, true).reshape(1, 1);
+}
+
+}  // namespace irpos::vision

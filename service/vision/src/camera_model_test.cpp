@@ -1,0 +1,157 @@
+#include "irpos/vision/camera_model.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <opencv2/calib3d.hpp>
+
+namespace irpos::vision {
+namespace {
+
+std::string writeTemp(const std::string& name, const std::string& text) {
+  const auto path = std::filesystem::temp_directory_path() / ("irpos_cam_" + name);
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+std::string loadError(const std::string& path) {
+  try {
+    loadCameraModel(path);
+  } catch (const CalibrationError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(CameraModel, ReferenceIsThePapersCamera) {
+  const CameraModel c = CameraModel::reference();
+  EXPECT_FALSE(validate(c));
+  // 94.9 deg horizontal angle of view without distortion: 2 atan(376 / 345).
+  EXPECT_NEAR(2 * std::atan(376.0 / c.fx_px) * 180 / M_PI, 94.9, 0.2);
+}
+
+TEST(CameraModel, ProjectMatchesOpenCv) {
+  const CameraModel c = CameraModel::reference();
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0.5, -0.3, 1.0),
+                                  Eigen::Vector3d(-1.0, 0.6, 1.0), Eigen::Vector3d(2, 1, 10)}) {
+    std::vector<cv::Point2d> cv_px;
+    cv::projectPoints(std::vector<cv::Point3d>{{p.x(), p.y(), p.z()}}, cv::Vec3d(0, 0, 0),
+                      cv::Vec3d(0, 0, 0), c.cameraMatrix(), c.distortion, cv_px);
+    const auto px = project(c, p);
+    ASSERT_TRUE(px);
+    EXPECT_NEAR(px->x, cv_px[0].x, 1e-9);
+    EXPECT_NEAR(px->y, cv_px[0].y, 1e-9);
+  }
+  EXPECT_FALSE(project(c, Eigen::Vector3d(0, 0, -1)));
+  EXPECT_FALSE(project(c, Eigen::Vector3d(0, 0, 0)));
+}
+
+TEST(CameraModel, UndistortInvertsProjectUpToTheImageCorners) {
+  // The pipeline undistorts with 20 iterations; check that is exact enough at the corners,
+  // where k1 = -0.28 bends most.
+  const CameraModel c = CameraModel::reference();
+  for (const auto& n : {cv::Point2d(0.1, 0.05), cv::Point2d(0.9, 0.55), cv::Point2d(-0.95, -0.6)}) {
+    const auto px = project(c, Eigen::Vector3d(n.x, n.y, 1.0));
+    ASSERT_TRUE(px);
+    std::vector<cv::Point2d> out;
+    cv::undistortPoints(std::vector<cv::Point2d>{*px}, out, c.cameraMatrix(), c.distortion,
+                        cv::noArray(), cv::noArray(),
+                        cv::TermCriteria(cv::TermCriteria::COUNT, 20, 0));
+    EXPECT_NEAR(out[0].x, n.x, 1e-4 / c.fx_px) << n;  // 1e-4 px
+    EXPECT_NEAR(out[0].y, n.y, 1e-4 / c.fy_px) << n;
+  }
+}
+
+TEST(CameraModel, OpenCvFileRoundTrip) {
+  const auto path = (std::filesystem::temp_directory_path() / "irpos_cam_roundtrip.yaml").string();
+  CameraModel c = CameraModel::reference();
+  c.fx_px = 346.25;
+  saveCameraModel(c, path);
+  const CameraModel back = loadCameraModel(path);
+  EXPECT_EQ(back.width_px, 752);
+  EXPECT_EQ(back.height_px, 480);
+  EXPECT_DOUBLE_EQ(back.fx_px, 346.25);
+  EXPECT_DOUBLE_EQ(back.cy_px, 239.5);
+  EXPECT_EQ(back.distortion, c.distortion);
+}
+
+TEST(CameraModel, RosCameraInfoYaml) {
+  const auto path = writeTemp("ros.yaml", R"(image_width: 752
+image_height: 480
+camera_name: irpos_ir
+camera_matrix:
+  rows: 3
+  cols: 3
+  data: [345.0, 0.0, 375.5, 0.0, 346.0, 239.5, 0.0, 0.0, 1.0]
+distortion_model: plumb_bob
+distortion_coefficients:
+  rows: 1
+  cols: 5
+  data: [-0.28, 0.08, 0.0, 0.0, 0.0]
+rectification_matrix:
+  rows: 3
+  cols: 3
+  data: [1, 0, 0, 0, 1, 0, 0, 0, 1]
+projection_matrix:
+  rows: 3
+  cols: 4
+  data: [345.0, 0.0, 375.5, 0.0, 0.0, 346.0, 239.5, 0.0, 0.0, 0.0, 1.0, 0.0]
+)");
+  const CameraModel c = loadCameraModel(path);
+  EXPECT_DOUBLE_EQ(c.fy_px, 346.0);
+  EXPECT_DOUBLE_EQ(c.cx_px, 375.5);
+  ASSERT_EQ(c.distortion.size(), 5u);
+  EXPECT_DOUBLE_EQ(c.distortion[0], -0.28);
+}
+
+TEST(CameraModel, ErrorsNameTheFileAndField) {
+  EXPECT_NE(loadError("/nonexistent/cal.yaml").find("/nonexistent/cal.yaml"), std::string::npos);
+
+  const auto no_matrix = writeTemp("nomatrix.yaml", "%YAML:1.0\nimage_width: 752\nimage_height: 480\n");
+  EXPECT_NE(loadError(no_matrix).find("'camera_matrix' is missing"), std::string::npos);
+
+  const auto no_width = writeTemp("nowidth.yaml", "image_height: 480\n");
+  EXPECT_NE(loadError(no_width).find("'image_width'"), std::string::npos);
+
+  const auto bad_rows = writeTemp("badrows.yaml", R"(image_width: 752
+image_height: 480
+camera_matrix: {rows: 3, cols: 3, data: [1, 2, 3]}
+distortion_coefficients: {rows: 1, cols: 5, data: [0, 0, 0, 0, 0]}
+)");
+  EXPECT_NE(loadError(bad_rows).find("'camera_matrix' has rows=3, cols=3 but 3"),
+            std::string::npos);
+
+  const auto nan_focal = writeTemp("nan.yaml", R"(image_width: 752
+image_height: 480
+camera_matrix: {rows: 3, cols: 3, data: [.nan, 0, 375.5, 0, 345, 239.5, 0, 0, 1]}
+distortion_coefficients: {rows: 1, cols: 5, data: [0, 0, 0, 0, 0]}
+)");
+  EXPECT_NE(loadError(nan_focal).find("focal length"), std::string::npos);
+
+  const auto garbage = writeTemp("garbage.yaml", "{{{ this is not yaml");
+  EXPECT_NE(loadError(garbage).find("garbage.yaml"), std::string::npos);
+
+  const auto model = writeTemp("fisheye.yaml", R"(image_width: 752
+image_height: 480
+camera_matrix: {rows: 3, cols: 3, data: [345, 0, 375.5, 0, 345, 239.5, 0, 0, 1]}
+distortion_model: equidistant
+distortion_coefficients: {rows: 1, cols: 4, data: [0, 0, 0, 0]}
+)");
+  EXPECT_NE(loadError(model).find("'distortion_model'"), std::string::npos);
+}
+
+TEST(CameraModel, ValidateRejectsNonsense) {
+  CameraModel c = CameraModel::reference();
+  c.cx_px = 2000;
+  EXPECT_TRUE(validate(c));
+  c = CameraModel::reference();
+  c.distortion = {0.1, 0.2, 0.3};
+  EXPECT_TRUE(validate(c));
+  c = CameraModel::reference();
+  c.width_px = 0;
+  EXPECT_TRUE(validate(c));
+}
+
+}  // namespace
+}  // namespace irpos::vision

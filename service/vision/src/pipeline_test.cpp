@@ -1,0 +1,163 @@
+#include "irpos/vision/pipeline.hpp"
+
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "test_frames.hpp"
+
+namespace irpos::vision {
+namespace {
+
+// Camera at `position` (tripod frame) looking at the tripod origin, rolled about its axis and
+// turned away from the tripod by `pan_rad` about its y axis.
+Pose lookingAtTripod(const Eigen::Vector3d& position, double roll_rad = 0, double pan_rad = 0) {
+  const Eigen::Vector3d z = (-position).normalized();
+  const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
+  const Eigen::Vector3d y = z.cross(x);
+  Eigen::Matrix3d r;
+  r << x, y, z;
+  const Eigen::Quaterniond q(r * Eigen::AngleAxisd(roll_rad, Eigen::Vector3d::UnitZ()) *
+                             Eigen::AngleAxisd(pan_rad, Eigen::Vector3d::UnitY()));
+  return {q, position};
+}
+
+// Renders the three LEDs as saturated spots; hides LED `hidden` (0..2) if given.
+cv::Mat render(const CameraModel& cam, const Pose& tripod_from_camera, int hidden = -1) {
+  cv::Mat img = testing::darkFrame(cam.width_px, cam.height_px);
+  const Pose camera_from_tripod = tripod_from_camera.inverse();
+  const auto leds = LedLayout{}.imageOrder();
+  for (int i = 0; i < 3; ++i) {
+    if (i == hidden) continue;
+    const Eigen::Vector3d p = camera_from_tripod * leds[i];
+    const auto px = project(cam, p);
+    if (px) testing::addSpot(img, *px, 1.3, 40000.0 / p.squaredNorm());
+  }
+  return img;
+}
+
+double angleBetween(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
+  return a.angularDistance(b);
+}
+
+TEST(Pipeline, RoundTripAtKnownPoses) {
+  Pipeline pipeline{VisionConfig{}};
+  const CameraModel cam = CameraModel::reference();
+  const std::vector<Eigen::Vector3d> positions{{2, 0, 0.3}, {5, 1.5, -0.8}, {10, -3, 1}};
+  std::uint64_t seq = 0;
+  for (const auto& p : positions) {
+    pipeline.reset();
+    const Pose truth = lookingAtTripod(p, 0.2);
+    const Fix fix = pipeline.process(render(cam, truth), {seq, static_cast<std::int64_t>(seq) * 16'666'667});
+    ++seq;
+    ASSERT_EQ(fix.status, FixStatus::Ok) << fix.detail << " at " << p.transpose();
+    EXPECT_LT((fix.position_m - p).norm(), 0.005 * p.norm()) << fix.position_m.transpose();
+    EXPECT_LT(angleBetween(fix.orientation, truth.rotation), 0.01);
+    EXPECT_NEAR(fix.range_m, p.norm(), 0.01 * p.norm());
+    EXPECT_LT(fix.residual_px, 0.5);
+    EXPECT_GE(fix.p3p_disagreement_m, 0.0);
+    EXPECT_LT(fix.p3p_disagreement_m, 1e-6);
+    // Covariance: symmetric positive definite, larger along the range than across it.
+    const Eigen::Matrix3d c = fix.position_cov_m2;
+    EXPECT_LT((c - c.transpose()).norm(), 1e-12);
+    EXPECT_GT(c.determinant(), 0.0);
+    EXPECT_GT(fix.timings.total_us, 0.0);
+    EXPECT_EQ(fix.blob_count, 3);
+  }
+}
+
+TEST(Pipeline, TracksNearTheLastFixAndFallsBack) {
+  Pipeline pipeline{VisionConfig{}};
+  const CameraModel cam = CameraModel::reference();
+  const Fix first = pipeline.process(render(cam, lookingAtTripod({4, 0.5, 0.2})), {0, 0});
+  ASSERT_TRUE(first.valid());
+  EXPECT_FALSE(first.tracking);
+  const Fix second =
+      pipeline.process(render(cam, lookingAtTripod({4.02, 0.5, 0.2})), {1, 16'666'667});
+  ASSERT_TRUE(second.valid());
+  EXPECT_TRUE(second.tracking);
+  EXPECT_NEAR(second.position_m.x(), 4.02, 0.02);
+  // A jump of the LEDs across the image (the camera pans by 0.5 rad) falls back to the full
+  // search.
+  const Fix third =
+      pipeline.process(render(cam, lookingAtTripod({4.02, 0.5, 0.2}, 0, 0.5)), {2, 33'333'333});
+  ASSERT_TRUE(third.valid()) << third.detail;
+  EXPECT_FALSE(third.tracking);
+}
+
+TEST(Pipeline, HiddenLedGivesNoFix) {
+  Pipeline pipeline{VisionConfig{}};
+  const CameraModel cam = CameraModel::reference();
+  for (int hidden = 0; hidden < 3; ++hidden) {
+    const Fix fix = pipeline.process(render(cam, lookingAtTripod({5, 0, 0.5}), hidden), {});
+    EXPECT_EQ(fix.status, FixStatus::NoTriplet) << hidden;
+  }
+}
+
+TEST(Pipeline, WorldFrameFromTheTripodPose) {
+  VisionConfig config;
+  config.world_from_tripod.rotation = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ());
+  config.world_from_tripod.translation = {1, 2, 1.2};
+  // The flight volume is given in the world frame.
+  config.plausibility.volume_min_m = {-20, -20, -5};
+  Pipeline pipeline{config};
+  const Pose truth = lookingAtTripod({6, 1, 0.3});
+  const Fix fix = pipeline.process(render(CameraModel::reference(), truth), {});
+  ASSERT_TRUE(fix.valid()) << fix.detail;
+  const Eigen::Vector3d expected = config.world_from_tripod * truth.translation;
+  EXPECT_LT((fix.position_m - expected).norm(), 0.03);
+  EXPECT_LT(angleBetween(fix.orientation, config.world_from_tripod.rotation * truth.rotation),
+            0.01);
+}
+
+TEST(Pipeline, OutsideTheFlightVolumeIsImplausible) {
+  VisionConfig config;
+  config.plausibility.volume_max_m = {4, 15, 5};
+  Pipeline pipeline{config};
+  const Fix fix = pipeline.process(render(CameraModel::reference(), lookingAtTripod({6, 0, 0})), {});
+  EXPECT_EQ(fix.status, FixStatus::Implausible);
+  EXPECT_NEAR(fix.position_m.x(), 6, 0.1);  // still reported, for diagnosis
+}
+
+TEST(Pipeline, ColourInputIsConverted) {
+  Pipeline pipeline{VisionConfig{}};
+  cv::Mat bgr;
+  cv::cvtColor(render(CameraModel::reference(), lookingAtTripod({3, 0, 0})), bgr,
+               cv::COLOR_GRAY2BGR);
+  EXPECT_TRUE(pipeline.process(bgr, {}).valid());
+}
+
+TEST(Pipeline, BadInputGetsAStatusNotACrash) {
+  Pipeline pipeline{VisionConfig{}};
+  const auto status = [&](const cv::Mat& m) { return pipeline.process(m, {}).status; };
+  EXPECT_EQ(status(cv::Mat()), FixStatus::BadInput);
+  EXPECT_EQ(status(cv::Mat(1, 1, CV_8UC1, cv::Scalar(0))), FixStatus::BadInput);
+  EXPECT_EQ(status(cv::Mat(480, 752, CV_16UC1, cv::Scalar(0))), FixStatus::BadInput);
+  EXPECT_EQ(status(cv::Mat(480, 752, CV_32FC1, cv::Scalar(0))), FixStatus::BadInput);
+  EXPECT_EQ(status(cv::Mat(480, 752, CV_8UC2, cv::Scalar(0))), FixStatus::BadInput);
+  EXPECT_EQ(status(cv::Mat(480, 640, CV_8UC1, cv::Scalar(0))), FixStatus::BadInput);
+  EXPECT_EQ(status(cv::Mat(480, 752, CV_8UC1, cv::Scalar(255))), FixStatus::Saturated);
+  EXPECT_EQ(status(cv::Mat(480, 752, CV_8UC1, cv::Scalar(0))), FixStatus::NoLeds);
+  cv::Mat noise(480, 752, CV_8UC1);
+  cv::randu(noise, 0, 256);
+  const FixStatus s = status(noise);
+  EXPECT_NE(s, FixStatus::Ok);
+  EXPECT_NE(pipeline.process(cv::Mat(), {}).detail, "");
+}
+
+TEST(Pipeline, InvalidConfigurationThrowsWithTheReason) {
+  VisionConfig config;
+  config.camera.fx_px = std::numeric_limits<double>::quiet_NaN();
+  try {
+    Pipeline p{config};
+    FAIL() << "accepted a NaN focal length";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("camera: focal length"), std::string::npos) << e.what();
+  }
+  config = VisionConfig{};
+  config.camera = CameraModel{};  // missing calibration
+  EXPECT_THROW(Pipeline{config}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace irpos::vision

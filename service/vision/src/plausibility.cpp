@@ -1,0 +1,45 @@
+#include "irpos/vision/plausibility.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace irpos::vision {
+
+std::string validate(const PlausibilityParams& p) {
+  std::ostringstream why;
+  if (!p.volume_min_m.allFinite() || !p.volume_max_m.allFinite() ||
+      !(p.volume_min_m.array() < p.volume_max_m.array()).all()) {
+    why << "flight volume min must be below max on every axis; ";
+  }
+  if (!(p.max_speed_mps > 0)) why << "max_speed_mps must be > 0; ";
+  if (!(p.speed_window_s >= 0)) why << "speed_window_s must be >= 0; ";
+  if (!(p.max_residual_px > 0)) why << "max_residual_px must be > 0; ";
+  if (!(p.max_position_sigma_m > 0)) why << "max_position_sigma_m must be > 0; ";
+  return why.str();
+}
+
+std::optional<std::string_view> checkPlausibility(const PlausibilityInput& c,
+                                                  const std::optional<PreviousFix>& previous,
+                                                  const PlausibilityParams& p) {
+  if (!c.position_m.allFinite()) return "position is not finite";
+  if ((c.position_m.array() < p.volume_min_m.array()).any() ||
+      (c.position_m.array() > p.volume_max_m.array()).any()) {
+    return "outside the flight volume";
+  }
+  if (!(c.residual_px <= p.max_residual_px)) return "reprojection residual too large";
+  if (!(c.max_position_sigma_m <= p.max_position_sigma_m)) return "position too uncertain";
+  if (previous) {
+    const double dt = static_cast<double>(c.stamp_ns - previous->stamp_ns) * 1e-9;
+    // Only a recent fix says where we can be; an old one (or a clock step back) says nothing.
+    if (dt > 0 && dt <= p.speed_window_s) {
+      // Measurement noise alone moves a fix; at 60 fps it would look like speed, so allow it.
+      const double allowed = p.max_speed_mps * dt + 4.0 * std::sqrt(2.0) * c.max_position_sigma_m;
+      if ((c.position_m - previous->position_m).norm() > allowed) {
+        return "moved faster than max_speed_mps since the last fix";
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace irpos::vision

@@ -1,0 +1,59 @@
+#include "irpos/vision/plausibility.hpp"
+
+#include <gtest/gtest.h>
+
+namespace irpos::vision {
+namespace {
+
+constexpr std::int64_t kMs = 1'000'000;
+
+PlausibilityInput at(double x, double y, double z, std::int64_t stamp_ns = 0) {
+  return {{x, y, z}, stamp_ns, 0.1, 0.01};
+}
+
+TEST(Plausibility, InsideTheVolumeIsPlausible) {
+  EXPECT_FALSE(checkPlausibility(at(5, 0, 0.5), std::nullopt, {}));
+}
+
+TEST(Plausibility, OutsideTheVolume) {
+  EXPECT_TRUE(checkPlausibility(at(-1, 0, 0), std::nullopt, {}));  // behind the tripod
+  EXPECT_TRUE(checkPlausibility(at(5, 0, 9), std::nullopt, {}));   // above the ceiling
+  EXPECT_TRUE(checkPlausibility(at(NAN, 0, 0), std::nullopt, {}));
+}
+
+TEST(Plausibility, SpeedAgainstARecentFix) {
+  const PreviousFix prev{{5, 0, 0}, 0};
+  // 0.1 m in 16.7 ms is 6 m/s: fine. 1 m is 60 m/s: not.
+  EXPECT_FALSE(checkPlausibility(at(5.1, 0, 0, 16 * kMs + 666'667), prev, {}));
+  const auto why = checkPlausibility(at(6, 0, 0, 16 * kMs + 666'667), prev, {});
+  ASSERT_TRUE(why);
+  EXPECT_NE(why->find("faster"), std::string_view::npos);
+  // An old fix says nothing about speed.
+  EXPECT_FALSE(checkPlausibility(at(8, 0, 0, 2000 * kMs), prev, {}));
+}
+
+TEST(Plausibility, NoiseIsNotSpeed) {
+  // Two fixes 1/60 s apart that differ by their noise (sigma 0.1 m at long range).
+  PlausibilityInput c = at(15.3, 0, 0, 16 * kMs);
+  c.max_position_sigma_m = 0.1;
+  EXPECT_FALSE(checkPlausibility(c, PreviousFix{{15.0, 0, 0}, 0}, {}));
+}
+
+TEST(Plausibility, ResidualAndUncertainty) {
+  PlausibilityInput c = at(5, 0, 0);
+  c.residual_px = 3.0;
+  EXPECT_TRUE(checkPlausibility(c, std::nullopt, {}));
+  c = at(5, 0, 0);
+  c.max_position_sigma_m = 5.0;
+  EXPECT_TRUE(checkPlausibility(c, std::nullopt, {}));
+}
+
+TEST(Plausibility, ValidateNamesBadParameters) {
+  PlausibilityParams p;
+  EXPECT_EQ(validate(p), "");
+  p.volume_min_m.x() = 100;
+  EXPECT_NE(validate(p).find("volume"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace irpos::vision

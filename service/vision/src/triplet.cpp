@@ -1,0 +1,135 @@
+#include "irpos/vision/triplet.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <vector>
+
+namespace irpos::vision {
+
+std::string validate(const TripletParams& p) {
+  std::ostringstream why;
+  if (!(p.min_radius_px >= 0 && p.max_radius_px > p.min_radius_px)) {
+    why << "need 0 <= min_radius_px < max_radius_px; ";
+  }
+  if (p.max_candidates < 3 || p.max_candidates > 64) why << "max_candidates must be 3..64; ";
+  if (!(p.max_radius_deviation > 0)) why << "max_radius_deviation must be > 0; ";
+  if (!(p.min_middle_t >= 0 && p.max_middle_t <= 1 && p.min_middle_t < p.max_middle_t)) {
+    why << "need 0 <= min_middle_t < max_middle_t <= 1; ";
+  }
+  if (!(p.max_middle_offset > 0)) why << "max_middle_offset must be > 0; ";
+  if (!(p.flux_weight >= 0 && p.tracking_weight >= 0)) why << "weights must be >= 0; ";
+  if (!(p.tracking_gate > 0)) why << "tracking_gate must be > 0; ";
+  return why.str();
+}
+
+namespace {
+
+struct Scored {
+  std::array<int, 3> abc;
+  double score;
+};
+
+// Orders three points as A, B, C if they have the LEDs' shape; nullopt otherwise.
+std::optional<std::array<int, 3>> orderAsLeds(std::span<const Blob> blobs, int i, int j, int k,
+                                              const TripletParams& p) {
+  const std::array<int, 3> ids{i, j, k};
+  for (int middle = 0; middle < 3; ++middle) {
+    const int b = ids[middle];
+    int a = ids[(middle + 1) % 3];
+    int c = ids[(middle + 2) % 3];
+    const cv::Point2d pa = blobs[a].centroid_px;
+    const cv::Point2d pc = blobs[c].centroid_px;
+    const cv::Point2d ac = pc - pa;
+    const double span2 = ac.dot(ac);
+    if (span2 < p.min_span_px * p.min_span_px) continue;
+    const cv::Point2d ab = blobs[b].centroid_px - pa;
+    const double t = ab.dot(ac) / span2;
+    if (t < p.min_middle_t || t > p.max_middle_t) continue;
+    const double offset = std::abs(ac.cross(ab)) / std::sqrt(span2);
+    if (offset > p.max_middle_offset * std::sqrt(span2)) continue;
+    if (pa.x > pc.x) std::swap(a, c);
+    return std::array<int, 3>{a, b, c};
+  }
+  return std::nullopt;
+}
+
+int shared(const std::array<int, 3>& x, const std::array<int, 3>& y) {
+  int n = 0;
+  for (int i : x) n += static_cast<int>(std::find(y.begin(), y.end(), i) != y.end());
+  return n;
+}
+
+}  // namespace
+
+TripletResult selectTriplet(std::span<const Blob> blobs, const TripletParams& p,
+                            const std::optional<std::array<cv::Point2d, 3>>& predicted) {
+  TripletResult result;
+  // Candidates: LED-sized blobs, the brightest max_candidates of them.
+  std::array<int, 64> cand{};
+  int n = 0;
+  std::vector<int> sized;
+  sized.reserve(blobs.size());
+  for (int i = 0; i < static_cast<int>(blobs.size()); ++i) {
+    const double r = blobs[i].radius_px;
+    if (r >= p.min_radius_px && r <= p.max_radius_px) sized.push_back(i);
+  }
+  const int keep = std::min<int>(static_cast<int>(sized.size()), std::min(p.max_candidates, 64));
+  std::partial_sort(sized.begin(), sized.begin() + keep, sized.end(),
+                    [&](int a, int b) { return blobs[a].flux_dn > blobs[b].flux_dn; });
+  for (int i = 0; i < keep; ++i) cand[n++] = sized[i];
+  result.candidates = n;
+  if (n < 3) return result;
+  const double brightest = std::max(blobs[cand[0]].flux_dn, 1e-9);
+
+  std::vector<Scored> passed;
+  for (int x = 0; x < n; ++x) {
+    for (int y = x + 1; y < n; ++y) {
+      for (int z = y + 1; z < n; ++z) {
+        const Blob& bx = blobs[cand[x]];
+        const Blob& by = blobs[cand[y]];
+        const Blob& bz = blobs[cand[z]];
+        const double mean = (bx.radius_px + by.radius_px + bz.radius_px) / 3.0;
+        const double dev = std::max({std::abs(bx.radius_px - mean), std::abs(by.radius_px - mean),
+                                     std::abs(bz.radius_px - mean)}) / mean;
+        if (dev > p.max_radius_deviation) continue;
+        const auto abc = orderAsLeds(blobs, cand[x], cand[y], cand[z], p);
+        if (!abc) continue;
+        const double dimmest = std::max(std::min({bx.flux_dn, by.flux_dn, bz.flux_dn}), 1e-9);
+        double score = dev + p.flux_weight * std::log(brightest / dimmest);
+        if (predicted) {
+          const cv::Point2d ac = blobs[(*abc)[2]].centroid_px - blobs[(*abc)[0]].centroid_px;
+          const double span = std::sqrt(ac.dot(ac));
+          double dist = 0;
+          for (int m = 0; m < 3; ++m) {
+            const cv::Point2d d = blobs[(*abc)[m]].centroid_px - (*predicted)[m];
+            dist += std::sqrt(d.dot(d)) / 3.0;
+          }
+          if (dist > p.tracking_gate * span) continue;
+          score += p.tracking_weight * dist / span;
+        }
+        passed.push_back({*abc, score});
+      }
+    }
+  }
+  if (passed.empty()) {
+    result.status = TripletStatus::NoMatch;
+    return result;
+  }
+  const Scored best = *std::min_element(
+      passed.begin(), passed.end(), [](const Scored& a, const Scored& b) { return a.score < b.score; });
+  // A triple sharing two blobs with the best is the same LEDs with one blob swapped, not a rival.
+  double rival = std::numeric_limits<double>::infinity();
+  for (const Scored& s : passed) {
+    if (shared(s.abc, best.abc) <= 1) rival = std::min(rival, s.score);
+  }
+  result.abc = best.abc;
+  result.score = best.score;
+  result.status = rival - best.score < p.ambiguity_margin ? TripletStatus::Ambiguous
+                                                                    : TripletStatus::Ok;
+  return result;
+}
+
+}  // namespace irpos::vision
+

@@ -1,0 +1,105 @@
+#include "irpos/vision/triplet.hpp"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+namespace irpos::vision {
+namespace {
+
+Blob blob(double x, double y, double r, double flux = 1000) {
+  Blob b;
+  b.centroid_px = {x, y};
+  b.radius_px = r;
+  b.area_px = static_cast<int>(3.14159 * r * r);
+  b.flux_dn = flux;
+  b.peak_dn = 255;
+  return b;
+}
+
+TEST(Triplet, OrdersLedsLeftToRightWithTheMiddleBetween) {
+  // Shuffled: C, A, B.
+  const std::vector<Blob> blobs{blob(500, 240, 3), blob(300, 242, 3.1), blob(420, 250, 2.9)};
+  const auto r = selectTriplet(blobs, {}, std::nullopt);
+  ASSERT_EQ(r.status, TripletStatus::Ok);
+  EXPECT_EQ(r.abc, (std::array<int, 3>{1, 2, 0}));
+}
+
+TEST(Triplet, RollKeepsAOnTheLeftWithinNinetyDegrees) {
+  // Rolled ~80 deg: the line A-C is almost vertical; A still has the smaller x.
+  const std::vector<Blob> blobs{blob(380, 150, 3), blob(395, 330, 3), blob(372, 250, 3)};
+  const auto r = selectTriplet(blobs, {}, std::nullopt);
+  ASSERT_EQ(r.status, TripletStatus::Ok);
+  EXPECT_EQ(r.abc, (std::array<int, 3>{0, 2, 1}));
+}
+
+TEST(Triplet, RadiusFilterAndSimilarityRejectLampsAndWindows) {
+  const std::vector<Blob> blobs{blob(300, 240, 3), blob(400, 245, 3), blob(500, 240, 3),
+                                blob(350, 100, 9, 5000),   // a lamp, three times the radius
+                                blob(600, 100, 80, 1e6)};  // a window, beyond max_radius
+  const auto r = selectTriplet(blobs, {}, std::nullopt);
+  ASSERT_EQ(r.status, TripletStatus::Ok);
+  EXPECT_EQ(r.abc, (std::array<int, 3>{0, 1, 2}));
+  EXPECT_EQ(r.candidates, 4);
+}
+
+TEST(Triplet, BrighterTripleWinsOverDimReflections) {
+  const std::vector<Blob> blobs{blob(300, 200, 3, 300), blob(400, 210, 3, 300),
+                                blob(500, 200, 3, 300),  // reflections, a third as bright
+                                blob(300, 100, 3, 1000), blob(400, 110, 3, 1000),
+                                blob(500, 100, 3, 1000)};
+  const auto r = selectTriplet(blobs, {}, std::nullopt);
+  ASSERT_EQ(r.status, TripletStatus::Ok);
+  EXPECT_EQ(r.abc, (std::array<int, 3>{3, 4, 5}));
+}
+
+TEST(Triplet, TwoEqualTriplesAreAmbiguous) {
+  const std::vector<Blob> blobs{blob(100, 100, 3), blob(200, 110, 3), blob(300, 100, 3),
+                                blob(400, 300, 3), blob(500, 310, 3), blob(600, 300, 3)};
+  EXPECT_EQ(selectTriplet(blobs, {}, std::nullopt).status, TripletStatus::Ambiguous);
+  // A prediction (tracking) tells them apart.
+  const auto r = selectTriplet(blobs, {},
+                               std::array<cv::Point2d, 3>{{{402, 301}, {498, 309}, {601, 302}}});
+  ASSERT_EQ(r.status, TripletStatus::Ok);
+  EXPECT_EQ(r.abc, (std::array<int, 3>{3, 4, 5}));
+}
+
+TEST(Triplet, PredictionGateRejectsFarTriples) {
+  const std::vector<Blob> blobs{blob(100, 100, 3), blob(200, 110, 3), blob(300, 100, 3)};
+  const auto r = selectTriplet(blobs, {},
+                               std::array<cv::Point2d, 3>{{{500, 400}, {600, 410}, {700, 400}}});
+  EXPECT_EQ(r.status, TripletStatus::NoMatch);
+}
+
+TEST(Triplet, ShapeChecks) {
+  // Middle blob outside the A-C segment (collinear, beyond C).
+  EXPECT_EQ(selectTriplet(std::vector<Blob>{blob(100, 100, 3), blob(199, 100, 3),
+                                            blob(200, 100, 3)},
+                          {}, std::nullopt)
+                .status,
+            TripletStatus::NoMatch);
+  // An equilateral triangle: whichever blob is B, it is far off the line A-C.
+  EXPECT_EQ(selectTriplet(std::vector<Blob>{blob(100, 100, 3), blob(150, 187, 3),
+                                            blob(200, 100, 3)},
+                          {}, std::nullopt)
+                .status,
+            TripletStatus::NoMatch);
+}
+
+TEST(Triplet, TooFewBlobs) {
+  EXPECT_EQ(selectTriplet(std::vector<Blob>{}, {}, std::nullopt).status,
+            TripletStatus::TooFewBlobs);
+  EXPECT_EQ(selectTriplet(std::vector<Blob>{blob(1, 1, 3), blob(50, 1, 3)}, {}, std::nullopt)
+                .status,
+            TripletStatus::TooFewBlobs);
+}
+
+TEST(Triplet, ValidateNamesBadParameters) {
+  TripletParams p;
+  EXPECT_EQ(validate(p), "");
+  p.max_candidates = 2;
+  EXPECT_NE(validate(p).find("max_candidates"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace irpos::vision
