@@ -68,6 +68,7 @@ std::string validate(const VisionConfig& c) {
   if (c.blobs.max_runs < 1 || c.blobs.max_blobs < 3) add("blobs", "max_runs >= 1, max_blobs >= 3");
   if (!(c.centroid_sigma_px > 0)) add("centroid_sigma_px", "must be > 0");
   if (!(c.max_p3p_disagreement_m > 0)) add("max_p3p_disagreement_m", "must be > 0");
+  if (!(c.led_height_above_floor_m >= 0)) add("led_height_above_floor_m", "must be >= 0");
   if (c.tracking.max_age_frames < 1 || !(c.tracking.margin_px > 0)) {
     add("tracking", "max_age_frames >= 1 and margin_px > 0");
   }
@@ -161,22 +162,102 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
       last_ && last_->frames_since < static_cast<std::uint64_t>(cfg.tracking.max_age_frames);
   std::optional<std::array<cv::Point2d, 3>> predicted;
   if (recent && tracking) predicted = last_->fix.image_points_px;
-  const TripletResult tr = selectTriplet(blobs_, cfg.triplet, predicted);
+  const TripletResult tr = selectTriplet(blobs_, cfg.triplet, cfg.camera.fx_px, predicted);
   f.timings.triplet_us = microsSince(t);
-  switch (tr.status) {
-    case TripletStatus::TooFewBlobs:
-      return rejected(f, FixStatus::NoTriplet, "fewer than three LED-sized blobs");
-    case TripletStatus::NoMatch:
-      return rejected(f, FixStatus::NoTriplet, "no three blobs with the LEDs' size and geometry");
-    case TripletStatus::Ambiguous:
-      return rejected(f, FixStatus::Ambiguous, "two triples of blobs fit the LEDs equally well");
-    case TripletStatus::Ok:
-      break;
+  if (tr.status == TripletStatus::TooFewBlobs) {
+    return rejected(f, FixStatus::NoTriplet, "fewer than three LED-sized blobs");
   }
-  for (int i = 0; i < 3; ++i) f.image_points_px[i] = blobs_[tr.abc[i]].centroid_px;
+  if (tr.status == TripletStatus::NoMatch) {
+    return rejected(f, FixStatus::NoTriplet, "no three blobs with the LEDs' size and geometry");
+  }
 
+  // Resect the best triple. Rivals are resected too while no triple has given a plausible pose,
+  // or when they score within rival_margin of the best plausible one; then resection and
+  // plausibility decide. A triple whose floor reflection is seen where its pose predicts it is
+  // the LEDs (see VisionConfig::led_height_above_floor_m); otherwise two rivals with different
+  // plausible poses are Ambiguous: no guess.
+  constexpr int kMax = TripletResult::kMaxRanked;
+  std::array<Fix, kMax> plausible;
+  std::array<double, kMax> plausible_score{};
+  std::array<std::array<int, 3>, kMax> plausible_abc{};
+  int n_plausible = 0;
+  std::optional<Fix> first_failure;
+  StageTimings spent = f.timings;
+  for (int r = 0; r < tr.ranked_count; ++r) {
+    const RankedTriple& cand = tr.ranked[r];
+    if (n_plausible > 0 && cand.score - plausible_score[0] >= cfg.triplet.rival_margin) break;
+    Fix c = f;
+    for (int i = 0; i < 3; ++i) c.image_points_px[i] = blobs_[cand.abc[i]].centroid_px;
+    solveTriple(c, {blobs_[cand.abc[0]].radius_px, blobs_[cand.abc[1]].radius_px,
+                    blobs_[cand.abc[2]].radius_px},
+                recent);
+    spent.undistort_us += c.timings.undistort_us;
+    spent.resection_us += c.timings.resection_us;
+    spent.pose_us += c.timings.pose_us;
+    spent.plausibility_us += c.timings.plausibility_us;
+    if (c.valid()) {
+      plausible_score[n_plausible] = cand.score;
+      plausible_abc[n_plausible] = cand.abc;
+      plausible[n_plausible++] = c;
+    } else if (!first_failure) {
+      first_failure = c;
+    }
+  }
+  if (n_plausible == 0) {
+    first_failure->timings = spent;
+    return *first_failure;
+  }
+  // The LEDs' floor reflection, where it is in view, confirms a triple beyond doubt.
+  for (int i = 0; i < n_plausible; ++i) {
+    if (mirrorConfirmed(plausible[i], plausible_abc[i])) {
+      plausible[i].timings = spent;
+      return plausible[i];
+    }
+  }
+  Fix out = plausible[0];
+  out.timings = spent;
+  const double tolerance = 0.1 + 0.05 * out.range_m;
+  for (int i = 1; i < n_plausible; ++i) {
+    if ((plausible[i].position_m - out.position_m).norm() > tolerance) {
+      return rejected(out, FixStatus::Ambiguous, "two triples of blobs give plausible poses");
+    }
+  }
+  return out;
+}
+
+bool Pipeline::mirrorConfirmed(const Fix& fix, const std::array<int, 3>& abc) const {
+  const double h = config_.led_height_above_floor_m;
+  if (h <= 0 || blobs_.size() < 4) return false;
+  // Where the LEDs' reflections in the floor (the LEDs mirrored 2h below) would appear if this
+  // pose is right. Mixed-up triples predict them where there is nothing.
+  const Pose camera_from_tripod =
+      (tripod_from_world_ * Pose{fix.orientation, fix.position_m}).inverse();
+  const auto leds = config_.leds.imageOrder();
+  int in_view = 0;
+  int matched = 0;
+  for (const auto& led : leds) {
+    const auto px = project(config_.camera, camera_from_tripod * (led - Eigen::Vector3d(0, 0, 2 * h)));
+    if (!px || px->x < 0 || px->y < 0 || px->x > config_.camera.width_px - 1 ||
+        px->y > config_.camera.height_px - 1) {
+      continue;
+    }
+    ++in_view;
+    for (int b = 0; b < static_cast<int>(blobs_.size()); ++b) {
+      if (b == abc[0] || b == abc[1] || b == abc[2]) continue;
+      const double reach = std::max(2.0, 0.5 * blobs_[b].radius_px);
+      if (cv::norm(blobs_[b].centroid_px - *px) < reach) {
+        ++matched;
+        break;
+      }
+    }
+  }
+  return in_view > 0 && matched == in_view;
+}
+
+void Pipeline::solveTriple(Fix& f, const std::array<double, 3>& radii, bool recent) const {
+  const auto& cfg = config_;
   // Undistort only the three centres, plus each nudged in u and v for the noise Jacobian.
-  t = Clock::now();
+  auto t = Clock::now();
   std::array<cv::Point2d, 9> raw;
   std::array<cv::Point2d, 9> und;
   for (int i = 0; i < 3; ++i) {
@@ -212,25 +293,29 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
   const ResectionAngles measured = anglesFromBearings(bearings);
   const std::optional<Eigen::Vector3d> previous =
       recent ? std::optional(last_->tripod_position_m) : std::nullopt;
-  NewtonResult nr =
-      resectNewton(measured, leds, previous.value_or(cfg.newton.default_start_m), cfg.newton);
+  // The paper damps the first steps because its start is far; from the last fix it is not, and
+  // undamped Newton converges quadratically there.
+  NewtonParams near = cfg.newton;
+  near.damped_iterations = 0;
+  NewtonResult nr = previous ? resectNewton(measured, leds, *previous, near)
+                             : resectNewton(measured, leds, cfg.newton.default_start_m, cfg.newton);
   Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
   bool admissible = false;
   if (nr.converged) {
     q = orientationFromBearings(nr.position_m, bearings, leds);
-    admissible = isAdmissible(Pose{q, nr.position_m});
+    admissible = isAdmissible(Pose{q, nr.position_m}, leds);
   }
   if (cfg.cross_check_p3p || !admissible) {
     const auto choice = chooseSolution(solveAp3p(bearings, leds),
-                                       admissible ? std::optional(nr.position_m) : previous);
+                                       admissible ? std::optional(nr.position_m) : previous, leds);
     if (choice) {
       const Eigen::Vector3d p3p = choice->tripod_from_camera.translation;
       f.p3p_disagreement_m = admissible ? (p3p - nr.position_m).norm() : -1.0;
       if (!admissible || f.p3p_disagreement_m > cfg.max_p3p_disagreement_m) {
-        nr = resectNewton(measured, leds, p3p, cfg.newton);
+        nr = resectNewton(measured, leds, p3p, near);
         if (nr.converged) {
           q = orientationFromBearings(nr.position_m, bearings, leds);
-          admissible = isAdmissible(Pose{q, nr.position_m});
+          admissible = isAdmissible(Pose{q, nr.position_m}, leds);
           f.p3p_disagreement_m = (p3p - nr.position_m).norm();
         }
       }
@@ -238,8 +323,14 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
   }
   f.newton_iterations = nr.iterations;
   f.timings.resection_us = microsSince(t);
-  if (!nr.converged) return rejected(f, FixStatus::NoSolution, "resection did not converge");
-  if (!admissible) return rejected(f, FixStatus::NoSolution, "no admissible resection solution");
+  if (!nr.converged) {
+    f = rejected(f, FixStatus::NoSolution, "resection did not converge");
+    return;
+  }
+  if (!admissible) {
+    f = rejected(f, FixStatus::NoSolution, "no admissible resection solution");
+    return;
+  }
 
   // Full pose, covariance, residual.
   t = Clock::now();
@@ -249,14 +340,20 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
   f.orientation = world_from_camera.rotation;
   f.range_m = nr.position_m.norm();
   const auto cov = positionCovariance(normalized, cov_xy, nr.position_m, leds);
-  if (!cov) return rejected(f, FixStatus::NoSolution, "degenerate geometry (singular Jacobian)");
+  if (!cov) {
+    f = rejected(f, FixStatus::NoSolution, "degenerate geometry (singular Jacobian)");
+    return;
+  }
   const Eigen::Matrix3d r = cfg.world_from_tripod.rotation.toRotationMatrix();
   f.position_cov_m2 = r * *cov * r.transpose();
   const Pose camera_from_tripod = tripod_from_camera.inverse();
   double sq = 0;
   for (int i = 0; i < 3; ++i) {
     const auto px = project(cfg.camera, camera_from_tripod * leds[i]);
-    if (!px) return rejected(f, FixStatus::NoSolution, "an LED projects behind the camera");
+    if (!px) {
+    f = rejected(f, FixStatus::NoSolution, "an LED projects behind the camera");
+    return;
+  }
     const cv::Point2d e = *px - f.image_points_px[i];
     sq += e.dot(e);
   }
@@ -271,12 +368,16 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
   t = Clock::now();
   std::optional<PreviousFix> prev_fix;
   if (last_) prev_fix = PreviousFix{last_->fix.position_m, last_->fix.stamp_ns};
-  const auto why = checkPlausibility({f.position_m, f.stamp_ns, f.residual_px, max_sigma},
-                                     prev_fix, cfg.plausibility);
+  PlausibilityInput input{f.position_m, f.stamp_ns, f.residual_px, max_sigma, {}, radii};
+  for (int i = 0; i < 3; ++i) input.led_distance_m[i] = (leds[i] - nr.position_m).norm();
+  const auto why = checkPlausibility(input, prev_fix, cfg.plausibility);
   f.timings.plausibility_us = microsSince(t);
-  if (why) return rejected(f, FixStatus::Implausible, *why);
+  if (why) {
+    f = rejected(f, FixStatus::Implausible, *why);
+    return;
+  }
   f.status = FixStatus::Ok;
-  return f;
+  f.detail = {};
 }
 
 }  // namespace irpos::vision

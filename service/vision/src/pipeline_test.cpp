@@ -22,16 +22,20 @@ Pose lookingAtTripod(const Eigen::Vector3d& position, double roll_rad = 0, doubl
   return {q, position};
 }
 
-// Renders the three LEDs as saturated spots; hides LED `hidden` (0..2) if given.
-cv::Mat render(const CameraModel& cam, const Pose& tripod_from_camera, int hidden = -1) {
+// Renders the three LEDs as saturated spots; hides LED `hidden` (0..2) if given. With
+// `floor_m` > 0, also their reflections in a floor that far below the LEDs, just as bright.
+cv::Mat render(const CameraModel& cam, const Pose& tripod_from_camera, int hidden = -1,
+               double floor_m = 0) {
   cv::Mat img = testing::darkFrame(cam.width_px, cam.height_px);
   const Pose camera_from_tripod = tripod_from_camera.inverse();
   const auto leds = LedLayout{}.imageOrder();
   for (int i = 0; i < 3; ++i) {
     if (i == hidden) continue;
-    const Eigen::Vector3d p = camera_from_tripod * leds[i];
-    const auto px = project(cam, p);
-    if (px) testing::addSpot(img, *px, 1.3, 40000.0 / p.squaredNorm());
+    for (const double dz : {0.0, floor_m > 0 ? -2 * floor_m : 0.0}) {
+      const Eigen::Vector3d p = camera_from_tripod * (leds[i] + Eigen::Vector3d(0, 0, dz));
+      const auto px = project(cam, p);
+      if (px) testing::addSpot(img, *px, 1.3, 40000.0 / p.squaredNorm());
+    }
   }
   return img;
 }
@@ -83,6 +87,25 @@ TEST(Pipeline, TracksNearTheLastFixAndFallsBack) {
       pipeline.process(render(cam, lookingAtTripod({4.02, 0.5, 0.2}, 0, 0.5)), {2, 33'333'333});
   ASSERT_TRUE(third.valid()) << third.detail;
   EXPECT_FALSE(third.tracking);
+}
+
+TEST(Pipeline, FloorReflectionsAreNotTakenForTheLeds) {
+  const CameraModel cam = CameraModel::reference();
+  // Low enough that the reflection's pose (2.4 m higher) is still inside the flight volume, so
+  // only the mirror relation tells the two triangles apart.
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(8, 0.5, -0.7), Eigen::Vector3d(10, -1, -0.8)}) {
+    Pipeline pipeline{VisionConfig{}};
+    const Pose truth = lookingAtTripod(p);
+    const Fix fix = pipeline.process(render(cam, truth, -1, 1.2), {});
+    ASSERT_EQ(fix.status, FixStatus::Ok) << fix.detail << " at " << p.transpose();
+    EXPECT_EQ(fix.blob_count, 6);
+    EXPECT_LT((fix.position_m - p).norm(), 0.01 * p.norm()) << fix.position_m.transpose();
+    // Without the floor model LEDs and reflections are indistinguishable: no guess.
+    VisionConfig no_floor;
+    no_floor.led_height_above_floor_m = 0;
+    Pipeline blind{no_floor};
+    EXPECT_EQ(blind.process(render(cam, truth, -1, 1.2), {}).status, FixStatus::Ambiguous);
+  }
 }
 
 TEST(Pipeline, HiddenLedGivesNoFix) {

@@ -15,6 +15,9 @@ std::string validate(const PlausibilityParams& p) {
   if (!(p.speed_window_s >= 0)) why << "speed_window_s must be >= 0; ";
   if (!(p.max_residual_px > 0)) why << "max_residual_px must be > 0; ";
   if (!(p.max_position_sigma_m > 0)) why << "max_position_sigma_m must be > 0; ";
+  if (!(p.size_distance_ratio == 0 || p.size_distance_ratio >= 1)) {
+    why << "size_distance_ratio must be 0 (off) or >= 1; ";
+  }
   return why.str();
 }
 
@@ -28,6 +31,16 @@ std::optional<std::string_view> checkPlausibility(const PlausibilityInput& c,
   }
   if (!(c.residual_px <= p.max_residual_px)) return "reprojection residual too large";
   if (!(c.max_position_sigma_m <= p.max_position_sigma_m)) return "position too uncertain";
+  if (p.size_distance_ratio > 0) {
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) {
+        if (c.led_distance_m[i] * p.size_distance_ratio < c.led_distance_m[j] &&
+            c.blob_radius_px[i] < c.blob_radius_px[j]) {
+          return "a nearer LED looks smaller than a farther one";
+        }
+      }
+    }
+  }
   if (previous) {
     const double dt = static_cast<double>(c.stamp_ns - previous->stamp_ns) * 1e-9;
     // Only a recent fix says where we can be; an old one (or a clock step back) says nothing.

@@ -8,7 +8,7 @@ namespace {
 constexpr std::int64_t kMs = 1'000'000;
 
 PlausibilityInput at(double x, double y, double z, std::int64_t stamp_ns = 0) {
-  return {{x, y, z}, stamp_ns, 0.1, 0.01};
+  return {{x, y, z}, stamp_ns, 0.1, 0.01, {5, 4.5, 5}, {3, 3, 3}};
 }
 
 TEST(Plausibility, InsideTheVolumeIsPlausible) {
@@ -46,6 +46,17 @@ TEST(Plausibility, ResidualAndUncertainty) {
   c = at(5, 0, 0);
   c.max_position_sigma_m = 5.0;
   EXPECT_TRUE(checkPlausibility(c, std::nullopt, {}));
+}
+
+TEST(Plausibility, BlobSizesMustFitTheLedDistances) {
+  PlausibilityInput c = at(1, 0, 0);
+  c.led_distance_m = {1.1, 0.5, 1.1};  // B much nearer...
+  c.blob_radius_px = {7, 15, 7.5};     // ...and larger: fine
+  EXPECT_FALSE(checkPlausibility(c, std::nullopt, {}));
+  c.blob_radius_px = {7, 6.8, 7.5};    // ...but smaller: a mixed-up triple
+  EXPECT_TRUE(checkPlausibility(c, std::nullopt, {}));
+  c.led_distance_m = {5.1, 4.6, 5.1};  // at range the sizes say nothing
+  EXPECT_FALSE(checkPlausibility(c, std::nullopt, {}));
 }
 
 TEST(Plausibility, ValidateNamesBadParameters) {

@@ -15,12 +15,16 @@ std::string validate(const TripletParams& p) {
   }
   if (p.max_candidates < 3 || p.max_candidates > 64) why << "max_candidates must be 3..64; ";
   if (!(p.max_radius_deviation > 0)) why << "max_radius_deviation must be > 0; ";
+  if (!(p.close_range_gain >= 0)) why << "close_range_gain must be >= 0; ";
   if (!(p.min_middle_t >= 0 && p.max_middle_t <= 1 && p.min_middle_t < p.max_middle_t)) {
     why << "need 0 <= min_middle_t < max_middle_t <= 1; ";
   }
   if (!(p.max_middle_offset > 0)) why << "max_middle_offset must be > 0; ";
   if (!(p.flux_weight >= 0 && p.tracking_weight >= 0)) why << "weights must be >= 0; ";
   if (!(p.tracking_gate > 0)) why << "tracking_gate must be > 0; ";
+  if (!(p.ambiguity_margin >= 0 && p.rival_margin >= p.ambiguity_margin)) {
+    why << "need 0 <= ambiguity_margin <= rival_margin; ";
+  }
   return why.str();
 }
 
@@ -55,6 +59,21 @@ std::optional<std::array<int, 3>> orderAsLeds(std::span<const Blob> blobs, int i
   return std::nullopt;
 }
 
+// The radius gates of the header: A and C alike, B alike or (near the camera) larger.
+bool radiiFit(std::span<const Blob> blobs, const std::array<int, 3>& abc, const TripletParams& p,
+              double focal_px) {
+  const double ra = blobs[abc[0]].radius_px;
+  const double rb = blobs[abc[1]].radius_px;
+  const double rc = blobs[abc[2]].radius_px;
+  const double r_ac = 0.5 * (ra + rc);
+  if (std::abs(ra - rc) > p.max_radius_deviation * r_ac) return false;
+  const cv::Point2d ac = blobs[abc[2]].centroid_px - blobs[abc[0]].centroid_px;
+  const double angular_size = std::sqrt(ac.dot(ac)) / focal_px;
+  const double ratio = rb / r_ac;
+  return ratio >= 1.0 / (1.0 + p.max_radius_deviation) &&
+         ratio <= 1.0 + p.max_radius_deviation + p.close_range_gain * angular_size;
+}
+
 int shared(const std::array<int, 3>& x, const std::array<int, 3>& y) {
   int n = 0;
   for (int i : x) n += static_cast<int>(std::find(y.begin(), y.end(), i) != y.end());
@@ -63,7 +82,7 @@ int shared(const std::array<int, 3>& x, const std::array<int, 3>& y) {
 
 }  // namespace
 
-TripletResult selectTriplet(std::span<const Blob> blobs, const TripletParams& p,
+TripletResult selectTriplet(std::span<const Blob> blobs, const TripletParams& p, double focal_px,
                             const std::optional<std::array<cv::Point2d, 3>>& predicted) {
   TripletResult result;
   // Candidates: LED-sized blobs, the brightest max_candidates of them.
@@ -93,9 +112,9 @@ TripletResult selectTriplet(std::span<const Blob> blobs, const TripletParams& p,
         const double mean = (bx.radius_px + by.radius_px + bz.radius_px) / 3.0;
         const double dev = std::max({std::abs(bx.radius_px - mean), std::abs(by.radius_px - mean),
                                      std::abs(bz.radius_px - mean)}) / mean;
-        if (dev > p.max_radius_deviation) continue;
         const auto abc = orderAsLeds(blobs, cand[x], cand[y], cand[z], p);
         if (!abc) continue;
+        if (!radiiFit(blobs, *abc, p, focal_px)) continue;
         const double dimmest = std::max(std::min({bx.flux_dn, by.flux_dn, bz.flux_dn}), 1e-9);
         double score = dev + p.flux_weight * std::log(brightest / dimmest);
         if (predicted) {
@@ -117,17 +136,22 @@ TripletResult selectTriplet(std::span<const Blob> blobs, const TripletParams& p,
     result.status = TripletStatus::NoMatch;
     return result;
   }
-  const Scored best = *std::min_element(
-      passed.begin(), passed.end(), [](const Scored& a, const Scored& b) { return a.score < b.score; });
-  // A triple sharing two blobs with the best is the same LEDs with one blob swapped, not a rival.
-  double rival = std::numeric_limits<double>::infinity();
+  std::sort(passed.begin(), passed.end(),
+            [](const Scored& a, const Scored& b) { return a.score < b.score; });
   for (const Scored& s : passed) {
-    if (shared(s.abc, best.abc) <= 1) rival = std::min(rival, s.score);
+    if (result.ranked_count == TripletResult::kMaxRanked) break;
+    result.ranked[result.ranked_count++] = {s.abc, s.score};
   }
-  result.abc = best.abc;
-  result.score = best.score;
-  result.status = rival - best.score < p.ambiguity_margin ? TripletStatus::Ambiguous
-                                                                    : TripletStatus::Ok;
+  result.abc = result.ranked[0].abc;
+  result.score = result.ranked[0].score;
+  // A triple sharing two blobs with the best is the same LEDs with one blob swapped: whether that
+  // is a rival is for the resection to say; here only clearly different triples count.
+  bool rival = false;
+  for (const Scored& s : passed) {
+    if (s.score - result.score >= p.ambiguity_margin) break;
+    rival = rival || shared(s.abc, result.abc) <= 1;
+  }
+  result.status = rival ? TripletStatus::Ambiguous : TripletStatus::Ok;
   return result;
 }
 

@@ -7,6 +7,8 @@
 namespace irpos::vision {
 namespace {
 
+constexpr double kFocal = 345.0;
+
 Blob blob(double x, double y, double r, double flux = 1000) {
   Blob b;
   b.centroid_px = {x, y};
@@ -20,7 +22,7 @@ Blob blob(double x, double y, double r, double flux = 1000) {
 TEST(Triplet, OrdersLedsLeftToRightWithTheMiddleBetween) {
   // Shuffled: C, A, B.
   const std::vector<Blob> blobs{blob(500, 240, 3), blob(300, 242, 3.1), blob(420, 250, 2.9)};
-  const auto r = selectTriplet(blobs, {}, std::nullopt);
+  const auto r = selectTriplet(blobs, {}, kFocal, std::nullopt);
   ASSERT_EQ(r.status, TripletStatus::Ok);
   EXPECT_EQ(r.abc, (std::array<int, 3>{1, 2, 0}));
 }
@@ -28,7 +30,7 @@ TEST(Triplet, OrdersLedsLeftToRightWithTheMiddleBetween) {
 TEST(Triplet, RollKeepsAOnTheLeftWithinNinetyDegrees) {
   // Rolled ~80 deg: the line A-C is almost vertical; A still has the smaller x.
   const std::vector<Blob> blobs{blob(380, 150, 3), blob(395, 330, 3), blob(372, 250, 3)};
-  const auto r = selectTriplet(blobs, {}, std::nullopt);
+  const auto r = selectTriplet(blobs, {}, kFocal, std::nullopt);
   ASSERT_EQ(r.status, TripletStatus::Ok);
   EXPECT_EQ(r.abc, (std::array<int, 3>{0, 2, 1}));
 }
@@ -37,10 +39,22 @@ TEST(Triplet, RadiusFilterAndSimilarityRejectLampsAndWindows) {
   const std::vector<Blob> blobs{blob(300, 240, 3), blob(400, 245, 3), blob(500, 240, 3),
                                 blob(350, 100, 9, 5000),   // a lamp, three times the radius
                                 blob(600, 100, 80, 1e6)};  // a window, beyond max_radius
-  const auto r = selectTriplet(blobs, {}, std::nullopt);
+  const auto r = selectTriplet(blobs, {}, kFocal, std::nullopt);
   ASSERT_EQ(r.status, TripletStatus::Ok);
   EXPECT_EQ(r.abc, (std::array<int, 3>{0, 1, 2}));
   EXPECT_EQ(r.candidates, 4);
+}
+
+TEST(Triplet, FrontLedMayBeLargerOnlyAtCloseRange) {
+  // 1 m: the triangle spans ~330 px and B, at half the distance, is twice the size.
+  const std::vector<Blob> close{blob(286, 225, 7.4), blob(399, 288, 18.9), blob(607, 202, 8.3)};
+  EXPECT_EQ(selectTriplet(close, {}, kFocal, std::nullopt).status, TripletStatus::Ok);
+  // 6 m: the triangle spans ~58 px; a blob twice the size in B's place is a lamp, not the LED.
+  const std::vector<Blob> far{blob(350, 240, 3), blob(380, 243, 6), blob(408, 240, 3)};
+  EXPECT_EQ(selectTriplet(far, {}, kFocal, std::nullopt).status, TripletStatus::NoMatch);
+  // ...and A and C always alike.
+  const std::vector<Blob> uneven{blob(286, 225, 4), blob(399, 288, 18.9), blob(607, 202, 8.3)};
+  EXPECT_EQ(selectTriplet(uneven, {}, kFocal, std::nullopt).status, TripletStatus::NoMatch);
 }
 
 TEST(Triplet, BrighterTripleWinsOverDimReflections) {
@@ -48,7 +62,7 @@ TEST(Triplet, BrighterTripleWinsOverDimReflections) {
                                 blob(500, 200, 3, 300),  // reflections, a third as bright
                                 blob(300, 100, 3, 1000), blob(400, 110, 3, 1000),
                                 blob(500, 100, 3, 1000)};
-  const auto r = selectTriplet(blobs, {}, std::nullopt);
+  const auto r = selectTriplet(blobs, {}, kFocal, std::nullopt);
   ASSERT_EQ(r.status, TripletStatus::Ok);
   EXPECT_EQ(r.abc, (std::array<int, 3>{3, 4, 5}));
 }
@@ -56,9 +70,9 @@ TEST(Triplet, BrighterTripleWinsOverDimReflections) {
 TEST(Triplet, TwoEqualTriplesAreAmbiguous) {
   const std::vector<Blob> blobs{blob(100, 100, 3), blob(200, 110, 3), blob(300, 100, 3),
                                 blob(400, 300, 3), blob(500, 310, 3), blob(600, 300, 3)};
-  EXPECT_EQ(selectTriplet(blobs, {}, std::nullopt).status, TripletStatus::Ambiguous);
+  EXPECT_EQ(selectTriplet(blobs, {}, kFocal, std::nullopt).status, TripletStatus::Ambiguous);
   // A prediction (tracking) tells them apart.
-  const auto r = selectTriplet(blobs, {},
+  const auto r = selectTriplet(blobs, {}, kFocal,
                                std::array<cv::Point2d, 3>{{{402, 301}, {498, 309}, {601, 302}}});
   ASSERT_EQ(r.status, TripletStatus::Ok);
   EXPECT_EQ(r.abc, (std::array<int, 3>{3, 4, 5}));
@@ -66,7 +80,7 @@ TEST(Triplet, TwoEqualTriplesAreAmbiguous) {
 
 TEST(Triplet, PredictionGateRejectsFarTriples) {
   const std::vector<Blob> blobs{blob(100, 100, 3), blob(200, 110, 3), blob(300, 100, 3)};
-  const auto r = selectTriplet(blobs, {},
+  const auto r = selectTriplet(blobs, {}, kFocal,
                                std::array<cv::Point2d, 3>{{{500, 400}, {600, 410}, {700, 400}}});
   EXPECT_EQ(r.status, TripletStatus::NoMatch);
 }
@@ -75,21 +89,21 @@ TEST(Triplet, ShapeChecks) {
   // Middle blob outside the A-C segment (collinear, beyond C).
   EXPECT_EQ(selectTriplet(std::vector<Blob>{blob(100, 100, 3), blob(199, 100, 3),
                                             blob(200, 100, 3)},
-                          {}, std::nullopt)
+                          {}, kFocal, std::nullopt)
                 .status,
             TripletStatus::NoMatch);
   // An equilateral triangle: whichever blob is B, it is far off the line A-C.
   EXPECT_EQ(selectTriplet(std::vector<Blob>{blob(100, 100, 3), blob(150, 187, 3),
                                             blob(200, 100, 3)},
-                          {}, std::nullopt)
+                          {}, kFocal, std::nullopt)
                 .status,
             TripletStatus::NoMatch);
 }
 
 TEST(Triplet, TooFewBlobs) {
-  EXPECT_EQ(selectTriplet(std::vector<Blob>{}, {}, std::nullopt).status,
+  EXPECT_EQ(selectTriplet(std::vector<Blob>{}, {}, kFocal, std::nullopt).status,
             TripletStatus::TooFewBlobs);
-  EXPECT_EQ(selectTriplet(std::vector<Blob>{blob(1, 1, 3), blob(50, 1, 3)}, {}, std::nullopt)
+  EXPECT_EQ(selectTriplet(std::vector<Blob>{blob(1, 1, 3), blob(50, 1, 3)}, {}, kFocal, std::nullopt)
                 .status,
             TripletStatus::TooFewBlobs);
 }

@@ -38,6 +38,10 @@ struct GroundTruth {
   // True when the frame should give a valid fix: all three LEDs visible and not disturbed by a
   // frame-wide event such as a camera flash that saturates the LEDs' surroundings.
   bool fix_expected = true;
+  // The pose continues from the previous frame (a trajectory at fps). False for the independent
+  // snapshots of distance_sweep and distractors: there a consumer must not track or check speed
+  // across frames (it resets its state).
+  bool continues_previous = true;
 };
 
 struct SimFrame {

@@ -38,6 +38,10 @@ struct VisionConfig {
   bool cross_check_p3p = true;      // also solve AP3P each frame and report the disagreement
   double max_p3p_disagreement_m = 0.05;  // Newton off the matching AP3P solution: redo from AP3P
   double centroid_sigma_px = 0.05;  // 1-sigma centroid noise for the covariance, pixels
+  // Height of the LED plane above a reflecting floor, metres (0: no floor). A floor reflection of
+  // the LEDs is a second, equally bright LED triangle; the right pose predicts where it appears,
+  // which tells the LEDs from mixed-up triples of LEDs and reflections.
+  double led_height_above_floor_m = 1.2;
 };
 
 // Every problem with the configuration, one per line; empty if it is usable.
@@ -65,8 +69,14 @@ class Pipeline {
   const std::vector<Blob>& lastBlobs() const { return blobs_; }
 
  private:
-  struct Detection;
+  // Threshold, blobs and triple selection in roi, then solveTriple for the best triple(s).
   Fix locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking, const FrameInfo& info);
+  // Undistortion, resection, full pose and plausibility for f.image_points_px (blobs of `radii`);
+  // sets f.status.
+  void solveTriple(Fix& f, const std::array<double, 3>& radii, bool recent) const;
+  // Whether blobs (other than the triple abc) sit where the LEDs' floor reflections would appear
+  // if `fix` were right, for every reflection in view.
+  bool mirrorConfirmed(const Fix& fix, const std::array<int, 3>& abc) const;
 
   VisionConfig config_;
   Pose tripod_from_world_;

@@ -82,8 +82,8 @@ std::vector<CameraPoseSolution> solveAp3p(const Bearings& abc, const LedPoints& 
 // `leds` (image order) define "front" and the image order; pass the configured layout.
 std::optional<CameraPoseSolution> chooseSolution(const std::vector<CameraPoseSolution>& solutions,
                                                  const std::optional<Eigen::Vector3d>& previous_m,
-                                                 const LedPoints& leds = LedLayout{}.imageOrder());
-bool isAdmissible(const Pose& tripod_from_camera, const LedPoints& leds = LedLayout{}.imageOrder());
+                                                 const LedPoints& leds);
+bool isAdmissible(const Pose& tripod_from_camera, const LedPoints& leds);
 
 // Rotation tripod_from_camera that best aligns the camera rays with the directions from the known
 // camera position to the LEDs (Kabsch/SVD, determinant +1).

@@ -2,19 +2,24 @@
 //
 // Candidates are blobs whose radius is within [min_radius_px, max_radius_px]; of those the
 // `max_candidates` brightest (by flux) are kept. Every triple of candidates is then tested:
-//  - radius similarity, the paper's measure made scale-free: max |r_i - mean| / mean must be at
-//    most max_radius_deviation;
+//  - radius similarity, the paper's criterion made scale-free: the outer blobs A and C differ by at
+//    most max_radius_deviation relative to their mean r_AC. The front LED B is nearer to the camera
+//    than A and C, and at close range much nearer (0.5 m vs 1.1 m at 1 m range), so its blob can
+//    be larger: r_B / r_AC must lie in [1 / (1 + max_radius_deviation),
+//    1 + max_radius_deviation + close_range_gain * |AC| / focal_px]; |AC| / focal_px is the
+//    triangle's angular size, which is what makes B relatively near;
 //  - geometry: one blob (B) projects onto the segment between the other two (A, C) at a parameter
 //    in [min_middle_t, max_middle_t], and lies at most max_middle_offset * |AC| off the line; A is
 //    the outer blob with the smaller image x (camera roll within +-90 deg, as in the paper);
 //    |AC| >= min_span_px.
-// Score (lower wins) = radius deviation (the paper's criterion)
+// Score (lower wins) = max |r_i - mean| / mean over the three (the paper's criterion)
 //                    + flux_weight * ln(brightest candidate flux / dimmest flux of the triple)
 // so that dimmer look-alikes (floor reflections of the LEDs) lose against the LEDs, the brightest
 // objects; with a prediction (tracking), + tracking_weight * mean distance to the predicted
 // points / |AC|, and triples farther than tracking_gate * |AC| from it are not considered.
 // If the runner-up is a different triple (sharing at most one blob) within ambiguity_margin of
-// the best score, the result is Ambiguous rather than a guess.
+// the best score, the result is Ambiguous rather than a guess. The best triples are also
+// returned ranked, so that a later stage (resection and plausibility) can rule rivals out.
 #pragma once
 
 #include <array>
@@ -31,13 +36,15 @@ struct TripletParams {
   double min_radius_px = 0.8;          // smaller blobs are noise or hot pixels
   double max_radius_px = 40.0;         // larger blobs are windows and lamps
   int max_candidates = 16;             // brightest candidates kept (C(16,3) = 560 triples)
-  double max_radius_deviation = 0.35;  // max |r - mean| / mean within the triple
+  double max_radius_deviation = 0.35;  // max |r_A - r_C| / r_AC (see above)
+  double close_range_gain = 2.0;       // how much larger B may be per unit |AC| / focal_px
   double min_middle_t = 0.02;          // B's position along A->C, fraction of |AC|
   double max_middle_t = 0.98;
   double max_middle_offset = 0.5;      // B's distance from line AC, fraction of |AC|
   double min_span_px = 4.0;            // |AC| at least this, pixels
   double flux_weight = 0.2;            // weight of the brightness term in the score
   double ambiguity_margin = 0.02;      // runner-up score this close to the best: Ambiguous
+  double rival_margin = 0.15;          // triples this close to the best are resected as rivals
   double tracking_weight = 1.0;        // weight of the distance to the prediction
   double tracking_gate = 0.5;          // max mean distance to the prediction, fraction of |AC|
 };
@@ -51,15 +58,26 @@ enum class TripletStatus {
   Ambiguous,    // two different triples fit about equally well
 };
 
+struct RankedTriple {
+  std::array<int, 3> abc{-1, -1, -1};  // indices into the blob list of A, B, C
+  double score = 0;                    // lower is better
+};
+
 struct TripletResult {
   TripletStatus status = TripletStatus::TooFewBlobs;
-  std::array<int, 3> abc{-1, -1, -1};  // indices into the blob list of A, B, C (when Ok)
-  double score = 0;                    // score of the chosen triple
+  std::array<int, 3> abc{-1, -1, -1};  // the best triple, A, B, C (when Ok or Ambiguous)
+  double score = 0;                    // its score
   int candidates = 0;                  // blobs of LED size considered
+  // The best triples, best first (ranked[0] is abc).
+  static constexpr int kMaxRanked = 24;
+  std::array<RankedTriple, kMaxRanked> ranked{};
+  int ranked_count = 0;
 };
 
 // predicted_px: expected image positions of A, B, C (e.g. the last fix's), for tracking.
+// focal_px: the camera's focal length, pixels (for the angular size of the triangle).
 TripletResult selectTriplet(std::span<const Blob> blobs, const TripletParams& params,
+                            double focal_px,
                             const std::optional<std::array<cv::Point2d, 3>>& predicted_px);
 
 }  // namespace irpos::vision

@@ -1,0 +1,117 @@
+// Replay folders: recorded or simulated frames as lossless 8-bit mono PNGs plus frames.csv
+// (sequence, timestamp, file and optional camera ground truth) and an optional calibration.yaml.
+// The format is described in docs/replay-format.md.
+#pragma once
+
+#include <cstdint>
+#include <fstream>
+#include <opencv2/core.hpp>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "irpos/vision/camera_model.hpp"
+#include "irpos/vision/geometry.hpp"
+
+namespace irpos::replay {
+
+// Name of the index file and of the calibration inside a replay folder.
+inline constexpr const char* kFramesCsv = "frames.csv";
+inline constexpr const char* kCalibrationYaml = "calibration.yaml";
+// The exact header line of frames.csv.
+inline constexpr const char* kFramesHeader =
+    "sequence,stamp_ns,file,x_m,y_m,z_m,qw,qx,qy,qz,group_distance_m,fix_expected";
+
+// A folder or frames.csv that cannot be used at all (missing, garbled): the message names the
+// folder or file, and for CSV errors the line number and column.
+class ReplayError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Ground truth of one frame, as far as a recording has it.
+struct FrameTruth {
+  vision::Pose world_from_camera;  // true camera pose (optical frame) in the world frame
+  double group_distance_m = 0;     // scenario group, e.g. nominal distance (metres); 0: none
+  bool fix_expected = true;        // the frame should give a valid fix
+};
+
+// One row of frames.csv.
+struct FrameEntry {
+  std::uint64_t sequence = 0;       // frame number from the source (camera counter, sim index)
+  std::int64_t stamp_ns = 0;        // capture time, nanoseconds (source clock)
+  std::string file;                 // image file name, relative to the folder
+  std::optional<FrameTruth> truth;  // nullopt when the pose columns are empty
+};
+
+// One frame read back. A missing, corrupt or wrongly typed image does not throw: `image` is
+// empty and `error` says why, naming the file, so a replay can skip the frame and go on.
+struct ReplayFrame {
+  cv::Mat image;                     // CV_8UC1; empty on error
+  std::uint64_t sequence = 0;        // as in frames.csv
+  std::int64_t stamp_ns = 0;         // as in frames.csv
+  std::optional<FrameTruth> truth;   // as in frames.csv
+  std::optional<std::string> error;  // why the image could not be used
+
+  bool ok() const { return !error.has_value(); }
+};
+
+class ReplayReader {
+ public:
+  // Reads and checks frames.csv of `dir`. Throws ReplayError if the folder or frames.csv is
+  // missing, or a row is malformed (message: file, line number, column name, offending text).
+  static ReplayReader open(const std::string& dir);
+
+  const std::string& directory() const { return dir_; }
+  std::size_t size() const { return entries_.size(); }
+  const FrameEntry& entry(std::size_t i) const { return entries_.at(i); }
+  // Loads frame i (std::out_of_range if i >= size()); image problems are reported in the frame.
+  ReplayFrame read(std::size_t i) const;
+  // calibration.yaml if the folder has one; throws vision::CalibrationError if it is invalid.
+  std::optional<vision::CameraModel> calibration() const;
+
+ private:
+  std::string dir_;                  // the replay folder
+  std::vector<FrameEntry> entries_;  // rows of frames.csv, in file order
+};
+
+// Writes a replay folder. Frames are numbered by their row: frame_000000.png, frame_000001.png...
+class ReplayWriter {
+ public:
+  enum class Mode {
+    kCreate,  // new replay: creates the folder, replaces an existing frames.csv
+    kAppend,  // add frames to an existing replay (or create it if it has no frames.csv)
+  };
+  // Throws ReplayError if the folder cannot be created or frames.csv cannot be written.
+  explicit ReplayWriter(const std::string& dir, Mode mode = Mode::kCreate);
+
+  // Writes calibration.yaml (vision::saveCameraModel).
+  void writeCalibration(const vision::CameraModel& camera) const;
+  // Writes the image (must be CV_8UC1, else std::invalid_argument) and its row; returns the row.
+  FrameEntry write(const cv::Mat& image, std::uint64_t sequence, std::int64_t stamp_ns,
+                   const std::optional<FrameTruth>& truth = std::nullopt);
+
+  std::size_t size() const { return rows_; }  // rows in frames.csv so far
+  // Sequence number of the last row written or found when appending; nullopt if none.
+  std::optional<std::uint64_t> lastSequence() const { return last_sequence_; }
+  // Stamp of the last row written or found when appending.
+  std::optional<std::int64_t> lastStamp() const { return last_stamp_; }
+
+ private:
+  std::string dir_;                             // the replay folder
+  std::ofstream csv_;                           // frames.csv, open for appending rows
+  std::size_t rows_ = 0;                        // rows written, including earlier ones
+  std::optional<std::uint64_t> last_sequence_;  // see lastSequence()
+  std::optional<std::int64_t> last_stamp_;      // see lastStamp()
+};
+
+// frame_NNNNNN.png for row `row`.
+std::string frameFileName(std::size_t row);
+
+// One frames.csv row (no newline) and its parser; exposed for tools and tests. parseFramesRow
+// throws ReplayError naming `where` (e.g. "frames.csv line 7") and the column.
+std::string formatFramesRow(const FrameEntry& entry);
+FrameEntry parseFramesRow(const std::string& line, const std::string& where);
+
+}  // namespace irpos::replay

@@ -1,0 +1,113 @@
+#include "draw.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+namespace irpos::sim {
+
+namespace {
+
+constexpr double kCutoffDn = 0.2;  // contributions below this are invisible under the noise
+
+cv::Rect imageRect(const cv::Mat& m) {
+  return {0, 0, m.cols, m.rows};
+}
+
+// Pixel box (inclusive centres) of a circle of radius r, clipped to the image.
+cv::Rect box(const cv::Mat& m, const cv::Point2d& c, double r) {
+  const int x0 = static_cast<int>(std::ceil(c.x - r));
+  const int x1 = static_cast<int>(std::floor(c.x + r));
+  const int y0 = static_cast<int>(std::ceil(c.y - r));
+  const int y1 = static_cast<int>(std::floor(c.y + r));
+  if (x1 < x0 || y1 < y0) return {};
+  return cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1) & imageRect(m);
+}
+
+}  // namespace
+
+cv::Rect addGaussian(cv::Mat& signal, const cv::Point2d& centre, double amp, double sigma) {
+  if (amp <= kCutoffDn || sigma <= 0) return {};
+  const double reach = sigma * std::sqrt(2.0 * std::log(amp / kCutoffDn));
+  const cv::Rect r = box(signal, centre, reach);
+  if (r.empty()) return r;
+  // Separable: exp(-(dx^2 + dy^2)/2s^2) = ex(dx) * ey(dy), so only w + h exponentials.
+  const double k = -0.5 / (sigma * sigma);
+  std::vector<float> ex(static_cast<std::size_t>(r.width));
+  for (int j = 0; j < r.width; ++j) {
+    const double dx = r.x + j - centre.x;
+    ex[static_cast<std::size_t>(j)] = static_cast<float>(std::exp(k * dx * dx));
+  }
+  for (int i = 0; i < r.height; ++i) {
+    const double dy = r.y + i - centre.y;
+    const auto ey = static_cast<float>(amp * std::exp(k * dy * dy));
+    float* row = signal.ptr<float>(r.y + i) + r.x;
+    for (int j = 0; j < r.width; ++j) row[j] += ey * ex[static_cast<std::size_t>(j)];
+  }
+  return r;
+}
+
+cv::Rect addDisc(cv::Mat& signal, const cv::Point2d& centre, double radius, double peak,
+                 double edge) {
+  const cv::Rect r = box(signal, centre, radius + 4.0 * edge + 1.0);
+  const double k = 1.0 / (std::sqrt(2.0) * edge);
+  for (int y = r.y; y < r.y + r.height; ++y) {
+    float* row = signal.ptr<float>(y);
+    for (int x = r.x; x < r.x + r.width; ++x) {
+      const double d = std::hypot(x - centre.x, y - centre.y);
+      row[x] += static_cast<float>(peak * 0.5 * std::erfc((d - radius) * k));
+    }
+  }
+  return r;
+}
+
+cv::Rect addPolygon(cv::Mat& signal, const std::vector<cv::Point2d>& outline, double level,
+                    double edge) {
+  if (outline.size() < 3) return {};
+  const double pad = 4.0 * edge + 1.0;
+  double x0 = outline[0].x, x1 = x0, y0 = outline[0].y, y1 = y0;
+  for (const auto& p : outline) {
+    x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+  }
+  const cv::Rect r = cv::Rect(cv::Point(static_cast<int>(std::floor(x0 - pad)),
+                                        static_cast<int>(std::floor(y0 - pad))),
+                              cv::Point(static_cast<int>(std::ceil(x1 + pad)) + 1,
+                                        static_cast<int>(std::ceil(y1 + pad)) + 1)) &
+                     imageRect(signal);
+  if (r.empty()) return r;
+  // Rasterise with 4 fractional bits; points far outside are clipped by fillPoly itself.
+  constexpr int kShift = 4;
+  std::vector<cv::Point> pts;
+  pts.reserve(outline.size());
+  for (const auto& p : outline) {
+    pts.emplace_back(static_cast<int>(std::lround((p.x - r.x) * (1 << kShift))),
+                     static_cast<int>(std::lround((p.y - r.y) * (1 << kShift))));
+  }
+  // Anti-aliased filling needs an 8-bit mask; it then becomes the float level.
+  cv::Mat mask8 = cv::Mat::zeros(r.size(), CV_8U);
+  cv::fillPoly(mask8, std::vector<std::vector<cv::Point>>{pts}, cv::Scalar(255), cv::LINE_AA,
+               kShift);
+  cv::Mat mask;
+  mask8.convertTo(mask, CV_32F, level / 255.0);
+  if (edge > 0) cv::GaussianBlur(mask, mask, cv::Size(), edge, edge, cv::BORDER_REPLICATE);
+  cv::Mat dst = signal(r);
+  dst += mask;
+  return r;
+}
+
+void composite(const cv::Mat& signal, const cv::Mat& noise, const cv::Rect& rect,
+               double pedestal_dn, double read_noise_dn, double shot_gain, cv::Mat& out) {
+  const double read2 = read_noise_dn * read_noise_dn;
+  for (int y = rect.y; y < rect.y + rect.height; ++y) {
+    const float* s = signal.ptr<float>(y);
+    const float* n = noise.ptr<float>(y);
+    auto* o = out.ptr<std::uint8_t>(y);
+    for (int x = rect.x; x < rect.x + rect.width; ++x) {
+      const double level = pedestal_dn + static_cast<double>(s[x]);
+      const double sigma = std::sqrt(read2 + shot_gain * std::max(level, 0.0));
+      o[x] = cv::saturate_cast<std::uint8_t>(level + sigma * static_cast<double>(n[x]));
+    }
+  }
+}
+
+}  // namespace irpos::sim

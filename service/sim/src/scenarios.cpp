@@ -1,0 +1,80 @@
+#include "scenarios.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+namespace irpos::sim {
+
+TableScenario::TableScenario(std::string name, std::unique_ptr<Renderer> renderer, Scene scene,
+                             std::vector<FrameSpec> frames)
+    : name_(std::move(name)),
+      renderer_(std::move(renderer)),
+      scene_(std::move(scene)),
+      frames_(std::move(frames)) {}
+
+Scene TableScenario::sceneOf(std::size_t index) const {
+  if (index >= frames_.size()) {
+    throw std::out_of_range("scenario " + name_ + ": frame " + std::to_string(index) +
+                            " out of range (" + std::to_string(frames_.size()) + " frames)");
+  }
+  Scene s = scene_;
+  s.led_hidden = frames_[index].led_hidden;
+  s.flash_dn = frames_[index].flash_dn;
+  return s;
+}
+
+GroundTruth TableScenario::truth(std::size_t index) const {
+  const Scene s = sceneOf(index);
+  GroundTruth t = renderer_->truth(frames_[index].world_from_camera, s);
+  t.group_distance_m = frames_[index].group_distance_m;
+  t.continues_previous = frames_[index].continues_previous;
+  return t;
+}
+
+SimFrame TableScenario::frame(std::size_t index) const {
+  const Scene s = sceneOf(index);
+  SimFrame f;
+  f.sequence = index;
+  f.stamp_ns = std::llround(static_cast<double>(index) * 1e9 / renderer_->config().fps);
+  f.image = renderer_->render(frames_[index].world_from_camera, s, index);
+  f.truth = truth(index);
+  return f;
+}
+
+double floorZWorld(const SimConfig& config) {
+  return (config.world_from_tripod * Eigen::Vector3d(0, 0, -1.2)).z();
+}
+
+std::vector<std::string> scenarioNames() {
+  return {"distance_sweep", "figure_eight", "distractors", "roll", "occlusion"};
+}
+
+std::unique_ptr<Scenario> makeScenario(const std::string& name, const SimConfig& config) {
+  if (config.fps <= 0) throw std::invalid_argument("SimConfig.fps must be positive");
+  auto renderer = std::make_unique<Renderer>(config);
+  Scene scene;
+  scene.floor_z_m = floorZWorld(config);
+  std::vector<FrameSpec> frames;
+  if (name == "distance_sweep") {
+    frames = buildDistanceSweep(*renderer);
+  } else if (name == "figure_eight") {
+    frames = buildFigureEight(*renderer);
+  } else if (name == "distractors") {
+    scene = distractorScene(config);
+    frames = buildDistractors(*renderer, scene);
+  } else if (name == "roll") {
+    frames = buildRoll(*renderer);
+  } else if (name == "occlusion") {
+    scene = occlusionScene(config);
+    frames = buildOcclusion(*renderer);
+  } else {
+    std::string known;
+    for (const auto& n : scenarioNames()) known += (known.empty() ? "" : ", ") + n;
+    throw std::invalid_argument("unknown scenario '" + name + "' (known: " + known + ")");
+  }
+  return std::make_unique<TableScenario>(name, std::move(renderer), std::move(scene),
+                                         std::move(frames));
+}
+
+}  // namespace irpos::sim

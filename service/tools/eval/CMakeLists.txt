@@ -1,0 +1,11 @@
+# irpos-eval: accuracy and reliability figures. The evaluation itself is a library so that the
+# accuracy tests run the same code.
+add_library(irpos_eval evaluation.cpp)
+target_include_directories(irpos_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(irpos_eval
+  PUBLIC irpos_vision
+  PRIVATE irpos_sim irpos_replay nlohmann_json::nlohmann_json irpos_warnings)
+
+add_executable(irpos-eval main.cpp)
+target_link_libraries(irpos-eval
+  PRIVATE irpos_eval irpos_baseline irpos_sim irpos_replay CLI11::CLI11 irpos_warnings)

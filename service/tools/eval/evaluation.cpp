@@ -1,0 +1,183 @@
+#include "evaluation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "irpos/replay/replay.hpp"
+#include "irpos/sim/scenario.hpp"
+
+namespace irpos::eval {
+namespace {
+
+class SimSource final : public FrameSource {
+ public:
+  explicit SimSource(const sim::Scenario& s) : scenario_(s) {}
+  const std::string& name() const override { return scenario_.name(); }
+  std::size_t size() const override { return scenario_.frameCount(); }
+  FrameSample get(std::size_t i) const override {
+    sim::SimFrame f = scenario_.frame(i);
+    FrameSample s;
+    s.image = std::move(f.image);
+    s.info = {f.sequence, f.stamp_ns};
+    s.world_from_camera = f.truth.world_from_camera;
+    s.group_distance_m = f.truth.group_distance_m;
+    s.fix_expected = f.truth.fix_expected;
+    s.continues_previous = f.truth.continues_previous;
+    return s;
+  }
+
+ private:
+  const sim::Scenario& scenario_;
+};
+
+class ReplaySource final : public FrameSource {
+ public:
+  ReplaySource(const replay::ReplayReader& r, std::string name) : reader_(r), name_(std::move(name)) {}
+  const std::string& name() const override { return name_; }
+  std::size_t size() const override { return reader_.size(); }
+  FrameSample get(std::size_t i) const override {
+    replay::ReplayFrame f = reader_.read(i);
+    FrameSample s;
+    s.image = std::move(f.image);
+    s.info = {f.sequence, f.stamp_ns};
+    s.error = f.error;
+    if (f.truth) {
+      s.world_from_camera = f.truth->world_from_camera;
+      s.group_distance_m = f.truth->group_distance_m;
+      s.fix_expected = f.truth->fix_expected;
+    }
+    return s;
+  }
+
+ private:
+  const replay::ReplayReader& reader_;
+  std::string name_;
+};
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  const auto k = static_cast<std::size_t>(std::clamp(q, 0.0, 1.0) * static_cast<double>(v.size() - 1));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+struct Group {
+  Row row;
+  double sq_m = 0, sq_pct = 0;
+  std::size_t with_truth = 0;
+  std::vector<double> times_us;
+};
+
+}  // namespace
+
+std::unique_ptr<FrameSource> simSource(const sim::Scenario& scenario) {
+  return std::make_unique<SimSource>(scenario);
+}
+
+std::unique_ptr<FrameSource> replaySource(const replay::ReplayReader& reader, std::string name) {
+  return std::make_unique<ReplaySource>(reader, std::move(name));
+}
+
+std::vector<Row> evaluate(const FrameSource& source, const Processor& process,
+                          const Options& opt) {
+  std::map<double, Group> groups;
+  const std::size_t n =
+      opt.max_frames > 0 ? std::min(opt.max_frames, source.size()) : source.size();
+  auto last_report = std::chrono::steady_clock::now();
+  for (std::size_t i = 0; i < n; ++i) {
+    const FrameSample s = source.get(i);
+    Group& g = groups[s.group_distance_m];
+    g.row.name = source.name();
+    g.row.distance_m = s.group_distance_m;
+    ++g.row.frames;
+    if (s.error) {
+      ++g.row.unreadable;
+      ++g.row.statuses["UNREADABLE"];
+      continue;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const vision::Fix fix = process(s.image, s.info, !s.continues_previous);
+    g.times_us.push_back(
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+    ++g.row.statuses[std::string(vision::toString(fix.status))];
+    g.row.expected += s.fix_expected ? 1 : 0;
+    if (fix.valid()) {
+      ++(s.fix_expected ? g.row.valid : g.row.valid_unexpected);
+      if (s.world_from_camera) {
+        const double err = (fix.position_m - s.world_from_camera->translation).norm();
+        const double range =
+            (s.world_from_camera->translation - opt.world_from_tripod.translation).norm();
+        g.sq_m += err * err;
+        g.sq_pct += std::pow(100.0 * err / range, 2);
+        ++g.with_truth;
+        g.row.max_error_m = std::max(g.row.max_error_m, err);
+        if (err > opt.wrong_fraction * range) ++g.row.wrong;
+      }
+    }
+    if (opt.progress && std::chrono::steady_clock::now() - last_report > std::chrono::seconds(1)) {
+      opt.progress(i + 1, n);
+      last_report = std::chrono::steady_clock::now();
+    }
+  }
+  if (opt.progress) opt.progress(n, n);
+  std::vector<Row> rows;
+  for (auto& [distance, g] : groups) {
+    Row r = g.row;
+    r.valid_rate = r.expected ? static_cast<double>(r.valid) / static_cast<double>(r.expected) : 0;
+    r.wrong_rate = r.frames ? static_cast<double>(r.wrong) / static_cast<double>(r.frames) : 0;
+    if (g.with_truth) {
+      r.rms_error_m = std::sqrt(g.sq_m / static_cast<double>(g.with_truth));
+      r.rms_error_pct = std::sqrt(g.sq_pct / static_cast<double>(g.with_truth));
+    }
+    r.median_time_us = percentile(g.times_us, 0.5);
+    r.p99_time_us = percentile(g.times_us, 0.99);
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
+std::string formatTable(const std::vector<Row>& rows) {
+  std::string out;
+  char line[256];
+  std::snprintf(line, sizeof line, "%-16s %7s %7s %8s %8s %9s %8s %9s %9s\n", "scenario",
+                "dist_m", "frames", "valid%", "wrong%", "rms_m", "rms%", "max_m", "med_us");
+  out += line;
+  for (const Row& r : rows) {
+    std::snprintf(line, sizeof line, "%-16s %7.1f %7zu %8.2f %8.3f %9.4f %8.3f %9.4f %9.1f\n",
+                  r.name.c_str(), r.distance_m, r.frames, 100.0 * r.valid_rate,
+                  100.0 * r.wrong_rate, r.rms_error_m, r.rms_error_pct, r.max_error_m,
+                  r.median_time_us);
+    out += line;
+  }
+  return out;
+}
+
+std::string formatJson(const std::vector<Row>& rows, const std::string& pipeline_name) {
+  nlohmann::json j;
+  j["pipeline"] = pipeline_name;
+  j["scenarios"] = nlohmann::json::array();
+  for (const Row& r : rows) {
+    j["scenarios"].push_back({{"name", r.name},
+                              {"distance_m", r.distance_m},
+                              {"frames", r.frames},
+                              {"expected_frames", r.expected},
+                              {"valid", r.valid},
+                              {"valid_unexpected", r.valid_unexpected},
+                              {"wrong", r.wrong},
+                              {"unreadable", r.unreadable},
+                              {"valid_rate", r.valid_rate},
+                              {"wrong_rate", r.wrong_rate},
+                              {"rms_error_m", r.rms_error_m},
+                              {"rms_error_pct", r.rms_error_pct},
+                              {"max_error_m", r.max_error_m},
+                              {"median_time_us", r.median_time_us},
+                              {"p99_time_us", r.p99_time_us},
+                              {"statuses", r.statuses}});
+  }
+  return j.dump(2);
+}
+
+}  // namespace irpos::eval

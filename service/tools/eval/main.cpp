@@ -1,0 +1,121 @@
+// irpos-eval: accuracy and reliability of the vision pipeline on simulator scenarios or replay
+// folders with ground truth. Prints a table (or --json) per scenario and distance.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+
+#include "evaluation.hpp"
+#include "irpos/baseline/paper_chain.hpp"
+#include "irpos/replay/replay.hpp"
+#include "irpos/sim/scenario.hpp"
+
+namespace {
+
+using namespace irpos;
+
+eval::Processor makeProcessor(const std::string& pipeline, const vision::VisionConfig& config) {
+  if (pipeline == "paper") {
+    auto chain = std::make_shared<baseline::PaperChain>(config);
+    return [chain](const cv::Mat& m, const vision::FrameInfo& i, bool) {
+      return chain->process(m, i);
+    };
+  }
+  if (pipeline == "simpleblob") {
+    auto chain = std::make_shared<baseline::SimpleBlobChain>(config);
+    return [chain](const cv::Mat& m, const vision::FrameInfo& i, bool) {
+      return chain->process(m, i);
+    };
+  }
+  auto p = std::make_shared<vision::Pipeline>(config);
+  return [p](const cv::Mat& m, const vision::FrameInfo& i, bool restart) {
+    if (restart) p->reset();
+    return p->process(m, i);
+  };
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"irpos-eval: valid-fix rate, wrong-fix rate, 3-D error and time per frame of the "
+               "vision pipeline on simulated scenarios or replay folders with ground truth"};
+  std::vector<std::string> scenarios;
+  std::vector<std::string> dirs;
+  std::string calibration;
+  std::string pipeline = "irpos";
+  std::size_t frames = 0;
+  std::uint64_t seed = 1;
+  bool json = false, progress = false, list = false, no_tracking = false;
+  app.add_option("-s,--scenario", scenarios, "simulator scenario(s); default: all")
+      ->check(CLI::IsMember(sim::scenarioNames()));
+  app.add_option("-d,--dir", dirs, "replay folder(s) (frames.csv + PNG frames)");
+  app.add_option("-c,--calibration", calibration,
+                 "camera calibration YAML (default: the folder's calibration.yaml, or the "
+                 "reference camera)");
+  app.add_option("-p,--pipeline", pipeline, "irpos, paper (the paper's OpenCV chain) or simpleblob")
+      ->check(CLI::IsMember({"irpos", "paper", "simpleblob"}));
+  app.add_option("-n,--frames", frames, "at most this many frames per scenario (0: all)");
+  app.add_option("--seed", seed, "simulator seed");
+  app.add_flag("--no-tracking", no_tracking, "full search on every frame");
+  app.add_flag("--json", json, "print JSON instead of a table");
+  app.add_flag("--progress", progress, "report progress on stderr");
+  app.add_flag("--list", list, "list the scenarios and exit");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  if (list) {
+    for (const auto& n : sim::scenarioNames()) std::cout << n << "\n";
+    return 0;
+  }
+  if (scenarios.empty() && dirs.empty()) scenarios = sim::scenarioNames();
+
+  std::vector<eval::Row> rows;
+  eval::Options options;
+  options.max_frames = frames;
+  const auto run = [&](const eval::FrameSource& source, const vision::VisionConfig& config) {
+    if (progress) {
+      options.progress = [&source](std::size_t done, std::size_t total) {
+        std::fprintf(stderr, "\r%s: %zu/%zu frames", source.name().c_str(), done, total);
+        if (done == total) std::fprintf(stderr, "\n");
+      };
+    }
+    options.world_from_tripod = config.world_from_tripod;
+    const auto r = eval::evaluate(source, makeProcessor(pipeline, config), options);
+    rows.insert(rows.end(), r.begin(), r.end());
+  };
+  try {
+    vision::VisionConfig config;
+    config.tracking.enabled = !no_tracking;
+    if (!calibration.empty()) config.camera = vision::loadCameraModel(calibration);
+    for (const auto& name : scenarios) {
+      sim::SimConfig sc;
+      sc.camera = config.camera;
+      sc.seed = seed;
+      const auto scenario = sim::makeScenario(name, sc);
+      run(*eval::simSource(*scenario), config);
+    }
+    for (const auto& dir : dirs) {
+      const auto reader = replay::ReplayReader::open(dir);
+      vision::VisionConfig dir_config = config;
+      if (calibration.empty()) {
+        if (const auto cam = reader.calibration()) dir_config.camera = *cam;
+      }
+      run(*eval::replaySource(reader, dir), dir_config);
+    }
+  } catch (const vision::CalibrationError& e) {
+    std::cerr << "irpos-eval: " << e.what() << "\n";
+    return 2;
+  } catch (const replay::ReplayError& e) {
+    std::cerr << "irpos-eval: " << e.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "irpos-eval: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "irpos-eval: " << e.what() << "\n";
+    return 1;
+  }
+  std::cout << (json ? eval::formatJson(rows, pipeline) + "\n" : eval::formatTable(rows));
+  return 0;
+}
