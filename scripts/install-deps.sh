@@ -11,9 +11,14 @@ packages=(
   libopencv-dev libeigen3-dev
   # tools: CLI, config, JSON output, logging
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
-  # tests and benchmarks
-  libgtest-dev libgmock-dev libbenchmark-dev
+  # tests and benchmarks (python3: scripts/bench-summary.py)
+  libgtest-dev libgmock-dev libbenchmark-dev python3
 )
+
+# Runtimes that may come from elsewhere than Debian (e.g. NodeSource's nodejs ships npm): only
+# installed when the command is missing.
+command -v java >/dev/null 2>&1 || packages+=(default-jre-headless)  # fastddsgen
+command -v npm >/dev/null 2>&1 || packages+=(nodejs npm)             # browser tests
 
 missing=()
 for p in "${packages[@]}"; do

@@ -25,9 +25,11 @@ vision::Fix resectCircles(std::vector<Circle>& circles, const vision::VisionConf
   std::size_t best = 0;
   double best_dev = 1e300;
   for (std::size_t i = 0; i + 2 < circles.size(); ++i) {
-    const double mean = (circles[i].radius_px + circles[i + 1].radius_px + circles[i + 2].radius_px) / 3;
+    const double mean =
+        (circles[i].radius_px + circles[i + 1].radius_px + circles[i + 2].radius_px) / 3;
     double dev = 0;
-    for (std::size_t k = i; k < i + 3; ++k) dev = std::max(dev, std::abs(circles[k].radius_px - mean));
+    for (std::size_t k = i; k < i + 3; ++k)
+      dev = std::max(dev, std::abs(circles[k].radius_px - mean));
     if (dev < best_dev) {
       best_dev = dev;
       best = i;
@@ -88,7 +90,8 @@ Fix PaperChain::process(const cv::Mat& gray, const vision::FrameInfo& info) {
     return fix;
   }
   const int t = std::max(
-      floor_dn, static_cast<int>(peak - config_.threshold.contrast_ratio * (peak - background) + 0.5));
+      floor_dn,
+      static_cast<int>(peak - config_.threshold.contrast_ratio * (peak - background) + 0.5));
   fix.threshold_dn = t;
   fix.background_dn = background;
   cv::threshold(gray, binary_, t - 1, 255, cv::THRESH_BINARY);

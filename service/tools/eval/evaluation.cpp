@@ -35,7 +35,8 @@ class SimSource final : public FrameSource {
 
 class ReplaySource final : public FrameSource {
  public:
-  ReplaySource(const replay::ReplayReader& r, std::string name) : reader_(r), name_(std::move(name)) {}
+  ReplaySource(const replay::ReplayReader& r, std::string name)
+      : reader_(r), name_(std::move(name)) {}
   const std::string& name() const override { return name_; }
   std::size_t size() const override { return reader_.size(); }
   FrameSample get(std::size_t i) const override {
@@ -59,7 +60,8 @@ class ReplaySource final : public FrameSource {
 
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0;
-  const auto k = static_cast<std::size_t>(std::clamp(q, 0.0, 1.0) * static_cast<double>(v.size() - 1));
+  const auto k =
+      static_cast<std::size_t>(std::clamp(q, 0.0, 1.0) * static_cast<double>(v.size() - 1));
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
   return v[k];
 }
@@ -81,8 +83,7 @@ std::unique_ptr<FrameSource> replaySource(const replay::ReplayReader& reader, st
   return std::make_unique<ReplaySource>(reader, std::move(name));
 }
 
-std::vector<Row> evaluate(const FrameSource& source, const Processor& process,
-                          const Options& opt) {
+std::vector<Row> evaluate(const FrameSource& source, const Processor& process, const Options& opt) {
   std::map<double, Group> groups;
   const std::size_t n =
       opt.max_frames > 0 ? std::min(opt.max_frames, source.size()) : source.size();
@@ -142,8 +143,8 @@ std::vector<Row> evaluate(const FrameSource& source, const Processor& process,
 std::string formatTable(const std::vector<Row>& rows) {
   std::string out;
   char line[256];
-  std::snprintf(line, sizeof line, "%-16s %7s %7s %8s %8s %9s %8s %9s %9s\n", "scenario",
-                "dist_m", "frames", "valid%", "wrong%", "rms_m", "rms%", "max_m", "med_us");
+  std::snprintf(line, sizeof line, "%-16s %7s %7s %8s %8s %9s %8s %9s %9s\n", "scenario", "dist_m",
+                "frames", "valid%", "wrong%", "rms_m", "rms%", "max_m", "med_us");
   out += line;
   for (const Row& r : rows) {
     std::snprintf(line, sizeof line, "%-16s %7.1f %7zu %8.2f %8.3f %9.4f %8.3f %9.4f %9.1f\n",

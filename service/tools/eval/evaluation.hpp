@@ -25,12 +25,12 @@ namespace irpos::eval {
 
 // One frame with what is known about it.
 struct FrameSample {
-  cv::Mat image;                   // empty if it could not be read (see error)
-  vision::FrameInfo info;          // sequence and capture stamp
+  cv::Mat image;                                  // empty if it could not be read (see error)
+  vision::FrameInfo info;                         // sequence and capture stamp
   std::optional<vision::Pose> world_from_camera;  // ground truth, if known
-  double group_distance_m = 0;     // row the frame is reported in (0: one row)
-  bool fix_expected = true;        // whether a valid fix is expected
-  bool continues_previous = true;  // false: an independent snapshot, the processor restarts
+  double group_distance_m = 0;                    // row the frame is reported in (0: one row)
+  bool fix_expected = true;                       // whether a valid fix is expected
+  bool continues_previous = true;    // false: an independent snapshot, the processor restarts
   std::optional<std::string> error;  // why the frame is unusable
 };
 
@@ -53,28 +53,28 @@ using Processor =
 
 // One row of the report: a scenario, or one distance group of it.
 struct Row {
-  std::string name;           // scenario or replay name
-  double distance_m = 0;      // group (nominal distance); 0 when the scenario has no groups
-  std::size_t frames = 0;     // frames processed
-  std::size_t expected = 0;   // frames where a valid fix is expected
-  std::size_t valid = 0;      // valid fixes on expected frames
+  std::string name;                  // scenario or replay name
+  double distance_m = 0;             // group (nominal distance); 0 when the scenario has no groups
+  std::size_t frames = 0;            // frames processed
+  std::size_t expected = 0;          // frames where a valid fix is expected
+  std::size_t valid = 0;             // valid fixes on expected frames
   std::size_t valid_unexpected = 0;  // valid fixes where none was expected (e.g. a flash frame)
-  std::size_t wrong = 0;      // valid fixes off by more than wrong_fraction of the range
-  std::size_t unreadable = 0; // frames the source could not deliver
-  double valid_rate = 0;      // valid / expected
-  double wrong_rate = 0;      // wrong / frames
-  double rms_error_m = 0;     // RMS 3-D error of the valid fixes with truth, metres
-  double rms_error_pct = 0;   // RMS of (3-D error / range), percent
-  double max_error_m = 0;     // largest 3-D error of a valid fix, metres
-  double median_time_us = 0;  // median wall time per frame in the processor, microseconds
-  double p99_time_us = 0;     // 99th percentile of that
+  std::size_t wrong = 0;             // valid fixes off by more than wrong_fraction of the range
+  std::size_t unreadable = 0;        // frames the source could not deliver
+  double valid_rate = 0;             // valid / expected
+  double wrong_rate = 0;             // wrong / frames
+  double rms_error_m = 0;            // RMS 3-D error of the valid fixes with truth, metres
+  double rms_error_pct = 0;          // RMS of (3-D error / range), percent
+  double max_error_m = 0;            // largest 3-D error of a valid fix, metres
+  double median_time_us = 0;         // median wall time per frame in the processor, microseconds
+  double p99_time_us = 0;            // 99th percentile of that
   std::map<std::string, std::size_t> statuses;  // fix status name -> count
 };
 
 struct Options {
-  std::size_t max_frames = 0;     // 0: all frames of the source
-  double wrong_fraction = 0.05;   // a valid fix off by more than this fraction of range is wrong
-  vision::Pose world_from_tripod; // for the range of a frame
+  std::size_t max_frames = 0;      // 0: all frames of the source
+  double wrong_fraction = 0.05;    // a valid fix off by more than this fraction of range is wrong
+  vision::Pose world_from_tripod;  // for the range of a frame
   // Called now and then with (frames done, frames total), for progress output.
   std::function<void(std::size_t, std::size_t)> progress;
 };

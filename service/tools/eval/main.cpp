@@ -36,8 +36,9 @@ eval::Processor makeProcessor(const std::string& pipeline, const vision::VisionC
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"irpos-eval: valid-fix rate, wrong-fix rate, 3-D error and time per frame of the "
-               "vision pipeline on simulated scenarios or replay folders with ground truth"};
+  CLI::App app{
+      "irpos-eval: valid-fix rate, wrong-fix rate, 3-D error and time per frame of the "
+      "vision pipeline on simulated scenarios or replay folders with ground truth"};
   std::vector<std::string> scenarios;
   std::vector<std::string> dirs;
   std::string calibration;

@@ -27,7 +27,7 @@ void unite(std::vector<int>& parent, int a, int b) {
 
 BlobStatus findBlobs(const cv::Mat& gray, const cv::Rect& roi_in, int threshold_dn,
                      int background_dn, const BlobParams& params, BlobWorkspace& ws,
-                     std::vector<Blob>& out) {
+                     std::vector<Blob>& out, const std::vector<BrightBlock>* bright_blocks) {
   CV_Assert(gray.type() == CV_8UC1);
   out.clear();
   const cv::Rect roi = roi_in & cv::Rect(0, 0, gray.cols, gray.rows);
@@ -40,30 +40,46 @@ BlobStatus findBlobs(const cv::Mat& gray, const cv::Rect& roi_in, int threshold_
   runs.clear();
   ws.row_start.assign(static_cast<std::size_t>(roi.height) + 1, 0);
   bool overflow = false;
-  for (int ry = 0; ry < roi.height && !overflow; ++ry) {
-    const int y = roi.y + ry;
-    ws.row_start[ry] = static_cast<int>(runs.size());
+  const auto scan = [&](int y, int x0, int x1) {  // [x0, x1) of row y, image coordinates
     const std::uint8_t* row = gray.ptr<std::uint8_t>(y);
-    detail::forEachBrightBlock(row + roi.x, roi.width, level, [&](int bx0, int bx1) {
-      for (int x = roi.x + bx0; x < roi.x + bx1; ++x) {
-        const int v = row[x];
-        if (v < t) continue;
-        if (runs.empty() || runs.back().y != y || runs.back().x1 != x - 1) {
-          if (static_cast<int>(runs.size()) >= params.max_runs) {
-            overflow = true;
-            return;
-          }
-          runs.push_back({y, x, x, 0.0, 0.0, 0, 0.0});
+    for (int x = x0; x < x1 && !overflow; ++x) {
+      const int v = row[x];
+      if (v < t) continue;
+      if (runs.empty() || runs.back().y != y || runs.back().x1 != x - 1) {
+        if (static_cast<int>(runs.size()) >= params.max_runs) {
+          overflow = true;
+          return;
         }
-        BlobWorkspace::Run& r = runs.back();
-        const double w = v - t + 1;
-        r.x1 = x;
-        r.w += w;
-        r.wx += w * x;
-        r.peak = std::max(r.peak, v);
-        r.flux += v - background_dn;
+        runs.push_back({y, x, x, 0.0, 0.0, 0, 0.0});
       }
-    });
+      BlobWorkspace::Run& r = runs.back();
+      const double w = v - t + 1;
+      r.x1 = x;
+      r.w += w;
+      r.wx += w * x;
+      r.peak = std::max(r.peak, v);
+      r.flux += v - background_dn;
+    }
+  };
+  if (bright_blocks) {
+    // Only the blocks the threshold stage found bright: no second pass over the frame.
+    std::size_t b = 0;
+    for (int ry = 0; ry < roi.height && !overflow; ++ry) {
+      const int y = roi.y + ry;
+      ws.row_start[ry] = static_cast<int>(runs.size());
+      while (b < bright_blocks->size() && (*bright_blocks)[b].y < y) ++b;
+      for (; b < bright_blocks->size() && (*bright_blocks)[b].y == y; ++b) {
+        scan(y, std::max((*bright_blocks)[b].x0, roi.x),
+             std::min((*bright_blocks)[b].x1, roi.x + roi.width));
+      }
+    }
+  } else {
+    for (int ry = 0; ry < roi.height && !overflow; ++ry) {
+      const int y = roi.y + ry;
+      ws.row_start[ry] = static_cast<int>(runs.size());
+      detail::forEachBrightBlock(gray.ptr<std::uint8_t>(y) + roi.x, roi.width, level,
+                                 [&](int bx0, int bx1) { scan(y, roi.x + bx0, roi.x + bx1); });
+    }
   }
   if (overflow) return BlobStatus::TooMany;
   ws.row_start[roi.height] = static_cast<int>(runs.size());
@@ -86,7 +102,10 @@ BlobStatus findBlobs(const cv::Mat& gray, const cv::Rect& roi_in, int threshold_
         ++j;
       } else {
         unite(ws.parent, i, j);
-        if (above.x1 < here.x1) ++i; else ++j;
+        if (above.x1 < here.x1)
+          ++i;
+        else
+          ++j;
       }
     }
   }

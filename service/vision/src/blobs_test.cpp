@@ -123,3 +123,34 @@ TEST(Blobs, NothingAboveThresholdAndDegenerateInput) {
 
 }  // namespace
 }  // namespace irpos::vision
+
+namespace irpos::vision {
+namespace {
+
+TEST(Blobs, BrightBlocksFromTheThresholdGiveTheSameBlobs) {
+  cv::Mat img = testing::darkFrame();
+  for (const cv::Point2d c : {cv::Point2d(63.5, 100), cv::Point2d(300.2, 240.7),
+                              cv::Point2d(747.3, 470.1), cv::Point2d(10, 3)}) {
+    testing::addSpot(img, c, 1.5, 2000);
+  }
+  std::vector<BrightBlock> blocks;
+  const auto th = histogramThreshold(img, kAll, {}, &blocks);
+  ASSERT_EQ(th.status, ThresholdStatus::Ok);
+  EXPECT_FALSE(blocks.empty());
+  BlobWorkspace ws;
+  std::vector<Blob> scanned, from_blocks;
+  ASSERT_EQ(findBlobs(img, kAll, th.threshold_dn, th.background_dn, {}, ws, scanned),
+            BlobStatus::Ok);
+  ASSERT_EQ(findBlobs(img, kAll, th.threshold_dn, th.background_dn, {}, ws, from_blocks, &blocks),
+            BlobStatus::Ok);
+  ASSERT_EQ(scanned.size(), 4u);
+  ASSERT_EQ(from_blocks.size(), scanned.size());
+  for (std::size_t i = 0; i < scanned.size(); ++i) {
+    EXPECT_EQ(from_blocks[i].centroid_px, scanned[i].centroid_px);
+    EXPECT_EQ(from_blocks[i].area_px, scanned[i].area_px);
+    EXPECT_EQ(from_blocks[i].bbox, scanned[i].bbox);
+  }
+}
+
+}  // namespace
+}  // namespace irpos::vision

@@ -8,8 +8,8 @@
 
 namespace irpos::vision::detail {
 
-// Calls visit(x_begin, x_end) for every block [x_begin, x_end) of row[0, width) that may hold a
-// pixel >= level (blocks are 64 pixels wide; the tail is one block of its own).
+// Calls visit(x_begin, x_end) for every block [x_begin, x_end) of row[0, width) that holds a
+// pixel >= level (blocks are 64 pixels wide, then 16 for the tail, then what is left).
 template <typename Visit>
 inline void forEachBrightBlock(const std::uint8_t* row, int width, std::uint8_t level,
                                Visit&& visit) {
@@ -17,12 +17,20 @@ inline void forEachBrightBlock(const std::uint8_t* row, int width, std::uint8_t 
 #if CV_SIMD128
   const cv::v_uint8x16 lv = cv::v_setall_u8(level);
   for (; x + 64 <= width; x += 64) {
-    const cv::v_uint8x16 m = cv::v_max(cv::v_max(cv::v_load(row + x), cv::v_load(row + x + 16)),
-                                       cv::v_max(cv::v_load(row + x + 32), cv::v_load(row + x + 48)));
+    const cv::v_uint8x16 m =
+        cv::v_max(cv::v_max(cv::v_load(row + x), cv::v_load(row + x + 16)),
+                  cv::v_max(cv::v_load(row + x + 32), cv::v_load(row + x + 48)));
     if (cv::v_check_any(m >= lv)) visit(x, x + 64);
   }
+  for (; x + 16 <= width; x += 16) {
+    if (cv::v_check_any(cv::v_load(row + x) >= lv)) visit(x, x + 16);
+  }
 #endif
-  if (x < width) visit(x, width);
+  if (x < width) {
+    std::uint8_t peak = 0;
+    for (int i = x; i < width; ++i) peak = row[i] > peak ? row[i] : peak;
+    if (peak >= level) visit(x, width);
+  }
 }
 
 }  // namespace irpos::vision::detail

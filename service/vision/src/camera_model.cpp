@@ -25,10 +25,10 @@ std::optional<std::string> validate(const CameraModel& c) {
     why << "image size " << c.width_px << "x" << c.height_px << " is not positive";
   } else if (!(std::isfinite(c.fx_px) && std::isfinite(c.fy_px) && c.fx_px > 0 && c.fy_px > 0)) {
     why << "focal length (" << c.fx_px << ", " << c.fy_px << ") must be finite and positive";
-  } else if (!(std::isfinite(c.cx_px) && std::isfinite(c.cy_px)) || c.cx_px < 0 ||
-             c.cy_px < 0 || c.cx_px > c.width_px || c.cy_px > c.height_px) {
-    why << "principal point (" << c.cx_px << ", " << c.cy_px << ") is outside the "
-        << c.width_px << "x" << c.height_px << " image";
+  } else if (!(std::isfinite(c.cx_px) && std::isfinite(c.cy_px)) || c.cx_px < 0 || c.cy_px < 0 ||
+             c.cx_px > c.width_px || c.cy_px > c.height_px) {
+    why << "principal point (" << c.cx_px << ", " << c.cy_px << ") is outside the " << c.width_px
+        << "x" << c.height_px << " image";
   } else if (const auto n = c.distortion.size(); n != 0 && n != 4 && n != 5 && n != 8) {
     why << "distortion has " << n << " coefficients; 0, 4, 5 or 8 are supported";
   } else {
@@ -51,8 +51,8 @@ std::optional<cv::Point2d> project(const CameraModel& c, const Eigen::Vector3d& 
   // OpenCV's rational model: radial (k1..k6) and tangential (p1, p2).
   const auto k = [&](std::size_t i) { return i < c.distortion.size() ? c.distortion[i] : 0.0; };
   const double r2 = x * x + y * y;
-  const double radial = (1 + r2 * (k(0) + r2 * (k(1) + r2 * k(4)))) /
-                        (1 + r2 * (k(5) + r2 * (k(6) + r2 * k(7))));
+  const double radial =
+      (1 + r2 * (k(0) + r2 * (k(1) + r2 * k(4)))) / (1 + r2 * (k(5) + r2 * (k(6) + r2 * k(7))));
   const double xd = x * radial + 2 * k(2) * x * y + k(3) * (r2 + 2 * x * x);
   const double yd = y * radial + k(2) * (r2 + 2 * y * y) + 2 * k(3) * x * y;
   return cv::Point2d(c.fx_px * xd + c.cx_px, c.fy_px * yd + c.cy_px);
@@ -138,7 +138,8 @@ CameraModel loadCameraModel(const std::string& path) {
   if (!model.empty() && model.isString()) {
     const std::string name = static_cast<std::string>(model);
     if (name != "plumb_bob" && name != "rational_polynomial") {
-      fail(path, "distortion_model", "'" + name + "' is not supported (plumb_bob, rational_polynomial)");
+      fail(path, "distortion_model",
+           "'" + name + "' is not supported (plumb_bob, rational_polynomial)");
     }
   }
   const cv::Mat d = readMatrix(fs["distortion_coefficients"], path, "distortion_coefficients");

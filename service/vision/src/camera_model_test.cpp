@@ -34,7 +34,7 @@ TEST(CameraModel, ReferenceIsThePapersCamera) {
 TEST(CameraModel, ProjectMatchesOpenCv) {
   const CameraModel c = CameraModel::reference();
   for (const Eigen::Vector3d& p : {Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0.5, -0.3, 1.0),
-                                  Eigen::Vector3d(-1.0, 0.6, 1.0), Eigen::Vector3d(2, 1, 10)}) {
+                                   Eigen::Vector3d(-1.0, 0.6, 1.0), Eigen::Vector3d(2, 1, 10)}) {
     std::vector<cv::Point2d> cv_px;
     cv::projectPoints(std::vector<cv::Point3d>{{p.x(), p.y(), p.z()}}, cv::Vec3d(0, 0, 0),
                       cv::Vec3d(0, 0, 0), c.cameraMatrix(), c.distortion, cv_px);
@@ -108,7 +108,8 @@ projection_matrix:
 TEST(CameraModel, ErrorsNameTheFileAndField) {
   EXPECT_NE(loadError("/nonexistent/cal.yaml").find("/nonexistent/cal.yaml"), std::string::npos);
 
-  const auto no_matrix = writeTemp("nomatrix.yaml", "%YAML:1.0\nimage_width: 752\nimage_height: 480\n");
+  const auto no_matrix =
+      writeTemp("nomatrix.yaml", "%YAML:1.0\nimage_width: 752\nimage_height: 480\n");
   EXPECT_NE(loadError(no_matrix).find("'camera_matrix' is missing"), std::string::npos);
 
   const auto no_width = writeTemp("nowidth.yaml", "image_height: 480\n");

@@ -23,6 +23,9 @@ Fix rejected(Fix f, FixStatus status, std::string_view detail) {
   return f;
 }
 
+// How far around a blob's box the centroid refinement looks, pixels.
+constexpr int kHaloPadPx = 3;
+
 // Step for the numerical undistortion Jacobian, pixels.
 constexpr double kJacobianStepPx = 0.5;
 
@@ -30,15 +33,24 @@ constexpr double kJacobianStepPx = 0.5;
 
 std::string_view toString(FixStatus s) {
   switch (s) {
-    case FixStatus::Ok: return "OK";
-    case FixStatus::NoLeds: return "NO_LEDS";
-    case FixStatus::Saturated: return "SATURATED";
-    case FixStatus::NoTriplet: return "NO_TRIPLET";
-    case FixStatus::Ambiguous: return "AMBIGUOUS";
-    case FixStatus::NoSolution: return "NO_SOLUTION";
-    case FixStatus::Implausible: return "IMPLAUSIBLE";
-    case FixStatus::BadInput: return "BAD_INPUT";
-    case FixStatus::TooManyBlobs: return "TOO_MANY_BLOBS";
+    case FixStatus::Ok:
+      return "OK";
+    case FixStatus::NoLeds:
+      return "NO_LEDS";
+    case FixStatus::Saturated:
+      return "SATURATED";
+    case FixStatus::NoTriplet:
+      return "NO_TRIPLET";
+    case FixStatus::Ambiguous:
+      return "AMBIGUOUS";
+    case FixStatus::NoSolution:
+      return "NO_SOLUTION";
+    case FixStatus::Implausible:
+      return "IMPLAUSIBLE";
+    case FixStatus::BadInput:
+      return "BAD_INPUT";
+    case FixStatus::TooManyBlobs:
+      return "TOO_MANY_BLOBS";
   }
   return "UNKNOWN";
 }
@@ -67,6 +79,9 @@ std::string validate(const VisionConfig& c) {
   }
   if (c.blobs.max_runs < 1 || c.blobs.max_blobs < 3) add("blobs", "max_runs >= 1, max_blobs >= 3");
   if (!(c.centroid_sigma_px > 0)) add("centroid_sigma_px", "must be > 0");
+  if (!(c.centroid_halo_fraction >= 0 && c.centroid_halo_fraction < 1)) {
+    add("centroid_halo_fraction", "must be in [0, 1)");
+  }
   if (!(c.max_p3p_disagreement_m > 0)) add("max_p3p_disagreement_m", "must be > 0");
   if (!(c.led_height_above_floor_m >= 0)) add("led_height_above_floor_m", "must be >= 0");
   if (c.tracking.max_age_frames < 1 || !(c.tracking.margin_px > 0)) {
@@ -82,7 +97,9 @@ Pipeline::Pipeline(VisionConfig config) : config_(std::move(config)) {
   tripod_from_world_ = config_.world_from_tripod.inverse();
 }
 
-void Pipeline::reset() { last_.reset(); }
+void Pipeline::reset() {
+  last_.reset();
+}
 
 Fix Pipeline::process(const cv::Mat& frame, const FrameInfo& info) {
   const auto t0 = Clock::now();
@@ -105,8 +122,8 @@ Fix Pipeline::process(const cv::Mat& frame, const FrameInfo& info) {
   }
   if (fix.status != FixStatus::BadInput) {
     std::optional<Fix> found;
-    if (config_.tracking.enabled && last_ && last_->frames_since < static_cast<std::uint64_t>(
-                                                 config_.tracking.max_age_frames)) {
+    if (config_.tracking.enabled && last_ &&
+        last_->frames_since < static_cast<std::uint64_t>(config_.tracking.max_age_frames)) {
       const auto& pts = last_->fix.image_points_px;
       const auto [x0, x1] = std::minmax({pts[0].x, pts[1].x, pts[2].x});
       const auto [y0, y1] = std::minmax({pts[0].y, pts[1].y, pts[2].y});
@@ -137,7 +154,7 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
   const auto& cfg = config_;
 
   auto t = Clock::now();
-  const ThresholdResult th = histogramThreshold(gray, roi, cfg.threshold);
+  const ThresholdResult th = histogramThreshold(gray, roi, cfg.threshold, &bright_blocks_);
   f.timings.threshold_us = microsSince(t);
   f.threshold_dn = th.threshold_dn;
   f.background_dn = th.background_dn;
@@ -149,8 +166,8 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
   }
 
   t = Clock::now();
-  const BlobStatus bs =
-      findBlobs(gray, roi, th.threshold_dn, th.background_dn, cfg.blobs, workspace_, blobs_);
+  const BlobStatus bs = findBlobs(gray, roi, th.threshold_dn, th.background_dn, cfg.blobs,
+                                  workspace_, blobs_, &bright_blocks_);
   f.timings.blobs_us = microsSince(t);
   f.blob_count = static_cast<int>(blobs_.size());
   if (bs == BlobStatus::TooMany) {
@@ -177,6 +194,9 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
   // the LEDs (see VisionConfig::led_height_above_floor_m); otherwise two rivals with different
   // plausible poses are Ambiguous: no guess.
   constexpr int kMax = TripletResult::kMaxRanked;
+  const int halo_level =
+      th.background_dn + static_cast<int>(std::lround(cfg.centroid_halo_fraction *
+                                                      (th.threshold_dn - th.background_dn)));
   std::array<Fix, kMax> plausible;
   std::array<double, kMax> plausible_score{};
   std::array<std::array<int, 3>, kMax> plausible_abc{};
@@ -187,9 +207,15 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
     const RankedTriple& cand = tr.ranked[r];
     if (n_plausible > 0 && cand.score - plausible_score[0] >= cfg.triplet.rival_margin) break;
     Fix c = f;
-    for (int i = 0; i < 3; ++i) c.image_points_px[i] = blobs_[cand.abc[i]].centroid_px;
-    solveTriple(c, {blobs_[cand.abc[0]].radius_px, blobs_[cand.abc[1]].radius_px,
-                    blobs_[cand.abc[2]].radius_px},
+    for (int i = 0; i < 3; ++i) {
+      const Blob& b = blobs_[cand.abc[i]];
+      c.image_points_px[i] = cfg.centroid_halo_fraction > 0
+                                 ? refineCentroid(gray, b, halo_level, kHaloPadPx)
+                                 : b.centroid_px;
+    }
+    solveTriple(c,
+                {blobs_[cand.abc[0]].radius_px, blobs_[cand.abc[1]].radius_px,
+                 blobs_[cand.abc[2]].radius_px},
                 recent);
     spent.undistort_us += c.timings.undistort_us;
     spent.resection_us += c.timings.resection_us;
@@ -236,7 +262,8 @@ bool Pipeline::mirrorConfirmed(const Fix& fix, const std::array<int, 3>& abc) co
   int in_view = 0;
   int matched = 0;
   for (const auto& led : leds) {
-    const auto px = project(config_.camera, camera_from_tripod * (led - Eigen::Vector3d(0, 0, 2 * h)));
+    const auto px =
+        project(config_.camera, camera_from_tripod * (led - Eigen::Vector3d(0, 0, 2 * h)));
     if (!px || px->x < 0 || px->y < 0 || px->x > config_.camera.width_px - 1 ||
         px->y > config_.camera.height_px - 1) {
       continue;
@@ -305,7 +332,7 @@ void Pipeline::solveTriple(Fix& f, const std::array<double, 3>& radii, bool rece
     q = orientationFromBearings(nr.position_m, bearings, leds);
     admissible = isAdmissible(Pose{q, nr.position_m}, leds);
   }
-  if (cfg.cross_check_p3p || !admissible) {
+  if (cfg.cross_check_every_frame || !previous || !admissible) {
     const auto choice = chooseSolution(solveAp3p(bearings, leds),
                                        admissible ? std::optional(nr.position_m) : previous, leds);
     if (choice) {
@@ -351,18 +378,17 @@ void Pipeline::solveTriple(Fix& f, const std::array<double, 3>& radii, bool rece
   for (int i = 0; i < 3; ++i) {
     const auto px = project(cfg.camera, camera_from_tripod * leds[i]);
     if (!px) {
-    f = rejected(f, FixStatus::NoSolution, "an LED projects behind the camera");
-    return;
-  }
+      f = rejected(f, FixStatus::NoSolution, "an LED projects behind the camera");
+      return;
+    }
     const cv::Point2d e = *px - f.image_points_px[i];
     sq += e.dot(e);
   }
   f.residual_px = std::sqrt(sq / 3.0);
-  const double max_sigma =
-      std::sqrt(std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(
-                                  f.position_cov_m2, Eigen::EigenvaluesOnly)
-                                  .eigenvalues()
-                                  .maxCoeff()));
+  const double max_sigma = std::sqrt(std::max(
+      0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(f.position_cov_m2, Eigen::EigenvaluesOnly)
+               .eigenvalues()
+               .maxCoeff()));
   f.timings.pose_us = microsSince(t);
 
   t = Clock::now();

@@ -52,7 +52,8 @@ TEST(Pipeline, RoundTripAtKnownPoses) {
   for (const auto& p : positions) {
     pipeline.reset();
     const Pose truth = lookingAtTripod(p, 0.2);
-    const Fix fix = pipeline.process(render(cam, truth), {seq, static_cast<std::int64_t>(seq) * 16'666'667});
+    const Fix fix =
+        pipeline.process(render(cam, truth), {seq, static_cast<std::int64_t>(seq) * 16'666'667});
     ++seq;
     ASSERT_EQ(fix.status, FixStatus::Ok) << fix.detail << " at " << p.transpose();
     EXPECT_LT((fix.position_m - p).norm(), 0.005 * p.norm()) << fix.position_m.transpose();
@@ -137,7 +138,8 @@ TEST(Pipeline, OutsideTheFlightVolumeIsImplausible) {
   VisionConfig config;
   config.plausibility.volume_max_m = {4, 15, 5};
   Pipeline pipeline{config};
-  const Fix fix = pipeline.process(render(CameraModel::reference(), lookingAtTripod({6, 0, 0})), {});
+  const Fix fix =
+      pipeline.process(render(CameraModel::reference(), lookingAtTripod({6, 0, 0})), {});
   EXPECT_EQ(fix.status, FixStatus::Implausible);
   EXPECT_NEAR(fix.position_m.x(), 6, 0.1);  // still reported, for diagnosis
 }

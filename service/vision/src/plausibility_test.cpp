@@ -53,7 +53,7 @@ TEST(Plausibility, BlobSizesMustFitTheLedDistances) {
   c.led_distance_m = {1.1, 0.5, 1.1};  // B much nearer...
   c.blob_radius_px = {7, 15, 7.5};     // ...and larger: fine
   EXPECT_FALSE(checkPlausibility(c, std::nullopt, {}));
-  c.blob_radius_px = {7, 6.8, 7.5};    // ...but smaller: a mixed-up triple
+  c.blob_radius_px = {7, 6.8, 7.5};  // ...but smaller: a mixed-up triple
   EXPECT_TRUE(checkPlausibility(c, std::nullopt, {}));
   c.led_distance_m = {5.1, 4.6, 5.1};  // at range the sizes say nothing
   EXPECT_FALSE(checkPlausibility(c, std::nullopt, {}));

@@ -9,8 +9,8 @@
 
 namespace irpos::vision::testing {
 
-inline cv::Mat darkFrame(int width = 752, int height = 480, double level = 10,
-                         double noise = 2.0, unsigned seed = 7) {
+inline cv::Mat darkFrame(int width = 752, int height = 480, double level = 10, double noise = 2.0,
+                         unsigned seed = 7) {
   cv::Mat img(height, width, CV_8UC1);
   std::mt19937 rng(seed);
   std::normal_distribution<double> n(level, noise);
@@ -24,7 +24,8 @@ inline cv::Mat darkFrame(int width = 752, int height = 480, double level = 10,
 
 // Adds amplitude * exp(-r^2 / (2 sigma^2)) around `centre` (clipped to 255).
 inline void addSpot(cv::Mat& img, cv::Point2d centre, double sigma, double amplitude) {
-  const int reach = static_cast<int>(std::ceil(5 * sigma * std::sqrt(std::log(std::max(amplitude, 2.0)))));
+  const int reach =
+      static_cast<int>(std::ceil(5 * sigma * std::sqrt(std::log(std::max(amplitude, 2.0)))));
   for (int y = static_cast<int>(centre.y) - reach; y <= static_cast<int>(centre.y) + reach; ++y) {
     for (int x = static_cast<int>(centre.x) - reach; x <= static_cast<int>(centre.x) + reach; ++x) {
       if (x < 0 || y < 0 || x >= img.cols || y >= img.rows) continue;

@@ -21,8 +21,9 @@ std::string validate(const ThresholdParams& p) {
 }
 
 ThresholdResult histogramThreshold(const cv::Mat& gray, const cv::Rect& roi_in,
-                                   const ThresholdParams& p) {
+                                   const ThresholdParams& p, std::vector<BrightBlock>* blocks) {
   ThresholdResult r;
+  if (blocks) blocks->clear();
   CV_Assert(gray.type() == CV_8UC1);
   const cv::Rect roi = roi_in & cv::Rect(0, 0, gray.cols, gray.rows);
   if (roi.empty()) return r;
@@ -62,6 +63,7 @@ ThresholdResult histogramThreshold(const cv::Mat& gray, const cv::Rect& roi_in,
     const std::uint8_t* row = gray.ptr<std::uint8_t>(y) + roi.x;
     detail::forEachBrightBlock(row, roi.width, level, [&](int x0, int x1) {
       for (int x = x0; x < x1; ++x) ++bright[row[x]];
+      if (blocks) blocks->push_back({y, roi.x + x0, roi.x + x1});
     });
   }
   int total = 0;

@@ -111,7 +111,8 @@ TripletResult selectTriplet(std::span<const Blob> blobs, const TripletParams& p,
         const Blob& bz = blobs[cand[z]];
         const double mean = (bx.radius_px + by.radius_px + bz.radius_px) / 3.0;
         const double dev = std::max({std::abs(bx.radius_px - mean), std::abs(by.radius_px - mean),
-                                     std::abs(bz.radius_px - mean)}) / mean;
+                                     std::abs(bz.radius_px - mean)}) /
+                           mean;
         const auto abc = orderAsLeds(blobs, cand[x], cand[y], cand[z], p);
         if (!abc) continue;
         if (!radiiFit(blobs, *abc, p, focal_px)) continue;
@@ -156,4 +157,3 @@ TripletResult selectTriplet(std::span<const Blob> blobs, const TripletParams& p,
 }
 
 }  // namespace irpos::vision
-

@@ -58,7 +58,7 @@ TEST(Triplet, FrontLedMayBeLargerOnlyAtCloseRange) {
 }
 
 TEST(Triplet, BrighterTripleWinsOverDimReflections) {
-  const std::vector<Blob> blobs{blob(300, 200, 3, 300), blob(400, 210, 3, 300),
+  const std::vector<Blob> blobs{blob(300, 200, 3, 300),  blob(400, 210, 3, 300),
                                 blob(500, 200, 3, 300),  // reflections, a third as bright
                                 blob(300, 100, 3, 1000), blob(400, 110, 3, 1000),
                                 blob(500, 100, 3, 1000)};
@@ -87,25 +87,26 @@ TEST(Triplet, PredictionGateRejectsFarTriples) {
 
 TEST(Triplet, ShapeChecks) {
   // Middle blob outside the A-C segment (collinear, beyond C).
-  EXPECT_EQ(selectTriplet(std::vector<Blob>{blob(100, 100, 3), blob(199, 100, 3),
-                                            blob(200, 100, 3)},
-                          {}, kFocal, std::nullopt)
-                .status,
-            TripletStatus::NoMatch);
+  EXPECT_EQ(
+      selectTriplet(std::vector<Blob>{blob(100, 100, 3), blob(199, 100, 3), blob(200, 100, 3)}, {},
+                    kFocal, std::nullopt)
+          .status,
+      TripletStatus::NoMatch);
   // An equilateral triangle: whichever blob is B, it is far off the line A-C.
-  EXPECT_EQ(selectTriplet(std::vector<Blob>{blob(100, 100, 3), blob(150, 187, 3),
-                                            blob(200, 100, 3)},
-                          {}, kFocal, std::nullopt)
-                .status,
-            TripletStatus::NoMatch);
+  EXPECT_EQ(
+      selectTriplet(std::vector<Blob>{blob(100, 100, 3), blob(150, 187, 3), blob(200, 100, 3)}, {},
+                    kFocal, std::nullopt)
+          .status,
+      TripletStatus::NoMatch);
 }
 
 TEST(Triplet, TooFewBlobs) {
   EXPECT_EQ(selectTriplet(std::vector<Blob>{}, {}, kFocal, std::nullopt).status,
             TripletStatus::TooFewBlobs);
-  EXPECT_EQ(selectTriplet(std::vector<Blob>{blob(1, 1, 3), blob(50, 1, 3)}, {}, kFocal, std::nullopt)
-                .status,
-            TripletStatus::TooFewBlobs);
+  EXPECT_EQ(
+      selectTriplet(std::vector<Blob>{blob(1, 1, 3), blob(50, 1, 3)}, {}, kFocal, std::nullopt)
+          .status,
+      TripletStatus::TooFewBlobs);
 }
 
 TEST(Triplet, ValidateNamesBadParameters) {

@@ -17,7 +17,7 @@ namespace irpos::sim {
 
 struct SimConfig {
   vision::CameraModel camera = vision::CameraModel::reference();  // rendering camera
-  vision::LedLayout leds;                                          // LED positions, tripod frame
+  vision::LedLayout leds;                                         // LED positions, tripod frame
   vision::Pose world_from_tripod;  // tripod pose in the world frame (identity: world = tripod)
   std::uint64_t seed = 1;          // noise and pose sampling seed
   double fps = 60.0;               // frame rate of the timestamps, frames per second
@@ -28,10 +28,10 @@ struct SimConfig {
 
 // Ground truth for one rendered frame.
 struct GroundTruth {
-  vision::Pose world_from_camera;           // true camera pose (optical frame), world frame
+  vision::Pose world_from_camera;              // true camera pose (optical frame), world frame
   std::array<cv::Point2d, 3> led_pixels_px{};  // true (distorted) image positions of A, B, C
-  std::array<bool, 3> led_visible{};        // LED rendered (inside the image and not occluded)
-  double range_m = 0;                       // distance camera centre - tripod origin
+  std::array<bool, 3> led_visible{};           // LED rendered (inside the image and not occluded)
+  double range_m = 0;                          // distance camera centre - tripod origin
   // Scenario group the frame belongs to, e.g. the nominal distance of distance_sweep (metres);
   // 0 where the scenario has no groups.
   double group_distance_m = 0;
@@ -45,9 +45,9 @@ struct GroundTruth {
 };
 
 struct SimFrame {
-  cv::Mat image;              // CV_8UC1, camera.width_px x camera.height_px
-  std::uint64_t sequence = 0; // frame index in the scenario
-  std::int64_t stamp_ns = 0;  // capture time since scenario start, nanoseconds (sequence / fps)
+  cv::Mat image;               // CV_8UC1, camera.width_px x camera.height_px
+  std::uint64_t sequence = 0;  // frame index in the scenario
+  std::int64_t stamp_ns = 0;   // capture time since scenario start, nanoseconds (sequence / fps)
   GroundTruth truth;
 };
 

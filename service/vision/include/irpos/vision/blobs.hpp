@@ -6,6 +6,8 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "irpos/vision/threshold.hpp"
+
 namespace irpos::vision {
 
 struct Blob {
@@ -19,8 +21,8 @@ struct Blob {
 };
 
 struct BlobParams {
-  int max_runs = 20000;     // bright runs per frame before giving up (a frame of noise, not LEDs)
-  int max_blobs = 512;      // components kept; more gives TooMany
+  int max_runs = 20000;  // bright runs per frame before giving up (a frame of noise, not LEDs)
+  int max_blobs = 512;   // components kept; more gives TooMany
 };
 
 enum class BlobStatus {
@@ -31,26 +33,30 @@ enum class BlobStatus {
 // Reusable buffers so that a frame allocates nothing once they have grown.
 struct BlobWorkspace {
   struct Run {
-    int y, x0, x1;            // row and [x0, x1] inclusive
-    double w, wx;             // sum of weights and of weight * x over the run
-    int peak;                 // brightest pixel of the run
-    double flux;              // sum of (I - background)
+    int y, x0, x1;  // row and [x0, x1] inclusive
+    double w, wx;   // sum of weights and of weight * x over the run
+    int peak;       // brightest pixel of the run
+    double flux;    // sum of (I - background)
   };
   std::vector<Run> runs;
-  std::vector<int> parent;    // union-find over runs
-  std::vector<int> row_start; // index of the first run of each row (+1 sentinel)
-  std::vector<int> component; // run root -> blob index
+  std::vector<int> parent;     // union-find over runs
+  std::vector<int> row_start;  // index of the first run of each row (+1 sentinel)
+  std::vector<int> component;  // run root -> blob index
   struct Moments {
-    double w, wx, wy, flux;     // sums of weight, weight * x, weight * y, I - background
-    int area, peak;             // pixel count, brightest pixel
-    int x0, y0, x1, y1;         // bounding box, inclusive
+    double w, wx, wy, flux;  // sums of weight, weight * x, weight * y, I - background
+    int area, peak;          // pixel count, brightest pixel
+    int x0, y0, x1, y1;      // bounding box, inclusive
   };
   std::vector<Moments> moments;  // per component
 };
 
 // `gray` CV_8UC1; roi clipped to the image. Appends nothing on TooMany (out is cleared first).
+// bright_blocks: the blocks histogramThreshold found for the same frame and roi; every pixel >=
+// threshold_dn lies in them (the threshold is never below the floor), so only they are scanned.
+// Without them the frame is scanned again.
 BlobStatus findBlobs(const cv::Mat& gray, const cv::Rect& roi, int threshold_dn, int background_dn,
-                     const BlobParams& params, BlobWorkspace& workspace, std::vector<Blob>& out);
+                     const BlobParams& params, BlobWorkspace& workspace, std::vector<Blob>& out,
+                     const std::vector<BrightBlock>* bright_blocks = nullptr);
 
 // Intensity-weighted centroid over the blob's box grown by pad_px, weight = I - level_dn for the
 // pixels above level_dn. A saturated LED core has a sharp edge, so the centroid of the pixels

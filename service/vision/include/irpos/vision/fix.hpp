@@ -39,9 +39,9 @@ struct StageTimings {
 
 struct Fix {
   FixStatus status = FixStatus::NoLeds;
-  std::string_view detail;    // why, for a non-Ok status (static text)
-  std::uint64_t sequence = 0; // the source's frame sequence number
-  std::int64_t stamp_ns = 0;  // the source's capture timestamp, nanoseconds
+  std::string_view detail;     // why, for a non-Ok status (static text)
+  std::uint64_t sequence = 0;  // the source's frame sequence number
+  std::int64_t stamp_ns = 0;   // the source's capture timestamp, nanoseconds
 
   // Valid when status is Ok (and also filled for Implausible, for diagnosis):
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  // camera optical centre, world frame
@@ -53,12 +53,12 @@ struct Fix {
 
   // Detector output (valid from NoTriplet on):
   std::array<cv::Point2d, 3> image_points_px{};  // centroids of A, B, C, distorted pixels
-  int threshold_dn = 0;    // binarisation threshold used
-  int background_dn = 0;   // background level found
-  int blob_count = 0;      // bright regions found
-  bool tracking = false;   // found by the tracking search near the last fix
-  int newton_iterations = 0;        // Newton steps of the final resection
-  double p3p_disagreement_m = -1;   // |Newton - matching AP3P solution|, -1 if not checked
+  int threshold_dn = 0;                          // binarisation threshold used
+  int background_dn = 0;                         // background level found
+  int blob_count = 0;                            // bright regions found
+  bool tracking = false;                         // found by the tracking search near the last fix
+  int newton_iterations = 0;                     // Newton steps of the final resection
+  double p3p_disagreement_m = -1;  // |Newton - matching AP3P solution|, -1 if not checked
   StageTimings timings;
 
   bool valid() const { return status == FixStatus::Ok; }

@@ -17,7 +17,7 @@ namespace irpos::vision {
 // For a camera pose world_from_camera, `translation` is the optical centre in world coordinates.
 struct Pose {
   Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();  // unit quaternion
-  Eigen::Vector3d translation = Eigen::Vector3d::Zero();          // metres
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();         // metres
 
   Eigen::Vector3d operator*(const Eigen::Vector3d& p) const { return rotation * p + translation; }
   Pose operator*(const Pose& o) const {

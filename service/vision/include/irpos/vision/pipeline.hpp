@@ -19,9 +19,9 @@
 namespace irpos::vision {
 
 struct TrackingParams {
-  bool enabled = true;            // search near the last fix first (WhyCon-style)
-  int max_age_frames = 3;         // the last fix is used for tracking this many frames later
-  double margin_px = 24.0;        // the window around the last LED points grows by this...
+  bool enabled = true;                // search near the last fix first (WhyCon-style)
+  int max_age_frames = 3;             // the last fix is used for tracking this many frames later
+  double margin_px = 24.0;            // the window around the last LED points grows by this...
   double margin_span_fraction = 0.5;  // ...or by this fraction of |AC|, whichever is larger
 };
 
@@ -35,9 +35,16 @@ struct VisionConfig {
   NewtonParams newton;
   PlausibilityParams plausibility;  // flight volume in the world frame
   TrackingParams tracking;
-  bool cross_check_p3p = true;      // also solve AP3P each frame and report the disagreement
+  // Solve AP3P as a cross-check on every frame. Off: only where Newton has no recent fix to start
+  // from (cold start, after a loss) or fails; from the last fix Newton converges to the nearest
+  // root, and the check would cost ~8 us a frame.
+  bool cross_check_every_frame = false;
   double max_p3p_disagreement_m = 0.05;  // Newton off the matching AP3P solution: redo from AP3P
-  double centroid_sigma_px = 0.05;  // 1-sigma centroid noise for the covariance, pixels
+  double centroid_sigma_px = 0.05;       // 1-sigma centroid noise for the covariance, pixels
+  // The LED centres are refined over the halo down to background + this fraction of
+  // (threshold - background) (refineCentroid): the thresholded centroid of a saturated core locks
+  // to the pixel grid. 0: use the thresholded centroid.
+  double centroid_halo_fraction = 0.25;
   // Height of the LED plane above a reflecting floor, metres (0: no floor). A floor reflection of
   // the LEDs is a second, equally bright LED triangle; the right pose predicts where it appears,
   // which tells the LEDs from mixed-up triples of LEDs and reflections.
@@ -82,11 +89,12 @@ class Pipeline {
   Pose tripod_from_world_;
   cv::Mat gray_;  // conversion buffer for colour input
   BlobWorkspace workspace_;
+  std::vector<BrightBlock> bright_blocks_;  // from the threshold stage to the blob stage
   std::vector<Blob> blobs_;
   struct Last {
-    Fix fix;                        // the last valid fix
+    Fix fix;                            // the last valid fix
     Eigen::Vector3d tripod_position_m;  // its position in the tripod frame
-    std::uint64_t frames_since = 0; // frames processed since it
+    std::uint64_t frames_since = 0;     // frames processed since it
   };
   std::optional<Last> last_;
 };

@@ -16,9 +16,9 @@ struct PlausibilityParams {
   // floor (the paper's Air Race hall is 5 x 10 x 3 m), up to 20 m in front of the tripod.
   Eigen::Vector3d volume_min_m{0.2, -20.0, -1.2};  // lower corner
   Eigen::Vector3d volume_max_m{20.0, 20.0, 1.8};   // upper corner
-  double max_speed_mps = 8.0;     // faster than this against the last fix is implausible
-  double speed_window_s = 0.5;    // the last fix counts for the speed check this long
-  double max_residual_px = 1.5;   // RMS reprojection error bound, pixels
+  double max_speed_mps = 8.0;         // faster than this against the last fix is implausible
+  double speed_window_s = 0.5;        // the last fix counts for the speed check this long
+  double max_residual_px = 1.5;       // RMS reprojection error bound, pixels
   double max_position_sigma_m = 2.0;  // sqrt of the largest covariance eigenvalue bound, metres
   // An LED nearer to the camera by this factor than another must not look smaller: a blob's size
   // falls with distance. Rejects triples mixed up from LEDs and look-alikes, whose pose puts
@@ -34,10 +34,10 @@ struct PreviousFix {
 };
 
 struct PlausibilityInput {
-  Eigen::Vector3d position_m;          // world frame
-  std::int64_t stamp_ns;               // capture time
-  double residual_px;                  // RMS reprojection error
-  double max_position_sigma_m;         // sqrt of the largest covariance eigenvalue
+  Eigen::Vector3d position_m;              // world frame
+  std::int64_t stamp_ns;                   // capture time
+  double residual_px;                      // RMS reprojection error
+  double max_position_sigma_m;             // sqrt of the largest covariance eigenvalue
   std::array<double, 3> led_distance_m{};  // camera - LED distance of A, B, C by this pose
   std::array<double, 3> blob_radius_px{};  // radius of the blobs taken for A, B, C
 };

@@ -43,21 +43,21 @@ ResectionAngles anglesFromBearings(const Bearings& abc);
 ResectionAngles anglesAtPosition(const Eigen::Vector3d& n, const LedPoints& leds);
 
 struct NewtonParams {
-  int max_iterations = 10;      // the paper stops after 10
-  int damped_iterations = 4;    // the first iterations are scaled by `damping` (the paper's p)
-  double damping = 0.5;         // p, 0 < p <= 1
-  double tolerance_m = 1e-10;   // stop when the step is shorter than this
+  int max_iterations = 10;        // the paper stops after 10
+  int damped_iterations = 4;      // the first iterations are scaled by `damping` (the paper's p)
+  double damping = 0.5;           // p, 0 < p <= 1
+  double tolerance_m = 1e-10;     // stop when the step is shorter than this
   double jacobian_step_m = 1e-6;  // finite-difference step for the Jacobian
   // The paper starts "some metres in front of the LEDs": tripod-frame start without a prior fix.
   Eigen::Vector3d default_start_m{3.0, 0.0, 0.0};
 };
 
 struct NewtonResult {
-  bool converged = false;                          // step below tolerance and angles matched
+  bool converged = false;                                // step below tolerance and angles matched
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  // camera centre, tripod frame
-  int iterations = 0;                              // Newton steps taken
-  double angle_error_rad = 0;                      // |phi(n) - phi_measured| at the result
-  Eigen::Matrix3d jacobian = Eigen::Matrix3d::Zero();  // d phi / d n at the result (rad/m)
+  int iterations = 0;                                    // Newton steps taken
+  double angle_error_rad = 0;                            // |phi(n) - phi_measured| at the result
+  Eigen::Matrix3d jacobian = Eigen::Matrix3d::Zero();    // d phi / d n at the result (rad/m)
 };
 
 // X_{n+1} = X_n - p J(X_n)^-1 f(X_n), p = damping for the first damped_iterations, then 1.

@@ -17,15 +17,16 @@
 
 #include <opencv2/core.hpp>
 #include <string>
+#include <vector>
 
 namespace irpos::vision {
 
 struct ThresholdParams {
-  int sample_step = 8;               // stride of the background sample, pixels (rows and columns)
-  int min_contrast_dn = 40;          // an LED pixel is at least this far above the background, DN
-  int peak_pixels = 6;               // pixels that must reach the peak level (noise is not a peak)
-  double contrast_ratio = 0.5;       // threshold = peak - ratio * (peak - background), 0 < r < 1
-  double saturated_fraction = 0.5;   // sample fraction >= 250 DN that makes a frame Saturated
+  int sample_step = 8;              // stride of the background sample, pixels (rows and columns)
+  int min_contrast_dn = 40;         // an LED pixel is at least this far above the background, DN
+  int peak_pixels = 6;              // pixels that must reach the peak level (noise is not a peak)
+  double contrast_ratio = 0.5;      // threshold = peak - ratio * (peak - background), 0 < r < 1
+  double saturated_fraction = 0.5;  // sample fraction >= 250 DN that makes a frame Saturated
 };
 
 enum class ThresholdStatus {
@@ -36,15 +37,23 @@ enum class ThresholdStatus {
 
 struct ThresholdResult {
   ThresholdStatus status = ThresholdStatus::NoBrightPeak;
-  int threshold_dn = 255;   // pixels >= this are LED candidates (valid when Ok)
-  int background_dn = 0;    // median background level
-  int peak_dn = 0;          // the bright peak level P
-  int bright_pixels = 0;    // pixels at or above the floor in the region
+  int threshold_dn = 255;  // pixels >= this are LED candidates (valid when Ok)
+  int background_dn = 0;   // median background level
+  int peak_dn = 0;         // the bright peak level P
+  int bright_pixels = 0;   // pixels at or above the floor in the region
+};
+
+// A stretch [x0, x1) of row y (image coordinates) that holds a pixel at or above the floor.
+struct BrightBlock {
+  int y, x0, x1;
 };
 
 // `gray` must be CV_8UC1; `roi` is clipped to the image (an empty roi gives NoBrightPeak).
+// With `bright_blocks`, the blocks of the dense pass are recorded (in row order) so that the blob
+// stage need not scan the frame again.
 ThresholdResult histogramThreshold(const cv::Mat& gray, const cv::Rect& roi,
-                                   const ThresholdParams& params);
+                                   const ThresholdParams& params,
+                                   std::vector<BrightBlock>* bright_blocks = nullptr);
 
 // Why the parameters are unusable; empty if they are fine.
 std::string validate(const ThresholdParams& params);

@@ -40,13 +40,13 @@ struct TripletParams {
   double close_range_gain = 2.0;       // how much larger B may be per unit |AC| / focal_px
   double min_middle_t = 0.02;          // B's position along A->C, fraction of |AC|
   double max_middle_t = 0.98;
-  double max_middle_offset = 0.5;      // B's distance from line AC, fraction of |AC|
-  double min_span_px = 4.0;            // |AC| at least this, pixels
-  double flux_weight = 0.2;            // weight of the brightness term in the score
-  double ambiguity_margin = 0.02;      // runner-up score this close to the best: Ambiguous
-  double rival_margin = 0.15;          // triples this close to the best are resected as rivals
-  double tracking_weight = 1.0;        // weight of the distance to the prediction
-  double tracking_gate = 0.5;          // max mean distance to the prediction, fraction of |AC|
+  double max_middle_offset = 0.5;  // B's distance from line AC, fraction of |AC|
+  double min_span_px = 4.0;        // |AC| at least this, pixels
+  double flux_weight = 0.2;        // weight of the brightness term in the score
+  double ambiguity_margin = 0.02;  // runner-up score this close to the best: Ambiguous
+  double rival_margin = 0.15;      // triples this close to the best are resected as rivals
+  double tracking_weight = 1.0;    // weight of the distance to the prediction
+  double tracking_gate = 0.5;      // max mean distance to the prediction, fraction of |AC|
 };
 
 std::string validate(const TripletParams& params);

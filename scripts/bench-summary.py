@@ -1,0 +1,43 @@
+#!/usr/bin/env python3
+"""Summarises irpos-bench JSON: the median of each benchmark over its repetitions and the speed-up
+of the vision pipeline over the paper's OpenCV chain, both from the same run.
+
+    taskset -c 0 build/bin/irpos-bench --benchmark_format=json --benchmark_repetitions=9 \\
+        > bench.json && scripts/bench-summary.py bench.json
+"""
+import json
+import statistics
+import sys
+
+
+def main(path: str) -> int:
+    with open(path, encoding="utf-8") as f:
+        data = json.load(f)
+    times: dict[str, list[float]] = {}
+    scale = {"ns": 1e-3, "us": 1.0, "ms": 1e3, "s": 1e6}
+    for b in data["benchmarks"]:
+        if b.get("run_type") != "iteration":
+            continue
+        times.setdefault(b["run_name"], []).append(b["real_time"] * scale[b["time_unit"]])
+    if not times:
+        print(f"{path}: no benchmark iterations (run with --benchmark_format=json)", file=sys.stderr)
+        return 1
+    median = {name: statistics.median(v) for name, v in times.items()}
+    print(f"| benchmark | median µs | runs |")
+    print(f"|---|---:|---:|")
+    for name, m in median.items():
+        print(f"| {name} | {m:.1f} | {len(times[name])} |")
+    base = median.get("baseline_paper_opencv")
+    if base:
+        print()
+        for name in ("pipeline_full_search", "pipeline_tracking"):
+            if name in median:
+                print(f"{name}: {base / median[name]:.2f}x faster than baseline_paper_opencv")
+    return 0
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 2:
+        print(__doc__, file=sys.stderr)
+        sys.exit(2)
+    sys.exit(main(sys.argv[1]))

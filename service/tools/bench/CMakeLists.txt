@@ -1,0 +1,6 @@
+# irpos-bench: Google Benchmark, all figures in one run on the same frames.
+find_package(benchmark REQUIRED)
+add_executable(irpos-bench bench.cpp)
+target_link_libraries(irpos-bench
+  PRIVATE irpos_vision irpos_sim irpos_baseline benchmark::benchmark opencv_imgproc
+  opencv_calib3d irpos_warnings)

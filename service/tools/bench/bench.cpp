@@ -1,0 +1,199 @@
+// irpos-bench: speed of the vision pipeline against the paper's plain OpenCV chain, all on the
+// same frames in one run (Google Benchmark; --benchmark_format=json for machines).
+// The frames: the first 240 frames (4 s) of the simulator's figure_eight flight, rendered once.
+// OpenCV runs single-threaded (cv::setNumThreads(1)); pin the process to one core with taskset.
+#include <benchmark/benchmark.h>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#include <vector>
+
+#include "irpos/baseline/paper_chain.hpp"
+#include "irpos/sim/scenario.hpp"
+#include "irpos/vision/pipeline.hpp"
+
+namespace {
+
+using namespace irpos;
+
+constexpr std::size_t kFrames = 240;
+
+struct Frames {
+  std::vector<cv::Mat> images;
+  std::vector<vision::FrameInfo> infos;
+  // Per frame, from a full-pipeline pass: the LED bearings and the fix's tripod-frame position.
+  std::vector<vision::Bearings> bearings;
+  std::vector<Eigen::Vector3d> positions;
+};
+
+const Frames& frames() {
+  static const Frames f = [] {
+    Frames out;
+    const auto scenario = sim::makeScenario("figure_eight");
+    vision::VisionConfig config;
+    vision::Pipeline pipeline{config};
+    for (std::size_t i = 0; i < kFrames; ++i) {
+      sim::SimFrame s = scenario->frame(i);
+      const vision::Fix fix = pipeline.process(s.image, {s.sequence, s.stamp_ns});
+      if (fix.valid()) {
+        std::vector<cv::Point2d> raw(fix.image_points_px.begin(), fix.image_points_px.end());
+        std::vector<cv::Point2d> und;
+        cv::undistortPoints(raw, und, config.camera.cameraMatrix(), config.camera.distortion);
+        vision::Bearings b;
+        for (int k = 0; k < 3; ++k) b[k] = vision::bearingFromNormalized({und[k].x, und[k].y});
+        out.bearings.push_back(b);
+        out.positions.push_back(config.world_from_tripod.inverse() * fix.position_m);
+      }
+      out.images.push_back(std::move(s.image));
+      out.infos.push_back({s.sequence, s.stamp_ns});
+    }
+    return out;
+  }();
+  return f;
+}
+
+template <typename Process>
+void runOverFrames(benchmark::State& state, Process&& process) {
+  const Frames& f = frames();
+  std::size_t i = 0, valid = 0, total = 0;
+  for (auto _ : state) {
+    const vision::Fix fix = process(f.images[i], f.infos[i]);
+    benchmark::DoNotOptimize(fix.position_m);
+    valid += fix.valid() ? 1 : 0;
+    ++total;
+    i = (i + 1) % f.images.size();
+  }
+  state.counters["valid_rate"] = static_cast<double>(valid) / static_cast<double>(total);
+  state.SetItemsProcessed(static_cast<std::int64_t>(total));
+}
+
+void pipeline_full_search(benchmark::State& state) {
+  vision::VisionConfig config;
+  config.tracking.enabled = false;
+  vision::Pipeline p{config};
+  runOverFrames(
+      state, [&](const cv::Mat& m, const vision::FrameInfo& info) { return p.process(m, info); });
+}
+
+void pipeline_tracking(benchmark::State& state) {
+  vision::Pipeline p{vision::VisionConfig{}};
+  runOverFrames(
+      state, [&](const cv::Mat& m, const vision::FrameInfo& info) { return p.process(m, info); });
+}
+
+void baseline_paper_opencv(benchmark::State& state) {
+  baseline::PaperChain chain{vision::VisionConfig{}};
+  runOverFrames(state, [&](const cv::Mat& m, const vision::FrameInfo& info) {
+    return chain.process(m, info);
+  });
+}
+
+void baseline_simpleblob(benchmark::State& state) {
+  baseline::SimpleBlobChain chain{vision::VisionConfig{}};
+  runOverFrames(state, [&](const cv::Mat& m, const vision::FrameInfo& info) {
+    return chain.process(m, info);
+  });
+}
+
+void resection_newton(benchmark::State& state) {
+  // The paper's setting: from its default start a few metres in front of the LEDs, damped.
+  const Frames& f = frames();
+  const vision::NewtonParams params;
+  const auto leds = vision::LedLayout{}.imageOrder();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const auto r = vision::resectNewton(vision::anglesFromBearings(f.bearings[i]), leds,
+                                        params.default_start_m, params);
+    benchmark::DoNotOptimize(r.position_m);
+    i = (i + 1) % f.bearings.size();
+  }
+}
+
+void resection_newton_from_last_fix(benchmark::State& state) {
+  // As the pipeline runs it while tracking: undamped, from the previous frame's position.
+  const Frames& f = frames();
+  vision::NewtonParams params;
+  params.damped_iterations = 0;
+  const auto leds = vision::LedLayout{}.imageOrder();
+  std::size_t i = 1;
+  for (auto _ : state) {
+    const auto r = vision::resectNewton(vision::anglesFromBearings(f.bearings[i]), leds,
+                                        f.positions[i - 1], params);
+    benchmark::DoNotOptimize(r.position_m);
+    i = i + 1 < f.bearings.size() ? i + 1 : 1;
+  }
+}
+
+void resection_opencv_ap3p(benchmark::State& state) {
+  const Frames& f = frames();
+  const auto leds = vision::LedLayout{}.imageOrder();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const auto solutions = vision::solveAp3p(f.bearings[i], leds);
+    benchmark::DoNotOptimize(solutions.data());
+    i = (i + 1) % f.bearings.size();
+  }
+}
+
+void stage_threshold(benchmark::State& state) {
+  const Frames& f = frames();
+  const vision::ThresholdParams params;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const auto& m = f.images[i];
+    benchmark::DoNotOptimize(vision::histogramThreshold(m, {0, 0, m.cols, m.rows}, params));
+    i = (i + 1) % f.images.size();
+  }
+}
+
+void stage_opencv_calchist(benchmark::State& state) {
+  // What the paper's threshold costs: a full 256-bin histogram.
+  const Frames& f = frames();
+  cv::Mat hist;
+  const int channels[] = {0};
+  const int bins[] = {256};
+  const float range[] = {0, 256};
+  const float* ranges[] = {range};
+  std::size_t i = 0;
+  for (auto _ : state) {
+    cv::calcHist(&f.images[i], 1, channels, cv::noArray(), hist, 1, bins, ranges);
+    benchmark::DoNotOptimize(hist.data);
+    i = (i + 1) % f.images.size();
+  }
+}
+
+void stage_blobs(benchmark::State& state) {
+  const Frames& f = frames();
+  vision::BlobWorkspace ws;
+  std::vector<vision::Blob> blobs;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const auto& m = f.images[i];
+    benchmark::DoNotOptimize(vision::findBlobs(m, {0, 0, m.cols, m.rows}, 134, 12, {}, ws, blobs));
+    i = (i + 1) % f.images.size();
+  }
+}
+
+BENCHMARK(pipeline_full_search);
+BENCHMARK(pipeline_tracking);
+BENCHMARK(baseline_paper_opencv);
+BENCHMARK(baseline_simpleblob);
+BENCHMARK(resection_newton);
+BENCHMARK(resection_newton_from_last_fix);
+BENCHMARK(resection_opencv_ap3p);
+BENCHMARK(stage_threshold);
+BENCHMARK(stage_opencv_calchist);
+BENCHMARK(stage_blobs);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  cv::setNumThreads(1);
+  frames();  // render outside the timed region
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
