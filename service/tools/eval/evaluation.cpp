@@ -35,8 +35,8 @@ class SimSource final : public FrameSource {
 
 class ReplaySource final : public FrameSource {
  public:
-  ReplaySource(const replay::ReplayReader& r, std::string name)
-      : reader_(r), name_(std::move(name)) {}
+  ReplaySource(const replay::ReplayReader& r, std::string name, bool continuous)
+      : reader_(r), name_(std::move(name)), continuous_(continuous) {}
   const std::string& name() const override { return name_; }
   std::size_t size() const override { return reader_.size(); }
   FrameSample get(std::size_t i) const override {
@@ -45,6 +45,7 @@ class ReplaySource final : public FrameSource {
     s.image = std::move(f.image);
     s.info = {f.sequence, f.stamp_ns};
     s.error = f.error;
+    s.continues_previous = continuous_;
     if (f.truth) {
       s.world_from_camera = f.truth->world_from_camera;
       s.group_distance_m = f.truth->group_distance_m;
@@ -56,6 +57,7 @@ class ReplaySource final : public FrameSource {
  private:
   const replay::ReplayReader& reader_;
   std::string name_;
+  bool continuous_;
 };
 
 double percentile(std::vector<double> v, double q) {
@@ -79,8 +81,9 @@ std::unique_ptr<FrameSource> simSource(const sim::Scenario& scenario) {
   return std::make_unique<SimSource>(scenario);
 }
 
-std::unique_ptr<FrameSource> replaySource(const replay::ReplayReader& reader, std::string name) {
-  return std::make_unique<ReplaySource>(reader, std::move(name));
+std::unique_ptr<FrameSource> replaySource(const replay::ReplayReader& reader, std::string name,
+                                          bool continuous) {
+  return std::make_unique<ReplaySource>(reader, std::move(name), continuous);
 }
 
 std::vector<Row> evaluate(const FrameSource& source, const Processor& process, const Options& opt) {

@@ -44,7 +44,9 @@ class FrameSource {
 
 // Borrows the scenario / reader, which must outlive the source.
 std::unique_ptr<FrameSource> simSource(const sim::Scenario& scenario);
-std::unique_ptr<FrameSource> replaySource(const replay::ReplayReader& reader, std::string name);
+// continuous: the frames form a sequence (false: independent snapshots, the processor restarts).
+std::unique_ptr<FrameSource> replaySource(const replay::ReplayReader& reader, std::string name,
+                                          bool continuous = true);
 
 // The thing under test: a frame in, a fix out. `restart`: forget earlier frames first (the
 // frame does not continue the previous one).

@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
   std::string pipeline = "irpos";
   std::size_t frames = 0;
   std::uint64_t seed = 1;
-  bool json = false, progress = false, list = false, no_tracking = false;
+  bool json = false, progress = false, list = false, no_tracking = false, independent = false;
   app.add_option("-s,--scenario", scenarios, "simulator scenario(s); default: all")
       ->check(CLI::IsMember(sim::scenarioNames()));
   app.add_option("-d,--dir", dirs, "replay folder(s) (frames.csv + PNG frames)");
@@ -57,6 +57,9 @@ int main(int argc, char** argv) {
   app.add_option("-n,--frames", frames, "at most this many frames per scenario (0: all)");
   app.add_option("--seed", seed, "simulator seed");
   app.add_flag("--no-tracking", no_tracking, "full search on every frame");
+  app.add_flag("--independent", independent,
+               "replay frames are independent snapshots (e.g. tests/data/golden): the pipeline "
+               "restarts on every frame instead of carrying the last fix over");
   app.add_flag("--json", json, "print JSON instead of a table");
   app.add_flag("--progress", progress, "report progress on stderr");
   app.add_flag("--list", list, "list the scenarios and exit");
@@ -102,7 +105,7 @@ int main(int argc, char** argv) {
       if (calibration.empty()) {
         if (const auto cam = reader.calibration()) dir_config.camera = *cam;
       }
-      run(*eval::replaySource(reader, dir), dir_config);
+      run(*eval::replaySource(reader, dir, !independent), dir_config);
     }
   } catch (const vision::CalibrationError& e) {
     std::cerr << "irpos-eval: " << e.what() << "\n";

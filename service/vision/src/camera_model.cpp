@@ -129,6 +129,15 @@ CameraModel loadCameraModel(const std::string& path) {
 
   const cv::Mat k = readMatrix(fs["camera_matrix"], path, "camera_matrix");
   if (k.rows != 3 || k.cols != 3) fail(path, "camera_matrix", "must be 3x3");
+  if (!cv::checkRange(k)) fail(path, "camera_matrix", "has a value that is not finite");
+  // The pinhole model here has no skew: [fx 0 cx; 0 fy cy; 0 0 1].
+  if (k.at<double>(0, 1) != 0 || k.at<double>(1, 0) != 0 || k.at<double>(2, 0) != 0 ||
+      k.at<double>(2, 1) != 0 || k.at<double>(2, 2) != 1) {
+    fail(path, "camera_matrix", "must have the form [fx 0 cx; 0 fy cy; 0 0 1]");
+  }
+  if (!(k.at<double>(0, 0) > 0 && k.at<double>(1, 1) > 0)) {
+    fail(path, "camera_matrix", "must have positive focal lengths fx, fy");
+  }
   c.fx_px = k.at<double>(0, 0);
   c.fy_px = k.at<double>(1, 1);
   c.cx_px = k.at<double>(0, 2);
@@ -144,6 +153,7 @@ CameraModel loadCameraModel(const std::string& path) {
   }
   const cv::Mat d = readMatrix(fs["distortion_coefficients"], path, "distortion_coefficients");
   if (d.rows != 1 && d.cols != 1) fail(path, "distortion_coefficients", "must be a vector");
+  if (!cv::checkRange(d)) fail(path, "distortion_coefficients", "has a value that is not finite");
   c.distortion.assign(d.begin<double>(), d.end<double>());
   // Trailing zero coefficients beyond k3 change nothing; drop them so 14-value ROS files load.
   while (c.distortion.size() > 5 && c.distortion.back() == 0.0) c.distortion.pop_back();

@@ -128,7 +128,15 @@ image_height: 480
 camera_matrix: {rows: 3, cols: 3, data: [.nan, 0, 375.5, 0, 345, 239.5, 0, 0, 1]}
 distortion_coefficients: {rows: 1, cols: 5, data: [0, 0, 0, 0, 0]}
 )");
-  EXPECT_NE(loadError(nan_focal).find("focal length"), std::string::npos);
+  EXPECT_NE(loadError(nan_focal).find("'camera_matrix' has a value that is not finite"),
+            std::string::npos);
+
+  const auto skew = writeTemp("skew.yaml", R"(image_width: 752
+image_height: 480
+camera_matrix: {rows: 3, cols: 3, data: [345, 2, 375.5, 0, 345, 239.5, 0, 0, 1]}
+distortion_coefficients: {rows: 1, cols: 5, data: [0, 0, 0, 0, 0]}
+)");
+  EXPECT_NE(loadError(skew).find("'camera_matrix' must have the form"), std::string::npos);
 
   const auto garbage = writeTemp("garbage.yaml", "{{{ this is not yaml");
   EXPECT_NE(loadError(garbage).find("garbage.yaml"), std::string::npos);

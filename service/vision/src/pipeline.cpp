@@ -23,6 +23,11 @@ Fix rejected(Fix f, FixStatus status, std::string_view detail) {
   return f;
 }
 
+double maxSigma(const Eigen::Matrix3d& cov) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov, Eigen::EigenvaluesOnly);
+  return std::sqrt(std::max(0.0, eig.eigenvalues().maxCoeff()));
+}
+
 // How far around a blob's box the centroid refinement looks, pixels.
 constexpr int kHaloPadPx = 3;
 
@@ -122,8 +127,7 @@ Fix Pipeline::process(const cv::Mat& frame, const FrameInfo& info) {
   }
   if (fix.status != FixStatus::BadInput) {
     std::optional<Fix> found;
-    if (config_.tracking.enabled && last_ &&
-        last_->frames_since < static_cast<std::uint64_t>(config_.tracking.max_age_frames)) {
+    if (config_.tracking.enabled && lastFixRecent(info.stamp_ns)) {
       const auto& pts = last_->fix.image_points_px;
       const auto [x0, x1] = std::minmax({pts[0].x, pts[1].x, pts[2].x});
       const auto [y0, y1] = std::minmax({pts[0].y, pts[1].y, pts[2].y});
@@ -175,8 +179,7 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
   }
 
   t = Clock::now();
-  const bool recent =
-      last_ && last_->frames_since < static_cast<std::uint64_t>(cfg.tracking.max_age_frames);
+  const bool recent = lastFixRecent(info.stamp_ns);
   std::optional<std::array<cv::Point2d, 3>> predicted;
   if (recent && tracking) predicted = last_->fix.image_points_px;
   const TripletResult tr = selectTriplet(blobs_, cfg.triplet, cfg.camera.fx_px, predicted);
@@ -234,21 +237,45 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
     return *first_failure;
   }
   // The LEDs' floor reflection, where it is in view, confirms a triple beyond doubt.
-  for (int i = 0; i < n_plausible; ++i) {
-    if (mirrorConfirmed(plausible[i], plausible_abc[i])) {
-      plausible[i].timings = spent;
-      return plausible[i];
-    }
+  std::optional<Fix> chosen;
+  for (int i = 0; i < n_plausible && !chosen; ++i) {
+    if (mirrorConfirmed(plausible[i], plausible_abc[i])) chosen = plausible[i];
   }
-  Fix out = plausible[0];
-  out.timings = spent;
-  const double tolerance = 0.1 + 0.05 * out.range_m;
-  for (int i = 1; i < n_plausible; ++i) {
-    if ((plausible[i].position_m - out.position_m).norm() > tolerance) {
-      return rejected(out, FixStatus::Ambiguous, "two triples of blobs give plausible poses");
+  if (!chosen) {
+    const double tolerance = 0.1 + 0.05 * plausible[0].range_m;
+    for (int i = 1; i < n_plausible; ++i) {
+      if ((plausible[i].position_m - plausible[0].position_m).norm() > tolerance) {
+        plausible[0].timings = spent;
+        return rejected(plausible[0], FixStatus::Ambiguous,
+                        "two triples of blobs give plausible poses");
+      }
     }
+    chosen = plausible[0];
   }
-  return out;
+  chosen->timings = spent;
+  // The motion check comes last, on the chosen pose only: were it applied to every rival, a
+  // correct pose after a jump would be dropped as too fast and a wrong triple near the old
+  // position kept.
+  if (last_) {
+    const auto t_motion = Clock::now();
+    const auto why =
+        checkMotion(chosen->position_m, chosen->stamp_ns, maxSigma(chosen->position_cov_m2),
+                    PreviousFix{last_->fix.position_m, last_->fix.stamp_ns}, cfg.plausibility);
+    chosen->timings.plausibility_us += microsSince(t_motion);
+    if (why) return rejected(*chosen, FixStatus::Implausible, *why);
+  }
+  return *chosen;
+}
+
+bool Pipeline::lastFixRecent(std::int64_t stamp_ns) const {
+  if (!last_ ||
+      last_->frames_since >= static_cast<std::uint64_t>(config_.tracking.max_age_frames)) {
+    return false;
+  }
+  // Frame counts alone would carry a fix into an unrelated scene (a replay of snapshots, a
+  // camera that was away for seconds): the fix must also be recent in time.
+  const double dt = static_cast<double>(stamp_ns - last_->fix.stamp_ns) * 1e-9;
+  return dt > 0 && dt <= config_.plausibility.speed_window_s;
 }
 
 bool Pipeline::mirrorConfirmed(const Fix& fix, const std::array<int, 3>& abc) const {
@@ -392,11 +419,10 @@ void Pipeline::solveTriple(Fix& f, const std::array<double, 3>& radii, bool rece
   f.timings.pose_us = microsSince(t);
 
   t = Clock::now();
-  std::optional<PreviousFix> prev_fix;
-  if (last_) prev_fix = PreviousFix{last_->fix.position_m, last_->fix.stamp_ns};
+  // Without the motion check: that one is for the chosen pose only (see locate()).
   PlausibilityInput input{f.position_m, f.stamp_ns, f.residual_px, max_sigma, {}, radii};
   for (int i = 0; i < 3; ++i) input.led_distance_m[i] = (leds[i] - nr.position_m).norm();
-  const auto why = checkPlausibility(input, prev_fix, cfg.plausibility);
+  const auto why = checkPlausibility(input, std::nullopt, cfg.plausibility);
   f.timings.plausibility_us = microsSince(t);
   if (why) {
     f = rejected(f, FixStatus::Implausible, *why);

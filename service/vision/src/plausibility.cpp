@@ -41,16 +41,21 @@ std::optional<std::string_view> checkPlausibility(const PlausibilityInput& c,
       }
     }
   }
-  if (previous) {
-    const double dt = static_cast<double>(c.stamp_ns - previous->stamp_ns) * 1e-9;
-    // Only a recent fix says where we can be; an old one (or a clock step back) says nothing.
-    if (dt > 0 && dt <= p.speed_window_s) {
-      // Measurement noise alone moves a fix; at 60 fps it would look like speed, so allow it.
-      const double allowed = p.max_speed_mps * dt + 4.0 * std::sqrt(2.0) * c.max_position_sigma_m;
-      if ((c.position_m - previous->position_m).norm() > allowed) {
-        return "moved faster than max_speed_mps since the last fix";
-      }
-    }
+  if (previous) return checkMotion(c.position_m, c.stamp_ns, c.max_position_sigma_m, *previous, p);
+  return std::nullopt;
+}
+
+std::optional<std::string_view> checkMotion(const Eigen::Vector3d& position_m,
+                                            std::int64_t stamp_ns, double sigma_m,
+                                            const PreviousFix& previous,
+                                            const PlausibilityParams& p) {
+  const double dt = static_cast<double>(stamp_ns - previous.stamp_ns) * 1e-9;
+  // Only a recent fix says where we can be; an old one (or a clock step back) says nothing.
+  if (!(dt > 0 && dt <= p.speed_window_s)) return std::nullopt;
+  // Measurement noise alone moves a fix; at 60 fps it would look like speed, so allow it.
+  const double allowed = p.max_speed_mps * dt + 4.0 * std::sqrt(2.0) * sigma_m;
+  if ((position_m - previous.position_m).norm() > allowed) {
+    return "moved faster than max_speed_mps since the last fix";
   }
   return std::nullopt;
 }

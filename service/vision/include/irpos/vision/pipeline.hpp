@@ -81,6 +81,9 @@ class Pipeline {
   // Undistortion, resection, full pose and plausibility for f.image_points_px (blobs of `radii`);
   // sets f.status.
   void solveTriple(Fix& f, const std::array<double, 3>& radii, bool recent) const;
+  // Whether the last fix may seed this frame (tracking window, Newton start): few frames and
+  // little time ago.
+  bool lastFixRecent(std::int64_t stamp_ns) const;
   // Whether blobs (other than the triple abc) sit where the LEDs' floor reflections would appear
   // if `fix` were right, for every reflection in view.
   bool mirrorConfirmed(const Fix& fix, const std::array<int, 3>& abc) const;

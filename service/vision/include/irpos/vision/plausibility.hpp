@@ -42,7 +42,14 @@ struct PlausibilityInput {
   std::array<double, 3> blob_radius_px{};  // radius of the blobs taken for A, B, C
 };
 
-// nullopt if plausible, otherwise why not (static text).
+// The speed check alone: nullopt if `position_m` at `stamp_ns` is reachable from `previous`
+// (or previous is too old to say), otherwise why not.
+std::optional<std::string_view> checkMotion(const Eigen::Vector3d& position_m,
+                                            std::int64_t stamp_ns, double max_position_sigma_m,
+                                            const PreviousFix& previous,
+                                            const PlausibilityParams& params);
+
+// nullopt if plausible, otherwise why not (static text). With `previous`, includes checkMotion.
 std::optional<std::string_view> checkPlausibility(const PlausibilityInput& candidate,
                                                   const std::optional<PreviousFix>& previous,
                                                   const PlausibilityParams& params);

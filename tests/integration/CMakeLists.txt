@@ -1,0 +1,35 @@
+# Integration tests: golden frames, render -> detect -> resect round trips, the accuracy
+# requirements (irpos_eval), bad input, and irpos-eval's command line. ctest label: integration.
+add_executable(irpos_integration_tests
+  golden_test.cpp
+  roundtrip_test.cpp
+  accuracy_test.cpp
+  bad_input_test.cpp
+  continuity_test.cpp)
+target_link_libraries(irpos_integration_tests PRIVATE
+  irpos_vision irpos_sim irpos_replay irpos_eval opencv_core GTest::gtest_main irpos_warnings)
+target_compile_definitions(irpos_integration_tests PRIVATE
+  IRPOS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+gtest_discover_tests(irpos_integration_tests PROPERTIES LABELS integration)
+
+# irpos-eval's command line: exit codes and messages (run_cli.cmake checks them strictly).
+set(run_cli ${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake)
+set(golden ${PROJECT_SOURCE_DIR}/tests/data/golden)
+set(garbage_calibration ${CMAKE_CURRENT_BINARY_DIR}/garbage_calibration.yaml)
+file(WRITE ${garbage_calibration} "this: is: not [ a calibration\n  }}} %%% :::\n")
+
+add_test(NAME irpos_eval_cli_unknown_scenario
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:irpos-eval> "-DARGS=--scenario|nope"
+    -DEXPECT_RC=2 "-DEXPECT_STDERR=--scenario: nope not in" -P ${run_cli})
+add_test(NAME irpos_eval_cli_missing_dir
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:irpos-eval> "-DARGS=--dir|/nonexistent"
+    -DEXPECT_RC=2 "-DEXPECT_STDERR='/nonexistent'" -P ${run_cli})
+add_test(NAME irpos_eval_cli_golden_json
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:irpos-eval> "-DARGS=--dir|${golden}|--json"
+    -DEXPECT_RC=0 -DEXPECT_JSON_SCENARIOS=6 -P ${run_cli})
+add_test(NAME irpos_eval_cli_garbage_calibration
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:irpos-eval>
+    "-DARGS=--calibration|${garbage_calibration}|--scenario|roll|--frames|1"
+    -DEXPECT_RC=2 "-DEXPECT_STDERR=calibration '${garbage_calibration}'" -P ${run_cli})
+set_tests_properties(irpos_eval_cli_unknown_scenario irpos_eval_cli_missing_dir
+  irpos_eval_cli_golden_json irpos_eval_cli_garbage_calibration PROPERTIES LABELS integration)

@@ -1,0 +1,109 @@
+// The product requirements, measured the way irpos-eval measures them (irpos_eval library) on
+// the full simulator scenarios with the default seed and configuration (tracking on).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <memory>
+
+#include "evaluation.hpp"
+#include "irpos/sim/scenario.hpp"
+#include "irpos/vision/pipeline.hpp"
+
+namespace irpos::integration {
+namespace {
+
+// The irpos pipeline as irpos-eval runs it: reset on frames that do not continue the last one.
+std::vector<eval::Row> evaluateScenario(const std::string& name) {
+  const vision::VisionConfig config;
+  sim::SimConfig sim_config;
+  sim_config.camera = config.camera;
+  const auto scenario = sim::makeScenario(name, sim_config);
+  auto pipeline = std::make_shared<vision::Pipeline>(config);
+  const eval::Processor process = [pipeline](const cv::Mat& m, const vision::FrameInfo& info,
+                                             bool restart) {
+    if (restart) pipeline->reset();
+    return pipeline->process(m, info);
+  };
+  eval::Options options;
+  options.world_from_tripod = config.world_from_tripod;
+  const auto rows = eval::evaluate(*eval::simSource(*scenario), process, options);
+  for (const eval::Row& r : rows) {
+    std::printf(
+        "accuracy %-14s %5.1f m: frames %4zu valid_rate %.4f wrong %zu rms %.4f m "
+        "(%.3f %%) max %.4f m\n",
+        r.name.c_str(), r.distance_m, r.frames, r.valid_rate, r.wrong, r.rms_error_m,
+        r.rms_error_pct, r.max_error_m);
+  }
+  std::fflush(stdout);
+  return rows;
+}
+
+// All rows of a scenario pooled (the distance groups of distractors).
+struct Totals {
+  std::size_t frames = 0, expected = 0, valid = 0, wrong = 0, unreadable = 0;
+  double validRate() const {
+    return expected ? static_cast<double>(valid) / static_cast<double>(expected) : 0;
+  }
+};
+
+Totals total(const std::vector<eval::Row>& rows) {
+  Totals t;
+  for (const eval::Row& r : rows) {
+    t.frames += r.frames;
+    t.expected += r.expected;
+    t.valid += r.valid;
+    t.wrong += r.wrong;
+    t.unreadable += r.unreadable;
+  }
+  return t;
+}
+
+const eval::Row* group(const std::vector<eval::Row>& rows, double distance_m) {
+  for (const eval::Row& r : rows) {
+    if (r.distance_m == distance_m) return &r;
+  }
+  return nullptr;
+}
+
+TEST(Accuracy, DistanceSweepRmsErrorAt10And15m) {
+  const auto rows = evaluateScenario("distance_sweep");
+  const eval::Row* at10 = group(rows, 10.0);
+  const eval::Row* at15 = group(rows, 15.0);
+  ASSERT_NE(at10, nullptr) << "no 10 m group";
+  ASSERT_NE(at15, nullptr) << "no 15 m group";
+  ASSERT_GT(at10->valid, 0U);
+  ASSERT_GT(at15->valid, 0U);
+  EXPECT_LE(at10->rms_error_pct, 0.5) << "RMS error at 10 m, % of range";
+  EXPECT_LE(at15->rms_error_pct, 1.5) << "RMS error at 15 m, % of range";
+}
+
+TEST(Accuracy, DistractorsValidAndNeverWrong) {
+  const Totals t = total(evaluateScenario("distractors"));
+  std::printf("accuracy distractors total: expected %zu valid %zu valid_rate %.4f wrong %zu\n",
+              t.expected, t.valid, t.validRate(), t.wrong);
+  ASSERT_GT(t.expected, 0U);
+  EXPECT_EQ(t.unreadable, 0U);
+  EXPECT_GE(t.validRate(), 0.995);
+  EXPECT_EQ(t.wrong, 0U);
+}
+
+TEST(Accuracy, OcclusionNeverWrong) {
+  const Totals t = total(evaluateScenario("occlusion"));
+  std::printf("accuracy occlusion total: frames %zu expected %zu valid %zu wrong %zu\n", t.frames,
+              t.expected, t.valid, t.wrong);
+  ASSERT_GT(t.frames, 0U);
+  ASSERT_GT(t.valid, 0U);  // a pipeline that never fixes is never wrong either
+  EXPECT_EQ(t.wrong, 0U);
+}
+
+TEST(Accuracy, FigureEightValidRateAndRmsError) {
+  const auto rows = evaluateScenario("figure_eight");
+  ASSERT_EQ(rows.size(), 1U);
+  const eval::Row& r = rows.front();
+  ASSERT_GT(r.expected, 0U);
+  EXPECT_GE(r.valid_rate, 0.99);
+  EXPECT_LE(r.rms_error_pct, 1.0);
+}
+
+}  // namespace
+}  // namespace irpos::integration
