@@ -202,9 +202,9 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
                                                       (th.threshold_dn - th.background_dn)));
   std::array<Fix, kMax> plausible;
   std::array<double, kMax> plausible_score{};
-  std::array<std::array<int, 3>, kMax> plausible_abc{};
   int n_plausible = 0;
   std::optional<Fix> first_failure;
+  std::optional<Fix> chosen;
   StageTimings spent = f.timings;
   for (int r = 0; r < tr.ranked_count; ++r) {
     const RankedTriple& cand = tr.ranked[r];
@@ -225,21 +225,21 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
     spent.pose_us += c.timings.pose_us;
     spent.plausibility_us += c.timings.plausibility_us;
     if (c.valid()) {
+      // The LEDs' floor reflection, where it is in view, confirms a triple beyond doubt: no
+      // need to look at further rivals.
+      if (mirrorConfirmed(c, cand.abc)) {
+        chosen = c;
+        break;
+      }
       plausible_score[n_plausible] = cand.score;
-      plausible_abc[n_plausible] = cand.abc;
       plausible[n_plausible++] = c;
     } else if (!first_failure) {
       first_failure = c;
     }
   }
-  if (n_plausible == 0) {
+  if (!chosen && n_plausible == 0) {
     first_failure->timings = spent;
     return *first_failure;
-  }
-  // The LEDs' floor reflection, where it is in view, confirms a triple beyond doubt.
-  std::optional<Fix> chosen;
-  for (int i = 0; i < n_plausible && !chosen; ++i) {
-    if (mirrorConfirmed(plausible[i], plausible_abc[i])) chosen = plausible[i];
   }
   if (!chosen) {
     const double tolerance = 0.1 + 0.05 * plausible[0].range_m;
@@ -393,6 +393,13 @@ void Pipeline::solveTriple(Fix& f, const std::array<double, 3>& radii, bool rece
   f.position_m = world_from_camera.translation;
   f.orientation = world_from_camera.rotation;
   f.range_m = nr.position_m.norm();
+  // Most rivals of a cluttered frame land outside the flight volume: say so before the
+  // covariance and residual are computed for nothing.
+  if (!insideVolume(f.position_m, cfg.plausibility)) {
+    f.timings.pose_us = microsSince(t);
+    f = rejected(f, FixStatus::Implausible, "outside the flight volume");
+    return;
+  }
   const auto cov = positionCovariance(normalized, cov_xy, nr.position_m, leds);
   if (!cov) {
     f = rejected(f, FixStatus::NoSolution, "degenerate geometry (singular Jacobian)");

@@ -25,10 +25,7 @@ std::optional<std::string_view> checkPlausibility(const PlausibilityInput& c,
                                                   const std::optional<PreviousFix>& previous,
                                                   const PlausibilityParams& p) {
   if (!c.position_m.allFinite()) return "position is not finite";
-  if ((c.position_m.array() < p.volume_min_m.array()).any() ||
-      (c.position_m.array() > p.volume_max_m.array()).any()) {
-    return "outside the flight volume";
-  }
+  if (!insideVolume(c.position_m, p)) return "outside the flight volume";
   if (!(c.residual_px <= p.max_residual_px)) return "reprojection residual too large";
   if (!(c.max_position_sigma_m <= p.max_position_sigma_m)) return "position too uncertain";
   if (p.size_distance_ratio > 0) {
@@ -43,6 +40,11 @@ std::optional<std::string_view> checkPlausibility(const PlausibilityInput& c,
   }
   if (previous) return checkMotion(c.position_m, c.stamp_ns, c.max_position_sigma_m, *previous, p);
   return std::nullopt;
+}
+
+bool insideVolume(const Eigen::Vector3d& position_m, const PlausibilityParams& p) {
+  return position_m.allFinite() && (position_m.array() >= p.volume_min_m.array()).all() &&
+         (position_m.array() <= p.volume_max_m.array()).all();
 }
 
 std::optional<std::string_view> checkMotion(const Eigen::Vector3d& position_m,

@@ -42,6 +42,9 @@ struct PlausibilityInput {
   std::array<double, 3> blob_radius_px{};  // radius of the blobs taken for A, B, C
 };
 
+// Whether the (world frame) position is finite and inside the flight volume.
+bool insideVolume(const Eigen::Vector3d& position_m, const PlausibilityParams& params);
+
 // The speed check alone: nullopt if `position_m` at `stamp_ns` is reachable from `previous`
 // (or previous is too old to say), otherwise why not.
 std::optional<std::string_view> checkMotion(const Eigen::Vector3d& position_m,
