@@ -107,18 +107,13 @@ int main(int argc, char** argv) {
       }
       run(*eval::replaySource(reader, dir, !independent), dir_config);
     }
-  } catch (const vision::CalibrationError& e) {
-    std::cerr << "irpos-eval: " << e.what() << "\n";
-    return 2;
-  } catch (const replay::ReplayError& e) {
-    std::cerr << "irpos-eval: " << e.what() << "\n";
-    return 2;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "irpos-eval: " << e.what() << "\n";
-    return 2;
   } catch (const std::exception& e) {
     std::cerr << "irpos-eval: " << e.what() << "\n";
-    return 1;
+    // Bad input (calibration, replay folder, scenario or configuration): exit 2 like bad flags.
+    const bool bad_input = dynamic_cast<const vision::CalibrationError*>(&e) ||
+                           dynamic_cast<const replay::ReplayError*>(&e) ||
+                           dynamic_cast<const std::invalid_argument*>(&e);
+    return bad_input ? 2 : 1;
   }
   std::cout << (json ? eval::formatJson(rows, pipeline) + "\n" : eval::formatTable(rows));
   return 0;
