@@ -5,7 +5,9 @@ add_library(irpos_vision
   src/triplet.cpp
   src/resection.cpp
   src/plausibility.cpp
-  src/pipeline.cpp)
+  src/pipeline.cpp
+  src/pipeline_solve.cpp
+  src/vision_config.cpp)
 add_library(irpos::vision ALIAS irpos_vision)
 target_include_directories(irpos_vision PUBLIC include)
 target_link_libraries(irpos_vision
