@@ -13,6 +13,8 @@ packages=(
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
   # tests and benchmarks (python3: scripts/bench-summary.py)
   libgtest-dev libgmock-dev libbenchmark-dev python3
+  # DDS: Fast DDS (service/dds, code generated with fastddsgen), Cyclone DDS (interop test)
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools cyclonedds-dev cyclonedds-tools
 )
 
 # Runtimes that may come from elsewhere than Debian (e.g. NodeSource's nodejs ships npm): only

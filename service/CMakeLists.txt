@@ -1,8 +1,12 @@
 # The vision service. vision/ is the plain core library (OpenCV + Eigen only); sim/ and replay/
 # are frame sources with ground truth; baseline/ is the paper's chain to measure against;
-# tools/ holds the thin binaries.
+# dds/ the DDS types and publisher; app/ the service's config, sources and frame slot; runtime/
+# its threads; tools/ holds the thin binaries (irpos-service among them).
 add_subdirectory(vision)
+add_subdirectory(dds)
 add_subdirectory(replay)
 add_subdirectory(sim)
 add_subdirectory(baseline)
+add_subdirectory(app)
+add_subdirectory(runtime)
 add_subdirectory(tools)

@@ -1,0 +1,13 @@
+# The irpos service's health, published about once a second.
+# Matches Status.idl beside this file field for field.
+std_msgs/Header header         # stamp: when the status was taken (ROS clock)
+float32 frames_in_hz           # camera frames received per second, last interval
+float32 frames_out_hz          # fixes (any status) published per second, last interval
+uint64 frames_dropped          # frames dropped since start (not processed in time)
+string camera_state            # camera state, e.g. "streaming", "reconnecting"
+string last_error              # last error message, empty if none
+float32 processing_p50_us      # median per-frame processing time, microseconds
+float32 processing_p90_us      # 90th percentile, microseconds
+float32 processing_p99_us      # 99th percentile, microseconds
+float64 uptime_s               # time since the service started, seconds
+string version                 # irpos version string

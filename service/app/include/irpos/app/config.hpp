@@ -1,0 +1,104 @@
+// Configuration of irpos-service: one YAML file (see service/app/irpos.yaml for every key and its
+// default), CLI flags on top, and validate() naming every bad key and value before anything opens.
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "irpos/vision/pipeline.hpp"
+
+namespace irpos::app {
+
+// DDS participant and topic settings (used by the DDS side; plain data here).
+struct DdsSettings {
+  int domain_id = 0;                      // DDS domain, 0..232 (ROS_DOMAIN_ID)
+  std::string ns = "irpos";               // YAML `namespace`: first topic name component
+  std::string vehicle;                    // vehicle name, second topic component; empty: none
+  std::string frame_id = "irpos_tripod";  // header.frame_id of the published poses
+  bool udp_only = false;                  // UDPv4 transport only (no shared memory)
+  std::string xml_profiles;               // Fast DDS XML profiles file; empty: built-in QoS
+};
+
+// Manual camera controls for v4l2: sources. The paper relies on a very short manual exposure, so
+// the LEDs are the only bright things in the image; auto exposure would wash them out.
+struct V4l2Settings {
+  int exposure_us = 100;  // exposure time, microseconds (1..1000000)
+  int gain = 0;           // analogue gain, device units (>= 0; the driver clamps to its range)
+};
+
+// The vision parameters that matter in the field, mapped onto vision::VisionConfig.
+struct VisionSettings {
+  Eigen::Vector3d tripod_translation_m = Eigen::Vector3d::Zero();  // tripod origin, world frame
+  // Tripod orientation in the world frame, degrees, applied as R = Rz(yaw) Ry(pitch) Rx(roll).
+  double tripod_yaw_deg = 0;
+  double tripod_pitch_deg = 0;
+  double tripod_roll_deg = 0;
+  vision::LedLayout leds;                          // LED positions, tripod frame, metres
+  Eigen::Vector3d volume_min_m{0.2, -20.0, -1.2};  // flight volume lower corner, world frame
+  Eigen::Vector3d volume_max_m{20.0, 20.0, 1.8};   // flight volume upper corner, world frame
+  double max_speed_mps = 8.0;                      // faster than this is implausible, m/s
+  bool tracking = true;                            // search near the last fix first
+  double led_height_above_floor_m = 1.2;           // LED plane above a reflecting floor, m
+};
+
+struct ServiceConfig {
+  // Frame source: sim:<scenario>, dir:<replay folder>, file:<video>, v4l2:/dev/videoN.
+  std::string source = "sim:figure_eight";
+  // Camera calibration file (vision::loadCameraModel); empty: a replay folder's calibration.yaml,
+  // else the reference camera.
+  std::string calibration;
+  bool sim_loop = true;  // YAML sim.loop: restart a sim: scenario at its end (run until stopped)
+  V4l2Settings v4l2;     // manual exposure and gain for v4l2: sources
+  DdsSettings dds;       // DDS domain, topic names, transport
+  double status_period_s = 1.0;  // period of the status topic, seconds (0.1..60)
+  VisionSettings vision;         // tripod pose, LEDs, flight volume, speed, tracking, floor
+};
+
+// A config file that cannot be read or has unknown keys or wrongly typed values. The message has
+// one line per problem, each naming the file and the YAML key.
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Reads a YAML file; keys left out keep their defaults. Unknown keys are errors (a typo must not
+// be silently ignored). Ranges are checked by validate(), not here.
+ServiceConfig loadConfig(const std::string& path);
+// The same for YAML text; `name` stands for the file in messages.
+ServiceConfig parseConfig(const std::string& yaml, const std::string& name = "<config>");
+
+// CLI flags that override the file; unset fields leave the config as it is.
+struct Overrides {
+  std::optional<std::string> source;
+  std::optional<std::string> calibration;
+  std::optional<bool> sim_loop;
+  std::optional<int> exposure_us;
+  std::optional<int> gain;
+  std::optional<int> domain_id;
+  std::optional<std::string> ns;
+  std::optional<std::string> vehicle;
+  std::optional<std::string> frame_id;
+  std::optional<bool> udp_only;
+  std::optional<std::string> xml_profiles;
+  std::optional<double> status_period_s;
+  std::optional<bool> tracking;
+};
+void applyOverrides(ServiceConfig& config, const Overrides& overrides);
+
+// Every problem, one entry each, naming the YAML key and the bad value, e.g.
+// "dds.domain_id: 300 is out of range 0..232". Empty if the config is usable. Loads the
+// calibration file to check it.
+std::vector<std::string> validate(const ServiceConfig& config);
+
+// The tripod pose in the world frame from translation and yaw/pitch/roll.
+vision::Pose worldFromTripod(const VisionSettings& vision);
+// The camera of the frames: the calibration file if set, else a dir: source's calibration.yaml,
+// else the reference camera. Throws vision::CalibrationError (or replay::ReplayError).
+vision::CameraModel resolveCamera(const ServiceConfig& config);
+// vision::VisionConfig for the pipeline: defaults, with the settings above and the camera.
+vision::VisionConfig toVisionConfig(const ServiceConfig& config, const vision::CameraModel& camera);
+
+}  // namespace irpos::app

@@ -1,0 +1,27 @@
+#include "irpos/app/cli.hpp"
+
+#include <CLI/CLI.hpp>
+
+namespace irpos::app {
+
+void addConfigOptions(CLI::App& app, std::string& config_path, Overrides& o) {
+  app.add_option("-c,--config", config_path, "YAML config file (see service/app/irpos.yaml)");
+  app.add_option("-s,--source", o.source, "frame source: sim:NAME, dir:DIR, file:VIDEO, v4l2:DEV");
+  app.add_option("--calibration", o.calibration, "camera calibration file");
+  app.add_flag_callback(
+      "--no-loop", [&o] { o.sim_loop = false; }, "sim: stop at the end");
+  app.add_option("--exposure-us", o.exposure_us, "v4l2 manual exposure, microseconds");
+  app.add_option("--gain", o.gain, "v4l2 manual gain, device units");
+  app.add_option("--domain-id", o.domain_id, "DDS domain, 0..232");
+  app.add_option("--namespace", o.ns, "topic namespace");
+  app.add_option("--vehicle", o.vehicle, "vehicle name in the topic names");
+  app.add_option("--frame-id", o.frame_id, "header.frame_id of the poses");
+  app.add_flag_callback(
+      "--udp-only", [&o] { o.udp_only = true; }, "UDPv4 transport only");
+  app.add_option("--xml-profiles", o.xml_profiles, "Fast DDS XML profiles file");
+  app.add_option("--status-period", o.status_period_s, "status topic period, seconds");
+  app.add_flag_callback(
+      "--no-tracking", [&o] { o.tracking = false; }, "full search every frame");
+}
+
+}  // namespace irpos::app

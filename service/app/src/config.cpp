@@ -1,0 +1,198 @@
+// Table-driven YAML reading: every section lists its keys, so an unknown key is found by lookup
+// and reported with its full dotted path.
+#include "irpos/app/config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <fstream>
+#include <functional>
+#include <map>
+#include <set>
+#include <sstream>
+
+namespace irpos::app {
+namespace {
+
+using Errors = std::vector<std::string>;
+using Handler = std::function<void(const YAML::Node&, const std::string& key)>;
+using Table = std::map<std::string, Handler>;
+
+template <class T>
+const char* typeName() {
+  if constexpr (std::is_same_v<T, bool>) return "true or false";
+  if constexpr (std::is_same_v<T, int>) return "an integer";
+  if constexpr (std::is_same_v<T, double>) return "a number";
+  return "a string";
+}
+
+std::string text(const YAML::Node& n) {
+  if (n.IsScalar()) return "'" + n.Scalar() + "'";
+  if (n.IsSequence()) return "a sequence";
+  if (n.IsMap()) return "a mapping";
+  return "nothing";
+}
+
+template <class T>
+Handler scalar(T& out, Errors& errors) {
+  return [&out, &errors](const YAML::Node& n, const std::string& key) {
+    if constexpr (std::is_same_v<T, std::string>) {
+      if (n.IsNull()) {  // `vehicle:` with no value: empty
+        out.clear();
+        return;
+      }
+    }
+    try {
+      if (!n.IsScalar()) throw YAML::BadConversion(n.Mark());
+      out = n.as<T>();
+    } catch (const YAML::Exception&) {
+      errors.push_back(key + ": expected " + typeName<T>() + ", got " + text(n));
+    }
+  };
+}
+
+Handler vector3(Eigen::Vector3d& out, Errors& errors) {
+  return [&out, &errors](const YAML::Node& n, const std::string& key) {
+    try {
+      if (!n.IsSequence() || n.size() != 3) throw YAML::BadConversion(n.Mark());
+      for (std::size_t i = 0; i < 3; ++i) out[static_cast<Eigen::Index>(i)] = n[i].as<double>();
+    } catch (const YAML::Exception&) {
+      errors.push_back(key + ": expected [x, y, z] in metres, got " + text(n));
+    }
+  };
+}
+
+void readMap(const YAML::Node& node, const std::string& path, const Table& table, Errors& errors);
+
+Handler section(const Table& table, Errors& errors) {
+  return [table, &errors](const YAML::Node& n, const std::string& key) {
+    readMap(n, key, table, errors);
+  };
+}
+
+void readMap(const YAML::Node& node, const std::string& path, const Table& table, Errors& errors) {
+  if (node.IsNull()) return;  // empty section: all defaults
+  if (!node.IsMap()) {
+    errors.push_back((path.empty() ? "top level" : path) + ": expected a mapping, got " +
+                     text(node));
+    return;
+  }
+  std::set<std::string> seen;
+  for (const auto& kv : node) {
+    const std::string name = kv.first.Scalar();
+    const std::string key = path.empty() ? name : path + "." + name;
+    if (!seen.insert(name).second) {  // yaml-cpp would let the last one win silently
+      errors.push_back(key + ": duplicate key");
+      continue;
+    }
+    const auto it = table.find(name);
+    if (it == table.end()) {
+      std::string known;
+      for (const auto& [k, h] : table) known += (known.empty() ? "" : ", ") + k;
+      errors.push_back(key + ": unknown key (known here: " + known + ")");
+      continue;
+    }
+    it->second(kv.second, key);
+  }
+}
+
+constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+
+}  // namespace
+
+ServiceConfig parseConfig(const std::string& yaml, const std::string& name) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(name + ": " + e.what());
+  }
+  ServiceConfig c;
+  Errors errors;
+  VisionSettings& v = c.vision;
+  const Table tripod{{"translation_m", vector3(v.tripod_translation_m, errors)},
+                     {"yaw_deg", scalar(v.tripod_yaw_deg, errors)},
+                     {"pitch_deg", scalar(v.tripod_pitch_deg, errors)},
+                     {"roll_deg", scalar(v.tripod_roll_deg, errors)}};
+  const Table leds{{"right_m", vector3(v.leds.right_m, errors)},
+                   {"front_m", vector3(v.leds.front_m, errors)},
+                   {"left_m", vector3(v.leds.left_m, errors)}};
+  const Table vision{{"tripod", section(tripod, errors)},
+                     {"leds", section(leds, errors)},
+                     {"volume_min_m", vector3(v.volume_min_m, errors)},
+                     {"volume_max_m", vector3(v.volume_max_m, errors)},
+                     {"max_speed_mps", scalar(v.max_speed_mps, errors)},
+                     {"tracking", scalar(v.tracking, errors)},
+                     {"led_height_above_floor_m", scalar(v.led_height_above_floor_m, errors)}};
+  const Table dds{{"domain_id", scalar(c.dds.domain_id, errors)},
+                  {"namespace", scalar(c.dds.ns, errors)},
+                  {"vehicle", scalar(c.dds.vehicle, errors)},
+                  {"frame_id", scalar(c.dds.frame_id, errors)},
+                  {"udp_only", scalar(c.dds.udp_only, errors)},
+                  {"xml_profiles", scalar(c.dds.xml_profiles, errors)}};
+  const Table sim{{"loop", scalar(c.sim_loop, errors)}};
+  const Table v4l2{{"exposure_us", scalar(c.v4l2.exposure_us, errors)},
+                   {"gain", scalar(c.v4l2.gain, errors)}};
+  const Table top{
+      {"source", scalar(c.source, errors)}, {"calibration", scalar(c.calibration, errors)},
+      {"sim", section(sim, errors)},        {"v4l2", section(v4l2, errors)},
+      {"dds", section(dds, errors)},        {"status_period_s", scalar(c.status_period_s, errors)},
+      {"vision", section(vision, errors)}};
+  readMap(root, "", top, errors);
+  if (!errors.empty()) {
+    std::string msg;
+    for (const auto& e : errors) msg += (msg.empty() ? "" : "\n") + name + ": " + e;
+    throw ConfigError(msg);
+  }
+  return c;
+}
+
+ServiceConfig loadConfig(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot open the config file");
+  std::stringstream s;
+  s << in.rdbuf();
+  return parseConfig(s.str(), path);
+}
+
+void applyOverrides(ServiceConfig& c, const Overrides& o) {
+  const auto set = [](auto& field, const auto& value) {
+    if (value) field = *value;
+  };
+  set(c.source, o.source);
+  set(c.calibration, o.calibration);
+  set(c.sim_loop, o.sim_loop);
+  set(c.v4l2.exposure_us, o.exposure_us);
+  set(c.v4l2.gain, o.gain);
+  set(c.dds.domain_id, o.domain_id);
+  set(c.dds.ns, o.ns);
+  set(c.dds.vehicle, o.vehicle);
+  set(c.dds.frame_id, o.frame_id);
+  set(c.dds.udp_only, o.udp_only);
+  set(c.dds.xml_profiles, o.xml_profiles);
+  set(c.status_period_s, o.status_period_s);
+  set(c.vision.tracking, o.tracking);
+}
+
+vision::Pose worldFromTripod(const VisionSettings& v) {
+  vision::Pose p;
+  p.rotation = Eigen::AngleAxisd(v.tripod_yaw_deg * kDegToRad, Eigen::Vector3d::UnitZ()) *
+               Eigen::AngleAxisd(v.tripod_pitch_deg * kDegToRad, Eigen::Vector3d::UnitY()) *
+               Eigen::AngleAxisd(v.tripod_roll_deg * kDegToRad, Eigen::Vector3d::UnitX());
+  p.translation = v.tripod_translation_m;
+  return p;
+}
+
+vision::VisionConfig toVisionConfig(const ServiceConfig& c, const vision::CameraModel& camera) {
+  vision::VisionConfig vc;
+  vc.camera = camera;
+  vc.leds = c.vision.leds;
+  vc.world_from_tripod = worldFromTripod(c.vision);
+  vc.plausibility.volume_min_m = c.vision.volume_min_m;
+  vc.plausibility.volume_max_m = c.vision.volume_max_m;
+  vc.plausibility.max_speed_mps = c.vision.max_speed_mps;
+  vc.tracking.enabled = c.vision.tracking;
+  vc.led_height_above_floor_m = c.vision.led_height_above_floor_m;
+  return vc;
+}
+
+}  // namespace irpos::app

@@ -1,0 +1,212 @@
+#include "irpos/app/config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+
+#include "irpos/app/cli.hpp"
+
+namespace irpos::app {
+namespace {
+
+bool mentions(const std::vector<std::string>& errors, const std::string& text) {
+  return std::any_of(errors.begin(), errors.end(),
+                     [&](const std::string& e) { return e.find(text) != std::string::npos; });
+}
+
+std::string join(const std::vector<std::string>& errors) {
+  std::string s;
+  for (const auto& e : errors) s += e + "\n";
+  return s;
+}
+
+std::string loadError(const std::string& yaml) {
+  try {
+    parseConfig(yaml, "test.yaml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Config, DefaultsAreValid) {
+  const ServiceConfig c;
+  EXPECT_TRUE(validate(c).empty()) << join(validate(c));
+  EXPECT_EQ(c.source, "sim:figure_eight");
+  EXPECT_EQ(c.dds.domain_id, 0);
+  EXPECT_EQ(c.dds.ns, "irpos");
+  EXPECT_EQ(c.dds.frame_id, "irpos_tripod");
+}
+
+TEST(Config, ExampleFileIsTheDefaults) {
+  const ServiceConfig c = loadConfig(IRPOS_APP_EXAMPLE_YAML);
+  const ServiceConfig d;
+  EXPECT_TRUE(validate(c).empty()) << join(validate(c));
+  EXPECT_EQ(c.source, d.source);
+  EXPECT_EQ(c.calibration, d.calibration);
+  EXPECT_EQ(c.sim_loop, d.sim_loop);
+  EXPECT_EQ(c.v4l2.exposure_us, d.v4l2.exposure_us);
+  EXPECT_EQ(c.v4l2.gain, d.v4l2.gain);
+  EXPECT_EQ(c.dds.domain_id, d.dds.domain_id);
+  EXPECT_EQ(c.dds.ns, d.dds.ns);
+  EXPECT_EQ(c.dds.vehicle, d.dds.vehicle);
+  EXPECT_EQ(c.dds.frame_id, d.dds.frame_id);
+  EXPECT_EQ(c.dds.udp_only, d.dds.udp_only);
+  EXPECT_EQ(c.dds.xml_profiles, d.dds.xml_profiles);
+  EXPECT_EQ(c.status_period_s, d.status_period_s);
+  EXPECT_EQ(c.vision.tripod_translation_m, d.vision.tripod_translation_m);
+  EXPECT_EQ(c.vision.leds.right_m, d.vision.leds.right_m);
+  EXPECT_EQ(c.vision.leds.front_m, d.vision.leds.front_m);
+  EXPECT_EQ(c.vision.leds.left_m, d.vision.leds.left_m);
+  EXPECT_EQ(c.vision.volume_min_m, d.vision.volume_min_m);
+  EXPECT_EQ(c.vision.volume_max_m, d.vision.volume_max_m);
+  EXPECT_EQ(c.vision.max_speed_mps, d.vision.max_speed_mps);
+  EXPECT_EQ(c.vision.tracking, d.vision.tracking);
+  EXPECT_EQ(c.vision.led_height_above_floor_m, d.vision.led_height_above_floor_m);
+}
+
+TEST(Config, ReadsValues) {
+  const ServiceConfig c = parseConfig(R"(
+source: dir:/tmp/x
+sim: {loop: false}
+v4l2: {exposure_us: 250, gain: 16}
+dds: {domain_id: 7, namespace: lab, vehicle: mav1, udp_only: true}
+vision:
+  tripod: {translation_m: [1, 2, 0.5], yaw_deg: 90}
+  volume_max_m: [10, 10, 2]
+  tracking: off
+)");
+  EXPECT_EQ(c.source, "dir:/tmp/x");
+  EXPECT_FALSE(c.sim_loop);
+  EXPECT_EQ(c.v4l2.exposure_us, 250);
+  EXPECT_EQ(c.v4l2.gain, 16);
+  EXPECT_EQ(c.dds.domain_id, 7);
+  EXPECT_EQ(c.dds.ns, "lab");
+  EXPECT_EQ(c.dds.vehicle, "mav1");
+  EXPECT_TRUE(c.dds.udp_only);
+  EXPECT_EQ(c.vision.volume_max_m, Eigen::Vector3d(10, 10, 2));
+  EXPECT_FALSE(c.vision.tracking);
+  const vision::VisionConfig vc = toVisionConfig(c, vision::CameraModel::reference());
+  EXPECT_FALSE(vc.tracking.enabled);
+  EXPECT_EQ(vc.plausibility.volume_max_m, Eigen::Vector3d(10, 10, 2));
+  // Yaw 90 deg: the tripod's x axis points along the world's y axis.
+  EXPECT_TRUE((vc.world_from_tripod * Eigen::Vector3d(1, 0, 0))
+                  .isApprox(Eigen::Vector3d(1, 3, 0.5), 1e-12));
+}
+
+TEST(Config, UnknownKeysAreErrors) {
+  const std::string e = loadError("dds:\n  domian_id: 3\ncalibartion: x\n");
+  EXPECT_NE(e.find("test.yaml: dds.domian_id: unknown key"), std::string::npos) << e;
+  EXPECT_NE(e.find("calibartion: unknown key"), std::string::npos) << e;
+  const std::string d = loadError("source: sim:roll\nsource: sim:occlusion\n");
+  EXPECT_NE(d.find("test.yaml: source: duplicate key"), std::string::npos) << d;
+}
+
+TEST(Config, WrongTypesNameTheKey) {
+  std::string e = loadError("dds: {domain_id: abc}");
+  EXPECT_NE(e.find("dds.domain_id: expected an integer, got 'abc'"), std::string::npos) << e;
+  e = loadError("vision: {volume_min_m: [1, 2]}");
+  EXPECT_NE(e.find("vision.volume_min_m: expected [x, y, z]"), std::string::npos) << e;
+  e = loadError("sim: {loop: maybe}");
+  EXPECT_NE(e.find("sim.loop: expected true or false, got 'maybe'"), std::string::npos) << e;
+  e = loadError("dds: 5");
+  EXPECT_NE(e.find("dds: expected a mapping"), std::string::npos) << e;
+  e = loadError("source: [unclosed");
+  EXPECT_NE(e.find("test.yaml"), std::string::npos) << e;
+  EXPECT_THROW(loadConfig("/nonexistent/irpos.yaml"), ConfigError);
+}
+
+TEST(Config, EachBadValueIsNamed) {
+  ServiceConfig c;
+  c.dds.domain_id = 300;
+  c.dds.ns = "9lives";
+  c.dds.vehicle = "a b";
+  c.dds.frame_id = "";
+  c.dds.xml_profiles = "/nonexistent/profiles.xml";
+  c.v4l2.exposure_us = 0;
+  c.v4l2.gain = -1;
+  c.status_period_s = 0;
+  c.vision.max_speed_mps = -1;
+  c.vision.led_height_above_floor_m = -0.5;
+  c.vision.volume_min_m = Eigen::Vector3d(0, 0, 5);
+  c.vision.tripod_yaw_deg = std::numeric_limits<double>::quiet_NaN();
+  c.calibration = "/nonexistent/cal.yaml";
+  const auto e = validate(c);
+  EXPECT_TRUE(mentions(e, "dds.domain_id: 300 is out of range 0..232")) << join(e);
+  EXPECT_TRUE(mentions(e, "dds.namespace: '9lives'")) << join(e);
+  EXPECT_TRUE(mentions(e, "dds.vehicle: 'a b'")) << join(e);
+  EXPECT_TRUE(mentions(e, "dds.frame_id: ''")) << join(e);
+  EXPECT_TRUE(mentions(e, "dds.xml_profiles: '/nonexistent/profiles.xml'")) << join(e);
+  EXPECT_TRUE(mentions(e, "v4l2.exposure_us: 0 is out of range")) << join(e);
+  EXPECT_TRUE(mentions(e, "v4l2.gain: -1 is out of range")) << join(e);
+  EXPECT_TRUE(mentions(e, "status_period_s: 0 is out of range")) << join(e);
+  EXPECT_TRUE(mentions(e, "vision.max_speed_mps: -1")) << join(e);
+  EXPECT_TRUE(mentions(e, "vision.led_height_above_floor_m: -0.5")) << join(e);
+  EXPECT_TRUE(mentions(e, "vision.volume_min_m: [0, 0, 5] must be below")) << join(e);
+  EXPECT_TRUE(mentions(e, "vision.tripod.yaw_deg: nan")) << join(e);
+  EXPECT_TRUE(mentions(e, "calibration: '/nonexistent/cal.yaml'")) << join(e);
+  EXPECT_EQ(e.size(), 13u) << join(e);
+}
+
+TEST(Config, BadSourcesAreNamed) {
+  ServiceConfig c;
+  c.source = "rtsp://camera";
+  EXPECT_TRUE(mentions(validate(c), "unknown scheme 'rtsp'")) << join(validate(c));
+  c.source = "sim:figure_nine";
+  EXPECT_TRUE(mentions(validate(c), "unknown scenario 'figure_nine'")) << join(validate(c));
+  c.source = "nothing";
+  EXPECT_TRUE(mentions(validate(c), "source: source 'nothing' has no scheme")) << join(validate(c));
+  c.source = "dir:";
+  EXPECT_TRUE(mentions(validate(c), "names no dir")) << join(validate(c));
+}
+
+TEST(Config, CoincidingLedsAreNamed) {
+  ServiceConfig c;
+  c.vision.leds.left_m = c.vision.leds.right_m;
+  EXPECT_TRUE(mentions(validate(c), "vision.leds: right_m [0, -0.5, 0] and left_m"))
+      << join(validate(c));
+}
+
+TEST(Config, OverridesReplaceOnlyWhatIsSet) {
+  ServiceConfig c = parseConfig("dds: {domain_id: 5, vehicle: a}");
+  Overrides o;
+  o.source = "v4l2:/dev/video3";
+  o.domain_id = 9;
+  o.tracking = false;
+  applyOverrides(c, o);
+  EXPECT_EQ(c.source, "v4l2:/dev/video3");
+  EXPECT_EQ(c.dds.domain_id, 9);
+  EXPECT_EQ(c.dds.vehicle, "a");  // not overridden
+  EXPECT_FALSE(c.vision.tracking);
+  EXPECT_EQ(c.v4l2.exposure_us, 100);
+}
+
+TEST(Config, CliFlagsFillOverrides) {
+  CLI::App app;
+  std::string path;
+  Overrides o;
+  addConfigOptions(app, path, o);
+  std::vector<std::string> args{"--no-tracking", "--domain-id", "42",     "-s",
+                                "sim:roll",      "-c",          "my.yaml"};
+  std::reverse(args.begin(), args.end());  // CLI11 takes them in reverse
+  app.parse(args);
+  EXPECT_EQ(path, "my.yaml");
+  EXPECT_EQ(o.domain_id, 42);
+  EXPECT_EQ(o.source, "sim:roll");
+  EXPECT_EQ(o.tracking, false);
+  EXPECT_FALSE(o.vehicle.has_value());
+  EXPECT_FALSE(o.sim_loop.has_value());
+}
+
+TEST(Config, ResolveCamera) {
+  ServiceConfig c;
+  EXPECT_EQ(resolveCamera(c).fx_px, vision::CameraModel::reference().fx_px);
+  c.source = std::string("dir:") + IRPOS_TEST_DATA_DIR + "/golden";
+  EXPECT_GT(resolveCamera(c).width_px, 0);
+  c.calibration = "/nonexistent/cal.yaml";
+  EXPECT_THROW(resolveCamera(c), vision::CalibrationError);
+}
+
+}  // namespace
+}  // namespace irpos::app

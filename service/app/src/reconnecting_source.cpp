@@ -1,0 +1,96 @@
+// ReconnectingSource: a failed camera is dropped and reopened after a growing delay; a reopen
+// that throws counts as a failure like a lost stream. Nothing here ends the process.
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+
+#include "irpos/app/source.hpp"
+
+namespace irpos::app {
+
+std::chrono::milliseconds Backoff::delay(std::uint64_t failures) const {
+  auto d = initial;
+  for (std::uint64_t i = 1; i < failures && d < max; ++i) d *= 2;
+  return std::min(d, max);
+}
+
+ReconnectingSource::ReconnectingSource(std::string uri, Opener open, Backoff backoff,
+                                       std::unique_ptr<FrameSource> first)
+    : FrameSource(std::move(uri)),
+      open_(std::move(open)),
+      backoff_(backoff),
+      inner_(std::move(first)),
+      opened_once_(inner_ != nullptr) {
+  setState(inner_ ? SourceState::kStreaming : SourceState::kOpening);
+}
+
+void ReconnectingSource::stop() {
+  {
+    std::lock_guard lock(stop_mutex_);
+    stopped_ = true;
+  }
+  stop_cv_.notify_all();
+}
+
+std::optional<Frame> ReconnectingSource::next() {
+  if (state() == SourceState::kEnded) return std::nullopt;
+  {
+    std::lock_guard lock(stop_mutex_);
+    if (stopped_) return std::nullopt;
+  }
+  if (!inner_) {
+    {
+      std::unique_lock lock(stop_mutex_);
+      if (stop_cv_.wait_until(lock, retry_at_, [this] { return stopped_; })) return std::nullopt;
+    }
+    if (failures_ > 0) setState(SourceState::kOpening);
+    try {
+      inner_ = open_();
+    } catch (const std::exception& e) {
+      ++failures_;
+      retry_at_ = std::chrono::steady_clock::now() + backoff_.delay(failures_);
+      spdlog::warn("{}: reopen failed ({}), retrying in {} ms", uri(), e.what(),
+                   backoff_.delay(failures_).count());
+      setState(SourceState::kLost, e.what());
+      return std::nullopt;
+    }
+    if (opened_once_) updateStatus([](SourceStatus& s) { ++s.reconnects; });
+    opened_once_ = true;
+    setState(SourceState::kStreaming);
+  }
+  std::optional<Frame> f = inner_->next();
+  if (f) {
+    failures_ = 0;  // a delivered frame resets the backoff
+    f->discontinuity = f->discontinuity || just_reopened_;
+    just_reopened_ = false;
+    updateStatus([](SourceStatus& s) {
+      s.state = SourceState::kStreaming;
+      ++s.frames;
+    });
+    return f;
+  }
+  const SourceStatus inner = inner_->status();
+  if (inner.state == SourceState::kEnded) {
+    setState(SourceState::kEnded);
+    return std::nullopt;
+  }
+  // Lost (or stuck opening): drop it and reopen after the backoff.
+  const std::string why = inner.last_error.empty() ? uri() + ": no frame" : inner.last_error;
+  inner_.reset();
+  ++failures_;
+  just_reopened_ = true;
+  retry_at_ = std::chrono::steady_clock::now() + backoff_.delay(failures_);
+  spdlog::warn("{}: {}; reopening in {} ms", uri(), why, backoff_.delay(failures_).count());
+  setState(SourceState::kLost, why);
+  return std::nullopt;
+}
+
+std::unique_ptr<FrameSource> openServiceSource(const std::string& uri,
+                                               const SourceOptions& options) {
+  std::unique_ptr<FrameSource> first = openSource(uri, options);
+  if (parseSourceUri(uri).scheme != "v4l2") return first;
+  return std::make_unique<ReconnectingSource>(
+      uri, [uri, options] { return openSource(uri, options); }, Backoff{}, std::move(first));
+}
+
+}  // namespace irpos::app

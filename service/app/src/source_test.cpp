@@ -1,0 +1,294 @@
+#include "irpos/app/source.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/videoio.hpp>
+#include <thread>
+
+#include "irpos/app/config.hpp"
+
+namespace irpos::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string openError(const std::string& uri, const SourceOptions& o = {}) {
+  try {
+    openSource(uri, o);
+  } catch (const SourceError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// A fresh folder under the test temp dir, removed afterwards.
+class TempDir {
+ public:
+  explicit TempDir(const std::string& name)
+      : path_(fs::temp_directory_path() /
+              ("irpos_app_test_" + name + "_" + std::to_string(::getpid()))) {
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+TEST(SimSource, FramesHaveIncreasingSequenceAndStamps) {
+  auto src = openSource("sim:figure_eight", {});
+  EXPECT_EQ(src->state(), SourceState::kStreaming);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::optional<Frame> prev;
+  for (int i = 0; i < 10; ++i) {
+    auto f = src->next();
+    ASSERT_TRUE(f);
+    EXPECT_EQ(f->image.type(), CV_8UC1);
+    EXPECT_EQ(f->image.cols, 752);
+    EXPECT_TRUE(f->truth.has_value());
+    EXPECT_EQ(f->discontinuity, i == 0);
+    if (prev) {
+      EXPECT_EQ(f->sequence, prev->sequence + 1);
+      EXPECT_GT(f->stamp_ns, prev->stamp_ns);
+    }
+    prev = std::move(f);
+  }
+  // Paced at 60 fps: 9 frame periods (150 ms) at least; checked loosely.
+  EXPECT_GE(std::chrono::steady_clock::now() - t0, std::chrono::milliseconds(100));
+  EXPECT_EQ(src->status().frames, 10u);
+}
+
+TEST(SimSource, LoopsOrEnds) {
+  SourceOptions o;
+  o.realtime = false;
+  o.loop = false;
+  auto once = openSource("sim:occlusion", o);
+  std::size_t n = 0;
+  while (once->next()) ++n;
+  EXPECT_EQ(once->state(), SourceState::kEnded);
+  ASSERT_GT(n, 0u);
+
+  o.loop = true;
+  auto looped = openSource("sim:occlusion", o);
+  std::int64_t last_stamp = -1;
+  for (std::size_t i = 0; i < n + 3; ++i) {
+    auto f = looped->next();
+    ASSERT_TRUE(f) << i;
+    EXPECT_EQ(f->sequence, i);
+    EXPECT_GT(f->stamp_ns, last_stamp);
+    last_stamp = f->stamp_ns;
+    EXPECT_EQ(f->discontinuity, i == 0 || i == n) << i;  // start and restart
+  }
+  EXPECT_EQ(looped->state(), SourceState::kStreaming);
+}
+
+TEST(SimSource, DefaultScenario) {
+  EXPECT_EQ(parseSourceUri("sim").target, "figure_eight");
+  EXPECT_EQ(parseSourceUri("sim:").target, "figure_eight");
+}
+
+TEST(DirSource, CorruptFrameIsSkippedAndCounted) {
+  TempDir tmp("dir");
+  fs::copy(fs::path(IRPOS_TEST_DATA_DIR) / "golden", tmp.path(), fs::copy_options::recursive);
+  {
+    std::ofstream garbage(tmp.path() / "frame_000002.png", std::ios::trunc);
+    garbage << "not a png at all";
+  }
+  const auto reader = replay::ReplayReader::open(tmp.path().string());
+  SourceOptions o;
+  o.realtime = false;
+  auto src = openSource("dir:" + tmp.path().string(), o);
+  std::vector<std::uint64_t> seqs;
+  while (auto f = src->next()) {
+    EXPECT_EQ(f->image.type(), CV_8UC1);
+    EXPECT_TRUE(f->truth.has_value());
+    seqs.push_back(f->sequence);
+  }
+  const SourceStatus s = src->status();
+  EXPECT_EQ(s.state, SourceState::kEnded);
+  EXPECT_EQ(s.skipped, 1u);
+  EXPECT_EQ(s.frames, reader.size() - 1);
+  EXPECT_NE(s.last_error.find("frame_000002.png"), std::string::npos) << s.last_error;
+  ASSERT_EQ(seqs.size(), reader.size() - 1);
+  EXPECT_EQ(std::count(seqs.begin(), seqs.end(), reader.entry(2).sequence), 0);
+}
+
+TEST(Sources, ErrorsNameTheUriAndTheProblem) {
+  std::string e = openError("foo:bar");
+  EXPECT_NE(e.find("'foo:bar'"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown scheme 'foo'"), std::string::npos) << e;
+  e = openError("dir:/nonexistent/replay");
+  EXPECT_NE(e.find("dir:/nonexistent/replay: "), std::string::npos) << e;
+  EXPECT_NE(e.find("does not exist"), std::string::npos) << e;
+  e = openError("v4l2:/dev/video_irpos_missing");
+  EXPECT_NE(e.find("v4l2:/dev/video_irpos_missing: no such device"), std::string::npos) << e;
+  e = openError("file:/nonexistent/flight.avi");
+  EXPECT_NE(e.find("file:/nonexistent/flight.avi: no such file"), std::string::npos) << e;
+  e = openError("sim:nope");
+  EXPECT_NE(e.find("sim:nope: "), std::string::npos) << e;
+  EXPECT_NE(e.find("nope"), std::string::npos) << e;
+  e = openError("/dev/video0");
+  EXPECT_NE(e.find("no scheme"), std::string::npos) << e;
+
+  TempDir tmp("garbage");
+  const auto bad = (tmp.path() / "bad.avi").string();
+  std::ofstream(bad) << "garbage";
+  e = openError("file:" + bad);
+  EXPECT_NE(e.find("cannot be opened as a video"), std::string::npos) << e;
+}
+
+TEST(Sources, ServiceSourceFromConfig) {
+  ServiceConfig c;
+  c.sim_loop = false;
+  c.v4l2.exposure_us = 42;
+  c.vision.tripod_yaw_deg = 90;
+  const SourceOptions o = sourceOptions(c, vision::CameraModel::reference());
+  EXPECT_FALSE(o.loop);
+  EXPECT_EQ(o.exposure_us, 42);
+  EXPECT_TRUE((o.world_from_tripod * Eigen::Vector3d(1, 0, 0)).isApprox(Eigen::Vector3d(0, 1, 0)));
+  auto sim = openServiceSource("sim:roll", o);
+  EXPECT_TRUE(sim->next());
+  // A camera missing at start-up is an error at once, not a silent retry loop.
+  EXPECT_THROW(openServiceSource("v4l2:/dev/video_irpos_missing", o), SourceError);
+}
+
+TEST(FileSource, VideoIsReadAsMono) {
+  TempDir tmp("video");
+  const auto path = (tmp.path() / "clip.avi").string();
+  {
+    cv::VideoWriter w(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 60, {64, 48}, true);
+    if (!w.isOpened()) GTEST_SKIP() << "OpenCV cannot write MJPG AVI here";
+    for (int i = 0; i < 5; ++i) w.write(cv::Mat(48, 64, CV_8UC3, cv::Scalar(i * 40, 0, 0)));
+  }
+  SourceOptions o;
+  o.realtime = false;
+  auto src = openSource("file:" + path, o);
+  std::uint64_t n = 0;
+  while (auto f = src->next()) {
+    EXPECT_EQ(f->image.type(), CV_8UC1);
+    EXPECT_EQ(f->image.cols, 64);
+    EXPECT_EQ(f->sequence, n);
+    ++n;
+  }
+  EXPECT_EQ(n, 5u);
+  EXPECT_EQ(src->state(), SourceState::kEnded);
+}
+
+TEST(V4l2Source, OpensARealCamera) {
+  std::string device;
+  for (int i = 0; i < 64 && device.empty(); ++i) {
+    const std::string d = "/dev/video" + std::to_string(i);
+    if (fs::exists(d)) device = d;
+  }
+  if (device.empty()) GTEST_SKIP() << "no /dev/video* device on this machine";
+  std::unique_ptr<FrameSource> src;
+  try {
+    src = openSource("v4l2:" + device, {});
+  } catch (const SourceError& e) {
+    GTEST_SKIP() << device << " exists but cannot be opened: " << e.what();
+  }
+  auto f = src->next();
+  ASSERT_TRUE(f) << src->lastError();
+  EXPECT_EQ(f->image.type(), CV_8UC1);
+}
+
+// Gives `frames` frames, then fails like an unplugged camera (or ends).
+class FakeSource final : public FrameSource {
+ public:
+  FakeSource(int frames, SourceState after) : FrameSource("fake:"), left_(frames), after_(after) {
+    setState(SourceState::kStreaming);
+  }
+  std::optional<Frame> next() override {
+    if (left_ == 0) {
+      setState(after_, after_ == SourceState::kLost ? std::optional<std::string>("unplugged")
+                                                    : std::nullopt);
+      return std::nullopt;
+    }
+    --left_;
+    Frame f;
+    f.image = cv::Mat(2, 2, CV_8UC1, cv::Scalar(0));
+    f.sequence = sequence_++;
+    return f;
+  }
+
+ private:
+  int left_;
+  SourceState after_;
+  std::uint64_t sequence_ = 0;
+};
+
+TEST(Backoff, DoublesFrom100msTo5s) {
+  const Backoff b;
+  EXPECT_EQ(b.delay(1).count(), 100);
+  EXPECT_EQ(b.delay(2).count(), 200);
+  EXPECT_EQ(b.delay(3).count(), 400);
+  EXPECT_EQ(b.delay(6).count(), 3200);
+  EXPECT_EQ(b.delay(7).count(), 5000);
+  EXPECT_EQ(b.delay(1000).count(), 5000);
+}
+
+TEST(ReconnectingSource, ReopensAfterLossAndFailedOpens) {
+  int opens = 0;
+  ReconnectingSource src(
+      "fake:",
+      [&]() -> std::unique_ptr<FrameSource> {
+        ++opens;
+        if (opens == 2) throw SourceError("fake: device busy");
+        return std::make_unique<FakeSource>(2, SourceState::kLost);
+      },
+      Backoff{std::chrono::milliseconds(1), std::chrono::milliseconds(4)});
+  EXPECT_EQ(src.state(), SourceState::kOpening);
+  std::vector<Frame> frames;
+  std::vector<SourceState> states;
+  for (int i = 0; i < 50 && frames.size() < 4; ++i) {
+    if (auto f = src.next()) frames.push_back(std::move(*f));
+    states.push_back(src.state());
+  }
+  ASSERT_EQ(frames.size(), 4u);
+  // open -> 2 frames -> lost -> open fails (busy) -> open -> 2 frames.
+  EXPECT_EQ(opens, 3);
+  EXPECT_EQ(src.status().reconnects, 1u);
+  EXPECT_EQ(src.status().frames, 4u);
+  EXPECT_FALSE(frames[1].discontinuity);
+  EXPECT_TRUE(frames[2].discontinuity);
+  EXPECT_NE(std::find(states.begin(), states.end(), SourceState::kLost), states.end());
+  EXPECT_EQ(src.state(), SourceState::kStreaming);
+  EXPECT_FALSE(src.next());  // lost again
+  EXPECT_EQ(src.state(), SourceState::kLost);
+  EXPECT_EQ(src.lastError(), "unplugged");
+}
+
+TEST(ReconnectingSource, EndsWithTheSource) {
+  ReconnectingSource src("fake:",
+                         [] { return std::make_unique<FakeSource>(1, SourceState::kEnded); });
+  EXPECT_TRUE(src.next());
+  EXPECT_FALSE(src.next());
+  EXPECT_EQ(src.state(), SourceState::kEnded);
+  EXPECT_FALSE(src.next());
+}
+
+TEST(ReconnectingSource, StopWakesABackoffWait) {
+  ReconnectingSource src(
+      "fake:", []() -> std::unique_ptr<FrameSource> { throw SourceError("fake: gone"); },
+      Backoff{std::chrono::hours(1), std::chrono::hours(1)});
+  EXPECT_FALSE(src.next());  // first attempt fails at once, the next waits an hour
+  EXPECT_EQ(src.state(), SourceState::kLost);
+  EXPECT_EQ(src.lastError(), "fake: gone");
+  std::thread t([&] { EXPECT_FALSE(src.next()); });
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  src.stop();
+  t.join();  // returns, instead of waiting out the hour
+}
+
+}  // namespace
+}  // namespace irpos::app

@@ -1,0 +1,138 @@
+// validate() and resolveCamera(): the checks that need more than the YAML types.
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "irpos/app/config.hpp"
+#include "irpos/app/source.hpp"
+#include "irpos/replay/replay.hpp"
+#include "irpos/sim/scenario.hpp"
+
+namespace irpos::app {
+namespace {
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+std::string fmt(const Eigen::Vector3d& v) {
+  return "[" + fmt(v.x()) + ", " + fmt(v.y()) + ", " + fmt(v.z()) + "]";
+}
+
+// A ROS 2 name token: letters, digits and '_', not starting with a digit.
+bool isRosToken(const std::string& s) {
+  if (s.empty() || std::isdigit(static_cast<unsigned char>(s[0]))) return false;
+  for (const char ch : s) {
+    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '_') return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::vector<std::string> validate(const ServiceConfig& c) {
+  std::vector<std::string> e;
+  const auto range = [&e](const std::string& key, double v, double lo, double hi) {
+    if (!(v >= lo && v <= hi)) {
+      e.push_back(key + ": " + fmt(v) + " is out of range " + fmt(lo) + ".." + fmt(hi));
+    }
+  };
+  const auto finite = [&e](const std::string& key, double v) {
+    if (!std::isfinite(v)) e.push_back(key + ": " + fmt(v) + " is not a finite number");
+  };
+  const auto finite3 = [&e](const std::string& key, const Eigen::Vector3d& v) {
+    if (!v.allFinite()) e.push_back(key + ": " + fmt(v) + " is not finite");
+  };
+
+  try {
+    const SourceUri uri = parseSourceUri(c.source);
+    if (uri.scheme == "sim") {
+      const auto names = sim::scenarioNames();
+      if (std::find(names.begin(), names.end(), uri.target) == names.end()) {
+        std::string known;
+        for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+        e.push_back("source: '" + c.source + "' names unknown scenario '" + uri.target +
+                    "' (known: " + known + ")");
+      }
+    }
+  } catch (const SourceError& ex) {
+    e.push_back(std::string("source: ") + ex.what());
+  }
+  if (!c.calibration.empty()) {
+    try {
+      vision::loadCameraModel(c.calibration);
+    } catch (const std::exception& ex) {
+      e.push_back("calibration: '" + c.calibration + "': " + ex.what());
+    }
+  }
+  range("v4l2.exposure_us", c.v4l2.exposure_us, 1, 1000000);
+  range("v4l2.gain", c.v4l2.gain, 0, 1000000);
+  range("dds.domain_id", c.dds.domain_id, 0, 232);
+  if (!isRosToken(c.dds.ns)) {
+    e.push_back("dds.namespace: '" + c.dds.ns +
+                "' is not a ROS name (letters, digits, '_', not starting with a digit)");
+  }
+  if (!c.dds.vehicle.empty() && !isRosToken(c.dds.vehicle)) {
+    e.push_back("dds.vehicle: '" + c.dds.vehicle +
+                "' is not a ROS name (letters, digits, '_', not starting with a digit)");
+  }
+  if (c.dds.frame_id.empty() || c.dds.frame_id.find_first_of(" \t\r\n") != std::string::npos) {
+    e.push_back("dds.frame_id: '" + c.dds.frame_id + "' must be non-empty without spaces");
+  }
+  std::error_code ec;
+  if (!c.dds.xml_profiles.empty() && !std::filesystem::is_regular_file(c.dds.xml_profiles, ec)) {
+    e.push_back("dds.xml_profiles: '" + c.dds.xml_profiles + "' is not a readable file");
+  }
+  range("status_period_s", c.status_period_s, 0.1, 60);
+
+  const VisionSettings& v = c.vision;
+  finite3("vision.tripod.translation_m", v.tripod_translation_m);
+  finite("vision.tripod.yaw_deg", v.tripod_yaw_deg);
+  finite("vision.tripod.pitch_deg", v.tripod_pitch_deg);
+  finite("vision.tripod.roll_deg", v.tripod_roll_deg);
+  finite3("vision.leds.right_m", v.leds.right_m);
+  finite3("vision.leds.front_m", v.leds.front_m);
+  finite3("vision.leds.left_m", v.leds.left_m);
+  if (v.leds.right_m.allFinite() && v.leds.left_m.allFinite() &&
+      (v.leds.right_m - v.leds.left_m).norm() < 1e-3) {
+    e.push_back("vision.leds: right_m " + fmt(v.leds.right_m) + " and left_m " +
+                fmt(v.leds.left_m) + " coincide");
+  }
+  finite3("vision.volume_min_m", v.volume_min_m);
+  finite3("vision.volume_max_m", v.volume_max_m);
+  if (v.volume_min_m.allFinite() && v.volume_max_m.allFinite() &&
+      !(v.volume_min_m.array() < v.volume_max_m.array()).all()) {
+    e.push_back("vision.volume_min_m: " + fmt(v.volume_min_m) +
+                " must be below vision.volume_max_m " + fmt(v.volume_max_m) + " on every axis");
+  }
+  if (!(v.max_speed_mps > 0) || !std::isfinite(v.max_speed_mps)) {
+    e.push_back("vision.max_speed_mps: " + fmt(v.max_speed_mps) + " must be > 0");
+  }
+  if (!(v.led_height_above_floor_m >= 0) || !std::isfinite(v.led_height_above_floor_m)) {
+    e.push_back("vision.led_height_above_floor_m: " + fmt(v.led_height_above_floor_m) +
+                " must be >= 0 (0: no reflecting floor)");
+  }
+  if (e.empty()) {
+    // Anything the vision core refuses beyond the checks above (reported with its own names).
+    std::istringstream why(vision::validate(toVisionConfig(c, vision::CameraModel::reference())));
+    for (std::string line; std::getline(why, line);) {
+      if (!line.empty()) e.push_back("vision: " + line);
+    }
+  }
+  return e;
+}
+
+vision::CameraModel resolveCamera(const ServiceConfig& c) {
+  if (!c.calibration.empty()) return vision::loadCameraModel(c.calibration);
+  const SourceUri uri = parseSourceUri(c.source);
+  if (uri.scheme == "dir") {
+    if (auto cam = replay::ReplayReader::open(uri.target).calibration()) return *cam;
+  }
+  return vision::CameraModel::reference();
+}
+
+}  // namespace irpos::app

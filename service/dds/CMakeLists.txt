@@ -1,0 +1,122 @@
+# DDS side of the service: code generated from idl/ by fastddsgen at build time (irpos_dds_msgs)
+# and irpos_dds (Fix -> message conversion, ROS 2 topic names, PosePublisher).
+find_package(fastcdr REQUIRED)
+find_package(fastrtps REQUIRED)
+find_program(FASTDDSGEN fastddsgen REQUIRED)
+
+# The IDL files, relative to idl/ without .idl, in the ROS 2 layout <package>/msg/<Type>.
+set(irpos_idl_dir ${PROJECT_SOURCE_DIR}/idl)
+set(irpos_idl_types
+  builtin_interfaces/msg/Time
+  std_msgs/msg/Header
+  geometry_msgs/msg/Point
+  geometry_msgs/msg/Quaternion
+  geometry_msgs/msg/Pose
+  geometry_msgs/msg/PoseStamped
+  geometry_msgs/msg/PoseWithCovariance
+  geometry_msgs/msg/PoseWithCovarianceStamped
+  irpos_msgs/msg/Fix
+  irpos_msgs/msg/Status)
+set(irpos_idl_files "")
+foreach(type IN LISTS irpos_idl_types)
+  list(APPEND irpos_idl_files ${irpos_idl_dir}/${type}.idl)
+endforeach()
+
+# fastddsgen writes flat into -d, and also regenerates every included type there. The generated
+# headers include dependencies as "<package>/msg/<Type>.h", so each type is generated into its
+# own scratch dir and only its own four files are copied into generated/<package>/msg/ (this
+# also keeps parallel runs from rewriting each other's files).
+set(gen_root ${CMAKE_CURRENT_BINARY_DIR}/generated)
+set(gen_sources "")
+foreach(type IN LISTS irpos_idl_types)
+  get_filename_component(name ${type} NAME)
+  get_filename_component(package_dir ${type} DIRECTORY)
+  set(scratch ${CMAKE_CURRENT_BINARY_DIR}/fastddsgen/${name})
+  set(out ${gen_root}/${package_dir})
+  set(files ${name}.h ${name}.cxx ${name}PubSubTypes.h ${name}PubSubTypes.cxx)
+  set(outputs "")
+  set(scratch_files "")
+  foreach(f IN LISTS files)
+    list(APPEND outputs ${out}/${f})
+    list(APPEND scratch_files ${scratch}/${f})
+  endforeach()
+  add_custom_command(OUTPUT ${outputs}
+    COMMAND ${CMAKE_COMMAND} -E rm -rf ${scratch}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${scratch}/tmp ${out}
+    COMMAND ${FASTDDSGEN} -typeros2 -cs -replace -I ${irpos_idl_dir} -t ${scratch}/tmp -d ${scratch}
+      ${irpos_idl_dir}/${type}.idl
+    COMMAND ${CMAKE_COMMAND} -E copy ${scratch_files} ${out}/
+    # Any IDL may be included by this one: regenerate on any change (a few seconds each).
+    DEPENDS ${irpos_idl_files}
+    COMMENT "fastddsgen ${type}.idl"
+    VERBATIM)
+  list(APPEND gen_sources ${out}/${name}.cxx ${out}/${name}PubSubTypes.cxx)
+endforeach()
+
+# Generated code, built without irpos_warnings (not ours to fix); its headers are SYSTEM so
+# including them from our code under -Werror stays clean.
+add_library(irpos_dds_msgs STATIC ${gen_sources})
+target_include_directories(irpos_dds_msgs SYSTEM PUBLIC ${gen_root})
+target_link_libraries(irpos_dds_msgs PUBLIC fastrtps fastcdr)
+
+add_library(irpos_dds
+  src/convert.cpp
+  src/topics.cpp
+  src/publisher.cpp)
+add_library(irpos::dds ALIAS irpos_dds)
+target_include_directories(irpos_dds PUBLIC include)
+target_link_libraries(irpos_dds
+  PUBLIC irpos_dds_msgs irpos_vision fastrtps fastcdr
+  PRIVATE irpos_warnings)
+
+if(IRPOS_BUILD_TESTS)
+  add_executable(irpos_dds_unit_tests
+    src/convert_test.cpp
+    src/topics_test.cpp
+    src/wire_test.cpp)
+  target_link_libraries(irpos_dds_unit_tests PRIVATE irpos_dds GTest::gtest_main irpos_warnings)
+  gtest_discover_tests(irpos_dds_unit_tests PROPERTIES LABELS unit)
+
+  # Pub/sub over UDPv4 on loopback; every test uses its own DDS domain (see the test) so ctest -j
+  # and other processes on the machine do not cross-talk. TIMEOUT: a hang fails, it never blocks.
+  add_executable(irpos_dds_loopback_tests src/loopback_test.cpp src/publisher_config_test.cpp)
+  target_link_libraries(irpos_dds_loopback_tests PRIVATE irpos_dds GTest::gtest_main
+    irpos_warnings)
+  gtest_discover_tests(irpos_dds_loopback_tests PROPERTIES LABELS integration TIMEOUT 30)
+endif()
+
+# Interop: a Cyclone DDS C program reads rt/irpos/pose from PosePublisher (cyclonedds-dev and
+# cyclonedds-tools' idlc; skipped with a message when they are missing).
+find_package(CycloneDDS QUIET)
+find_program(CYCLONE_IDLC idlc)
+if(IRPOS_BUILD_TESTS AND CycloneDDS_FOUND AND CYCLONE_IDLC)
+  enable_language(C)
+  set(cyclone_gen ${CMAKE_CURRENT_BINARY_DIR}/cyclone)
+  set(cyclone_types builtin_interfaces/msg/Time std_msgs/msg/Header geometry_msgs/msg/Point
+    geometry_msgs/msg/Quaternion geometry_msgs/msg/Pose geometry_msgs/msg/PoseStamped)
+  set(cyclone_sources "")
+  foreach(type IN LISTS cyclone_types)
+    # -t: no XTypes type information (Fast DDS 2.9 sends none; names alone must match).
+    add_custom_command(OUTPUT ${cyclone_gen}/${type}.c ${cyclone_gen}/${type}.h
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${cyclone_gen}
+      COMMAND ${CYCLONE_IDLC} -t -I ${irpos_idl_dir} -b ${irpos_idl_dir} -o ${cyclone_gen}
+        ${irpos_idl_dir}/${type}.idl
+      DEPENDS ${irpos_idl_files}
+      COMMENT "idlc ${type}.idl"
+      VERBATIM)
+    list(APPEND cyclone_sources ${cyclone_gen}/${type}.c)
+  endforeach()
+  add_executable(irpos_cyclone_pose_reader interop/cyclone_pose_reader.c ${cyclone_sources})
+  target_include_directories(irpos_cyclone_pose_reader PRIVATE ${cyclone_gen})
+  target_link_libraries(irpos_cyclone_pose_reader PRIVATE CycloneDDS::ddsc)
+
+  add_executable(irpos_dds_interop_tests src/interop_test.cpp)
+  target_link_libraries(irpos_dds_interop_tests PRIVATE irpos_dds GTest::gtest_main
+    irpos_warnings)
+  target_compile_definitions(irpos_dds_interop_tests PRIVATE
+    IRPOS_CYCLONE_READER="$<TARGET_FILE:irpos_cyclone_pose_reader>")
+  add_dependencies(irpos_dds_interop_tests irpos_cyclone_pose_reader)
+  gtest_discover_tests(irpos_dds_interop_tests PROPERTIES LABELS integration TIMEOUT 30)
+elseif(IRPOS_BUILD_TESTS)
+  message(STATUS "Cyclone DDS or idlc not found: no Fast DDS -> Cyclone interop test")
+endif()

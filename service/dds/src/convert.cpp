@@ -1,0 +1,159 @@
+#include "irpos/dds/convert.hpp"
+
+#include <limits>
+
+namespace irpos::dds {
+
+namespace {
+
+constexpr std::int64_t kNsPerS = 1'000'000'000;
+
+// The wire codes are defined twice (IDL constants, FixStatus): keep them equal at compile time.
+namespace fc = irpos_msgs::msg::Fix_Constants;
+using vision::FixStatus;
+static_assert(fc::STATUS_OK == static_cast<std::uint8_t>(FixStatus::Ok));
+static_assert(fc::STATUS_NO_LEDS == static_cast<std::uint8_t>(FixStatus::NoLeds));
+static_assert(fc::STATUS_SATURATED == static_cast<std::uint8_t>(FixStatus::Saturated));
+static_assert(fc::STATUS_NO_TRIPLET == static_cast<std::uint8_t>(FixStatus::NoTriplet));
+static_assert(fc::STATUS_AMBIGUOUS == static_cast<std::uint8_t>(FixStatus::Ambiguous));
+static_assert(fc::STATUS_NO_SOLUTION == static_cast<std::uint8_t>(FixStatus::NoSolution));
+static_assert(fc::STATUS_IMPLAUSIBLE == static_cast<std::uint8_t>(FixStatus::Implausible));
+static_assert(fc::STATUS_BAD_INPUT == static_cast<std::uint8_t>(FixStatus::BadInput));
+static_assert(fc::STATUS_TOO_MANY_BLOBS == static_cast<std::uint8_t>(FixStatus::TooManyBlobs));
+
+std_msgs::msg::Header header(std::string_view frame_id, const builtin_interfaces::msg::Time& t) {
+  std_msgs::msg::Header h;
+  h.stamp(t);
+  h.frame_id(std::string(frame_id));
+  return h;
+}
+
+geometry_msgs::msg::Point point(const Eigen::Vector3d& p) {
+  geometry_msgs::msg::Point out;
+  out.x(p.x());
+  out.y(p.y());
+  out.z(p.z());
+  return out;
+}
+
+geometry_msgs::msg::Quaternion quaternion(const Eigen::Quaterniond& q) {
+  geometry_msgs::msg::Quaternion out;
+  out.x(q.x());
+  out.y(q.y());
+  out.z(q.z());
+  out.w(q.w());
+  return out;
+}
+
+geometry_msgs::msg::Pose pose(const vision::Fix& fix) {
+  geometry_msgs::msg::Pose out;
+  out.position(point(fix.position_m));
+  out.orientation(quaternion(fix.orientation));
+  return out;
+}
+
+}  // namespace
+
+builtin_interfaces::msg::Time toTime(std::int64_t stamp_ns) {
+  std::int64_t sec = stamp_ns / kNsPerS;
+  std::int64_t nsec = stamp_ns % kNsPerS;
+  if (nsec < 0) {  // C++ truncates towards zero; ROS wants nanosec >= 0
+    nsec += kNsPerS;
+    --sec;
+  }
+  builtin_interfaces::msg::Time t;
+  if (sec > std::numeric_limits<std::int32_t>::max()) {
+    t.sec(std::numeric_limits<std::int32_t>::max());
+    t.nanosec(static_cast<std::uint32_t>(kNsPerS - 1));
+  } else if (sec < std::numeric_limits<std::int32_t>::min()) {
+    t.sec(std::numeric_limits<std::int32_t>::min());
+    t.nanosec(0);
+  } else {
+    t.sec(static_cast<std::int32_t>(sec));
+    t.nanosec(static_cast<std::uint32_t>(nsec));
+  }
+  return t;
+}
+
+std::int64_t toNanoseconds(const builtin_interfaces::msg::Time& stamp) {
+  return static_cast<std::int64_t>(stamp.sec()) * kNsPerS + stamp.nanosec();
+}
+
+std::uint8_t toStatusCode(vision::FixStatus status) {
+  return static_cast<std::uint8_t>(status);
+}
+
+irpos_msgs::msg::Fix toFixMsg(const vision::Fix& fix, std::string_view frame_id,
+                              const builtin_interfaces::msg::Time& stamp) {
+  irpos_msgs::msg::Fix m;
+  m.header(header(frame_id, stamp));
+  m.frame_sequence(fix.sequence);
+  m.status(toStatusCode(fix.status));
+  m.detail(std::string(fix.detail));
+  m.position(point(fix.position_m));
+  m.orientation(quaternion(fix.orientation));
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) m.position_covariance()[3 * r + c] = fix.position_cov_m2(r, c);
+  }
+  m.residual_px(fix.residual_px);
+  m.range_m(fix.range_m);
+  for (std::size_t i = 0; i < fix.image_points_px.size(); ++i) {
+    m.image_points_px()[2 * i] = fix.image_points_px[i].x;
+    m.image_points_px()[2 * i + 1] = fix.image_points_px[i].y;
+  }
+  m.blob_count(fix.blob_count < 0 ? 0u : static_cast<std::uint32_t>(fix.blob_count));
+  m.tracking(fix.tracking);
+  const vision::StageTimings& t = fix.timings;
+  m.threshold_us(static_cast<float>(t.threshold_us));
+  m.blobs_us(static_cast<float>(t.blobs_us));
+  m.triplet_us(static_cast<float>(t.triplet_us));
+  m.undistort_us(static_cast<float>(t.undistort_us));
+  m.resection_us(static_cast<float>(t.resection_us));
+  m.pose_us(static_cast<float>(t.pose_us));
+  m.plausibility_us(static_cast<float>(t.plausibility_us));
+  m.total_us(static_cast<float>(t.total_us));
+  m.source_stamp_ns(fix.stamp_ns);
+  return m;
+}
+
+geometry_msgs::msg::PoseStamped toPoseStamped(const vision::Fix& fix, std::string_view frame_id,
+                                              const builtin_interfaces::msg::Time& stamp) {
+  geometry_msgs::msg::PoseStamped m;
+  m.header(header(frame_id, stamp));
+  m.pose(pose(fix));
+  return m;
+}
+
+geometry_msgs::msg::PoseWithCovarianceStamped toPoseWithCovarianceStamped(
+    const vision::Fix& fix, std::string_view frame_id, const builtin_interfaces::msg::Time& stamp,
+    double orientation_variance_rad2) {
+  geometry_msgs::msg::PoseWithCovarianceStamped m;
+  m.header(header(frame_id, stamp));
+  m.pose().pose(pose(fix));
+  std::array<double, 36>& cov = m.pose().covariance();
+  cov.fill(0.0);
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) cov[6 * r + c] = fix.position_cov_m2(r, c);
+  }
+  for (int i = 3; i < 6; ++i) cov[6 * i + i] = orientation_variance_rad2;
+  return m;
+}
+
+irpos_msgs::msg::Status toStatusMsg(const ServiceStatus& status, std::string_view frame_id,
+                                    const builtin_interfaces::msg::Time& stamp) {
+  irpos_msgs::msg::Status m;
+  m.header(header(frame_id, stamp));
+  m.frames_in_hz(status.frames_in_hz);
+  m.frames_out_hz(status.frames_out_hz);
+  m.frames_dropped(status.frames_dropped);
+  m.camera_state(status.camera_state);
+  m.last_error(status.last_error);
+  m.processing_p50_us(status.processing_p50_us);
+  m.processing_p90_us(status.processing_p90_us);
+  m.processing_p99_us(status.processing_p99_us);
+  m.uptime_s(status.uptime_s);
+  m.version(status.version);
+  return m;
+}
+
+}  // namespace irpos::dds

@@ -1,0 +1,54 @@
+#include "irpos/dds/topics.hpp"
+
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+
+#include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
+#include "geometry_msgs/msg/PoseWithCovarianceStampedPubSubTypes.h"
+#include "irpos_msgs/msg/FixPubSubTypes.h"
+#include "irpos_msgs/msg/StatusPubSubTypes.h"
+
+namespace irpos::dds {
+namespace {
+
+TEST(Topics, DefaultsAreRosMangled) {
+  const TopicNames t = topicNames();
+  EXPECT_EQ(t.fix, "rt/irpos/fix");
+  EXPECT_EQ(t.pose, "rt/irpos/pose");
+  EXPECT_EQ(t.pose_cov, "rt/irpos/pose_cov");
+  EXPECT_EQ(t.status, "rt/irpos/status");
+}
+
+TEST(Topics, VehiclePrefixesTheNamespace) {
+  const TopicNames t = topicNames("irpos", "v1");
+  EXPECT_EQ(t.fix, "rt/v1/irpos/fix");
+  EXPECT_EQ(t.pose, "rt/v1/irpos/pose");
+  EXPECT_EQ(t.pose_cov, "rt/v1/irpos/pose_cov");
+  EXPECT_EQ(t.status, "rt/v1/irpos/status");
+  EXPECT_EQ(topicNames("loc/ir", "fleet/mav_2").pose, "rt/fleet/mav_2/loc/ir/pose");
+}
+
+TEST(Topics, RejectsNonRosNames) {
+  for (const char* bad : {"", "/irpos", "irpos/", "a//b", "1abc", "a-b", "a b", "ä"}) {
+    EXPECT_FALSE(isValidNamePart(bad)) << bad;
+    EXPECT_THROW(topicNames(bad), std::invalid_argument) << bad;
+  }
+  EXPECT_THROW(topicNames("irpos", "v 1"), std::invalid_argument);
+  EXPECT_THROW(topicNames("irpos", "/v1"), std::invalid_argument);
+  EXPECT_TRUE(isValidNamePart("_a/b2/C_3"));
+}
+
+// The constants must be what the generated (-typeros2) code registers.
+TEST(Topics, TypeNamesMatchGeneratedCode) {
+  EXPECT_EQ(irpos_msgs::msg::FixPubSubType().getName(), kFixTypeName);
+  EXPECT_EQ(irpos_msgs::msg::StatusPubSubType().getName(), kStatusTypeName);
+  EXPECT_EQ(geometry_msgs::msg::PoseStampedPubSubType().getName(), kPoseStampedTypeName);
+  EXPECT_EQ(geometry_msgs::msg::PoseWithCovarianceStampedPubSubType().getName(),
+            kPoseWithCovarianceStampedTypeName);
+  EXPECT_EQ(kPoseStampedTypeName, "geometry_msgs::msg::dds_::PoseStamped_");
+  EXPECT_EQ(kFixTypeName, "irpos_msgs::msg::dds_::Fix_");
+}
+
+}  // namespace
+}  // namespace irpos::dds

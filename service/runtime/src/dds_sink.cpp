@@ -1,0 +1,28 @@
+#include "irpos/runtime/dds_sink.hpp"
+
+namespace irpos::runtime {
+
+dds::ServiceStatus toServiceStatus(const StatusReport& r, const std::string& version) {
+  dds::ServiceStatus s;
+  s.frames_in_hz = static_cast<float>(r.stats.fps_in);
+  s.frames_out_hz = static_cast<float>(r.stats.fps_out);
+  s.frames_dropped = r.stats.dropped + r.source.skipped;
+  s.camera_state = app::toString(r.source.state);
+  s.last_error = r.source.last_error;
+  s.processing_p50_us = static_cast<float>(r.stats.processing_p50_ms * 1e3);
+  s.processing_p90_us = static_cast<float>(r.stats.processing_p90_ms * 1e3);
+  s.processing_p99_us = static_cast<float>(r.stats.processing_p99_ms * 1e3);
+  s.uptime_s = r.stats.uptime_s;
+  s.version = version;
+  return s;
+}
+
+void DdsSink::publish(const vision::Fix& fix, std::int64_t system_stamp_ns) {
+  publisher_.publish(fix, system_stamp_ns);
+}
+
+void DdsSink::publishStatus(const StatusReport& report) {
+  publisher_.publishStatus(toServiceStatus(report, version_));
+}
+
+}  // namespace irpos::runtime

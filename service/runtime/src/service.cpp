@@ -1,0 +1,94 @@
+#include "irpos/runtime/service.hpp"
+
+#include <thread>
+
+#include "irpos/app/clock.hpp"
+
+namespace irpos::runtime {
+namespace {
+
+// steady-clock capture stamp -> the same instant on the system clock.
+std::int64_t toSystemClock(std::int64_t steady_ns) {
+  const auto now_steady = std::chrono::steady_clock::now().time_since_epoch();
+  const auto now_system = std::chrono::system_clock::now().time_since_epoch();
+  const std::int64_t age_ns =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(now_steady).count() - steady_ns;
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(now_system).count() - age_ns;
+}
+
+}  // namespace
+
+Service::Service(const vision::VisionConfig& vision, std::unique_ptr<app::FrameSource> source,
+                 FixSink& sink, ServiceOptions options)
+    : pipeline_(vision),
+      source_(std::move(source)),
+      sink_(sink),
+      options_(options),
+      stats_(app::steadyNowNs()) {}
+
+Service::~Service() { stop(); }
+
+void Service::stop() {
+  stopping_ = true;
+  slot_.close();
+  if (auto* reconnecting = dynamic_cast<app::ReconnectingSource*>(source_.get())) {
+    reconnecting->stop();
+  }
+}
+
+StatusReport Service::status() const {
+  return {stats_.snapshot(app::steadyNowNs()), source_->status()};
+}
+
+void Service::capture() {
+  while (!stopping_) {
+    std::optional<app::Frame> frame = source_->next();
+    if (!frame) {
+      if (source_->state() == app::SourceState::kEnded) break;
+      continue;  // lost: a ReconnectingSource has waited its backoff already
+    }
+    const std::uint64_t dropped_before = slot_.dropped();
+    if (!slot_.put(std::move(*frame))) break;  // stopping: the frame was never taken in
+    stats_.frameIn(app::steadyNowNs());
+    if (slot_.dropped() != dropped_before) stats_.dropped(slot_.dropped() - dropped_before);
+  }
+  slot_.close();  // the vision thread publishes what is in the slot, then returns
+}
+
+void Service::statusTick() {
+  auto next = std::chrono::steady_clock::now() + options_.status_period;
+  while (!stopping_) {
+    // Short sleeps, so that stop() is seen within 50 ms.
+    const auto now = std::chrono::steady_clock::now();
+    std::this_thread::sleep_for(std::min<std::chrono::nanoseconds>(
+        next - now, std::chrono::milliseconds(50)));
+    if (std::chrono::steady_clock::now() >= next) {
+      sink_.publishStatus(status());
+      next += options_.status_period;
+    }
+  }
+}
+
+void Service::run() {
+  std::thread capture_thread([this] { capture(); });
+  std::thread status_thread([this] { statusTick(); });
+  while (true) {
+    std::optional<app::Frame> frame = slot_.take(std::chrono::milliseconds(100));
+    if (!frame) {
+      if (slot_.closed()) break;
+      continue;
+    }
+    if (frame->discontinuity) pipeline_.reset();
+    const std::int64_t t0 = app::steadyNowNs();
+    const vision::Fix fix = pipeline_.process(frame->image, {frame->sequence, frame->stamp_ns});
+    sink_.publish(fix, toSystemClock(frame->stamp_ns));
+    const std::int64_t t1 = app::steadyNowNs();
+    stats_.frameOut(t1, static_cast<double>(t1 - t0) * 1e-6);
+  }
+  stopping_ = true;
+  capture_thread.join();
+  status_thread.join();
+  sink_.publishStatus(status());  // the last word: final counters
+}
+
+}  // namespace irpos::runtime

@@ -1,0 +1,86 @@
+#include "irpos/runtime/service.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <mutex>
+#include <set>
+#include <thread>
+
+namespace irpos::runtime {
+namespace {
+
+class RecordingSink final : public FixSink {
+ public:
+  void publish(const vision::Fix& fix, std::int64_t system_stamp_ns) override {
+    std::lock_guard lock(mutex);
+    sequences.insert(fix.sequence);
+    valid += fix.valid() ? 1 : 0;
+    ++fixes;
+    last_stamp_ns = system_stamp_ns;
+  }
+  void publishStatus(const StatusReport& report) override {
+    std::lock_guard lock(mutex);
+    ++statuses;
+    last_status = report;
+  }
+  std::mutex mutex;
+  std::set<std::uint64_t> sequences;
+  std::size_t fixes = 0, valid = 0, statuses = 0;
+  std::int64_t last_stamp_ns = 0;
+  StatusReport last_status;
+};
+
+app::SourceOptions fastOptions(bool loop) {
+  app::SourceOptions o;
+  o.loop = loop;
+  o.realtime = false;
+  return o;
+}
+
+TEST(Service, EveryFrameIsPublishedOrCountedAsDropped) {
+  RecordingSink sink;
+  auto source = app::openSource("sim:roll", fastOptions(false));
+  Service service{vision::VisionConfig{}, std::move(source), sink};
+  service.run();  // returns when the finite source has ended
+  const StatusReport s = service.status();
+  EXPECT_EQ(s.source.state, app::SourceState::kEnded);
+  EXPECT_EQ(s.stats.frames_in, 600u);
+  EXPECT_EQ(sink.fixes + s.stats.dropped, 600u);
+  EXPECT_EQ(sink.sequences.size(), sink.fixes);  // no frame twice
+  EXPECT_TRUE(sink.sequences.count(599));        // the last frame is not lost
+  EXPECT_EQ(sink.valid, sink.fixes);             // roll: every frame has a fix
+  EXPECT_GE(sink.statuses, 1u);                  // at least the final status
+  EXPECT_EQ(sink.last_status.stats.frames_out, sink.fixes);
+}
+
+TEST(Service, StopEndsAnEndlessSourceQuickly) {
+  RecordingSink sink;
+  app::SourceOptions options;  // real time, looping: never ends by itself
+  auto source = app::openSource("sim:figure_eight", options);
+  ServiceOptions so;
+  so.status_period = std::chrono::milliseconds(100);
+  Service service{vision::VisionConfig{}, std::move(source), sink, so};
+  std::thread runner([&] { service.run(); });
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  const auto t0 = std::chrono::steady_clock::now();
+  service.stop();
+  runner.join();
+  const double stop_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("stop took %.3f s; %zu fixes, %zu status messages in 0.5 s\n", stop_s, sink.fixes,
+              sink.statuses);
+  EXPECT_LT(stop_s, 1.0);
+  EXPECT_GT(sink.fixes, 10u);  // 60 fps for 0.5 s
+  EXPECT_EQ(sink.valid, sink.fixes);
+  EXPECT_GE(sink.statuses, 3u);
+  // A live source's capture stamp, moved to the system clock: a fraction of a second ago.
+  const auto now = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                       std::chrono::system_clock::now().time_since_epoch())
+                       .count();
+  EXPECT_GT(sink.last_stamp_ns, now - 5'000'000'000LL);
+  EXPECT_LE(sink.last_stamp_ns, now);
+}
+
+}  // namespace
+}  // namespace irpos::runtime

@@ -1,0 +1,121 @@
+// irpos-service: camera frames in, poses out on DDS. Thin: the config, the source, the vision
+// pipeline and the DDS publisher are libraries; this wires them and handles signals.
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <csignal>
+#include <iostream>
+#include <pthread.h>
+#include <spdlog/spdlog.h>
+#include <thread>
+
+#include "irpos/app/cli.hpp"
+#include "irpos/app/config.hpp"
+#include "irpos/app/source.hpp"
+#include "irpos/dds/publisher.hpp"
+#include "irpos/runtime/dds_sink.hpp"
+#include "irpos/runtime/service.hpp"
+
+#ifndef IRPOS_VERSION
+#define IRPOS_VERSION "unknown"
+#endif
+
+namespace {
+
+using namespace irpos;
+
+constexpr int kExitBadConfig = 2;
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App cli{"irpos-service: infrared LED positioning; publishes the camera pose on DDS "
+               "(rt/irpos/fix, rt/irpos/pose, rt/irpos/pose_cov, rt/irpos/status)"};
+  std::string config_path;
+  app::Overrides overrides;
+  app::addConfigOptions(cli, config_path, overrides);
+  std::string log_level = "info";
+  cli.add_option("--log-level", log_level, "trace, debug, info, warn, error")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
+  cli.set_version_flag("--version", IRPOS_VERSION);
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return cli.exit(e) == 0 ? 0 : kExitBadConfig;
+  }
+  spdlog::set_level(spdlog::level::from_str(log_level));
+
+  app::ServiceConfig config;
+  vision::CameraModel camera;
+  try {
+    if (!config_path.empty()) config = app::loadConfig(config_path);
+    app::applyOverrides(config, overrides);
+    const auto problems = app::validate(config);
+    if (!problems.empty()) {
+      for (const auto& p : problems) spdlog::error("config: {}", p);
+      return kExitBadConfig;
+    }
+    camera = app::resolveCamera(config);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return kExitBadConfig;
+  }
+
+  // Signals are taken by one thread with sigwait, so no handler runs inside DDS or OpenCV code.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  std::unique_ptr<app::FrameSource> source;
+  try {
+    source = app::openServiceSource(config.source, app::sourceOptions(config, camera));
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return kExitBadConfig;
+  }
+
+  dds::PublisherConfig pc;
+  pc.domain_id = static_cast<std::uint32_t>(config.dds.domain_id);
+  pc.ns = config.dds.ns;
+  pc.vehicle = config.dds.vehicle;
+  pc.frame_id = config.dds.frame_id;
+  pc.udp_only = config.dds.udp_only;
+  pc.xml_profiles_file = config.dds.xml_profiles;
+  pc.participant_name = config.dds.vehicle.empty() ? "irpos" : "irpos_" + config.dds.vehicle;
+  std::unique_ptr<dds::PosePublisher> publisher;
+  try {
+    publisher = std::make_unique<dds::PosePublisher>(pc);
+  } catch (const std::invalid_argument& e) {
+    spdlog::error("dds: {}", e.what());
+    return kExitBadConfig;
+  } catch (const std::exception& e) {
+    spdlog::error("dds: {}", e.what());
+    return 1;
+  }
+  runtime::DdsSink sink{*publisher, IRPOS_VERSION};
+  runtime::ServiceOptions options;
+  options.status_period = std::chrono::duration_cast<std::chrono::nanoseconds>(
+      std::chrono::duration<double>(config.status_period_s));
+  runtime::Service service{app::toVisionConfig(config, camera), std::move(source), sink, options};
+
+  std::atomic<bool> finished{false};
+  std::thread signal_thread([&] {
+    int sig = 0;
+    sigwait(&signals, &sig);
+    if (!finished) spdlog::info("signal {}: stopping", sig);
+    service.stop();
+  });
+  spdlog::info("irpos-service {}: source {}, topics {} {} {} {}, domain {}", IRPOS_VERSION,
+               config.source, publisher->topics().fix, publisher->topics().pose,
+               publisher->topics().pose_cov, publisher->topics().status, config.dds.domain_id);
+  service.run();
+  // run() returned by itself (a finite source ended) or after a signal; wake the signal thread.
+  finished = true;
+  pthread_kill(signal_thread.native_handle(), SIGTERM);
+  signal_thread.join();
+  const auto s = service.status();
+  spdlog::info("stopped: {} frames in, {} out, {} dropped", s.stats.frames_in, s.stats.frames_out,
+               s.stats.dropped);
+  return 0;
+}
