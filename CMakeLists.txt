@@ -28,6 +28,7 @@ if(IRPOS_BUILD_TESTS)
 endif()
 
 add_subdirectory(service)
+add_subdirectory(can_bridge)
 if(IRPOS_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
