@@ -1,0 +1,7 @@
+# irpos-latency-bench: capture -> DDS receive latency across processes (docs/benchmarks.md).
+add_executable(irpos-latency-bench main.cpp)
+target_link_libraries(irpos-latency-bench
+  PRIVATE irpos_service_runtime irpos_service_core irpos_dds CLI11::CLI11
+  nlohmann_json::nlohmann_json irpos_warnings)
+# It runs irpos-service from its own directory by default.
+add_dependencies(irpos-latency-bench irpos-service)
