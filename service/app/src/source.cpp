@@ -35,8 +35,12 @@ class SimSource final : public FrameSource {
       index_ = 0;
       ++loops_;
     }
-    sim::SimFrame s = scenario_->frame(index_);
+    // Pace first, then render and stamp: rendering right after handing over the previous frame
+    // would compete for the CPU with the vision and DDS threads working on it (on 2 cores that
+    // costs a scheduler time slice, milliseconds, now and then). A camera delivers a finished
+    // image at its capture time; so does this.
     if (options_.realtime) pacer_.wait(period_);
+    sim::SimFrame s = scenario_->frame(index_);
     Frame f;
     f.image = std::move(s.image);
     f.sequence = sequence_++;
