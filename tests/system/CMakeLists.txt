@@ -44,18 +44,7 @@ set(bad_golden ${CMAKE_CURRENT_BINARY_DIR}/golden_one_garbage_png)
 file(REMOVE_RECURSE ${bad_golden})
 file(COPY ${PROJECT_SOURCE_DIR}/tests/data/golden/ DESTINATION ${bad_golden})
 file(WRITE ${bad_golden}/frame_000003.png "this is not a PNG\n")
-set(lo_xml ${CMAKE_CURRENT_BINARY_DIR}/loopback.xml)
-file(WRITE ${lo_xml} [=[<?xml version="1.0" encoding="UTF-8"?>
-<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"><profiles>
-  <transport_descriptors><transport_descriptor><transport_id>udp_lo</transport_id><type>UDPv4</type>
-    <interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>
-  </transport_descriptor></transport_descriptors>
-  <participant profile_name="irpos_loopback" is_default_profile="true"><rtps>
-    <userTransports><transport_id>udp_lo</transport_id></userTransports>
-    <useBuiltinTransports>false</useBuiltinTransports>
-  </rtps></participant>
-</profiles></dds>
-]=])
+set(lo_xml ${PROJECT_SOURCE_DIR}/service/dds/profiles/loopback.xml)
 add_test(NAME irpos_service_cli_dir_with_garbage_png
   COMMAND ${CMAKE_COMMAND} -DEXE=${service_exe}
     "-DARGS=--source|dir:${bad_golden}|--domain-id|232|--xml-profiles|${lo_xml}"

@@ -5,3 +5,5 @@ target_link_libraries(irpos-latency-bench
   nlohmann_json::nlohmann_json irpos_warnings)
 # It runs irpos-service from its own directory by default.
 add_dependencies(irpos-latency-bench irpos-service)
+target_compile_definitions(irpos-latency-bench PRIVATE
+  IRPOS_LOOPBACK_PROFILE="${PROJECT_SOURCE_DIR}/service/dds/profiles/loopback.xml")

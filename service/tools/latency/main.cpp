@@ -29,7 +29,6 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <filesystem>
-#include <fstream>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -52,20 +51,11 @@ using namespace irpos;
 namespace fdds = eprosima::fastdds::dds;
 using namespace std::chrono_literals;
 
-// Default participant profile for both sides: UDPv4 on lo only, unicast discovery to 127.0.0.1.
-constexpr const char* kLoopbackXml = R"(<?xml version="1.0" encoding="UTF-8"?>
-<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"><profiles>
-  <transport_descriptors><transport_descriptor><transport_id>udp_lo</transport_id><type>UDPv4</type>
-    <interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>
-  </transport_descriptor></transport_descriptors>
-  <participant profile_name="irpos_loopback" is_default_profile="true"><rtps>
-    <userTransports><transport_id>udp_lo</transport_id></userTransports>
-    <useBuiltinTransports>false</useBuiltinTransports>
-    <builtin><initialPeersList><locator><udpv4><address>127.0.0.1</address></udpv4></locator>
-    </initialPeersList></builtin>
-  </rtps></participant>
-</profiles></dds>
-)";
+// Default participant profile for both sides: service/dds/profiles/loopback.xml (UDPv4 on lo
+// only, unicast discovery to 127.0.0.1), overridable with --xml-profiles.
+#ifndef IRPOS_LOOPBACK_PROFILE
+#define IRPOS_LOOPBACK_PROFILE ""
+#endif
 
 // An unpaced source stamped with the steady clock when the frame is handed over, as a live
 // camera is; the vision pipeline and the DDS path are then the service's own.
@@ -221,20 +211,25 @@ int main(int argc, char** argv) {
   cli.add_option("--samples", samples, "samples per rate");
   cli.add_option("--service", service_exe, "irpos-service binary");
   cli.add_option("--domain-id", domain, "DDS domain (default: 1 + pid % 200)");
+  std::string xml = IRPOS_LOOPBACK_PROFILE;
+  cli.add_option("--xml-profiles", xml,
+                 "Fast DDS profiles for both sides (default: the repo's "
+                 "service/dds/profiles/loopback.xml)");
   cli.add_option("--publisher", publisher_xml, "internal: run the flat-out publisher")->group("");
   CLI11_PARSE(cli, argc, argv);
   if (!publisher_xml.empty()) return runPublisher(domain, publisher_xml);
 
-  const auto xml = std::filesystem::temp_directory_path() /
-                   ("irpos_latency_" + std::to_string(getpid()) + ".xml");
-  std::ofstream(xml) << kLoopbackXml;
+  if (!std::filesystem::is_regular_file(xml)) {
+    std::fprintf(stderr, "irpos-latency-bench: XML profiles file '%s' not found\n", xml.c_str());
+    return 2;
+  }
   const std::string d = std::to_string(domain);
   int rc = 0;
   if (rate != "flat_out") {
     // 60 fps: ~170 s for 10 000 samples; the timeout leaves room for a slow start.
     const auto us = collect(domain,
                             {service_exe, "--source", "sim:figure_eight", "--domain-id", d,
-                             "--xml-profiles", xml.string(), "--log-level", "warn"},
+                             "--xml-profiles", xml, "--log-level", "warn"},
                             samples, std::chrono::seconds(samples / 60 + 60));
     std::printf("%s\n", summary("60fps", us).dump().c_str());
     rc |= us.size() < samples;
@@ -242,11 +237,10 @@ int main(int argc, char** argv) {
   if (rate != "60fps") {
     const auto us = collect(domain,
                             {std::filesystem::read_symlink("/proc/self/exe").string(),
-                             "--publisher", xml.string(), "--domain-id", d},
+                             "--publisher", xml, "--domain-id", d},
                             samples, std::chrono::seconds(samples / 60 + 60));
     std::printf("%s\n", summary("flat_out", us).dump().c_str());
     rc |= us.size() < samples;
   }
-  std::filesystem::remove(xml);
   return rc;
 }
