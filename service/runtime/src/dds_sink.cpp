@@ -17,8 +17,8 @@ dds::ServiceStatus toServiceStatus(const StatusReport& r, const std::string& ver
   return s;
 }
 
-void DdsSink::publish(const vision::Fix& fix, std::int64_t system_stamp_ns) {
-  publisher_.publish(fix, system_stamp_ns);
+void DdsSink::publish(const ProcessedFrame& frame) {
+  publisher_.publish(frame.fix, frame.system_stamp_ns);
 }
 
 void DdsSink::publishStatus(const StatusReport& report) {

@@ -12,12 +12,15 @@ namespace {
 
 class RecordingSink final : public FixSink {
  public:
-  void publish(const vision::Fix& fix, std::int64_t system_stamp_ns) override {
+  void publish(const ProcessedFrame& frame) override {
     std::lock_guard lock(mutex);
-    sequences.insert(fix.sequence);
-    valid += fix.valid() ? 1 : 0;
+    sequences.insert(frame.fix.sequence);
+    valid += frame.fix.valid() ? 1 : 0;
     ++fixes;
-    last_stamp_ns = system_stamp_ns;
+    last_stamp_ns = frame.system_stamp_ns;
+    with_image += frame.image.empty() ? 0 : 1;
+    with_truth += frame.truth != nullptr ? 1 : 0;
+    blobs_seen += frame.blobs.size();
   }
   void publishStatus(const StatusReport& report) override {
     std::lock_guard lock(mutex);
@@ -27,6 +30,7 @@ class RecordingSink final : public FixSink {
   std::mutex mutex;
   std::set<std::uint64_t> sequences;
   std::size_t fixes = 0, valid = 0, statuses = 0;
+  std::size_t with_image = 0, with_truth = 0, blobs_seen = 0;
   std::int64_t last_stamp_ns = 0;
   StatusReport last_status;
 };
@@ -52,6 +56,10 @@ TEST(Service, EveryFrameIsPublishedOrCountedAsDropped) {
   EXPECT_EQ(sink.valid, sink.fixes);             // roll: every frame has a fix
   EXPECT_GE(sink.statuses, 1u);                  // at least the final status
   EXPECT_EQ(sink.last_status.stats.frames_out, sink.fixes);
+  // Sinks see the frame itself, its blobs (three LEDs at least) and the simulator's truth.
+  EXPECT_EQ(sink.with_image, sink.fixes);
+  EXPECT_EQ(sink.with_truth, sink.fixes);
+  EXPECT_GE(sink.blobs_seen, 3 * sink.fixes);
 }
 
 TEST(Service, StopEndsAnEndlessSourceQuickly) {
@@ -80,6 +88,19 @@ TEST(Service, StopEndsAnEndlessSourceQuickly) {
                        .count();
   EXPECT_GT(sink.last_stamp_ns, now - 5'000'000'000LL);
   EXPECT_LE(sink.last_stamp_ns, now);
+}
+
+TEST(FanoutSink, HandsEveryCallToEverySinkInOrder) {
+  RecordingSink first, second;
+  FanoutSink fanout;
+  fanout.add(first);
+  fanout.add(second);
+  Service service{vision::VisionConfig{}, app::openSource("sim:roll", fastOptions(false)), fanout};
+  service.run();
+  EXPECT_GT(first.fixes, 0u);
+  EXPECT_EQ(first.fixes, second.fixes);
+  EXPECT_EQ(first.sequences, second.sequences);
+  EXPECT_EQ(first.statuses, second.statuses);
 }
 
 }  // namespace

@@ -14,7 +14,7 @@ class DdsSink final : public FixSink {
   DdsSink(dds::PosePublisher& publisher, std::string version)
       : publisher_(publisher), version_(std::move(version)) {}
 
-  void publish(const vision::Fix& fix, std::int64_t system_stamp_ns) override;
+  void publish(const ProcessedFrame& frame) override;
   void publishStatus(const StatusReport& report) override;
 
  private:

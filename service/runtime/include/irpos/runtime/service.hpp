@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "irpos/app/frame_slot.hpp"
 #include "irpos/app/source.hpp"
@@ -26,14 +27,41 @@ struct StatusReport {
   app::SourceStatus source;   // camera state, last error, frames, skipped, reconnects
 };
 
+// One processed frame as the vision thread hands it to the sinks. Everything is borrowed for the
+// call only: a sink that keeps the image (dashboard, recorder) clones it, and only when it needs it.
+struct ProcessedFrame {
+  const cv::Mat& image;                     // the frame as captured (8-bit mono, or colour)
+  const vision::Fix& fix;                   // its fix, valid or not
+  const std::vector<vision::Blob>& blobs;   // every blob the pipeline found (for annotation)
+  std::int64_t system_stamp_ns = 0;         // capture time on the system clock, nanoseconds
+  const app::GroundTruth* truth = nullptr;  // the simulator's truth for this frame, if any
+};
+
 class FixSink {
  public:
   virtual ~FixSink() = default;
-  // Every processed frame's fix, valid or not. system_stamp_ns: the capture time on the system
-  // clock (the fix's own stamp is the source's clock). Called from the vision thread only.
-  virtual void publish(const vision::Fix& fix, std::int64_t system_stamp_ns) = 0;
+  // Every processed frame, valid fix or not. frame.system_stamp_ns is the capture time on the
+  // system clock (the fix's own stamp is the source's clock). Called from the vision thread
+  // only; a sink must not block it (hand slow work to its own thread).
+  virtual void publish(const ProcessedFrame& frame) = 0;
   // Called from the status thread only.
   virtual void publishStatus(const StatusReport& report) = 0;
+};
+
+// Hands every call to several sinks in order (the DDS sink first: it carries the latency budget).
+class FanoutSink final : public FixSink {
+ public:
+  // Borrows the sink, which must outlive this one. Not after run() has started.
+  void add(FixSink& sink) { sinks_.push_back(&sink); }
+  void publish(const ProcessedFrame& frame) override {
+    for (FixSink* s : sinks_) s->publish(frame);
+  }
+  void publishStatus(const StatusReport& report) override {
+    for (FixSink* s : sinks_) s->publishStatus(report);
+  }
+
+ private:
+  std::vector<FixSink*> sinks_;
 };
 
 struct ServiceOptions {
