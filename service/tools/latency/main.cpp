@@ -33,6 +33,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
+#include <unordered_map>
 #include <vector>
 
 #include "irpos/app/clock.hpp"
@@ -42,6 +43,7 @@
 #include "irpos/runtime/dds_sink.hpp"
 #include "irpos/runtime/service.hpp"
 #include "irpos_msgs/msg/FixPubSubTypes.h"
+#include "udp_floor.hpp"
 
 extern char** environ;
 
@@ -55,6 +57,9 @@ using namespace std::chrono_literals;
 // only, unicast discovery to 127.0.0.1), overridable with --xml-profiles.
 #ifndef IRPOS_LOOPBACK_PROFILE
 #define IRPOS_LOOPBACK_PROFILE ""
+#endif
+#ifndef IRPOS_LOOPBACK_SHM_PROFILE
+#define IRPOS_LOOPBACK_SHM_PROFILE ""
 #endif
 
 // An unpaced source stamped with the steady clock when the frame is handed over, as a live
@@ -75,8 +80,53 @@ class StampAtCapture final : public app::FrameSource {
   std::unique_ptr<app::FrameSource> inner_;
 };
 
-// --publisher: the flat-out side, until SIGTERM.
-int runPublisher(std::uint32_t domain, const std::string& xml) {
+// When each frame reached the sink and left it, steady clock; written by the child at exit for
+// the per-hop breakdown (--hops).
+struct SinkTimes {
+  std::uint64_t sequence;    // frame sequence
+  std::int64_t stamp_ns;     // capture stamp
+  std::int64_t sink_in_ns;   // vision done, DDS writes start
+  std::int64_t sink_out_ns;  // fix, pose and pose_cov written
+  double vision_us;          // the pipeline's own total_us
+};
+
+class TimingSink final : public runtime::FixSink {
+ public:
+  explicit TimingSink(runtime::FixSink& inner) : inner_(inner) { times_.reserve(1 << 16); }
+  void publish(const runtime::ProcessedFrame& frame) override {
+    const std::int64_t in = app::steadyNowNs();
+    inner_.publish(frame);
+    if (times_.size() < times_.capacity()) {
+      times_.push_back({frame.fix.sequence, frame.fix.stamp_ns, in, app::steadyNowNs(),
+                        frame.fix.timings.total_us});
+    }
+  }
+  void publishStatus(const runtime::StatusReport& report) override { inner_.publishStatus(report); }
+  void save(const std::string& path) const {
+    if (std::FILE* f = std::fopen(path.c_str(), "wb")) {
+      std::fwrite(times_.data(), sizeof(SinkTimes), times_.size(), f);
+      std::fclose(f);
+    }
+  }
+
+ private:
+  runtime::FixSink& inner_;
+  std::vector<SinkTimes> times_;
+};
+
+std::vector<SinkTimes> loadSinkTimes(const std::string& path) {
+  std::vector<SinkTimes> times;
+  if (std::FILE* f = std::fopen(path.c_str(), "rb")) {
+    SinkTimes t{};
+    while (std::fread(&t, sizeof t, 1, f) == 1) times.push_back(t);
+    std::fclose(f);
+  }
+  return times;
+}
+
+// --publisher: the child side, until SIGTERM; flat out, or paced at the sim's 60 fps.
+int runPublisher(std::uint32_t domain, const std::string& xml, bool paced,
+                 const std::string& hops_file) {
   sigset_t signals;
   sigemptyset(&signals);
   sigaddset(&signals, SIGTERM);
@@ -85,12 +135,13 @@ int runPublisher(std::uint32_t domain, const std::string& xml) {
   app::ServiceConfig config;
   const vision::CameraModel camera = app::resolveCamera(config);
   app::SourceOptions so = app::sourceOptions(config, camera);
-  so.realtime = false;
+  so.realtime = paced;
   irpos::dds::PublisherConfig pc;
   pc.domain_id = domain;
   pc.xml_profiles_file = xml;
   irpos::dds::PosePublisher publisher(pc);
-  runtime::DdsSink sink(publisher, "latency-bench");
+  runtime::DdsSink dds_sink(publisher, "latency-bench");
+  TimingSink sink(dds_sink);
   runtime::Service service(
       app::toVisionConfig(config, camera),
       std::make_unique<StampAtCapture>(app::openSource("sim:figure_eight", so)), sink);
@@ -101,14 +152,23 @@ int runPublisher(std::uint32_t domain, const std::string& xml) {
   });
   service.run();
   stopper.join();
+  if (!hops_file.empty()) sink.save(hops_file);
   return 0;
 }
 
-// Latencies of the fix samples, microseconds, after the first `skip` (start-up).
+// One fix sample as the reader got it.
+struct Arrival {
+  std::uint64_t sequence;  // frame sequence
+  std::int64_t stamp_ns;   // capture stamp (source_stamp_ns), steady clock
+  std::int64_t recv_ns;    // listener callback, steady clock
+  double latencyUs() const { return static_cast<double>(recv_ns - stamp_ns) * 1e-3; }
+};
+
+// The fix samples after the first `skip` (start-up).
 class LatencyReader : public fdds::DataReaderListener {
  public:
   LatencyReader(std::size_t skip, std::size_t wanted) : skip_(skip), wanted_(wanted) {
-    latencies_us_.reserve(wanted);
+    arrivals_.reserve(wanted);
   }
   void on_data_available(fdds::DataReader* reader) override {
     irpos_msgs::msg::Fix msg;
@@ -117,38 +177,41 @@ class LatencyReader : public fdds::DataReaderListener {
       const std::int64_t now = app::steadyNowNs();
       if (!info.valid_data) continue;
       std::lock_guard lock(mutex_);
-      if (seen_++ < skip_ || latencies_us_.size() >= wanted_) continue;
-      latencies_us_.push_back(static_cast<double>(now - msg.source_stamp_ns()) * 1e-3);
-      if (latencies_us_.size() == 1 || latencies_us_.size() >= wanted_) cv_.notify_all();
+      if (seen_++ < skip_ || arrivals_.size() >= wanted_) continue;
+      arrivals_.push_back({msg.frame_sequence(), msg.source_stamp_ns(), now});
+      if (arrivals_.size() == 1 || arrivals_.size() >= wanted_) cv_.notify_all();
     }
   }
   // Waits until `wanted` samples or `timeout`; returns what was collected.
   // Gives up after 20 s without any sample (no match).
-  std::vector<double> wait(std::chrono::seconds timeout) {
+  std::vector<Arrival> wait(std::chrono::seconds timeout) {
     std::unique_lock lock(mutex_);
     const auto until = std::chrono::steady_clock::now() + timeout;
     if (cv_.wait_for(lock, 20s, [&] { return seen_ > skip_; })) {
-      cv_.wait_until(lock, until, [&] { return latencies_us_.size() >= wanted_; });
+      cv_.wait_until(lock, until, [&] { return arrivals_.size() >= wanted_; });
     }
-    return latencies_us_;
+    return arrivals_;
   }
 
  private:
   std::size_t skip_, wanted_, seen_ = 0;
-  std::vector<double> latencies_us_;
+  std::vector<Arrival> arrivals_;
   std::mutex mutex_;
   std::condition_variable cv_;
 };
 
-std::vector<double> collect(std::uint32_t domain, const std::vector<std::string>& child_argv,
-                            std::size_t samples, std::chrono::seconds timeout) {
+std::vector<Arrival> collect(std::uint32_t domain, bool shm,
+                             const std::vector<std::string>& child_argv, std::size_t samples,
+                             std::chrono::seconds timeout) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   // UDPv4 with a unicast peer on 127.0.0.1, but no interface whitelist: with 127.0.0.1
   // whitelisted on both sides Fast DDS 2.9 does not match here (the children whitelist it).
   fdds::DomainParticipantQos pq;
-  pq.transport().use_builtin_transports = false;
-  pq.transport().user_transports.push_back(
-      std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+  if (!shm) {  // else the built-in transports: shared memory, and UDPv4 for discovery
+    pq.transport().use_builtin_transports = false;
+    pq.transport().user_transports.push_back(
+        std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+  }
   eprosima::fastrtps::rtps::Locator_t peer;
   eprosima::fastrtps::rtps::IPLocator::setIPv4(peer, "127.0.0.1");
   pq.wire_protocol().builtin.initialPeersList.push_back(peer);
@@ -171,7 +234,7 @@ std::vector<double> collect(std::uint32_t domain, const std::vector<std::string>
   if (posix_spawn(&child, args[0], nullptr, nullptr, args.data(), environ) != 0) {
     throw std::runtime_error("cannot start " + child_argv[0]);
   }
-  std::vector<double> latencies = listener.wait(timeout);
+  std::vector<Arrival> arrivals = listener.wait(timeout);
   kill(child, SIGTERM);
   int status = 0;
   for (int i = 0; i < 500 && waitpid(child, &status, WNOHANG) == 0; ++i) {
@@ -181,17 +244,68 @@ std::vector<double> collect(std::uint32_t domain, const std::vector<std::string>
   waitpid(child, &status, 0);
   p->delete_contained_entities();
   factory->delete_participant(p);
-  return latencies;
+  return arrivals;
 }
 
-nlohmann::ordered_json summary(const std::string& rate, std::vector<double> us) {
-  nlohmann::ordered_json j{{"rate", rate}, {"samples", us.size()}};
-  if (us.empty()) return j;
-  std::sort(us.begin(), us.end());
-  auto at = [&](double q) { return us[static_cast<std::size_t>(q * (us.size() - 1))]; };
-  j["p50_us"] = std::round(at(0.5));
-  j["p99_us"] = std::round(at(0.99));
+double quantile(std::vector<double>& v, double q) {
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
+}
+
+nlohmann::ordered_json summary(const std::string& rate, const std::vector<Arrival>& arrivals) {
+  nlohmann::ordered_json j{{"rate", rate}, {"samples", arrivals.size()}};
+  if (arrivals.empty()) return j;
+  std::vector<double> us;
+  for (const Arrival& a : arrivals) us.push_back(a.latencyUs());
+  j["p50_us"] = std::round(quantile(us, 0.5));
+  j["p99_us"] = std::round(quantile(us, 0.99));
   j["max_us"] = std::round(us.back());
+  return j;
+}
+
+// Per hop, p50/p99/max in microseconds: capture -> vision start (slot hand-over, thread wake),
+// vision, DDS writes (fix, pose, pose_cov), vision done -> reader callback (the fix's trip).
+// And for the samples over the end-to-end p99, the median of each hop: where the tail is.
+nlohmann::ordered_json hops(const std::vector<Arrival>& arrivals,
+                            const std::vector<SinkTimes>& sink_times) {
+  std::unordered_map<std::uint64_t, const SinkTimes*> by_sequence;
+  for (const SinkTimes& t : sink_times) by_sequence[t.sequence] = &t;
+  struct Row {
+    double total, wait, vision, write, trip;
+  };
+  std::vector<Row> rows;
+  for (const Arrival& a : arrivals) {
+    const auto it = by_sequence.find(a.sequence);
+    if (it == by_sequence.end()) continue;
+    const SinkTimes& t = *it->second;
+    const double vision_start_us = static_cast<double>(t.sink_in_ns - t.stamp_ns) * 1e-3;
+    rows.push_back({a.latencyUs(), vision_start_us - t.vision_us, t.vision_us,
+                    static_cast<double>(t.sink_out_ns - t.sink_in_ns) * 1e-3,
+                    static_cast<double>(a.recv_ns - t.sink_in_ns) * 1e-3});
+  }
+  nlohmann::ordered_json j{{"joined", rows.size()}};
+  if (rows.empty()) return j;
+  const auto column = [&](double Row::*field, bool tail_only, double tail_from) {
+    std::vector<double> v;
+    for (const Row& r : rows) {
+      if (!tail_only || r.total >= tail_from) v.push_back(r.*field);
+    }
+    return v;
+  };
+  std::vector<double> totals = column(&Row::total, false, 0);
+  const double p99 = quantile(totals, 0.99);
+  const std::pair<const char*, double Row::*> fields[] = {{"capture_to_vision", &Row::wait},
+                                                          {"vision", &Row::vision},
+                                                          {"dds_write", &Row::write},
+                                                          {"vision_done_to_reader", &Row::trip}};
+  for (const auto& [name, field] : fields) {
+    std::vector<double> all = column(field, false, 0);
+    std::vector<double> tail = column(field, true, p99);
+    j[name] = {{"p50_us", std::round(quantile(all, 0.5))},
+               {"p99_us", std::round(quantile(all, 0.99))},
+               {"max_us", std::round(all.back())},
+               {"median_in_tail_us", std::round(quantile(tail, 0.5))}};
+  }
   return j;
 }
 
@@ -215,32 +329,80 @@ int main(int argc, char** argv) {
   cli.add_option("--xml-profiles", xml,
                  "Fast DDS profiles for both sides (default: the repo's "
                  "service/dds/profiles/loopback.xml)");
-  cli.add_option("--publisher", publisher_xml, "internal: run the flat-out publisher")->group("");
+  bool with_hops = false;
+  cli.add_flag("--hops", with_hops,
+               "per-hop breakdown: both rates from this binary's own publisher child (the same "
+               "Service + DDS sink, timed at the sink) instead of irpos-service at 60 fps");
+  bool paced = false;
+  std::string hops_file;
+  cli.add_option("--publisher", publisher_xml, "internal: run the publisher")->group("");
+  cli.add_flag("--paced", paced, "internal: publisher at the sim's 60 fps")->group("");
+  cli.add_option("--hops-file", hops_file, "internal: publisher's sink times")->group("");
+  std::string transport = "udp";
+  cli.add_option("--transport", transport,
+                 "udp: UDPv4 on loopback, shared memory off (loopback.xml); shm: Fast DDS's "
+                 "built-in shared-memory transport (loopback-shm.xml)")
+      ->check(CLI::IsMember({"udp", "shm"}));
+  bool floor = true;
+  cli.add_flag("--floor,!--no-floor", floor,
+               "after each rate, plain UDP datagrams between two processes at the same rate: "
+               "the machine's own floor, side by side");
+  std::uint16_t udp_port = 0;
+  std::size_t udp_count = 0;
+  long udp_period_us = 0;
+  cli.add_option("--udp-sender", udp_port, "internal: floor sender")->group("");
+  cli.add_option("--udp-count", udp_count, "internal: floor datagrams")->group("");
+  cli.add_option("--udp-period-us", udp_period_us, "internal: floor period")->group("");
   CLI11_PARSE(cli, argc, argv);
-  if (!publisher_xml.empty()) return runPublisher(domain, publisher_xml);
+  if (udp_port != 0) {
+    return latency::runUdpSender(udp_port, udp_count, std::chrono::microseconds(udp_period_us));
+  }
+  if (!publisher_xml.empty()) return runPublisher(domain, publisher_xml, paced, hops_file);
+  const bool shm = transport == "shm";
+  if (shm && xml == IRPOS_LOOPBACK_PROFILE) xml = IRPOS_LOOPBACK_SHM_PROFILE;
 
   if (!std::filesystem::is_regular_file(xml)) {
     std::fprintf(stderr, "irpos-latency-bench: XML profiles file '%s' not found\n", xml.c_str());
     return 2;
   }
   const std::string d = std::to_string(domain);
+  const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
+  const auto timeout = std::chrono::seconds(samples / 60 + 60);  // 60 fps: ~170 s per 10 000
+  // One rate: the child publishes, this process reads; with --hops the child is our own
+  // publisher and saves its sink times for the join.
+  const auto run = [&](const std::string& name, std::vector<std::string> child_argv) {
+    const std::string times_path = (std::filesystem::temp_directory_path() /
+                                    ("irpos-hops-" + std::to_string(getpid()) + "-" + name))
+                                       .string();
+    if (with_hops) child_argv.insert(child_argv.end(), {"--hops-file", times_path});
+    const std::vector<Arrival> arrivals = collect(domain, shm, child_argv, samples, timeout);
+    nlohmann::ordered_json j = summary(name, arrivals);
+    j["transport"] = shm ? "shm" : "udp";
+    if (floor && arrivals.size() > 1) {
+      // The same number of datagrams at the same rate, right after: the machine's floor.
+      const auto span_ns = arrivals.back().recv_ns - arrivals.front().recv_ns;
+      const auto period = std::chrono::microseconds(span_ns / 1000 /
+                                                    static_cast<std::int64_t>(arrivals.size() - 1));
+      std::vector<double> us = latency::measureUdpFloor(self, arrivals.size(), 120, period);
+      j["udp_floor"] = {{"period_us", period.count()},
+                        {"samples", us.size()},
+                        {"p50_us", std::round(quantile(us, 0.5))},
+                        {"p99_us", std::round(quantile(us, 0.99))},
+                        {"max_us", std::round(us.back())}};
+    }
+    if (with_hops) {
+      j["hops"] = hops(arrivals, loadSinkTimes(times_path));
+      std::filesystem::remove(times_path);
+    }
+    std::printf("%s\n", j.dump().c_str());
+    return arrivals.size() < samples ? 1 : 0;
+  };
   int rc = 0;
   if (rate != "flat_out") {
-    // 60 fps: ~170 s for 10 000 samples; the timeout leaves room for a slow start.
-    const auto us = collect(domain,
-                            {service_exe, "--source", "sim:figure_eight", "--domain-id", d,
-                             "--xml-profiles", xml, "--log-level", "warn"},
-                            samples, std::chrono::seconds(samples / 60 + 60));
-    std::printf("%s\n", summary("60fps", us).dump().c_str());
-    rc |= us.size() < samples;
+    rc |= with_hops ? run("60fps", {self, "--publisher", xml, "--domain-id", d, "--paced"})
+                    : run("60fps", {service_exe, "--source", "sim:figure_eight", "--domain-id", d,
+                                    "--xml-profiles", xml, "--log-level", "warn"});
   }
-  if (rate != "60fps") {
-    const auto us = collect(domain,
-                            {std::filesystem::read_symlink("/proc/self/exe").string(),
-                             "--publisher", xml, "--domain-id", d},
-                            samples, std::chrono::seconds(samples / 60 + 60));
-    std::printf("%s\n", summary("flat_out", us).dump().c_str());
-    rc |= us.size() < samples;
-  }
+  if (rate != "60fps") rc |= run("flat_out", {self, "--publisher", xml, "--domain-id", d});
   return rc;
 }
