@@ -29,6 +29,8 @@ endif()
 
 add_subdirectory(service)
 add_subdirectory(can_bridge)
+add_subdirectory(dashboard)
+add_subdirectory(deploy)  # systemd units, example configs (install rules)
 if(IRPOS_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

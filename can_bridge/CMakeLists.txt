@@ -1,9 +1,29 @@
-# CAN frame layer of the bridge: irpos.dbc (the layout), the C++ encoder (irpos_can_frames), the
-# C99 flight-controller decoder (fc/irpos_can.h) and their tests. The bridge process comes later.
+# CAN side of irpos: irpos.dbc (the layout), the C++ encoder (irpos_can_frames), the C99
+# flight-controller decoder (fc/irpos_can.h), the bridge library (irpos_can_bridge: config,
+# SocketCAN, failsafe, DDS link) and irpos-can-bridge, with their tests.
 add_library(irpos_can_frames src/frames.cpp)
 add_library(irpos::can_frames ALIAS irpos_can_frames)
 target_include_directories(irpos_can_frames PUBLIC include)
 target_link_libraries(irpos_can_frames PUBLIC irpos_vision PRIVATE irpos_warnings)
+
+find_package(spdlog REQUIRED)
+find_package(yaml-cpp REQUIRED)
+add_library(irpos_can_bridge
+  src/bridge.cpp
+  src/config.cpp
+  src/dds_link.cpp
+  src/fix_slot.cpp
+  src/socketcan.cpp)
+add_library(irpos::can_bridge ALIAS irpos_can_bridge)
+target_link_libraries(irpos_can_bridge
+  PUBLIC irpos_can_frames irpos_dds
+  PRIVATE CLI11::CLI11 yaml-cpp spdlog::spdlog irpos_warnings)
+
+add_executable(irpos-can-bridge tools/bridge_main.cpp)
+target_compile_definitions(irpos-can-bridge PRIVATE IRPOS_VERSION="${PROJECT_VERSION}")
+target_link_libraries(irpos-can-bridge PRIVATE irpos_can_bridge CLI11::CLI11 spdlog::spdlog
+  nlohmann_json::nlohmann_json irpos_warnings)
+install(TARGETS irpos-can-bridge)  # cmake --install: <prefix>/bin (the Docker image, docker/)
 
 if(IRPOS_BUILD_TESTS)
   # The C decoder is tested as C99, strictly, as a firmware author would compile it.
@@ -14,6 +34,15 @@ if(IRPOS_BUILD_TESTS)
   target_link_libraries(irpos_can_frames_tests PRIVATE irpos_can_frames GTest::gtest_main
     irpos_warnings)
   gtest_discover_tests(irpos_can_frames_tests PROPERTIES LABELS unit)
+
+  # Bridge logic without a kernel: fake socket, injected clock; config validation.
+  add_executable(irpos_can_bridge_tests test/bridge_test.cpp test/config_test.cpp
+    test/socketcan_test.cpp)
+  target_link_libraries(irpos_can_bridge_tests PRIVATE irpos_can_bridge GTest::gtest_main
+    irpos_warnings)
+  target_compile_definitions(irpos_can_bridge_tests PRIVATE
+    IRPOS_BRIDGE_YAML="${CMAKE_CURRENT_SOURCE_DIR}/irpos-can-bridge.yaml")
+  gtest_discover_tests(irpos_can_bridge_tests PROPERTIES LABELS unit)
 
   # C99 program against the header, fed by the C++ encoder through a C shim.
   add_library(irpos_can_test_shim STATIC test/encode_shim.cpp)

@@ -15,6 +15,15 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev python3
   # DDS: Fast DDS (service/dds, code generated with fastddsgen), Cyclone DDS (interop test)
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools cyclonedds-dev cyclonedds-tools
+  # CAN bridge system test: a real kernel with SocketCAN/vcan as a process (user-mode-linux),
+  # insmod of its modules (kmod), candump/cansend (can-utils); see DEVELOPERS.md
+  user-mode-linux kmod can-utils
+  # systemd-analyze verify of the units in deploy/systemd (unit test irpos_systemd_units_verify)
+  systemd
+  # dashboard: Boost.Beast/Asio, header-only (Boost 1.74, Debian's default)
+  libboost-dev
+  # dashboard browser test (tests/system/dashboard): playwright-core drives Debian's Chromium
+  chromium
 )
 
 # Runtimes that may come from elsewhere than Debian (e.g. NodeSource's nodejs ships npm): only

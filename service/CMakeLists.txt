@@ -1,7 +1,8 @@
 # The vision service. vision/ is the plain core library (OpenCV + Eigen only); sim/ and replay/
 # are frame sources with ground truth; baseline/ is the paper's chain to measure against;
 # dds/ the DDS types and publisher; app/ the service's config, sources and frame slot; runtime/
-# its threads; tools/ holds the thin binaries (irpos-service among them).
+# its threads; calib/ the chessboard calibration; tools/ holds the thin binaries (irpos-service
+# and irpos-calibrate among them).
 add_subdirectory(vision)
 add_subdirectory(dds)
 add_subdirectory(replay)
@@ -9,4 +10,5 @@ add_subdirectory(sim)
 add_subdirectory(baseline)
 add_subdirectory(app)
 add_subdirectory(runtime)
+add_subdirectory(calib)
 add_subdirectory(tools)

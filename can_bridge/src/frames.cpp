@@ -146,14 +146,20 @@ std::array<CanFrame, 3> encodeFix(const vision::Fix& fix, EncoderState& state,
           seal(FrameOffset::Quality, qual, group, state, config)};
 }
 
+BridgeState bridgeState(const StatusInput& input, const EncoderState& state,
+                        const EncoderConfig& config) {
+  if (!input.have_fix || input.source_lost || input.age_ms > config.stale_after_ms) {
+    return BridgeState::Stale;
+  }
+  if (input.last_status != vision::FixStatus::Ok || (state.last_flags & kInvalidInput)) {
+    return BridgeState::Invalid;
+  }
+  return BridgeState::Ok;
+}
+
 CanFrame encodeStatus(const StatusInput& input, EncoderState& state, const EncoderConfig& config) {
   validate(config);
-  BridgeState s = BridgeState::Ok;
-  if (!input.have_fix || input.age_ms > config.stale_after_ms) {
-    s = BridgeState::Stale;
-  } else if (input.last_status != vision::FixStatus::Ok || (state.last_flags & kInvalidInput)) {
-    s = BridgeState::Invalid;
-  }
+  const BridgeState s = bridgeState(input, state, config);
   std::array<std::uint8_t, 8> d{};
   std::uint32_t age = kUnsignedNa;  // 65535: no fix yet
   bool age_clamped = false;

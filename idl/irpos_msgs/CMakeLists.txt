@@ -13,6 +13,7 @@ find_package(geometry_msgs REQUIRED)
 rosidl_generate_interfaces(${PROJECT_NAME}
   msg/Fix.msg
   msg/Status.msg
+  msg/CanStatus.msg
   DEPENDENCIES builtin_interfaces std_msgs geometry_msgs)
 
 ament_export_dependencies(rosidl_default_runtime)

@@ -5,7 +5,7 @@
 <package format="3">
   <name>irpos_msgs</name>
   <version>0.1.0</version>
-  <description>Messages of the irpos indoor positioning service (Fix, Status)</description>
+  <description>Messages of the irpos indoor positioning service (Fix, Status, CanStatus)</description>
   <maintainer email="irpos@example.invalid">irpos</maintainer>
   <license>TBD</license>
 

@@ -47,3 +47,21 @@ vision:
   max_speed_mps: 8.0          # a fix faster than this from the last one is implausible, m/s
   tracking: true              # search near the last fix first (off: full search every frame)
   led_height_above_floor_m: 1.2  # LED plane above a reflecting floor, metres (0: no floor)
+
+record:                       # recording into a replay folder (docs/replay-format.md)
+  dir: ""                     # folder (created; a recording there is replaced); empty: off
+  queue_frames: 64            # frames waiting for the disk at most (1..10000); when the disk is
+                              # slower, frames are dropped (counted, logged), the service never
+                              # waits; a write error (disk full) stops the recording, not the service
+
+dashboard:                    # browser dashboard embedded in irpos-service (dashboard/README.md)
+  enabled: true               # false (or --no-dashboard): no HTTP server
+  address: 127.0.0.1          # IP address to bind; anything beyond loopback is an explicit choice
+  port: 8080                  # TCP port (0: ephemeral; the log says "dashboard: listening on ...")
+  token: ""                   # access token (letters, digits, . _ ~ -); empty: none. Then every
+                              # request needs ?token=, Authorization: Bearer or the cookie
+  max_clients: 16             # TCP connections at once (1..1000); more get 503
+  web_root: ""                # folder of the page; empty: installed share/irpos/dashboard/web,
+                              # else the source tree's dashboard/web
+  max_fps: 15                 # MJPEG frames per second per client at most (0.1..120); ?fps= lowers it
+  jpeg_quality: 80            # JPEG quality of the stream (1..100)

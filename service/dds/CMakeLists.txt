@@ -16,7 +16,8 @@ set(irpos_idl_types
   geometry_msgs/msg/PoseWithCovariance
   geometry_msgs/msg/PoseWithCovarianceStamped
   irpos_msgs/msg/Fix
-  irpos_msgs/msg/Status)
+  irpos_msgs/msg/Status
+  irpos_msgs/msg/CanStatus)
 set(irpos_idl_files "")
 foreach(type IN LISTS irpos_idl_types)
   list(APPEND irpos_idl_files ${irpos_idl_dir}/${type}.idl)
@@ -120,3 +121,7 @@ if(IRPOS_BUILD_TESTS AND CycloneDDS_FOUND AND CYCLONE_IDLC)
 elseif(IRPOS_BUILD_TESTS)
   message(STATUS "Cyclone DDS or idlc not found: no Fast DDS -> Cyclone interop test")
 endif()
+
+# The loopback-only participant profile, for users of an installed irpos (the Docker image:
+# irpos-service --xml-profiles <prefix>/share/irpos/dds/loopback.xml).
+install(FILES profiles/loopback.xml DESTINATION share/irpos/dds)

@@ -1,6 +1,8 @@
-# irpos_replay: reading and writing replay folders (PNG frames + frames.csv + calibration.yaml).
+# irpos_replay: reading and writing replay folders (PNG frames + frames.csv + calibration.yaml,
+# fixes.csv of recordings).
 add_library(irpos_replay
   src/csv.cpp
+  src/fixes.cpp
   src/reader.cpp
   src/writer.cpp)
 add_library(irpos::replay ALIAS irpos_replay)

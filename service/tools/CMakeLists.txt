@@ -1,7 +1,10 @@
 # Thin binaries over the libraries.
+add_subdirectory(progress)
 add_subdirectory(sim)
 add_subdirectory(eval)
+add_subdirectory(calibrate)
 add_subdirectory(service)
+add_subdirectory(echo)
 if(IRPOS_BUILD_BENCH)
   add_subdirectory(bench)
   add_subdirectory(latency)

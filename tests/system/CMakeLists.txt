@@ -13,6 +13,19 @@ target_compile_definitions(irpos_system_tests PRIVATE
 add_dependencies(irpos_system_tests irpos-service)
 gtest_discover_tests(irpos_system_tests PROPERTIES LABELS system TIMEOUT 60 RUN_SERIAL TRUE)
 
+# irpos-service's dashboard over HTTP/WebSocket (--dashboard-port 0, port read from the log);
+# the Beast client of the dashboard's own tests (dashboard/src/test_client.hpp).
+find_package(Boost 1.74 REQUIRED)
+find_package(Threads REQUIRED)
+add_executable(irpos_dashboard_system_tests dashboard_service_test.cpp)
+target_include_directories(irpos_dashboard_system_tests PRIVATE ${PROJECT_SOURCE_DIR}/dashboard/src)
+target_link_libraries(irpos_dashboard_system_tests PRIVATE Boost::headers Threads::Threads
+  nlohmann_json::nlohmann_json opencv_imgcodecs GTest::gtest_main irpos_warnings)
+target_compile_definitions(irpos_dashboard_system_tests PRIVATE
+  IRPOS_SERVICE_EXE="$<TARGET_FILE:irpos-service>")
+add_dependencies(irpos_dashboard_system_tests irpos-service)
+gtest_discover_tests(irpos_dashboard_system_tests PROPERTIES LABELS system TIMEOUT 60 RUN_SERIAL TRUE)
+
 # irpos-service's command line on bad input: exit code 2 and a message naming the problem.
 # run_service_cli.cmake is run_cli.cmake matching stdout + stderr: spdlog logs to stdout.
 set(run_cli ${CMAKE_CURRENT_SOURCE_DIR}/run_service_cli.cmake)
@@ -47,7 +60,72 @@ file(WRITE ${bad_golden}/frame_000003.png "this is not a PNG\n")
 set(lo_xml ${PROJECT_SOURCE_DIR}/service/dds/profiles/loopback.xml)
 add_test(NAME irpos_service_cli_dir_with_garbage_png
   COMMAND ${CMAKE_COMMAND} -DEXE=${service_exe}
-    "-DARGS=--source|dir:${bad_golden}|--domain-id|232|--xml-profiles|${lo_xml}"
+    "-DARGS=--source|dir:${bad_golden}|--domain-id|232|--xml-profiles|${lo_xml}|--no-dashboard"
     -DEXPECT_RC=0 "-DEXPECT_OUTPUT=skipping.*frame_000003.*stopped: 5 frames in, 5 out"
     -P ${run_cli})
 set_tests_properties(irpos_service_cli_dir_with_garbage_png PROPERTIES LABELS system TIMEOUT 30)
+
+# --record: a replay of a recording, recorded again, is bit-identical to it; an unwritable
+# folder is reported (path, reason) and the service goes on. Domain 231, loopback only.
+add_test(NAME irpos_service_record_replay_bit_identical
+  COMMAND ${CMAKE_COMMAND} -DEXE=${service_exe} -DSOURCE=${PROJECT_SOURCE_DIR}/tests/data/golden
+    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/record_replay -DXML=${lo_xml}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/record_replay.cmake)
+set_tests_properties(irpos_service_record_replay_bit_identical PROPERTIES LABELS system TIMEOUT 120)
+
+# The dashboard page in Chromium against irpos-service (node + playwright-core).
+add_subdirectory(dashboard)
+
+# SocketCAN for real, in user-mode-linux (this host's kernel has no AF_CAN; UML boots Debian's
+# 6.1 kernel as a process): irpos-service -> DDS -> irpos-can-bridge -> vcan0 -> candump inside
+# UML (can_uml_driver, can_uml/init.sh, can_uml/run.sh), then on the host the candump logs are
+# decoded with irpos.dbc by candied and compared with the fixes recorded from DDS
+# (can_uml/check.test.mjs). A missing linux.uml fails: install-deps.sh brings it.
+add_executable(irpos_can_uml_driver can_uml_driver.cpp)
+target_link_libraries(irpos_can_uml_driver PRIVATE irpos_dds_msgs fastrtps fastcdr CLI11::CLI11
+  nlohmann_json::nlohmann_json irpos_warnings)
+set(can_uml_dir ${CMAKE_CURRENT_BINARY_DIR}/can_uml)
+add_test(NAME can_uml_bridge_run
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/can_uml/run.sh ${can_uml_dir}
+    $<TARGET_FILE:irpos_can_uml_driver> --service $<TARGET_FILE:irpos-service>
+    --bridge $<TARGET_FILE:irpos-can-bridge> --xml-profiles ${lo_xml} --out ${can_uml_dir})
+set_tests_properties(can_uml_bridge_run PROPERTIES LABELS system TIMEOUT 360 RUN_SERIAL TRUE
+  FIXTURES_SETUP can_uml_logs)
+# The check runs where candied is installed (can_dbc_npm_ci in can_bridge/).
+set(can_dbc_dir ${PROJECT_BINARY_DIR}/can_bridge/test-dbc)
+configure_file(can_uml/check.test.mjs ${can_dbc_dir}/can_uml_check.test.mjs COPYONLY)
+add_test(NAME can_uml_bridge_candied COMMAND ${IRPOS_NODE} --test can_uml_check.test.mjs
+  WORKING_DIRECTORY ${can_dbc_dir})
+set_tests_properties(can_uml_bridge_candied PROPERTIES LABELS system TIMEOUT 60
+  FIXTURES_REQUIRED "can_uml_logs;can_dbc_npm"
+  ENVIRONMENT "IRPOS_DBC=${PROJECT_SOURCE_DIR}/can_bridge/irpos.dbc;IRPOS_UML_DIR=${can_uml_dir}")
+
+# irpos-can-bridge's command line on bad input: exit code 2 and a message naming the key (these
+# run on any kernel: the config is checked before any socket is opened).
+set(bridge_exe $<TARGET_FILE:irpos-can-bridge>)
+set(bad_bridge_yaml ${CMAKE_CURRENT_BINARY_DIR}/bad_bridge.yaml)
+file(WRITE ${bad_bridge_yaml} "can:\n  interfase: vcan0\n")
+set(bridge_cli_cases
+  "heartbeat_zero|--heartbeat-hz|0|2|bridge.heartbeat_hz: 0 is out of range 1..100"
+  "base_id_too_big|--base-id|0x7FE|2|can.base_id: 0x7fe is out of range"
+  "base_id_not_a_number|--base-id|0x3G0|2|--base-id"
+  "stale_too_short|--stale-timeout-ms|20|2|bridge.stale_timeout_ms: 20 is out of range"
+  "bad_interface|--interface|can/0|2|can.interface: 'can/0'"
+  "domain_out_of_range|--domain-id|999|2|dds.domain_id: 999"
+  "unknown_yaml_key|--config|${bad_bridge_yaml}|2|can.interfase: unknown key")
+foreach(case IN LISTS bridge_cli_cases)
+  string(REPLACE "|" ";" parts "${case}")
+  list(GET parts 0 name)
+  list(GET parts 1 flag)
+  list(GET parts 2 value)
+  list(GET parts 3 rc)
+  list(GET parts 4 regex)
+  add_test(NAME irpos_can_bridge_cli_${name}
+    COMMAND ${CMAKE_COMMAND} -DEXE=${bridge_exe} "-DARGS=${flag}|${value}" -DEXPECT_RC=${rc}
+      "-DEXPECT_OUTPUT=${regex}" -P ${run_cli})
+  set_tests_properties(irpos_can_bridge_cli_${name} PROPERTIES LABELS system TIMEOUT 30)
+endforeach()
+add_test(NAME irpos_can_bridge_cli_no_af_can
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/can_no_af_can.sh ${bridge_exe})
+set_tests_properties(irpos_can_bridge_cli_no_af_can PROPERTIES LABELS system TIMEOUT 30
+  SKIP_RETURN_CODE 77)

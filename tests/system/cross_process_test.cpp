@@ -43,7 +43,8 @@ ServiceRun runService(const std::string& scenario, std::chrono::milliseconds dur
   reader.subscribe(new irpos_msgs::msg::FixPubSubType(), "rt/irpos/fix", &fixes);
   reader.subscribe(new geometry_msgs::msg::PoseStampedPubSubType(), "rt/irpos/pose", &poses);
   ChildProcess service({IRPOS_SERVICE_EXE, "--source", "sim:" + scenario, "--domain-id",
-                        std::to_string(domain), "--xml-profiles", xml, "--log-level", "warn"});
+                        std::to_string(domain), "--xml-profiles", xml, "--log-level", "warn",
+                        "--no-dashboard"});
   const bool matched = fixes.waitFor([&] { return fixes.matched > 0; }, 10s) &&
                        poses.waitFor([&] { return poses.matched > 0; }, 5s);
   EXPECT_TRUE(matched) << "irpos-service never matched the readers";

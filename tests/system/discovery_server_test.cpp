@@ -46,7 +46,7 @@ TEST(DiscoveryServer, ReaderGetsPosesOfTwoVehiclesThroughTheServer) {
     return std::make_unique<ChildProcess>(
         std::vector<std::string>{IRPOS_SERVICE_EXE, "--source", "sim:figure_eight", "--vehicle",
                                  vehicle, "--domain-id", domain, "--xml-profiles", xml,
-                                 "--log-level", "warn"},
+                                 "--log-level", "warn", "--no-dashboard"},
         std::vector<std::string>{server_env});
   };
   const auto v1 = service("v1");

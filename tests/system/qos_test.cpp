@@ -24,7 +24,8 @@ std::vector<std::string> serviceArgs(const std::string& xml) {
           "--xml-profiles",
           xml,
           "--log-level",
-          "warn"};
+          "warn",
+          "--no-dashboard"};
 }
 
 std::int64_t systemNowNs() {

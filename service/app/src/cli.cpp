@@ -22,6 +22,19 @@ void addConfigOptions(CLI::App& app, std::string& config_path, Overrides& o) {
   app.add_option("--status-period", o.status_period_s, "status topic period, seconds");
   app.add_flag_callback(
       "--no-tracking", [&o] { o.tracking = false; }, "full search every frame");
+  app.add_option("--record", o.record_dir,
+                 "record frames, fixes and stamps into this replay folder (replaces a recording "
+                 "there; replay it with --source dir:DIR)");
+  app.add_flag_callback(
+      "--no-dashboard", [&o] { o.dashboard_enabled = false; }, "no dashboard server");
+  app.add_option("--dashboard-address", o.dashboard_address,
+                 "dashboard IP address to bind (default 127.0.0.1)");
+  app.add_option("--dashboard-port", o.dashboard_port,
+                 "dashboard TCP port (default 8080; 0: ephemeral, logged)");
+  app.add_option("--dashboard-token", o.dashboard_token,
+                 "dashboard access token (?token= or Authorization: Bearer)");
+  app.add_option("--dashboard-web-root", o.dashboard_web_root, "folder of the dashboard page");
+  app.add_option("--dashboard-max-fps", o.dashboard_max_fps, "MJPEG frame-rate cap per client");
 }
 
 }  // namespace irpos::app

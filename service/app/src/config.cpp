@@ -130,13 +130,24 @@ ServiceConfig parseConfig(const std::string& yaml, const std::string& name) {
                   {"udp_only", scalar(c.dds.udp_only, errors)},
                   {"xml_profiles", scalar(c.dds.xml_profiles, errors)}};
   const Table sim{{"loop", scalar(c.sim_loop, errors)}};
+  const Table record{{"dir", scalar(c.record.dir, errors)},
+                     {"queue_frames", scalar(c.record.queue_frames, errors)}};
+  const Table dashboard{{"enabled", scalar(c.dashboard.enabled, errors)},
+                        {"address", scalar(c.dashboard.address, errors)},
+                        {"port", scalar(c.dashboard.port, errors)},
+                        {"token", scalar(c.dashboard.token, errors)},
+                        {"max_clients", scalar(c.dashboard.max_clients, errors)},
+                        {"web_root", scalar(c.dashboard.web_root, errors)},
+                        {"max_fps", scalar(c.dashboard.max_fps, errors)},
+                        {"jpeg_quality", scalar(c.dashboard.jpeg_quality, errors)}};
   const Table v4l2{{"exposure_us", scalar(c.v4l2.exposure_us, errors)},
                    {"gain", scalar(c.v4l2.gain, errors)}};
   const Table top{
       {"source", scalar(c.source, errors)}, {"calibration", scalar(c.calibration, errors)},
       {"sim", section(sim, errors)},        {"v4l2", section(v4l2, errors)},
       {"dds", section(dds, errors)},        {"status_period_s", scalar(c.status_period_s, errors)},
-      {"vision", section(vision, errors)}};
+      {"vision", section(vision, errors)},  {"record", section(record, errors)},
+      {"dashboard", section(dashboard, errors)}};
   readMap(root, "", top, errors);
   if (!errors.empty()) {
     std::string msg;
@@ -171,6 +182,13 @@ void applyOverrides(ServiceConfig& c, const Overrides& o) {
   set(c.dds.xml_profiles, o.xml_profiles);
   set(c.status_period_s, o.status_period_s);
   set(c.vision.tracking, o.tracking);
+  set(c.record.dir, o.record_dir);
+  set(c.dashboard.enabled, o.dashboard_enabled);
+  set(c.dashboard.address, o.dashboard_address);
+  set(c.dashboard.port, o.dashboard_port);
+  set(c.dashboard.token, o.dashboard_token);
+  set(c.dashboard.web_root, o.dashboard_web_root);
+  set(c.dashboard.max_fps, o.dashboard_max_fps);
 }
 
 vision::Pose worldFromTripod(const VisionSettings& v) {

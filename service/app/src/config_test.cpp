@@ -64,6 +64,83 @@ TEST(Config, ExampleFileIsTheDefaults) {
   EXPECT_EQ(c.vision.max_speed_mps, d.vision.max_speed_mps);
   EXPECT_EQ(c.vision.tracking, d.vision.tracking);
   EXPECT_EQ(c.vision.led_height_above_floor_m, d.vision.led_height_above_floor_m);
+  EXPECT_EQ(c.record.dir, d.record.dir);
+  EXPECT_EQ(c.record.queue_frames, d.record.queue_frames);
+  EXPECT_EQ(c.dashboard.enabled, d.dashboard.enabled);
+  EXPECT_EQ(c.dashboard.address, d.dashboard.address);
+  EXPECT_EQ(c.dashboard.port, d.dashboard.port);
+  EXPECT_EQ(c.dashboard.token, d.dashboard.token);
+  EXPECT_EQ(c.dashboard.max_clients, d.dashboard.max_clients);
+  EXPECT_EQ(c.dashboard.web_root, d.dashboard.web_root);
+  EXPECT_EQ(c.dashboard.max_fps, d.dashboard.max_fps);
+  EXPECT_EQ(c.dashboard.jpeg_quality, d.dashboard.jpeg_quality);
+}
+
+TEST(Config, DashboardKeysFlagsAndChecks) {
+  ServiceConfig c = parseConfig(
+      "dashboard: {enabled: false, address: 0.0.0.0, port: 0, token: ab.c-1, max_clients: 3, "
+      "max_fps: 5, jpeg_quality: 60}\n");
+  EXPECT_FALSE(c.dashboard.enabled);
+  EXPECT_EQ(c.dashboard.address, "0.0.0.0");
+  EXPECT_EQ(c.dashboard.port, 0);
+  EXPECT_EQ(c.dashboard.token, "ab.c-1");
+  EXPECT_EQ(c.dashboard.max_clients, 3);
+  EXPECT_EQ(c.dashboard.max_fps, 5);
+  EXPECT_EQ(c.dashboard.jpeg_quality, 60);
+  EXPECT_TRUE(validate(c).empty()) << join(validate(c));
+  EXPECT_NE(loadError("dashboard: {prot: 1}\n").find("dashboard.prot: unknown key"),
+            std::string::npos);
+  EXPECT_NE(loadError("dashboard: {port: eighty}\n").find("dashboard.port: expected"),
+            std::string::npos);
+
+  c.dashboard.address = "localhost";
+  c.dashboard.port = 70000;
+  c.dashboard.token = "a b";
+  c.dashboard.max_clients = 0;
+  c.dashboard.web_root = "/nonexistent/web";
+  c.dashboard.max_fps = 0;
+  c.dashboard.jpeg_quality = 101;
+  const auto e = validate(c);
+  EXPECT_TRUE(mentions(e, "dashboard.address: 'localhost' is not an IPv4 or IPv6 address"))
+      << join(e);
+  EXPECT_TRUE(mentions(e, "dashboard.port: 70000 is out of range 0..65535")) << join(e);
+  EXPECT_TRUE(mentions(e, "dashboard.token: has ' '")) << join(e);
+  EXPECT_TRUE(mentions(e, "dashboard.max_clients: 0 is out of range 1..1000")) << join(e);
+  EXPECT_TRUE(mentions(e, "dashboard.web_root: '/nonexistent/web' is not a folder")) << join(e);
+  EXPECT_TRUE(mentions(e, "dashboard.max_fps: 0 is out of range 0.1..120")) << join(e);
+  EXPECT_TRUE(mentions(e, "dashboard.jpeg_quality: 101 is out of range 1..100")) << join(e);
+
+  CLI::App app;
+  std::string path;
+  Overrides o;
+  addConfigOptions(app, path, o);
+  // Reversed, as CLI11 takes a vector: --dashboard-port 7 --dashboard-address ::1 --no-dashboard
+  app.parse(std::vector<std::string>{"--no-dashboard", "::1", "--dashboard-address", "7",
+                                     "--dashboard-port"});
+  ServiceConfig f;
+  applyOverrides(f, o);
+  EXPECT_FALSE(f.dashboard.enabled);
+  EXPECT_EQ(f.dashboard.address, "::1");
+  EXPECT_EQ(f.dashboard.port, 7);
+}
+
+TEST(Config, RecordKeysAndFlag) {
+  ServiceConfig c = parseConfig("record: {dir: /var/lib/irpos/rec, queue_frames: 200}\n");
+  EXPECT_EQ(c.record.dir, "/var/lib/irpos/rec");
+  EXPECT_EQ(c.record.queue_frames, 200);
+  EXPECT_TRUE(validate(c).empty()) << join(validate(c));
+  c.record.queue_frames = 0;
+  EXPECT_TRUE(mentions(validate(c), "record.queue_frames: 0 is out of range 1..10000"))
+      << join(validate(c));
+  EXPECT_NE(loadError("record: {dri: x}\n").find("record.dri: unknown key"), std::string::npos);
+
+  CLI::App app;
+  std::string path;
+  Overrides o;
+  addConfigOptions(app, path, o);
+  app.parse(std::vector<std::string>{"/tmp/rec", "--record"});  // reversed, as CLI11 takes them
+  applyOverrides(c, o);
+  EXPECT_EQ(c.record.dir, "/tmp/rec");
 }
 
 TEST(Config, ReadsValues) {

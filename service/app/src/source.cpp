@@ -78,6 +78,8 @@ class ReplaySource final : public FrameSource {
     while (index_ < reader_.size()) {
       replay::ReplayFrame r = reader_.read(index_++);
       if (!r.ok()) {  // a bad image costs one frame, not the replay
+        // The scene break it marked, if any, moves to the next frame delivered.
+        pending_discontinuity_ = pending_discontinuity_ || r.discontinuity;
         spdlog::warn("{}: skipping {}", uri(), *r.error);
         updateStatus([&](SourceStatus& s) {
           ++s.skipped;
@@ -93,7 +95,10 @@ class ReplaySource final : public FrameSource {
         pacer_.wait(nanoseconds(0));
       }
       last_stamp_ = r.stamp_ns;
-      Frame f{std::move(r.image), r.sequence, r.stamp_ns, r.truth, delivered_ == 0};
+      // A recording marks where its run reset the pipeline; replaying resets there too.
+      Frame f{std::move(r.image), r.sequence, r.stamp_ns, r.truth,
+              delivered_ == 0 || r.discontinuity || pending_discontinuity_};
+      pending_discontinuity_ = false;
       ++delivered_;
       updateStatus([](SourceStatus& s) { ++s.frames; });
       return f;
@@ -108,6 +113,7 @@ class ReplaySource final : public FrameSource {
   Pacer pacer_;
   std::size_t index_ = 0;
   std::uint64_t delivered_ = 0;
+  bool pending_discontinuity_ = false;  // a skipped frame was marked as a discontinuity
   std::optional<std::int64_t> last_stamp_;
 };
 

@@ -1,9 +1,12 @@
 // validate() and resolveCamera(): the checks that need more than the YAML types.
+#include <arpa/inet.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
+#include <string_view>
 
 #include "irpos/app/config.hpp"
 #include "irpos/app/source.hpp"
@@ -30,6 +33,40 @@ bool isRosToken(const std::string& s) {
     if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '_') return false;
   }
   return true;
+}
+
+void validateDashboard(const DashboardSettings& d, std::vector<std::string>& e) {
+  in6_addr ip{};
+  if (inet_pton(AF_INET, d.address.c_str(), &ip) != 1 &&
+      inet_pton(AF_INET6, d.address.c_str(), &ip) != 1) {
+    e.push_back("dashboard.address: '" + d.address + "' is not an IPv4 or IPv6 address");
+  }
+  if (d.port < 0 || d.port > 65535) {
+    e.push_back("dashboard.port: " + std::to_string(d.port) + " is out of range 0..65535");
+  }
+  for (const char ch : d.token) {
+    if (!std::isalnum(static_cast<unsigned char>(ch)) && std::string_view("._~-").find(ch) ==
+                                                             std::string_view::npos) {
+      e.push_back("dashboard.token: has '" + std::string(1, ch) +
+                  "'; use letters, digits and . _ ~ - only");
+      break;
+    }
+  }
+  if (d.max_clients < 1 || d.max_clients > 1000) {
+    e.push_back("dashboard.max_clients: " + std::to_string(d.max_clients) +
+                " is out of range 1..1000");
+  }
+  std::error_code ec;
+  if (!d.web_root.empty() && !std::filesystem::is_directory(d.web_root, ec)) {
+    e.push_back("dashboard.web_root: '" + d.web_root + "' is not a folder");
+  }
+  if (!(d.max_fps >= 0.1 && d.max_fps <= 120)) {
+    e.push_back("dashboard.max_fps: " + fmt(d.max_fps) + " is out of range 0.1..120");
+  }
+  if (d.jpeg_quality < 1 || d.jpeg_quality > 100) {
+    e.push_back("dashboard.jpeg_quality: " + std::to_string(d.jpeg_quality) +
+                " is out of range 1..100");
+  }
 }
 
 }  // namespace
@@ -88,6 +125,10 @@ std::vector<std::string> validate(const ServiceConfig& c) {
     e.push_back("dds.xml_profiles: '" + c.dds.xml_profiles + "' is not a readable file");
   }
   range("status_period_s", c.status_period_s, 0.1, 60);
+  range("record.queue_frames", c.record.queue_frames, 1, 10000);
+  validateDashboard(c.dashboard, e);
+  // record.dir is not checked here: a folder that cannot be written is reported by the recorder
+  // (path and reason) while the service goes on publishing.
 
   const VisionSettings& v = c.vision;
   finite3("vision.tripod.translation_m", v.tripod_translation_m);

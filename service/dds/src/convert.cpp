@@ -116,6 +116,30 @@ irpos_msgs::msg::Fix toFixMsg(const vision::Fix& fix, std::string_view frame_id,
   return m;
 }
 
+vision::Fix fromFixMsg(const irpos_msgs::msg::Fix& m) {
+  vision::Fix f;
+  f.status = m.status() <= fc::STATUS_TOO_MANY_BLOBS ? static_cast<FixStatus>(m.status())
+                                                     : FixStatus::BadInput;
+  f.sequence = m.frame_sequence();
+  f.stamp_ns = m.source_stamp_ns();
+  f.position_m = {m.position().x(), m.position().y(), m.position().z()};
+  f.orientation = Eigen::Quaterniond(m.orientation().w(), m.orientation().x(), m.orientation().y(),
+                                     m.orientation().z());
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) f.position_cov_m2(r, c) = m.position_covariance()[3 * r + c];
+  }
+  f.residual_px = m.residual_px();
+  f.range_m = m.range_m();
+  for (std::size_t i = 0; i < f.image_points_px.size(); ++i) {
+    f.image_points_px[i] = {m.image_points_px()[2 * i], m.image_points_px()[2 * i + 1]};
+  }
+  f.blob_count = m.blob_count() > static_cast<std::uint32_t>(std::numeric_limits<int>::max())
+                     ? std::numeric_limits<int>::max()
+                     : static_cast<int>(m.blob_count());
+  f.tracking = m.tracking();
+  return f;
+}
+
 geometry_msgs::msg::PoseStamped toPoseStamped(const vision::Fix& fix, std::string_view frame_id,
                                               const builtin_interfaces::msg::Time& stamp) {
   geometry_msgs::msg::PoseStamped m;

@@ -120,6 +120,26 @@ TEST(Convert, FixMessageCarriesFailureStatusAndDetail) {
   EXPECT_EQ(m.orientation().w(), 1.0);  // identity by default
 }
 
+// What the CAN bridge reads back is what the service wrote.
+TEST(Convert, FixMessageRoundTrip) {
+  const Fix f = sampleFix();
+  const Fix back = fromFixMsg(toFixMsg(f, "w", toTime(0)));
+  EXPECT_EQ(back.status, f.status);
+  EXPECT_EQ(back.sequence, f.sequence);
+  EXPECT_EQ(back.stamp_ns, f.stamp_ns);
+  EXPECT_EQ(back.position_m, f.position_m);
+  EXPECT_EQ(back.orientation.coeffs(), f.orientation.coeffs());
+  EXPECT_EQ(back.position_cov_m2, f.position_cov_m2);
+  EXPECT_EQ(back.residual_px, f.residual_px);
+  EXPECT_EQ(back.range_m, f.range_m);
+  EXPECT_EQ(back.image_points_px, f.image_points_px);
+  EXPECT_EQ(back.blob_count, f.blob_count);
+  EXPECT_EQ(back.tracking, f.tracking);
+  irpos_msgs::msg::Fix unknown = toFixMsg(f, "w", toTime(0));
+  unknown.status(200);  // from a newer publisher: not a valid fix here
+  EXPECT_EQ(fromFixMsg(unknown).status, FixStatus::BadInput);
+}
+
 TEST(Convert, PoseStamped) {
   const Fix f = sampleFix();
   const geometry_msgs::msg::PoseStamped m = toPoseStamped(f, "world", toTime(7'000'000'000));

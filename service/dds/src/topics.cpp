@@ -40,7 +40,8 @@ TopicNames topicNames(std::string_view ns, std::string_view vehicle) {
   std::string prefix = "rt/";
   if (!vehicle.empty()) prefix.append(vehicle).append("/");
   prefix.append(ns).append("/");
-  return {prefix + "fix", prefix + "pose", prefix + "pose_cov", prefix + "status"};
+  return {prefix + "fix", prefix + "pose", prefix + "pose_cov", prefix + "status",
+          prefix + "can_status"};
 }
 
 }  // namespace irpos::dds

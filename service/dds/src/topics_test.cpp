@@ -6,6 +6,7 @@
 
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
 #include "geometry_msgs/msg/PoseWithCovarianceStampedPubSubTypes.h"
+#include "irpos_msgs/msg/CanStatusPubSubTypes.h"
 #include "irpos_msgs/msg/FixPubSubTypes.h"
 #include "irpos_msgs/msg/StatusPubSubTypes.h"
 
@@ -18,6 +19,7 @@ TEST(Topics, DefaultsAreRosMangled) {
   EXPECT_EQ(t.pose, "rt/irpos/pose");
   EXPECT_EQ(t.pose_cov, "rt/irpos/pose_cov");
   EXPECT_EQ(t.status, "rt/irpos/status");
+  EXPECT_EQ(t.can_status, "rt/irpos/can_status");
 }
 
 TEST(Topics, VehiclePrefixesTheNamespace) {
@@ -26,6 +28,7 @@ TEST(Topics, VehiclePrefixesTheNamespace) {
   EXPECT_EQ(t.pose, "rt/v1/irpos/pose");
   EXPECT_EQ(t.pose_cov, "rt/v1/irpos/pose_cov");
   EXPECT_EQ(t.status, "rt/v1/irpos/status");
+  EXPECT_EQ(t.can_status, "rt/v1/irpos/can_status");
   EXPECT_EQ(topicNames("loc/ir", "fleet/mav_2").pose, "rt/fleet/mav_2/loc/ir/pose");
 }
 
@@ -43,6 +46,7 @@ TEST(Topics, RejectsNonRosNames) {
 TEST(Topics, TypeNamesMatchGeneratedCode) {
   EXPECT_EQ(irpos_msgs::msg::FixPubSubType().getName(), kFixTypeName);
   EXPECT_EQ(irpos_msgs::msg::StatusPubSubType().getName(), kStatusTypeName);
+  EXPECT_EQ(irpos_msgs::msg::CanStatusPubSubType().getName(), kCanStatusTypeName);
   EXPECT_EQ(geometry_msgs::msg::PoseStampedPubSubType().getName(), kPoseStampedTypeName);
   EXPECT_EQ(geometry_msgs::msg::PoseWithCovarianceStampedPubSubType().getName(),
             kPoseWithCovarianceStampedTypeName);

@@ -12,9 +12,9 @@ namespace irpos::replay {
 
 namespace {
 
-constexpr std::array<const char*, 12> kColumns{
-    "sequence", "stamp_ns",         "file",        "x_m", "y_m", "z_m", "qw", "qx", "qy",
-    "qz",       "group_distance_m", "fix_expected"};
+constexpr std::array<const char*, 13> kColumns{
+    "sequence", "stamp_ns",         "file",         "x_m",          "y_m", "z_m", "qw", "qx", "qy",
+    "qz",       "group_distance_m", "fix_expected", "discontinuity"};
 
 // Shortest text that parses back to the same double: round trips are exact.
 std::string number(double v) {
@@ -32,7 +32,8 @@ std::string trim(std::string_view s) {
 
 class RowParser {
  public:
-  RowParser(const std::string& line, const std::string& where) : where_(where) {
+  RowParser(const std::string& line, const std::string& where, std::size_t columns)
+      : where_(where) {
     std::size_t start = 0;
     while (true) {
       const auto comma = line.find(',', start);
@@ -40,8 +41,8 @@ class RowParser {
       if (comma == std::string::npos) break;
       start = comma + 1;
     }
-    if (fields_.size() != kColumns.size()) {
-      throw ReplayError(where + ": expected " + std::to_string(kColumns.size()) + " columns, got " +
+    if (fields_.size() != columns) {
+      throw ReplayError(where + ": expected " + std::to_string(columns) + " columns, got " +
                         std::to_string(fields_.size()));
     }
   }
@@ -87,21 +88,30 @@ std::string frameFileName(std::size_t row) {
   return buf.data();
 }
 
-std::string formatFramesRow(const FrameEntry& e) {
+std::string formatFramesRow(const FrameEntry& e, bool v1) {
+  const std::string tail = v1 ? "" : (e.discontinuity ? ",1" : ",0");
   std::string s = std::to_string(e.sequence) + "," + std::to_string(e.stamp_ns) + "," + e.file;
-  if (!e.truth) return s + ",,,,,,,,,";
+  if (!e.truth) return s + ",,,,,,,,," + tail;
   const auto& p = e.truth->world_from_camera;
   for (const double v :
        {p.translation.x(), p.translation.y(), p.translation.z(), p.rotation.w(), p.rotation.x(),
         p.rotation.y(), p.rotation.z(), e.truth->group_distance_m}) {
     s += "," + number(v);
   }
-  return s + (e.truth->fix_expected ? ",1" : ",0");
+  return s + (e.truth->fix_expected ? ",1" : ",0") + tail;
 }
 
-FrameEntry parseFramesRow(const std::string& line, const std::string& where) {
-  const RowParser row(line, where);
+FrameEntry parseFramesRow(const std::string& line, const std::string& where, bool v1) {
+  const RowParser row(line, where, v1 ? kColumns.size() - 1 : kColumns.size());
   FrameEntry e;
+  if (!v1) {
+    const std::string& d = row.text(12);
+    if (d == "1" || d == "true") {
+      e.discontinuity = true;
+    } else if (!d.empty() && d != "0" && d != "false") {
+      row.fail(12, "expected 1, 0, true or false");
+    }
+  }
   e.sequence = row.integer<std::uint64_t>(0);
   e.stamp_ns = row.integer<std::int64_t>(1);
   e.file = row.text(2);

@@ -18,6 +18,7 @@ ReplayReader ReplayReader::open(const std::string& dir) {
   r.dir_ = dir;
   std::string line;
   std::size_t number = 0;
+  bool v1 = false;  // the old 12-column header
   const std::string name = csv.string();
   while (std::getline(in, line)) {
     ++number;
@@ -25,13 +26,15 @@ ReplayReader ReplayReader::open(const std::string& dir) {
     const std::string where = name + " line " + std::to_string(number);
     if (number == 1) {
       if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // UTF-8 byte order mark
-      if (line != kFramesHeader) {
-        throw ReplayError(where + ": header must be '" + kFramesHeader + "', got '" + line + "'");
+      v1 = line == kFramesHeaderV1;
+      if (line != kFramesHeader && !v1) {
+        throw ReplayError(where + ": header must be '" + kFramesHeader + "' (or, in older " +
+                          "recordings, '" + kFramesHeaderV1 + "'), got '" + line + "'");
       }
       continue;
     }
     if (line.find_first_not_of(" \t") == std::string::npos) continue;  // blank line
-    r.entries_.push_back(parseFramesRow(line, where));
+    r.entries_.push_back(parseFramesRow(line, where, v1));
   }
   if (number == 0) throw ReplayError(name + ": empty file, expected the header line");
   return r;
@@ -43,6 +46,7 @@ ReplayFrame ReplayReader::read(std::size_t i) const {
   f.sequence = e.sequence;
   f.stamp_ns = e.stamp_ns;
   f.truth = e.truth;
+  f.discontinuity = e.discontinuity;
   const std::string path = (fs::path(dir_) / e.file).string();
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) {

@@ -7,6 +7,8 @@
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 
+#include "irpos/replay/fixes.hpp"
+
 namespace irpos::replay {
 namespace {
 
@@ -118,7 +120,8 @@ TEST_F(ReplayTest, GarbledCsvNamesLineAndColumn) {
   expectOpenError({"line 1", "header"});
   writeCsv("");
   expectOpenError({"empty"});
-  const std::string h = std::string(kFramesHeader) + "\n";
+  // The original 12-column format (recordings made before `discontinuity`).
+  const std::string h = std::string(kFramesHeaderV1) + "\n";
   writeCsv(h + "0,0,frame_000000.png,,,,,,,,,\n1,16,frame_000001.png,1,2,3,abc,0,0,0,2,1\n");
   expectOpenError({"line 3", "'qw'", "abc"});
   writeCsv(h + "0,0,frame_000000.png,1,2\n");
@@ -169,6 +172,137 @@ TEST_F(ReplayTest, CorruptCalibrationThrows) {
   { ReplayWriter(dir()).write(noiseImage(1), 0, 0); }
   std::ofstream(dir_ / kCalibrationYaml) << "%YAML:1.0\nimage_width: 752\n";
   EXPECT_THROW(ReplayReader::open(dir()).calibration(), vision::CalibrationError);
+}
+
+TEST_F(ReplayTest, DiscontinuityColumnRoundTripsAndV1FilesStayReadable) {
+  {
+    ReplayWriter w(dir());
+    w.write(noiseImage(1), 0, 0, std::nullopt, true);
+    w.write(noiseImage(2), 1, 16, someTruth(), false);
+    w.write(noiseImage(3), 2, 33, someTruth(), true);
+  }
+  const ReplayReader r = ReplayReader::open(dir());
+  ASSERT_EQ(r.size(), 3U);
+  EXPECT_TRUE(r.entry(0).discontinuity);
+  EXPECT_FALSE(r.entry(1).discontinuity);
+  EXPECT_TRUE(r.read(2).discontinuity);
+  writeCsv(std::string(kFramesHeader) + "\n0,0,frame_000000.png,,,,,,,,,,maybe\n");
+  expectOpenError({"line 2", "'discontinuity'", "maybe"});
+
+  // Appending to an old-format file keeps its 12 columns.
+  writeCsv(std::string(kFramesHeaderV1) + "\n0,0,frame_000000.png,,,,,,,,,\n");
+  {
+    ReplayWriter w(dir(), ReplayWriter::Mode::kAppend);
+    w.write(noiseImage(4), 1, 16, std::nullopt, true);
+  }
+  const ReplayReader old = ReplayReader::open(dir());
+  ASSERT_EQ(old.size(), 2U);
+  EXPECT_FALSE(old.entry(1).discontinuity);  // not representable there
+}
+
+vision::Fix someFix() {
+  vision::Fix f;
+  f.status = vision::FixStatus::Implausible;
+  f.detail = "too fast, since the last fix";  // a comma inside: `detail` is the rest of the line
+  f.sequence = 123456789012ULL;
+  f.stamp_ns = -5;
+  f.position_m = {0.1 + 0.2, -1.0 / 3.0, 1e-300};
+  f.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()));
+  f.position_cov_m2 << 1e-6, 2e-7, -3e-8, 2.0000000000000004e-7, 5e-6, 0, -3e-8, 0, -0.0;
+  f.residual_px = 0.123456789;
+  f.range_m = 7.25;
+  f.image_points_px = {cv::Point2d(1.5, 2.25), cv::Point2d(300.0 / 7, 1e3), cv::Point2d(-0.5, 0)};
+  f.threshold_dn = 187;
+  f.background_dn = 12;
+  f.blob_count = 4;
+  f.tracking = true;
+  f.newton_iterations = 6;
+  f.p3p_disagreement_m = -1;
+  f.timings.total_us = 61.5;
+  return f;
+}
+
+TEST_F(ReplayTest, FixesRoundTripBitForBit) {
+  fs::create_directories(dir_);
+  const vision::Fix a = someFix();
+  vision::Fix b = someFix();
+  b.status = vision::FixStatus::Ok;
+  b.detail = "";
+  b.tracking = false;
+  {
+    FixesWriter w(dir());
+    w.write(a);
+    w.write(b);
+  }
+  const auto fixes = readFixes(dir());
+  ASSERT_TRUE(fixes.has_value());
+  ASSERT_EQ(fixes->size(), 2U);
+  EXPECT_EQ(fixDifference((*fixes)[0].fix, a), std::nullopt);
+  EXPECT_EQ(fixDifference((*fixes)[1].fix, b), std::nullopt);
+  EXPECT_EQ((*fixes)[0].fix.detail, a.detail);
+  EXPECT_EQ((*fixes)[0].fix.timings.total_us, 61.5);
+  const std::vector<RecordedFix> copy = *fixes;  // the copy's detail points at its own text
+  EXPECT_EQ(copy[0].fix.detail.data(), copy[0].detail.data());
+
+  // Every difference is found, down to one bit of one double.
+  vision::Fix c = a;
+  c.position_cov_m2(2, 2) = 0.0;  // -0.0 before
+  EXPECT_EQ(fixDifference(a, c), std::optional<std::string>("cov(2,2): -0 vs 0"));
+  c = a;
+  c.image_points_px[2].y = std::nextafter(0.0, 1.0);
+  EXPECT_NE(fixDifference(a, c)->find("image_points_px[2].y"), std::string::npos);
+  c = a;
+  c.tracking = false;
+  EXPECT_NE(fixDifference(a, c)->find("tracking"), std::string::npos);
+  c = a;
+  c.timings.total_us = 99;  // wall time is not part of the fix's identity
+  EXPECT_EQ(fixDifference(a, c), std::nullopt);
+  EXPECT_FALSE(readFixes(dir() + "/nope").has_value());
+}
+
+TEST_F(ReplayTest, BadFixesFileNamesLineAndColumn) {
+  fs::create_directories(dir_);
+  std::ofstream(dir_ / kFixesCsv) << "sequence,stamp\n";
+  EXPECT_THROW(readFixes(dir()), ReplayError);
+  std::ofstream(dir_ / kFixesCsv) << kFixesHeader << "\n" << formatFixRow(someFix()) << "\n1,2,3\n";
+  try {
+    readFixes(dir());
+    ADD_FAILURE() << "no exception";
+  } catch (const ReplayError& e) {
+    EXPECT_NE(std::string(e.what()).find("line 3"), std::string::npos) << e.what();
+  }
+  std::string row = formatFixRow(someFix());
+  row.replace(row.find(",6,"), 3, ",9,");  // status 6 -> 9 is no status
+  std::ofstream(dir_ / kFixesCsv) << kFixesHeader << "\n" << row << "\n";
+  EXPECT_THROW(readFixes(dir()), ReplayError);
+}
+
+// A full disk is reported with its reason: /dev/full fails every write with ENOSPC.
+TEST_F(ReplayTest, FullDiskAndBadFolderAreNamedWithTheReason) {
+  try {
+    writeWholeFile("/dev/full", std::vector<unsigned char>(100000, 7));
+    ADD_FAILURE() << "no exception";
+  } catch (const ReplayError& e) {
+    EXPECT_NE(std::string(e.what()).find("'/dev/full': No space left on device"), std::string::npos)
+        << e.what();
+  }
+  AppendFile full("/dev/full", false);
+  try {
+    full.writeLine("a row");
+    ADD_FAILURE() << "no exception";
+  } catch (const ReplayError& e) {
+    EXPECT_NE(std::string(e.what()).find("No space left on device"), std::string::npos) << e.what();
+  }
+  // A folder below a regular file cannot exist (ENOTDIR), for root too.
+  fs::create_directories(dir_);
+  std::ofstream(dir_ / "plain_file") << "x";
+  try {
+    ReplayWriter w((dir_ / "plain_file" / "sub").string());
+    ADD_FAILURE() << "no exception";
+  } catch (const ReplayError& e) {
+    EXPECT_NE(std::string(e.what()).find("plain_file/sub"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("Not a directory"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -82,7 +82,7 @@ void Service::run() {
     const std::int64_t t0 = app::steadyNowNs();
     const vision::Fix fix = pipeline_.process(frame->image, {frame->sequence, frame->stamp_ns});
     sink_.publish({frame->image, fix, pipeline_.lastBlobs(), toSystemClock(frame->stamp_ns),
-                   frame->truth ? &*frame->truth : nullptr});
+                   frame->truth ? &*frame->truth : nullptr, frame->discontinuity});
     const std::int64_t t1 = app::steadyNowNs();
     stats_.frameOut(t1, static_cast<double>(t1 - t0) * 1e-6);
   }

@@ -4,3 +4,4 @@ add_executable(irpos-bench bench.cpp)
 target_link_libraries(irpos-bench
   PRIVATE irpos_vision irpos_sim irpos_baseline benchmark::benchmark opencv_imgproc
   opencv_calib3d irpos_warnings)
+install(TARGETS irpos-bench)  # cmake --install: <prefix>/bin (the Docker image, docker/)

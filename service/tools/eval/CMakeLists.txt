@@ -8,4 +8,6 @@ target_link_libraries(irpos_eval
 
 add_executable(irpos-eval main.cpp)
 target_link_libraries(irpos-eval
-  PRIVATE irpos_eval irpos_baseline irpos_sim irpos_replay CLI11::CLI11 irpos_warnings)
+  PRIVATE irpos_eval irpos_baseline irpos_sim irpos_replay irpos_tool_progress CLI11::CLI11
+  irpos_warnings)
+install(TARGETS irpos-eval)  # cmake --install: <prefix>/bin (the Docker image, docker/)

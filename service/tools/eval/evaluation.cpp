@@ -45,7 +45,8 @@ class ReplaySource final : public FrameSource {
     s.image = std::move(f.image);
     s.info = {f.sequence, f.stamp_ns};
     s.error = f.error;
-    s.continues_previous = continuous_;
+    // Also where the recording marked a scene break (or its run reset the pipeline).
+    s.continues_previous = continuous_ && !f.discontinuity;
     if (f.truth) {
       s.world_from_camera = f.truth->world_from_camera;
       s.group_distance_m = f.truth->group_distance_m;
@@ -91,6 +92,7 @@ std::vector<Row> evaluate(const FrameSource& source, const Processor& process, c
   const std::size_t n =
       opt.max_frames > 0 ? std::min(opt.max_frames, source.size()) : source.size();
   auto last_report = std::chrono::steady_clock::now();
+  if (opt.progress) opt.progress(0, n);  // the start, for the rate and the time left
   for (std::size_t i = 0; i < n; ++i) {
     const FrameSample s = source.get(i);
     Group& g = groups[s.group_distance_m];

@@ -8,6 +8,7 @@
 #include "irpos/baseline/paper_chain.hpp"
 #include "irpos/replay/replay.hpp"
 #include "irpos/sim/scenario.hpp"
+#include "progress.hpp"
 
 namespace {
 
@@ -45,7 +46,8 @@ int main(int argc, char** argv) {
   std::string pipeline = "irpos";
   std::size_t frames = 0;
   std::uint64_t seed = 1;
-  bool json = false, progress = false, list = false, no_tracking = false, independent = false;
+  bool json = false, progress = false, quiet = false, list = false, no_tracking = false,
+       independent = false;
   app.add_option("-s,--scenario", scenarios, "simulator scenario(s); default: all")
       ->check(CLI::IsMember(sim::scenarioNames()));
   app.add_option("-d,--dir", dirs, "replay folder(s) (frames.csv + PNG frames)");
@@ -61,7 +63,9 @@ int main(int argc, char** argv) {
                "replay frames are independent snapshots (e.g. tests/data/golden): the pipeline "
                "restarts on every frame instead of carrying the last fix over");
   app.add_flag("--json", json, "print JSON instead of a table");
-  app.add_flag("--progress", progress, "report progress on stderr");
+  app.add_flag("--progress", progress,
+               "progress lines on stderr even when it is not a terminal (on a terminal: always)");
+  app.add_flag("-q,--quiet", quiet, "no progress lines");
   app.add_flag("--list", list, "list the scenarios and exit");
   try {
     app.parse(argc, argv);
@@ -77,11 +81,12 @@ int main(int argc, char** argv) {
   std::vector<eval::Row> rows;
   eval::Options options;
   options.max_frames = frames;
+  // Frames, percent, frames/s and time left on stderr, once a second; stdout keeps the report.
+  tools::Progress reporter(tools::progressMode(progress, quiet));
   const auto run = [&](const eval::FrameSource& source, const vision::VisionConfig& config) {
-    if (progress) {
-      options.progress = [&source](std::size_t done, std::size_t total) {
-        std::fprintf(stderr, "\r%s: %zu/%zu frames", source.name().c_str(), done, total);
-        if (done == total) std::fprintf(stderr, "\n");
+    if (reporter.enabled()) {
+      options.progress = [&reporter, &source](std::size_t done, std::size_t total) {
+        reporter.update(source.name(), done, total);
       };
     }
     options.world_from_tripod = config.world_from_tripod;

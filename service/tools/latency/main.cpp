@@ -399,9 +399,10 @@ int main(int argc, char** argv) {
   };
   int rc = 0;
   if (rate != "flat_out") {
-    rc |= with_hops ? run("60fps", {self, "--publisher", xml, "--domain-id", d, "--paced"})
-                    : run("60fps", {service_exe, "--source", "sim:figure_eight", "--domain-id", d,
-                                    "--xml-profiles", xml, "--log-level", "warn"});
+    rc |= with_hops
+              ? run("60fps", {self, "--publisher", xml, "--domain-id", d, "--paced"})
+              : run("60fps", {service_exe, "--source", "sim:figure_eight", "--domain-id", d,
+                              "--xml-profiles", xml, "--log-level", "warn", "--no-dashboard"});
   }
   if (rate != "60fps") rc |= run("flat_out", {self, "--publisher", xml, "--domain-id", d});
   return rc;

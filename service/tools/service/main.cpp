@@ -11,8 +11,10 @@
 #include "irpos/app/cli.hpp"
 #include "irpos/app/config.hpp"
 #include "irpos/app/source.hpp"
+#include "irpos/dashboard/dashboard_sink.hpp"
 #include "irpos/dds/publisher.hpp"
 #include "irpos/runtime/dds_sink.hpp"
+#include "irpos/runtime/recorder_sink.hpp"
 #include "irpos/runtime/service.hpp"
 
 #ifndef IRPOS_VERSION
@@ -93,7 +95,35 @@ int main(int argc, char** argv) {
     spdlog::error("dds: {}", e.what());
     return 1;
   }
-  runtime::DdsSink sink{*publisher, IRPOS_VERSION};
+  runtime::DdsSink dds_sink{*publisher, IRPOS_VERSION};
+  runtime::FanoutSink sink;
+  sink.add(dds_sink);  // first: it carries the latency budget
+  // The browser dashboard (dashboard/README.md); its own threads, never blocking the vision one.
+  std::unique_ptr<dashboard::Dashboard> dash;
+  std::unique_ptr<dashboard::DashboardSink> dash_sink;
+  if (config.dashboard.enabled) {
+    try {
+      dash = std::make_unique<dashboard::Dashboard>(
+          dashboard::dashboardOptions(config.dashboard),
+          dashboard::sceneInfo(config, camera, IRPOS_VERSION));
+    } catch (const std::exception& e) {
+      spdlog::error("{} (another port: --dashboard-port, none: --no-dashboard)", e.what());
+      return 1;
+    }
+    dash_sink = std::make_unique<dashboard::DashboardSink>(*dash);
+    sink.add(*dash_sink);
+  }
+  // --record / record.dir: frames, fixes and stamps into a replay folder, on its own thread.
+  std::unique_ptr<runtime::RecorderSink> recorder;
+  if (!config.record.dir.empty()) {
+    runtime::RecorderOptions ro;
+    ro.queue_frames = static_cast<std::size_t>(config.record.queue_frames);
+    recorder = std::make_unique<runtime::RecorderSink>(
+        config.record.dir,
+        [dir = config.record.dir, camera] { return runtime::openReplayRecording(dir, camera); },
+        ro);
+    sink.add(*recorder);
+  }
   runtime::ServiceOptions options;
   options.status_period = std::chrono::duration_cast<std::chrono::nanoseconds>(
       std::chrono::duration<double>(config.status_period_s));
@@ -117,5 +147,6 @@ int main(int argc, char** argv) {
   const auto s = service.status();
   spdlog::info("stopped: {} frames in, {} out, {} dropped", s.stats.frames_in, s.stats.frames_out,
                s.stats.dropped);
+  if (recorder) recorder->close();  // writes what is queued, logs what was recorded and dropped
   return 0;
 }

@@ -1,5 +1,6 @@
 add_executable(irpos-sim main.cpp)
 target_link_libraries(irpos-sim PRIVATE irpos_sim irpos_replay CLI11::CLI11 irpos_warnings)
+install(TARGETS irpos-sim)  # cmake --install: <prefix>/bin (the Docker image, docker/)
 # GCC 12 reports a false "potential null pointer dereference" inside CLI11's inlined string
 # helpers; source-level options come after the target's, so this overrides irpos_warnings here.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")

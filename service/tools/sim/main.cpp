@@ -139,7 +139,8 @@ int main(int argc, char** argv) {
       const std::uint64_t sequence = append ? base + k : f.sequence;
       const std::int64_t stamp =
           append ? std::llround(static_cast<double>(sequence) * 1e9 / config.fps) : f.stamp_ns;
-      writer.write(f.image, sequence, stamp, replayTruth(f.truth));
+      // A scene break of the scenario (independent snapshots) is marked for replays.
+      writer.write(f.image, sequence, stamp, replayTruth(f.truth), !f.truth.continues_previous);
       if (expected) exp << expectedRow(sequence, scenario, first + k, seed, f.truth) << '\n';
     }
     if (expected && !exp.flush()) {

@@ -50,7 +50,7 @@ enum QualityFlag : std::uint8_t {
 enum class BridgeState : std::uint8_t {
   Ok = 0,       // the last fix is valid and younger than stale_after_ms
   Invalid = 1,  // the last fix is recent but not valid (status != Ok or invalid input)
-  Stale = 2,    // no fix yet, or the last one is older than stale_after_ms
+  Stale = 2,    // no fix yet, the last one is older than stale_after_ms, or the source is lost
 };
 inline constexpr std::uint8_t kStatusAgeClamped = 1u << 4;  // byte 2 bit 4: age >= 65535 ms
 inline constexpr std::uint8_t kNoLastFixStatus = 0xFF;      // LastFixStatus when there is none
@@ -76,6 +76,9 @@ struct StatusInput {
   bool have_fix = false;                                      // a fix has been encoded since start
   vision::FixStatus last_status = vision::FixStatus::NoLeds;  // status of that fix
   std::int64_t age_ms = 0;  // now minus the time the last fix was encoded, milliseconds
+  // The fix publisher is known to be gone (DDS liveliness lost or deadline missed) since the
+  // last fix: Stale whatever the age, until the next fix.
+  bool source_lost = false;
 };
 
 // Throws std::invalid_argument when the identifiers do not fit 11 (or 29) bits.
@@ -85,6 +88,11 @@ void validate(const EncoderConfig& config);
 // range are clamped and flagged, NaN/inf are sent as NA and flagged; nothing wraps.
 std::array<CanFrame, 3> encodeFix(const vision::Fix& fix, EncoderState& state,
                                   const EncoderConfig& config);
+
+// What the status frame says for this input: Stale without a fix, with one older than
+// stale_after_ms or with source_lost; else Invalid if that fix was not valid; else Ok.
+BridgeState bridgeState(const StatusInput& input, const EncoderState& state,
+                        const EncoderConfig& config);
 
 // Status/heartbeat frame, sent periodically whether or not there is a fix.
 CanFrame encodeStatus(const StatusInput& input, EncoderState& state, const EncoderConfig& config);

@@ -44,6 +44,24 @@ struct VisionSettings {
   double led_height_above_floor_m = 1.2;           // LED plane above a reflecting floor, m
 };
 
+// Recording of the processed frames into a replay folder (runtime::RecorderSink).
+struct RecordSettings {
+  std::string dir;        // replay folder to record into; empty: no recording
+  int queue_frames = 64;  // frames waiting for the disk at most (1..10000); more are dropped
+};
+
+// The embedded dashboard server (dashboard/README.md).
+struct DashboardSettings {
+  bool enabled = true;              // serve the dashboard at all
+  std::string address = "127.0.0.1";  // IP address to bind; beyond loopback is an explicit choice
+  int port = 8080;                  // TCP port, 0..65535 (0: ephemeral, logged)
+  std::string token;                // access token ([A-Za-z0-9._~-]); empty: none
+  int max_clients = 16;             // TCP connections at once (1..1000)
+  std::string web_root;             // folder of the page; empty: installed or source dashboard/web
+  double max_fps = 15;              // MJPEG rate cap per client and for the encoder (0.1..120)
+  int jpeg_quality = 80;            // JPEG quality of the stream (1..100)
+};
+
 struct ServiceConfig {
   // Frame source: sim:<scenario>, dir:<replay folder>, file:<video>, v4l2:/dev/videoN.
   std::string source = "sim:figure_eight";
@@ -55,6 +73,8 @@ struct ServiceConfig {
   DdsSettings dds;       // DDS domain, topic names, transport
   double status_period_s = 1.0;  // period of the status topic, seconds (0.1..60)
   VisionSettings vision;         // tripod pose, LEDs, flight volume, speed, tracking, floor
+  RecordSettings record;         // --record: frames, fixes and stamps into a replay folder
+  DashboardSettings dashboard;   // the embedded HTTP/WebSocket dashboard
 };
 
 // A config file that cannot be read or has unknown keys or wrongly typed values. The message has
@@ -85,6 +105,13 @@ struct Overrides {
   std::optional<std::string> xml_profiles;
   std::optional<double> status_period_s;
   std::optional<bool> tracking;
+  std::optional<std::string> record_dir;
+  std::optional<bool> dashboard_enabled;
+  std::optional<std::string> dashboard_address;
+  std::optional<int> dashboard_port;
+  std::optional<std::string> dashboard_token;
+  std::optional<std::string> dashboard_web_root;
+  std::optional<double> dashboard_max_fps;
 };
 void applyOverrides(ServiceConfig& config, const Overrides& overrides);
 

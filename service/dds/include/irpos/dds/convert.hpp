@@ -42,6 +42,12 @@ std::uint8_t toStatusCode(vision::FixStatus status);
 irpos_msgs::msg::Fix toFixMsg(const vision::Fix& fix, std::string_view frame_id,
                               const builtin_interfaces::msg::Time& stamp);
 
+// The inverse of toFixMsg, for subscribers (the CAN bridge): status (a code the vision core does
+// not know becomes BadInput), sequence, source stamp, pose, covariance, residual, range, image
+// points, blob count and tracking. `detail` stays empty (vision::Fix holds static text only) and
+// the stage timings are not restored.
+vision::Fix fromFixMsg(const irpos_msgs::msg::Fix& msg);
+
 // The pose of a fix (meant for valid fixes; the caller decides).
 geometry_msgs::msg::PoseStamped toPoseStamped(const vision::Fix& fix, std::string_view frame_id,
                                               const builtin_interfaces::msg::Time& stamp);

@@ -7,17 +7,18 @@
 
 namespace irpos::dds {
 
-// The four topics of one irpos instance.
+// The topics of one irpos instance (the service's four and the CAN bridge's health).
 struct TopicNames {
-  std::string fix;       // irpos_msgs/Fix: every frame
-  std::string pose;      // geometry_msgs/PoseStamped: valid fixes
-  std::string pose_cov;  // geometry_msgs/PoseWithCovarianceStamped: valid fixes
-  std::string status;    // irpos_msgs/Status: periodic health
+  std::string fix;         // irpos_msgs/Fix: every frame
+  std::string pose;        // geometry_msgs/PoseStamped: valid fixes
+  std::string pose_cov;    // geometry_msgs/PoseWithCovarianceStamped: valid fixes
+  std::string status;      // irpos_msgs/Status: periodic health
+  std::string can_status;  // irpos_msgs/CanStatus: irpos-can-bridge's health, 1 Hz
 };
 
-// Topic names "rt/[<vehicle>/]<ns>/{fix,pose,pose_cov,status}". `ns` and `vehicle` are ROS name
-// parts: tokens of [A-Za-z0-9_] not starting with a digit, joined by '/', no leading, trailing
-// or double '/'. `vehicle` may be empty (no vehicle prefix). Throws std::invalid_argument.
+// Topic names "rt/[<vehicle>/]<ns>/{fix,pose,pose_cov,status,can_status}". `ns` and `vehicle` are
+// ROS name parts: tokens of [A-Za-z0-9_] not starting with a digit, joined by '/', no leading,
+// trailing or double '/'. `vehicle` may be empty (no vehicle prefix). Throws std::invalid_argument.
 TopicNames topicNames(std::string_view ns = "irpos", std::string_view vehicle = "");
 
 // True when `name` is a valid (possibly multi-token) ROS name part as described above.
@@ -26,6 +27,7 @@ bool isValidNamePart(std::string_view name);
 // DDS type names, as fastddsgen -typeros2 registers them (and as ROS 2 rmws expect).
 inline constexpr std::string_view kFixTypeName = "irpos_msgs::msg::dds_::Fix_";
 inline constexpr std::string_view kStatusTypeName = "irpos_msgs::msg::dds_::Status_";
+inline constexpr std::string_view kCanStatusTypeName = "irpos_msgs::msg::dds_::CanStatus_";
 inline constexpr std::string_view kPoseStampedTypeName = "geometry_msgs::msg::dds_::PoseStamped_";
 inline constexpr std::string_view kPoseWithCovarianceStampedTypeName =
     "geometry_msgs::msg::dds_::PoseWithCovarianceStamped_";

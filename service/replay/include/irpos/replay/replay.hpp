@@ -4,7 +4,7 @@
 #pragma once
 
 #include <cstdint>
-#include <fstream>
+#include <cstdio>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <stdexcept>
@@ -19,8 +19,12 @@ namespace irpos::replay {
 // Name of the index file and of the calibration inside a replay folder.
 inline constexpr const char* kFramesCsv = "frames.csv";
 inline constexpr const char* kCalibrationYaml = "calibration.yaml";
-// The exact header line of frames.csv.
+// The exact header line of frames.csv as written now: the 12 original columns plus
+// `discontinuity`. Files with the original header (kFramesHeaderV1) are still read.
 inline constexpr const char* kFramesHeader =
+    "sequence,stamp_ns,file,x_m,y_m,z_m,qw,qx,qy,qz,group_distance_m,fix_expected,discontinuity";
+// The header of recordings written before `discontinuity` existed.
+inline constexpr const char* kFramesHeaderV1 =
     "sequence,stamp_ns,file,x_m,y_m,z_m,qw,qx,qy,qz,group_distance_m,fix_expected";
 
 // A folder or frames.csv that cannot be used at all (missing, garbled): the message names the
@@ -43,6 +47,9 @@ struct FrameEntry {
   std::int64_t stamp_ns = 0;        // capture time, nanoseconds (source clock)
   std::string file;                 // image file name, relative to the folder
   std::optional<FrameTruth> truth;  // nullopt when the pose columns are empty
+  // The frame does not continue the previous row (loop restart, independent snapshot, tracking
+  // reset in the recording run): a replay resets the pipeline here. Old files: false everywhere.
+  bool discontinuity = false;
 };
 
 // One frame read back. A missing, corrupt or wrongly typed image does not throw: `image` is
@@ -52,6 +59,7 @@ struct ReplayFrame {
   std::uint64_t sequence = 0;        // as in frames.csv
   std::int64_t stamp_ns = 0;         // as in frames.csv
   std::optional<FrameTruth> truth;   // as in frames.csv
+  bool discontinuity = false;        // as in frames.csv
   std::optional<std::string> error;  // why the image could not be used
 
   bool ok() const { return !error.has_value(); }
@@ -76,6 +84,32 @@ class ReplayReader {
   std::vector<FrameEntry> entries_;  // rows of frames.csv, in file order
 };
 
+// A text file written line by line, each line flushed to the kernel at once, so an interrupted
+// recording keeps every line written. Errors throw ReplayError naming the path and strerror.
+class AppendFile {
+ public:
+  AppendFile() = default;
+  // truncate: start empty (else append). Throws ReplayError if the file cannot be opened.
+  AppendFile(const std::string& path, bool truncate);
+  ~AppendFile();
+  AppendFile(AppendFile&& other) noexcept;
+  AppendFile& operator=(AppendFile&& other) noexcept;
+  AppendFile(const AppendFile&) = delete;
+  AppendFile& operator=(const AppendFile&) = delete;
+
+  // Writes `line` and a newline, flushed; throws ReplayError (path and reason) on failure.
+  void writeLine(const std::string& line);
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;           // for messages
+  std::FILE* file_ = nullptr;  // open file; nullptr when moved from or default-constructed
+};
+
+// Writes `bytes` to a new file at `path` (replacing it); throws ReplayError naming the path and
+// the system's reason (ENOSPC, EACCES, ENOTDIR, ...). A partly written file is removed.
+void writeWholeFile(const std::string& path, const std::vector<unsigned char>& bytes);
+
 // Writes a replay folder. Frames are numbered by their row: frame_000000.png, frame_000001.png...
 class ReplayWriter {
  public:
@@ -83,14 +117,17 @@ class ReplayWriter {
     kCreate,  // new replay: creates the folder, replaces an existing frames.csv
     kAppend,  // add frames to an existing replay (or create it if it has no frames.csv)
   };
-  // Throws ReplayError if the folder cannot be created or frames.csv cannot be written.
+  // Throws ReplayError if the folder cannot be created or frames.csv cannot be written (the
+  // message names the path and the system's reason, e.g. "No space left on device").
   explicit ReplayWriter(const std::string& dir, Mode mode = Mode::kCreate);
 
   // Writes calibration.yaml (vision::saveCameraModel).
   void writeCalibration(const vision::CameraModel& camera) const;
   // Writes the image (must be CV_8UC1, else std::invalid_argument) and its row; returns the row.
+  // Throws ReplayError naming the file and the system's reason when the disk refuses it.
   FrameEntry write(const cv::Mat& image, std::uint64_t sequence, std::int64_t stamp_ns,
-                   const std::optional<FrameTruth>& truth = std::nullopt);
+                   const std::optional<FrameTruth>& truth = std::nullopt,
+                   bool discontinuity = false);
 
   std::size_t size() const { return rows_; }  // rows in frames.csv so far
   // Sequence number of the last row written or found when appending; nullopt if none.
@@ -99,9 +136,10 @@ class ReplayWriter {
   std::optional<std::int64_t> lastStamp() const { return last_stamp_; }
 
  private:
-  std::string dir_;                             // the replay folder
-  std::ofstream csv_;                           // frames.csv, open for appending rows
-  std::size_t rows_ = 0;                        // rows written, including earlier ones
+  std::string dir_;       // the replay folder
+  AppendFile csv_;        // frames.csv, open for appending rows
+  bool v1_ = false;       // appending to a file with the old header: rows without discontinuity
+  std::size_t rows_ = 0;  // rows written, including earlier ones
   std::optional<std::uint64_t> last_sequence_;  // see lastSequence()
   std::optional<std::int64_t> last_stamp_;      // see lastStamp()
 };
@@ -111,7 +149,8 @@ std::string frameFileName(std::size_t row);
 
 // One frames.csv row (no newline) and its parser; exposed for tools and tests. parseFramesRow
 // throws ReplayError naming `where` (e.g. "frames.csv line 7") and the column.
-std::string formatFramesRow(const FrameEntry& entry);
-FrameEntry parseFramesRow(const std::string& line, const std::string& where);
+// `v1`: the 12 columns of kFramesHeaderV1 (no discontinuity).
+std::string formatFramesRow(const FrameEntry& entry, bool v1 = false);
+FrameEntry parseFramesRow(const std::string& line, const std::string& where, bool v1 = false);
 
 }  // namespace irpos::replay

@@ -35,6 +35,7 @@ struct ProcessedFrame {
   const std::vector<vision::Blob>& blobs;   // every blob the pipeline found (for annotation)
   std::int64_t system_stamp_ns = 0;         // capture time on the system clock, nanoseconds
   const app::GroundTruth* truth = nullptr;  // the simulator's truth for this frame, if any
+  bool discontinuity = false;  // the pipeline was reset before this frame (source said so)
 };
 
 class FixSink {

@@ -1,0 +1,54 @@
+// Hand-over from the DDS listener to the bridge's CAN thread: the latest fix wins, so the
+// listener never waits for the CAN side and the CAN side always sends the freshest fix.
+#pragma once
+
+#include <condition_variable>
+#include <cstdint>
+#include <mutex>
+#include <optional>
+
+#include "irpos/vision/fix.hpp"
+
+namespace irpos::can {
+
+// A fix and when the DDS listener took it.
+struct ReceivedFix {
+  vision::Fix fix;               // as decoded from irpos/fix (detail empty)
+  std::int64_t received_ns = 0;  // steady clock, when the listener took the sample
+};
+
+class FixSlot {
+ public:
+  // Listener side; never blocks beyond the slot's mutex. An unread fix is replaced (counted).
+  void put(const vision::Fix& fix, std::int64_t received_ns);
+  // The publisher's liveliness was lost or its deadline missed: reported until the next put().
+  void publisherLost();
+  // Liveliness as DDS reports it (alive writers > 0), for the status topic only.
+  void setPublisherAlive(bool alive);
+
+  // CAN side.
+  std::optional<ReceivedFix> take();
+  bool hasFix() const;
+  bool sourceLost() const;  // publisherLost() since the last put()
+  bool publisherAlive() const;
+  std::uint64_t replaced() const;  // fixes replaced before they were taken
+  // Count of put()/publisherLost()/stop() calls so far.
+  std::uint64_t events() const;
+  // Waits until deadline_ns (steady clock) or until events() differs from `seen` (read before
+  // the caller last looked at the slot, so nothing that came meanwhile is slept through).
+  void waitUntil(std::int64_t deadline_ns, std::uint64_t seen);
+  void stop();
+  bool stopped() const;
+
+ private:
+  mutable std::mutex mutex_;
+  std::condition_variable cv_;
+  std::optional<ReceivedFix> fix_;
+  bool source_lost_ = false;
+  bool publisher_alive_ = false;
+  bool stopped_ = false;
+  std::uint64_t events_ = 0;  // put/lost/stop calls, so waitUntil sees every one
+  std::uint64_t replaced_ = 0;
+};
+
+}  // namespace irpos::can

@@ -1,0 +1,169 @@
+// irpos-can-bridge: irpos/fix from DDS -> CAN frames on SocketCAN, status/heartbeat frames with
+// the failsafe state, irpos/can_status on DDS at 1 Hz. Thin: config, bridge, socket and DDS
+// link are the irpos_can_bridge library; this wires them, runs the CAN thread, handles signals.
+#include <pthread.h>
+#include <signal.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "irpos/can/config.hpp"
+#include "irpos/can/dds_link.hpp"
+#include "irpos/can/socketcan.hpp"
+
+#ifndef IRPOS_VERSION
+#define IRPOS_VERSION "unknown"
+#endif
+
+namespace {
+
+using namespace irpos;
+
+constexpr int kExitBadConfig = 2;
+constexpr int kExitNoAfCan = 3;
+
+// --latency-report: the receive -> write latencies as JSON (microseconds).
+bool writeLatencyReport(const std::string& path, const std::vector<std::int64_t>& ns) {
+  const auto us = [&](double p) { return static_cast<double>(can::percentile(ns, p)) / 1e3; };
+  const nlohmann::json j = {
+      {"what", "DDS sample taken in the listener -> write() of the fix's last CAN frame returned"},
+      {"samples", ns.size()},
+      {"p50_us", us(50)},
+      {"p90_us", us(90)},
+      {"p99_us", us(99)},
+      {"max_us", us(100)}};
+  if (path == "-") {
+    std::printf("%s\n", j.dump().c_str());
+    return true;
+  }
+  std::ofstream out(path);
+  out << j.dump(2) << "\n";
+  return static_cast<bool>(out);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App cli{
+      "irpos-can-bridge: rt/irpos/fix (DDS) -> CAN frames of can_bridge/irpos.dbc on "
+      "SocketCAN, status frames with the failsafe state, rt/irpos/can_status at 1 Hz"};
+  std::string config_path;
+  can::BridgeOverrides overrides;
+  can::addBridgeOptions(cli, config_path, overrides);
+  std::string latency_report;
+  cli.add_option(
+      "--latency-report", latency_report,
+      "at exit, write receive -> write() latency percentiles as JSON here ('-': stdout)");
+  cli.set_version_flag("--version", IRPOS_VERSION);
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return cli.exit(e) == 0 ? 0 : kExitBadConfig;
+  }
+
+  can::BridgeConfig config;
+  try {
+    if (!config_path.empty()) config = can::loadBridgeConfig(config_path);
+    can::applyOverrides(config, overrides);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return kExitBadConfig;
+  }
+  const auto problems = can::validate(config);
+  if (!problems.empty()) {
+    for (const auto& p : problems) spdlog::error("config: {}", p);
+    return kExitBadConfig;
+  }
+  spdlog::set_level(spdlog::level::from_str(config.log_level));
+
+  // No AF_CAN at all is a kernel without SocketCAN: no retry can help, say so and stop. A
+  // missing or down interface is retried with backoff by the bridge instead.
+  std::string af_can_error;
+  if (!can::kernelHasAfCan(af_can_error)) {
+    spdlog::error("{}", af_can_error);
+    return kExitNoAfCan;
+  }
+
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);  // before any thread starts
+
+  can::BridgeOptions options = can::toBridgeOptions(config);
+  options.record_latency = !latency_report.empty();
+  can::FixSlot slot;
+  can::Bridge bridge(options, std::make_unique<can::SocketCan>(config.can.interface_name), slot,
+                     can::steadyNowNs);
+
+  can::DdsLinkConfig dc;
+  dc.domain_id = static_cast<std::uint32_t>(config.dds.domain_id);
+  dc.ns = config.dds.ns;
+  dc.vehicle = config.dds.vehicle;
+  dc.udp_only = config.dds.udp_only;
+  dc.xml_profiles = config.dds.xml_profiles;
+  dc.fix_deadline_s = config.bridge.stale_timeout_ms * 1e-3;
+  dc.fix_lease_s = config.bridge.stale_timeout_ms * 1e-3;
+  if (!config.dds.vehicle.empty()) dc.participant_name += "_" + config.dds.vehicle;
+  std::unique_ptr<can::DdsLink> link;
+  try {
+    link = std::make_unique<can::DdsLink>(dc, slot);
+  } catch (const std::invalid_argument& e) {
+    spdlog::error("dds: {}", e.what());
+    return kExitBadConfig;
+  } catch (const std::exception& e) {
+    spdlog::error("dds: {}", e.what());
+    return 1;
+  }
+
+  std::thread can_thread([&] {
+    while (!slot.stopped()) {
+      const std::uint64_t seen = slot.events();
+      const std::int64_t next = bridge.step();
+      if (bridge.counters().fatal) break;
+      slot.waitUntil(next, seen);
+    }
+  });
+  spdlog::info("irpos-can-bridge {}: {} -> CAN {} (base 0x{:x}{}), status on {}, domain {}",
+               IRPOS_VERSION, link->topics().fix, config.can.interface_name, config.can.base_id,
+               config.can.extended_ids ? ", 29-bit" : "", link->topics().can_status,
+               config.dds.domain_id);
+
+  // This thread: signals, and the status topic once a second.
+  const std::int64_t started = can::steadyNowNs();
+  int exit_code = 0;
+  for (;;) {
+    const timespec period{1, 0};
+    const int sig = sigtimedwait(&signals, nullptr, &period);
+    const can::BridgeCounters c = bridge.counters();
+    const std::int64_t now = can::steadyNowNs();
+    link->publishStatus(
+        c, {config.can.interface_name, static_cast<double>(now - started) * 1e-9, now});
+    if (c.fatal) {
+      spdlog::error("stopping: {}", c.last_error);
+      exit_code = kExitNoAfCan;
+      break;
+    }
+    if (sig > 0) {
+      spdlog::info("signal {}: stopping", sig);
+      break;
+    }
+  }
+  slot.stop();
+  can_thread.join();
+  link.reset();
+  const can::BridgeCounters c = bridge.counters();
+  spdlog::info(
+      "stopped: {} fixes received, {} sent, {} dropped, {} frames, {} reconnects, {} "
+      "error frames",
+      c.fixes_received, c.fixes_sent, c.fixes_dropped, c.frames_sent, c.reconnects, c.error_frames);
+  if (!latency_report.empty() && !writeLatencyReport(latency_report, bridge.latencies())) {
+    spdlog::error("cannot write the latency report to '{}'", latency_report);
+    return 1;
+  }
+  return exit_code;
+}

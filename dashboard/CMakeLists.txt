@@ -1,0 +1,52 @@
+# irpos_dashboard: the Boost.Beast HTTP/WebSocket server (no DDS, no runtime); irpos_dashboard_sink:
+# its FixSink adapter for irpos-service. The page itself is web/ (served as it is).
+find_package(Boost 1.74 REQUIRED)
+find_package(Threads REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+
+add_library(irpos_dashboard
+  src/dashboard.cpp
+  src/state.cpp
+  src/listener.cpp
+  src/http_session.cpp
+  src/ws_session.cpp
+  src/mjpeg_session.cpp
+  src/responses.cpp
+  src/frame_hub.cpp
+  src/annotator.cpp
+  src/static_files.cpp
+  src/messages.cpp
+  src/metrics.cpp)
+add_library(irpos::dashboard ALIAS irpos_dashboard)
+target_include_directories(irpos_dashboard PUBLIC include)
+target_link_libraries(irpos_dashboard
+  PUBLIC irpos_service_core irpos_vision opencv_core Eigen3::Eigen
+  PRIVATE Boost::headers Threads::Threads spdlog::spdlog nlohmann_json::nlohmann_json
+  opencv_imgproc opencv_imgcodecs irpos_warnings)
+# The source tree's page, used when there is no installed share folder (see defaultWebRoot()).
+target_compile_definitions(irpos_dashboard PRIVATE
+  IRPOS_DASHBOARD_WEB_ROOT="${CMAKE_CURRENT_SOURCE_DIR}/web"
+  BOOST_ASIO_NO_DEPRECATED)
+
+add_library(irpos_dashboard_sink src/dashboard_sink.cpp)
+target_link_libraries(irpos_dashboard_sink
+  PUBLIC irpos_dashboard irpos_service_runtime
+  PRIVATE irpos_warnings)
+
+install(DIRECTORY web/ DESTINATION share/irpos/dashboard/web
+  PATTERN "package*.json" EXCLUDE PATTERN "*.sh" EXCLUDE)
+
+if(IRPOS_BUILD_TESTS)
+  add_executable(irpos_dashboard_tests
+    src/static_files_test.cpp
+    src/messages_test.cpp
+    src/metrics_test.cpp
+    src/annotator_test.cpp
+    src/server_test.cpp
+    src/server_limits_test.cpp)
+  target_link_libraries(irpos_dashboard_tests PRIVATE
+    irpos_dashboard Boost::headers Threads::Threads nlohmann_json::nlohmann_json
+    opencv_imgcodecs opencv_imgproc GTest::gtest_main irpos_warnings)
+  gtest_discover_tests(irpos_dashboard_tests PROPERTIES LABELS unit TIMEOUT 60)
+endif()

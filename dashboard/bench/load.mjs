@@ -1,0 +1,241 @@
+#!/usr/bin/env node
+// Dashboard load bench: irpos-service on the simulator, its pipeline frame rate without viewers,
+// with 16 MJPEG viewers + 4 WebSocket clients + 1 MJPEG client reading one part a second, and
+// without viewers again, all in one run. Prints JSON (docs/benchmarks.md "Dashboard under load").
+//   node --experimental-websocket dashboard/bench/load.mjs --service build/bin/irpos-service \
+//     --xml-profiles service/dds/profiles/loopback.xml > load.json
+// Node built-ins only (Node 22 has WebSocket without the flag).
+import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import path from 'node:path';
+import { parseArgs } from 'node:util';
+import { setTimeout as sleep } from 'node:timers/promises';
+import { rssBytes, startService, stopService } from '../../tests/system/dashboard/service.mjs';
+import { MjpegReader } from './mjpeg.mjs';
+
+const { values: opt } = parseArgs({
+  options: {
+    service: { type: 'string' },
+    'xml-profiles': { type: 'string' },
+    source: { type: 'string', default: 'sim:figure_eight' },
+    'load-s': { type: 'string', default: '60' },       // with viewers, seconds
+    'baseline-s': { type: 'string', default: '20' },   // without, before and after, seconds
+    mjpeg: { type: 'string', default: '16' },          // MJPEG viewers reading as fast as sent
+    ws: { type: 'string', default: '4' },              // WebSocket clients
+    slow: { type: 'string', default: '1' },            // MJPEG clients reading 1 part/s
+    fps: { type: 'string', default: '15' },            // ?fps= the viewers ask for
+    'service-arg': { type: 'string', multiple: true, default: [] },  // passed on as they are
+  },
+});
+if (!opt.service) {
+  console.error('load.mjs: --service PATH (irpos-service) is required');
+  process.exit(2);
+}
+if (typeof WebSocket === 'undefined') {
+  console.error('load.mjs: no WebSocket in this Node; run it with node --experimental-websocket');
+  process.exit(2);
+}
+const num = (name) => {
+  const v = Number(opt[name]);
+  if (!Number.isFinite(v) || v < 0) {
+    console.error(`load.mjs: --${name} ${opt[name]} is not a non-negative number`);
+    process.exit(2);
+  }
+  return v;
+};
+const log = (...a) => console.error('load:', ...a);
+
+const median = (xs) => {
+  if (!xs.length) return null;
+  const s = [...xs].sort((a, b) => a - b);
+  return s.length % 2 ? s[(s.length - 1) / 2] : (s[s.length / 2 - 1] + s[s.length / 2]) / 2;
+};
+const round = (v, d = 2) => (v == null ? null : Number(v.toFixed(d)));
+// Least-squares slope of ys over xs (per unit of x).
+const slope = (xs, ys) => {
+  const n = xs.length;
+  if (n < 2) return null;
+  const mx = xs.reduce((a, b) => a + b) / n;
+  const my = ys.reduce((a, b) => a + b) / n;
+  let sxy = 0;
+  let sxx = 0;
+  for (let i = 0; i < n; i++) {
+    sxy += (xs[i] - mx) * (ys[i] - my);
+    sxx += (xs[i] - mx) ** 2;
+  }
+  return sxy / sxx;
+};
+
+// Samples /api/status and the service's RSS once a second into `samples` until stopped.
+function sampler(service, phaseRef) {
+  const samples = [];
+  let running = true;
+  const done = (async () => {
+    while (running) {
+      const t = performance.now() / 1000;
+      try {
+        const status = await (await fetch(new URL('api/status', service.url))).json();
+        samples.push({ t, phase: phaseRef.phase, fps_out: status.fps_out, fps_in: status.fps_in,
+          dropped: status.dropped, clients: status.clients, rss: rssBytes(service.child.pid) });
+      } catch (e) {
+        samples.push({ t, phase: phaseRef.phase, error: String(e) });
+      }
+      await sleep(Math.max(0, 1000 - (performance.now() - t * 1000)));
+    }
+  })();
+  return { samples, stop: async () => { running = false; await done; } };
+}
+
+// A viewer reading parts as fast as they come; counts them and their age on arrival.
+function fastViewer(url, stats) {
+  const reader = new MjpegReader(url);
+  const done = (async () => {
+    await reader.open();
+    for (;;) {
+      const part = await reader.next();
+      stats.parts += 1;
+      stats.bytes += part.bytes;
+      stats.ages.push(Date.now() / 1000 - Number(part.headers['x-timestamp']));
+    }
+  })().catch((e) => { if (!stats.closing) stats.errors.push(String(e)); });
+  return { close: () => { stats.closing = true; reader.close(); return done; } };
+}
+
+// A viewer that takes one part a second and lets the rest wait in the socket: the age of what
+// it gets shows whether a slow client is served fresh frames or a backlog.
+function slowViewer(url, stats) {
+  const reader = new MjpegReader(url);
+  const done = (async () => {
+    await reader.open();
+    while (!stats.closing) {
+      const part = await reader.next();
+      stats.parts += 1;
+      stats.ages.push(Date.now() / 1000 - Number(part.headers['x-timestamp']));
+      await sleep(1000);
+    }
+  })().catch((e) => { if (!stats.closing) stats.errors.push(String(e)); });
+  return { close: () => { stats.closing = true; reader.close(); return done; } };
+}
+
+function wsClient(url, stats) {
+  const socket = new WebSocket(url);
+  socket.addEventListener('message', (event) => {
+    const m = JSON.parse(event.data);
+    stats[m.type] = (stats[m.type] ?? 0) + 1;
+    if (m.type === 'fix') stats.ages.push(Date.now() - m.stamp_ns / 1e6);
+  });
+  socket.addEventListener('error', () => { if (!stats.closing) stats.errors.push('error'); });
+  return { close: () => { stats.closing = true; socket.close(); } };
+}
+
+const summaryOf = (samples, phase) => {
+  const s = samples.filter((x) => x.phase === phase && x.fps_out != null);
+  return { samples: s.length, fps_out_median: round(median(s.map((x) => x.fps_out))),
+    fps_in_median: round(median(s.map((x) => x.fps_in))) };
+};
+
+async function main() {
+  const loadS = num('load-s');
+  const baselineS = num('baseline-s');
+  const viewerUrl = (service) => new URL(`stream.mjpg?fps=${num('fps')}`, service.url).href;
+  // More clients than the default connection limit (16): a config file raises it.
+  const configDir = mkdtempSync(path.join(tmpdir(), 'irpos-load-'));
+  const config = path.join(configDir, 'irpos.yaml');
+  const connections = num('mjpeg') + num('ws') + num('slow') + 8;
+  writeFileSync(config, `dashboard:\n  max_clients: ${connections}\n`);
+  const service = await startService({ exe: opt.service, xmlProfiles: opt['xml-profiles'],
+    source: opt.source, extraArgs: ['--config', config, ...opt['service-arg']] });
+  rmSync(configDir, { recursive: true });
+  log(`service at ${service.url}, pid ${service.child.pid}`);
+  const phase = { phase: 'warmup' };
+  const sampling = sampler(service, phase);
+  await sleep(5000);
+
+  phase.phase = 'before';
+  log(`${baselineS} s without viewers`);
+  await sleep(baselineS * 1000);
+
+  phase.phase = 'load';
+  log(`${loadS} s with ${opt.mjpeg} MJPEG viewers, ${opt.ws} WebSocket clients, ${opt.slow} slow reader`);
+  const fast = Array.from({ length: num('mjpeg') }, () => ({ parts: 0, bytes: 0, ages: [], errors: [] }));
+  const slow = Array.from({ length: num('slow') }, () => ({ parts: 0, ages: [], errors: [] }));
+  const ws = Array.from({ length: num('ws') }, () => ({ ages: [], errors: [] }));
+  const wsUrl = new URL('ws', service.url.replace(/^http/, 'ws')).href;
+  const clients = [
+    ...fast.map((s) => fastViewer(viewerUrl(service), s)),
+    ...slow.map((s) => slowViewer(viewerUrl(service), s)),
+    ...ws.map((s) => wsClient(wsUrl, s)),
+  ];
+  const loadStart = performance.now() / 1000;
+  await sleep(loadS * 1000);
+  const loadElapsed = performance.now() / 1000 - loadStart;
+  await Promise.all(clients.map((c) => c.close()));
+
+  phase.phase = 'after';
+  log(`${baselineS} s without viewers`);
+  await sleep(baselineS * 1000);
+  await sampling.stop();
+  const exitCode = await stopService(service);
+
+  const samples = sampling.samples;
+  const before = summaryOf(samples, 'before');
+  const after = summaryOf(samples, 'after');
+  const load = summaryOf(samples, 'load');
+  const baseline = median(samples.filter((x) => (x.phase === 'before' || x.phase === 'after') &&
+    x.fps_out != null).map((x) => x.fps_out));
+  const rssLoad = samples.filter((x) => x.phase === 'load' && x.rss != null);
+  const mb = (b) => round(b / 1048576, 1);
+  const result = {
+    bench: 'dashboard_load',
+    source: opt.source,
+    viewer_fps: num('fps'),
+    clients: { mjpeg: fast.length, ws: ws.length, slow: slow.length },
+    seconds: { baseline_each: baselineS, load: round(loadElapsed, 1) },
+    pipeline_fps_out: {
+      before, load, after,
+      baseline_median: round(baseline),
+      drop_pct: baseline ? round((100 * (baseline - load.fps_out_median)) / baseline, 2) : null,
+    },
+    rss_mb: {
+      before_load: mb(samples.filter((x) => x.phase === 'before' && x.rss).at(-1)?.rss),
+      load_first: mb(rssLoad[0]?.rss),
+      load_last: mb(rssLoad.at(-1)?.rss),
+      load_max: mb(Math.max(...rssLoad.map((x) => x.rss))),
+      load_slope_mb_per_min: round((slope(rssLoad.map((x) => x.t), rssLoad.map((x) => x.rss)) ?? 0)
+        * 60 / 1048576, 2),
+      after_last: mb(samples.filter((x) => x.phase === 'after' && x.rss).at(-1)?.rss),
+    },
+    mjpeg_viewers: {
+      parts_per_s_median: round(median(fast.map((s) => s.parts / loadElapsed))),
+      parts_per_s_min: round(Math.min(...fast.map((s) => s.parts / loadElapsed))),
+      kbytes_per_part_median: round(median(fast.map((s) => s.bytes / s.parts / 1000)), 1),
+      age_ms_median: round(median(fast.flatMap((s) => s.ages)) * 1000, 1),
+      age_ms_max: round(Math.max(...fast.flatMap((s) => s.ages)) * 1000, 1),
+      errors: fast.flatMap((s) => s.errors),
+    },
+    slow_reader: slow.map((s) => ({
+      parts: s.parts,
+      age_ms_median: round(median(s.ages) * 1000, 1),
+      age_ms_max: round(Math.max(...s.ages) * 1000, 1),
+      age_ms_last: round(s.ages.at(-1) * 1000, 1),
+      errors: s.errors,
+    })),
+    ws_clients: {
+      fix_per_s_median: round(median(ws.map((s) => (s.fix ?? 0) / loadElapsed))),
+      status_messages_median: median(ws.map((s) => s.status ?? 0)),
+      fix_age_ms_median: round(median(ws.flatMap((s) => s.ages)), 1),
+      errors: ws.flatMap((s) => s.errors),
+    },
+    clients_seen_by_service_max: samples.filter((x) => x.clients).reduce((m, x) => ({
+      mjpeg: Math.max(m.mjpeg, x.clients.mjpeg), ws: Math.max(m.ws, x.clients.ws) }),
+    { mjpeg: 0, ws: 0 }),
+    status_errors: samples.filter((x) => x.error).map((x) => `${x.phase}: ${x.error}`),
+    service_exit_code: exitCode,
+  };
+  console.log(JSON.stringify(result, null, 2));
+}
+
+main().catch((e) => {
+  console.error(`load.mjs: ${e.stack ?? e}`);
+  process.exit(1);
+});

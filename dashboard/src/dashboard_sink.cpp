@@ -1,0 +1,45 @@
+#include "irpos/dashboard/dashboard_sink.hpp"
+
+#include "irpos/app/config.hpp"
+
+namespace irpos::dashboard {
+
+void DashboardSink::publish(const runtime::ProcessedFrame& frame) {
+  const Eigen::Vector3d* truth =
+      frame.truth != nullptr ? &frame.truth->world_from_camera.translation : nullptr;
+  dashboard_.publish({frame.image, frame.fix, frame.blobs, frame.system_stamp_ns, truth});
+}
+
+void DashboardSink::publishStatus(const runtime::StatusReport& report) {
+  dashboard_.publishStatus(report.stats, report.source);
+}
+
+SceneInfo sceneInfo(const app::ServiceConfig& config, const vision::CameraModel& camera,
+                    const std::string& version) {
+  SceneInfo s;
+  s.version = version;
+  s.source = config.source;
+  s.simulator = config.source.rfind("sim", 0) == 0;
+  s.width_px = camera.width_px;
+  s.height_px = camera.height_px;
+  const vision::Pose world_from_tripod = app::worldFromTripod(config.vision);
+  const auto leds = config.vision.leds.imageOrder();
+  for (std::size_t i = 0; i < 3; ++i) s.leds_m[i] = world_from_tripod * leds[i];
+  s.volume_min_m = config.vision.volume_min_m;
+  s.volume_max_m = config.vision.volume_max_m;
+  return s;
+}
+
+DashboardOptions dashboardOptions(const app::DashboardSettings& d) {
+  DashboardOptions o;
+  o.address = d.address;
+  o.port = static_cast<std::uint16_t>(d.port);
+  o.token = d.token;
+  o.max_clients = d.max_clients;
+  o.web_root = d.web_root;
+  o.max_fps = d.max_fps;
+  o.jpeg_quality = d.jpeg_quality;
+  return o;
+}
+
+}  // namespace irpos::dashboard

@@ -1,0 +1,107 @@
+#include "messages.hpp"
+
+#include <cctype>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+namespace irpos::dashboard {
+namespace {
+
+using nlohmann::json;
+
+json vec(const Eigen::Vector3d& v) {
+  return json::array({v.x(), v.y(), v.z()});
+}
+
+}  // namespace
+
+std::string statusName(vision::FixStatus status) {
+  std::string name(vision::toString(status));
+  for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return name;
+}
+
+FixRecord toFixRecord(const FrameView& frame, std::int64_t now_system_ns) {
+  const vision::Fix& f = frame.fix;
+  FixRecord r;
+  r.seq = f.sequence;
+  r.stamp_ns = frame.system_stamp_ns;
+  r.status = f.status;
+  r.position_m = f.position_m;
+  r.orientation = f.orientation;
+  r.range_m = f.range_m;
+  r.sigma_m = f.position_cov_m2.diagonal().cwiseMax(0.0).cwiseSqrt();
+  r.residual_px = f.residual_px;
+  for (std::size_t i = 0; i < 3; ++i) {
+    r.image_points_px[i] = {f.image_points_px[i].x, f.image_points_px[i].y};
+  }
+  r.latency_ms = static_cast<double>(now_system_ns - frame.system_stamp_ns) * 1e-6;
+  r.processing_ms = f.timings.total_us * 1e-3;
+  if (frame.truth_m != nullptr) r.truth_m = *frame.truth_m;
+  return r;
+}
+
+std::string timestampText(std::int64_t ns) {
+  const std::int64_t sec = ns >= 0 ? ns / 1'000'000'000 : -((-ns + 999'999'999) / 1'000'000'000);
+  const std::int64_t us = (ns - sec * 1'000'000'000) / 1000;
+  char text[40];
+  std::snprintf(text, sizeof text, "%lld.%06lld", static_cast<long long>(sec),
+                static_cast<long long>(us));
+  return text;
+}
+
+std::string helloJson(const SceneInfo& s) {
+  json leds = json::array();
+  for (const auto& led : s.leds_m) leds.push_back(vec(led));
+  const json j{{"type", "hello"},
+               {"version", s.version},
+               {"source", s.source},
+               {"simulator", s.simulator},
+               {"camera", {{"width", s.width_px}, {"height", s.height_px}}},
+               {"tripod", {{"leds_m", leds}}},
+               {"volume", {{"min_m", vec(s.volume_min_m)}, {"max_m", vec(s.volume_max_m)}}}};
+  return j.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+std::string fixJson(const FixRecord& f) {
+  json points = json::array();
+  for (const auto& p : f.image_points_px) points.push_back({p.x(), p.y()});
+  const auto& q = f.orientation;
+  const json j{{"type", "fix"},
+               {"seq", f.seq},
+               {"stamp_ns", f.stamp_ns},
+               {"status", statusName(f.status)},
+               {"valid", f.status == vision::FixStatus::Ok},
+               {"position_m", vec(f.position_m)},
+               {"orientation_q", {q.w(), q.x(), q.y(), q.z()}},
+               {"range_m", f.range_m},
+               {"sigma_m", vec(f.sigma_m)},
+               {"residual_px", f.residual_px},
+               {"image_points_px", points},
+               {"latency_ms", f.latency_ms},
+               {"processing_ms", f.processing_ms},
+               {"truth_m", f.truth_m ? vec(*f.truth_m) : json(nullptr)}};
+  return j.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+std::string statusJson(const StatusFigures& s) {
+  json can = nullptr;
+  if (s.can) {
+    can = {{"state", s.can->state},           {"sent", s.can->sent},
+           {"dropped", s.can->dropped},       {"errors", s.can->errors},
+           {"reconnects", s.can->reconnects}, {"age_s", s.can_age_s}};
+  }
+  const json j{{"type", "status"},
+               {"fps_in", s.stats.fps_in},
+               {"fps_out", s.stats.fps_out},
+               {"dropped", s.stats.dropped},
+               {"camera_state", app::toString(s.source.state)},
+               {"last_error", s.source.last_error},
+               {"fix_counts", s.fix_counts},
+               {"uptime_s", s.stats.uptime_s},
+               {"clients", {{"mjpeg", s.mjpeg_clients}, {"ws", s.ws_clients}}},
+               {"can", can}};
+  return j.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+}  // namespace irpos::dashboard

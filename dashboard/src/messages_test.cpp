@@ -1,0 +1,99 @@
+#include "messages.hpp"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+namespace irpos::dashboard {
+namespace {
+
+using nlohmann::json;
+
+TEST(Messages, StatusNamesAreLowerCaseVisionNames) {
+  EXPECT_EQ(statusName(vision::FixStatus::Ok), "ok");
+  EXPECT_EQ(statusName(vision::FixStatus::NoLeds), "no_leds");
+  EXPECT_EQ(statusName(vision::FixStatus::TooManyBlobs), "too_many_blobs");
+}
+
+TEST(Messages, FixRecordAndJson) {
+  vision::Fix fix;
+  fix.status = vision::FixStatus::Ok;
+  fix.sequence = 42;
+  fix.position_m = {3, -1, 0.5};
+  fix.orientation = Eigen::Quaterniond(0.5, 0.5, 0.5, 0.5);
+  fix.position_cov_m2.diagonal() << 0.0004, 0.0009, 0.0016;
+  fix.range_m = 3.2;
+  fix.residual_px = 0.1;
+  fix.image_points_px = {cv::Point2d(1, 2), cv::Point2d(3, 4), cv::Point2d(5, 6)};
+  fix.timings.total_us = 250;
+  const cv::Mat image;
+  const std::vector<vision::Blob> blobs;
+  const Eigen::Vector3d truth(3.01, -1, 0.5);
+  const FrameView frame{image, fix, blobs, 1'000'000'000, &truth};
+  const FixRecord r = toFixRecord(frame, 1'004'000'000);
+  const json j = json::parse(fixJson(r));
+  EXPECT_EQ(j["type"], "fix");
+  EXPECT_EQ(j["seq"], 42);
+  EXPECT_EQ(j["stamp_ns"], 1'000'000'000);
+  EXPECT_EQ(j["status"], "ok");
+  EXPECT_EQ(j["valid"], true);
+  EXPECT_EQ(j["position_m"], json::array({3.0, -1.0, 0.5}));
+  EXPECT_EQ(j["orientation_q"], json::array({0.5, 0.5, 0.5, 0.5}));
+  EXPECT_DOUBLE_EQ(j["range_m"].get<double>(), 3.2);
+  EXPECT_NEAR(j["sigma_m"][0].get<double>(), 0.02, 1e-12);
+  EXPECT_NEAR(j["sigma_m"][2].get<double>(), 0.04, 1e-12);
+  EXPECT_EQ(j["image_points_px"][2], json::array({5.0, 6.0}));
+  EXPECT_DOUBLE_EQ(j["latency_ms"].get<double>(), 4.0);
+  EXPECT_DOUBLE_EQ(j["processing_ms"].get<double>(), 0.25);
+  EXPECT_EQ(j["truth_m"], json::array({3.01, -1.0, 0.5}));
+
+  const FrameView no_truth{image, fix, blobs, 0, nullptr};
+  EXPECT_TRUE(json::parse(fixJson(toFixRecord(no_truth, 0)))["truth_m"].is_null());
+}
+
+TEST(Messages, HelloAndStatus) {
+  SceneInfo s;
+  s.version = "0.1.0";
+  s.source = "sim:figure_eight";
+  s.simulator = true;
+  s.width_px = 752;
+  s.height_px = 480;
+  s.leds_m = {Eigen::Vector3d(0, -0.5, 0), Eigen::Vector3d(0.5, 0, 0), Eigen::Vector3d(0, 0.5, 0)};
+  s.volume_min_m = {0.2, -20, -1.2};
+  s.volume_max_m = {20, 20, 1.8};
+  const json h = json::parse(helloJson(s));
+  EXPECT_EQ(h["type"], "hello");
+  EXPECT_EQ(h["camera"]["width"], 752);
+  EXPECT_EQ(h["tripod"]["leds_m"][1], json::array({0.5, 0.0, 0.0}));
+  EXPECT_EQ(h["volume"]["max_m"], json::array({20.0, 20.0, 1.8}));
+  EXPECT_EQ(h["simulator"], true);
+
+  StatusFigures f;
+  f.stats.fps_in = 60;
+  f.stats.dropped = 3;
+  f.source.state = app::SourceState::kStreaming;
+  f.source.last_error = "bad \xff byte";  // not UTF-8: replaced, never a throw
+  f.fix_counts = {{"ok", 5}, {"no_leds", 1}};
+  f.ws_clients = 2;
+  json st = json::parse(statusJson(f));
+  EXPECT_EQ(st["type"], "status");
+  EXPECT_EQ(st["camera_state"], "streaming");
+  EXPECT_EQ(st["fix_counts"]["ok"], 5);
+  EXPECT_EQ(st["clients"]["ws"], 2);
+  EXPECT_TRUE(st["can"].is_null());
+  f.can = CanStatus{"ok", 10, 1, 0, 2};
+  f.can_age_s = 0.5;
+  st = json::parse(statusJson(f));
+  EXPECT_EQ(st["can"]["state"], "ok");
+  EXPECT_EQ(st["can"]["sent"], 10);
+  EXPECT_EQ(st["can"]["reconnects"], 2);
+  EXPECT_DOUBLE_EQ(st["can"]["age_s"].get<double>(), 0.5);
+}
+
+TEST(Messages, TimestampText) {
+  EXPECT_EQ(timestampText(1'700'000'000'123'456'789), "1700000000.123456");
+  EXPECT_EQ(timestampText(0), "0.000000");
+}
+
+}  // namespace
+}  // namespace irpos::dashboard

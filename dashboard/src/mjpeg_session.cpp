@@ -1,0 +1,121 @@
+#include "mjpeg_session.hpp"
+
+#include <array>
+
+#include "messages.hpp"
+
+namespace irpos::dashboard {
+
+std::string MjpegSession::contentType() {
+  return std::string("multipart/x-mixed-replace;boundary=") + kBoundary;
+}
+
+MjpegSession::MjpegSession(beast::tcp_stream&& stream, ConnectionGuard guard, double fps)
+    : stream_(std::move(stream)),
+      state_(guard.shared()),
+      guard_(std::move(guard)),
+      interval_(
+          std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / fps))),
+      pace_timer_(stream_.get_executor()) {
+  state_->metrics.mjpeg_clients.fetch_add(1);
+}
+
+MjpegSession::~MjpegSession() {
+  state_->hub.remove(this);
+  state_->metrics.mjpeg_clients.fetch_sub(1);
+}
+
+void MjpegSession::run() {
+  header_ = "HTTP/1.1 200 OK\r\nServer: irpos-dashboard\r\nContent-Type: " + contentType() +
+            "\r\nCache-Control: no-store, no-cache, must-revalidate\r\nPragma: no-cache\r\n"
+            "Connection: close\r\n\r\n";
+  stream_.expires_after(state_->options.write_timeout);
+  asio::async_write(stream_, asio::buffer(header_),
+                    [self = shared_from_this()](beast::error_code ec, std::size_t) {
+                      self->onHeaderWritten(ec);
+                    });
+}
+
+void MjpegSession::onHeaderWritten(beast::error_code ec) {
+  if (ec) return close();
+  started_ = true;
+  const double fps = 1.0 / std::chrono::duration<double>(interval_).count();
+  state_->hub.add(this, weak_from_this(), fps);
+  watchPeer();
+  maybeSend();  // the latest JPEG right away, if there is one
+}
+
+void MjpegSession::watchPeer() {
+  // wait_read on the raw socket bypasses the stream's write timer. The client sends nothing on
+  // a stream, so readability means it closed (or sent junk, which is read and dropped).
+  stream_.socket().async_wait(
+      tcp::socket::wait_read, [self = shared_from_this()](beast::error_code ec) {
+        if (ec || self->closed_) return self->close();
+        std::array<char, 512> junk;
+        beast::error_code read_ec;
+        const std::size_t n = self->stream_.socket().read_some(asio::buffer(junk), read_ec);
+        if (read_ec || n == 0) return self->close();
+        self->watchPeer();
+      });
+}
+
+void MjpegSession::onJpeg() {
+  asio::post(stream_.get_executor(), [self = shared_from_this()] { self->maybeSend(); });
+}
+
+void MjpegSession::maybeSend() {
+  if (closed_ || !started_ || writing_) return;
+  auto jpeg = state_->hub.latest();
+  if (!jpeg || jpeg == last_) return;  // nothing new: onJpeg will call again
+  const auto now = Clock::now();
+  if (now < next_due_) {
+    if (!pacing_) {
+      pacing_ = true;
+      pace_timer_.expires_at(next_due_);
+      pace_timer_.async_wait([self = shared_from_this()](beast::error_code) {
+        self->pacing_ = false;
+        self->maybeSend();
+      });
+    }
+    return;
+  }
+  next_due_ = now - next_due_ > interval_ ? now + interval_ : next_due_ + interval_;
+  writePart(std::move(jpeg));
+}
+
+void MjpegSession::writePart(std::shared_ptr<const Jpeg> jpeg) {
+  writing_ = true;
+  last_ = std::move(jpeg);
+  header_ = std::string("--") + kBoundary + "\r\nContent-Type: image/jpeg\r\nContent-Length: " +
+            std::to_string(last_->bytes.size()) +
+            "\r\nX-Timestamp: " + timestampText(last_->stamp_ns) + "\r\n\r\n";
+  static constexpr char kCrlf[] = "\r\n";
+  const std::array<asio::const_buffer, 3> buffers{asio::buffer(header_), asio::buffer(last_->bytes),
+                                                  asio::buffer(kCrlf, 2)};
+  stream_.expires_after(state_->options.write_timeout);
+  asio::async_write(
+      stream_, buffers,
+      [self = shared_from_this()](beast::error_code ec, std::size_t) { self->onPartWritten(ec); });
+}
+
+void MjpegSession::onPartWritten(beast::error_code ec) {
+  writing_ = false;
+  if (ec) {
+    if (ec == beast::error::timeout) state_->metrics.clients_timed_out.fetch_add(1);
+    return close();
+  }
+  state_->metrics.mjpeg_parts_sent.fetch_add(1);
+  maybeSend();
+}
+
+void MjpegSession::close() {
+  if (closed_) return;
+  closed_ = true;
+  state_->hub.remove(this);
+  pace_timer_.cancel();
+  beast::error_code ec;
+  stream_.socket().shutdown(tcp::socket::shutdown_both, ec);
+  stream_.close();
+}
+
+}  // namespace irpos::dashboard

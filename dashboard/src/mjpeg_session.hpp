@@ -1,0 +1,54 @@
+// GET /stream.mjpg: multipart/x-mixed-replace as mjpg-streamer and ustreamer send it. Each part:
+//   --irposframe\r\nContent-Type: image/jpeg\r\nContent-Length: N\r\nX-Timestamp: S.US\r\n\r\n
+//   <JPEG>\r\n
+// The latest JPEG wins: at most one part is being written, and a JPEG that arrives meanwhile
+// only marks "newer frame there"; parts are at most `fps` a second (phase-locked, so jitter
+// does not lower the rate). A write that does not finish within the write timeout closes the
+// client (a client that stops reading costs one JPEG reference, never a queue).
+#pragma once
+
+#include <chrono>
+#include <memory>
+#include <string>
+
+#include "frame_hub.hpp"
+#include "net.hpp"
+
+namespace irpos::dashboard {
+
+class MjpegSession : public FrameListener, public std::enable_shared_from_this<MjpegSession> {
+ public:
+  static constexpr const char* kBoundary = "irposframe";
+  static std::string contentType();  // "multipart/x-mixed-replace;boundary=irposframe"
+
+  MjpegSession(beast::tcp_stream&& stream, ConnectionGuard guard, double fps);
+  ~MjpegSession() override;
+
+  // Writes the response header, then parts as JPEGs come.
+  void run();
+  void onJpeg() override;  // encoder thread: posts only
+
+ private:
+  void onHeaderWritten(beast::error_code ec);
+  void watchPeer();  // notices the client closing while no part is due
+  void maybeSend();  // on the strand: a part now, or a timer for when it is due
+  void writePart(std::shared_ptr<const Jpeg> jpeg);
+  void onPartWritten(beast::error_code ec);
+  void close();
+
+  using Clock = std::chrono::steady_clock;
+  beast::tcp_stream stream_;
+  std::shared_ptr<State> state_;
+  ConnectionGuard guard_;
+  const Clock::duration interval_;
+  asio::steady_timer pace_timer_;     // armed until the next part is due
+  std::string header_;                // response header, then each part's header
+  std::shared_ptr<const Jpeg> last_;  // the JPEG being (or last) written; kept for the write
+  bool started_ = false;              // header written, parts may follow
+  bool writing_ = false;
+  bool pacing_ = false;  // pace_timer_ armed
+  bool closed_ = false;
+  Clock::time_point next_due_{};
+};
+
+}  // namespace irpos::dashboard

@@ -1,0 +1,48 @@
+// Namespace aliases for the sessions, and the guard that counts a TCP connection.
+#pragma once
+
+// Boost 1.74 asio/awaitable.hpp uses std::exchange without including <utility> (GCC 12):
+// it must come first.
+// clang-format off
+#include <utility>
+// clang-format on
+
+#include <boost/asio.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/http.hpp>
+#include <boost/beast/websocket.hpp>
+#include <memory>
+
+#include "state.hpp"
+
+namespace irpos::dashboard {
+
+namespace asio = boost::asio;
+namespace beast = boost::beast;
+namespace http = beast::http;
+namespace websocket = beast::websocket;
+using tcp = asio::ip::tcp;
+
+// One open connection in Metrics::connections, from accept to the last session holding it
+// (moved from the HTTP session into a WebSocket or MJPEG session on upgrade).
+class ConnectionGuard {
+ public:
+  explicit ConnectionGuard(std::shared_ptr<State> state) : state_(std::move(state)) {
+    state_->metrics.connections.fetch_add(1);
+  }
+  ~ConnectionGuard() {
+    if (state_) state_->metrics.connections.fetch_sub(1);
+  }
+  ConnectionGuard(ConnectionGuard&&) noexcept = default;
+  ConnectionGuard& operator=(ConnectionGuard&&) = delete;
+  ConnectionGuard(const ConnectionGuard&) = delete;
+  ConnectionGuard& operator=(const ConnectionGuard&) = delete;
+
+  State& state() const { return *state_; }
+  const std::shared_ptr<State>& shared() const { return state_; }
+
+ private:
+  std::shared_ptr<State> state_;
+};
+
+}  // namespace irpos::dashboard

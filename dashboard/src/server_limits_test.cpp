@@ -1,0 +1,161 @@
+// Bad requests, path traversal, limits, and clients that misbehave.
+#include <gtest/gtest.h>
+
+#include "test_server.hpp"
+
+namespace irpos::dashboard::test {
+namespace {
+
+std::string request(const std::string& method, const std::string& target,
+                    const std::string& extra = "") {
+  return method + " " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\n" + extra + "\r\n";
+}
+
+TEST(DashboardLimits, MalformedRequestsGet400AndOthersTheirCodes) {
+  Server server;
+  const auto port = server.port();
+  EXPECT_EQ(rawStatus(port, "GARBAGE\r\n\r\n"), 400);
+  EXPECT_EQ(rawStatus(port, "GET / HTTP/9.9\r\n\r\n"), 400);
+  EXPECT_EQ(rawStatus(port, "GET / HTTP/1.1\r\nHost: x\r\nContent-Length: abc\r\n\r\n"), 400);
+  EXPECT_EQ(rawStatus(port, "GET / HTTP/1.1\r\nBad Header\r\n\r\n"), 400);
+  EXPECT_EQ(rawStatus(port, request("GET", "/no/such/page")), 404);
+  EXPECT_EQ(rawStatus(port, request("POST", "/api/status", "Content-Length: 2\r\n") + "{}"), 405);
+  EXPECT_EQ(rawStatus(port, request("DELETE", "/index.html")), 405);
+  EXPECT_EQ(rawStatus(port, request("PUT", "/metrics", "Content-Length: 0\r\n")), 405);
+  EXPECT_EQ(rawStatus(port, request("GET", "/ws")), 426);  // not an upgrade
+  EXPECT_EQ(rawStatus(port, request("GET", "/stream.mjpg?fps=abc")), 400);
+  EXPECT_EQ(rawStatus(port, request("GET", "/stream.mjpg?fps=0")), 400);
+  EXPECT_EQ(rawStatus(port, request("GET", "/", "X-Big: " + std::string(10000, 'a') + "\r\n")),
+            431);
+  EXPECT_EQ(
+      rawStatus(port, request("POST", "/", "Content-Length: 5000\r\n") + std::string(5000, 'x')),
+      413);
+  // The server is still fine.
+  EXPECT_EQ(rawStatus(port, request("GET", "/")), 200);
+}
+
+TEST(DashboardLimits, PathTraversalIsRefused) {
+  Server server;
+  for (const std::string target : {"/../secret.txt",
+                                   "/..%2fsecret.txt",
+                                   "/%2e%2e/secret.txt",
+                                   "/%2E%2E/secret.txt",
+                                   "/.%2e/secret.txt",
+                                   "/%2e./secret.txt",
+                                   "/%2e%2e%2fsecret.txt",
+                                   "/vendor/../../secret.txt",
+                                   "/vendor/%2e%2e/%2e%2e/secret.txt",
+                                   "/..%5csecret.txt",
+                                   "/..\\secret.txt",
+                                   "//etc/passwd",
+                                   "/%2fetc%2fpasswd",
+                                   "/%2Fetc/passwd",
+                                   "/etc/passwd",
+                                   "/./index.html",
+                                   "/index.html%00.js",
+                                   "/%252e%252e/secret.txt",
+                                   "http://127.0.0.1/../secret.txt",
+                                   "../secret.txt",
+                                   "/.secret"}) {
+    std::string body;
+    const int status = rawStatus(server.port(), request("GET", target), &body);
+    EXPECT_TRUE(status == 400 || status == 404) << target << " -> " << status;
+    EXPECT_EQ(body.find("SECRET-OUTSIDE-ROOT"), std::string::npos) << target;
+    EXPECT_EQ(body.find("root:"), std::string::npos) << target;
+  }
+  // An absolute path given as the whole file: not outside the root either.
+  std::string body;
+  EXPECT_NE(rawStatus(server.port(), request("GET", server.web().secretPath()), &body), 200);
+  EXPECT_EQ(body.find("SECRET-OUTSIDE-ROOT"), std::string::npos);
+}
+
+TEST(DashboardLimits, MaxClientsIsEnforcedAndSlotsComeBack) {
+  DashboardOptions o;
+  o.max_clients = 3;
+  Server server(o);
+  std::vector<std::unique_ptr<Connection>> held;
+  for (int i = 0; i < 3; ++i) {
+    held.push_back(std::make_unique<Connection>(server.port()));
+    // A request answered proves the connection is counted before the next one comes.
+    ASSERT_FALSE(held.back()->write(request("GET", "/")));
+    Response res;
+    ASSERT_FALSE(held.back()->read(res));
+    EXPECT_EQ(res.result_int(), 200);
+  }
+  EXPECT_EQ(rawStatus(server.port(), request("GET", "/")), 503);
+  held.pop_back();  // one leaves; the server notices the close
+  int status = 0;
+  for (int attempt = 0; attempt < 50 && status != 200; ++attempt) {
+    std::this_thread::sleep_for(20ms);
+    status = rawStatus(server.port(), request("GET", "/"));
+  }
+  EXPECT_EQ(status, 200);
+  // Read on a held connection (keep-alive): a new one could race the last close.
+  ASSERT_FALSE(held.front()->write(request("GET", "/metrics")));
+  Response res;
+  ASSERT_FALSE(held.front()->read(res));
+  EXPECT_GE(metric(res.body(), "irpos_dashboard_clients_refused_total"), 1);
+}
+
+TEST(DashboardLimits, IdleConnectionsAreClosed) {
+  DashboardOptions o;
+  o.idle_timeout = 300ms;
+  Server server(o);
+  Connection idle(server.port());
+  // Nothing sent: the server closes it after the idle timeout (read gives EOF, not a timeout).
+  const auto got = idle.readUntil("\r\n", 3s);
+  EXPECT_FALSE(got.has_value());
+  const auto metrics = get(server.port(), "/metrics").body();
+  EXPECT_GE(metric(metrics, "irpos_dashboard_clients_timed_out_total"), 1);
+}
+
+TEST(DashboardLimits, ClientsThatNeverReadStayBoundedAndDoNotStallOthers) {
+  DashboardOptions o;
+  o.io_threads = 2;
+  o.max_fps = 60;
+  o.write_timeout = 500ms;
+  o.idle_timeout = 20s;
+  o.socket_send_buffer = 8192;  // else loopback autotuning buffers megabytes before a write waits
+  Server server(o, 2ms);        // 500 frames/s
+  server.startPublishing();
+  // Warm up (encoder buffers, JSON), then measure.
+  {
+    MjpegReader warm(server.port(), "/stream.mjpg");
+    ASSERT_TRUE(warm.header());
+    ASSERT_TRUE(warm.part());
+  }
+  const long rss_before = residentKb();
+
+  // Clients with a tiny receive window that never read a byte after the request.
+  MjpegReader stuck_mjpeg(server.port(), "/stream.mjpg", 2048);
+  WsReader stuck_ws(server.port(), "/ws", 2048);
+  ASSERT_FALSE(stuck_ws.handshakeError());
+  // A good client meanwhile keeps getting fresh fixes.
+  WsReader good(server.port());
+  ASSERT_FALSE(good.handshakeError());
+  const auto until = std::chrono::steady_clock::now() + 3s;
+  int fixes = 0;
+  while (std::chrono::steady_clock::now() < until) {
+    const auto fix = good.nextOf("fix", 2s);
+    ASSERT_TRUE(fix) << "the good client stalled";
+    const auto seq = (*fix)["seq"].get<std::uint64_t>();
+    EXPECT_LE(server.published() - seq, 200u) << "the good client got a stale fix";
+    ++fixes;
+  }
+  EXPECT_GT(fixes, 30);
+  MjpegReader good_mjpeg(server.port(), "/stream.mjpg?fps=20");
+  ASSERT_TRUE(good_mjpeg.header());
+  for (int i = 0; i < 5; ++i) ASSERT_TRUE(good_mjpeg.part());
+
+  const auto metrics = get(server.port(), "/metrics").body();
+  // The stuck WebSocket client's fixes were replaced, not queued.
+  EXPECT_GT(metric(metrics, "irpos_dashboard_ws_fixes_dropped_total"), 100);
+  // The stuck MJPEG client's write timed out and it was closed.
+  EXPECT_GE(metric(metrics, "irpos_dashboard_clients_timed_out_total"), 1);
+  const long rss_after = residentKb();
+  EXPECT_LT(rss_after - rss_before, 30 * 1024)
+      << "RSS grew from " << rss_before << " kB to " << rss_after << " kB";
+}
+
+}  // namespace
+}  // namespace irpos::dashboard::test

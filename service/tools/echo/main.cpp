@@ -1,0 +1,196 @@
+// irpos-dds-echo: prints the fixes irpos-service publishes (rt/[vehicle/]irpos/fix), one JSON
+// object per line, as a plain Fast DDS participant somewhere else would receive them. For
+// checking a deployment from outside (docker/test-container.sh reads a container's fixes on the
+// host with it) and for looking at a live service without ROS 2.
+// Exit codes: 0 after --count fixes, 1 if they did not all arrive within --timeout, 2 bad
+// arguments or a DDS participant that cannot be made.
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <cstdio>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "irpos/dds/topics.hpp"
+#include "irpos_msgs/msg/FixPubSubTypes.h"
+
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+using FixMsg = irpos_msgs::msg::Fix;
+
+constexpr int kExitTimeout = 1;
+constexpr int kExitBadArgs = 2;
+
+// What the command line asks for.
+struct EchoOptions {
+  std::uint32_t domain_id = 0;     // DDS domain, 0..232
+  std::string ns = "irpos";        // first topic name component
+  std::string vehicle;             // second topic name component; empty: none
+  std::size_t count = 0;           // fixes to print before exiting 0; 0: until the timeout
+  double timeout_s = 0;            // give up after this many seconds (exit 1); 0: never
+  std::string xml_profiles;        // Fast DDS XML profiles file (its default participant profile)
+  bool udp_only = false;           // UDPv4 transport only (no shared memory)
+  std::vector<std::string> peers;  // unicast discovery peers (IPv4), e.g. 127.0.0.1
+};
+
+// One fix as a JSON line: what a reader needs to see that the service works.
+nlohmann::json toJson(const FixMsg& m) {
+  return {{"sequence", m.frame_sequence()},
+          {"stamp_ns", static_cast<std::int64_t>(m.header().stamp().sec()) * 1'000'000'000 +
+                           m.header().stamp().nanosec()},
+          {"frame_id", m.header().frame_id()},
+          {"status", m.status()},
+          {"detail", m.detail()},
+          {"position_m", {m.position().x(), m.position().y(), m.position().z()}},
+          {"orientation_xyzw",
+           {m.orientation().x(), m.orientation().y(), m.orientation().z(), m.orientation().w()}},
+          {"range_m", m.range_m()},
+          {"residual_px", m.residual_px()},
+          {"total_us", m.total_us()}};
+}
+
+// Prints every fix as it arrives and counts them; the main thread waits on the count.
+class FixPrinter : public fdds::DataReaderListener {
+ public:
+  void on_data_available(fdds::DataReader* reader) override {
+    FixMsg msg;
+    fdds::SampleInfo info;
+    while (reader->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      std::lock_guard lock(mutex_);
+      std::printf("%s\n", toJson(msg).dump().c_str());
+      std::fflush(stdout);
+      ++received_;
+      cv_.notify_all();
+    }
+  }
+  // True once `count` fixes arrived (count 0: never), false when `timeout` (0: none) ran out.
+  bool waitFor(std::size_t count, std::chrono::duration<double> timeout) {
+    std::unique_lock lock(mutex_);
+    const auto enough = [&] { return count > 0 && received_ >= count; };
+    if (timeout.count() <= 0) {
+      cv_.wait(lock, enough);
+      return true;
+    }
+    return cv_.wait_for(lock, timeout, enough);
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::size_t received_ = 0;
+};
+
+fdds::DomainParticipantQos participantQos(const EchoOptions& o) {
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  if (!o.xml_profiles.empty() &&
+      factory->load_XML_profiles_file(o.xml_profiles) != ReturnCode_t::RETCODE_OK) {
+    throw std::invalid_argument("cannot load Fast DDS XML profiles '" + o.xml_profiles + "'");
+  }
+  fdds::DomainParticipantQos q = factory->get_default_participant_qos();
+  q.name("irpos_dds_echo");
+  if (o.udp_only) {
+    q.transport().use_builtin_transports = false;
+    q.transport().user_transports.clear();
+    q.transport().user_transports.push_back(
+        std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+  }
+  for (const std::string& address : o.peers) {
+    eprosima::fastrtps::rtps::Locator_t peer;
+    if (!eprosima::fastrtps::rtps::IPLocator::setIPv4(peer, address)) {
+      throw std::invalid_argument("--peer '" + address + "' is not an IPv4 address");
+    }
+    q.wire_protocol().builtin.initialPeersList.push_back(peer);
+  }
+  return q;
+}
+
+// The service's fix QoS as far as a reader must match it: reliable, volatile, keep-last 10.
+fdds::DataReaderQos fixReaderQos() {
+  fdds::DataReaderQos q;
+  q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  q.history().depth = 10;
+  return q;
+}
+
+int run(const EchoOptions& o) {
+  const std::string topic_name = irpos::dds::topicNames(o.ns, o.vehicle).fix;  // may throw
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipant* participant = factory->create_participant(
+      o.domain_id, participantQos(o), nullptr, fdds::StatusMask::none());
+  if (participant == nullptr) {
+    std::fprintf(stderr, "irpos-dds-echo: cannot create a DDS participant in domain %u\n",
+                 o.domain_id);
+    return kExitBadArgs;
+  }
+  FixPrinter printer;
+  fdds::TypeSupport type(new irpos_msgs::msg::FixPubSubType());
+  type.register_type(participant);
+  fdds::Topic* topic =
+      participant->create_topic(topic_name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  fdds::Subscriber* subscriber = participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  const bool subscribed = topic != nullptr && subscriber != nullptr &&
+                          subscriber->create_datareader(topic, fixReaderQos(), &printer) != nullptr;
+  int rc = kExitBadArgs;
+  if (!subscribed) {
+    std::fprintf(stderr, "irpos-dds-echo: cannot subscribe to %s\n", topic_name.c_str());
+  } else if (printer.waitFor(o.count, std::chrono::duration<double>(o.timeout_s))) {
+    rc = 0;
+  } else {
+    std::fprintf(stderr, "irpos-dds-echo: %s: fewer than %zu fixes within %.1f s\n",
+                 topic_name.c_str(), o.count, o.timeout_s);
+    rc = o.count == 0 ? 0 : kExitTimeout;  // without --count, the timeout is the normal end
+  }
+  participant->delete_contained_entities();
+  factory->delete_participant(participant);
+  return rc;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App cli{
+      "irpos-dds-echo: prints irpos-service's fixes (rt/[vehicle/]irpos/fix) as JSON "
+      "lines"};
+  EchoOptions o;
+  cli.add_option("-d,--domain-id", o.domain_id, "DDS domain (ROS_DOMAIN_ID)")
+      ->check(CLI::Range(0, 232));
+  cli.add_option("--namespace", o.ns, "first topic name component");
+  cli.add_option("--vehicle", o.vehicle, "second topic name component (irpos-service --vehicle)");
+  cli.add_option("-n,--count", o.count, "exit 0 after this many fixes (0: run until --timeout)");
+  cli.add_option("-t,--timeout", o.timeout_s, "seconds; exit 1 if --count fixes did not arrive")
+      ->check(CLI::NonNegativeNumber);
+  cli.add_option("--xml-profiles", o.xml_profiles, "Fast DDS XML profiles file")
+      ->check(CLI::ExistingFile);
+  cli.add_flag("--udp-only", o.udp_only, "UDPv4 only, no shared memory (across containers)");
+  cli.add_option("--peer", o.peers, "unicast discovery peer, IPv4 (repeatable)");
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return cli.exit(e) == 0 ? 0 : kExitBadArgs;
+  }
+  try {
+    return run(o);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "irpos-dds-echo: %s\n", e.what());
+    return kExitBadArgs;
+  }
+}

@@ -1,0 +1,27 @@
+# The dashboard page in Debian's Chromium, driven by playwright-core (pinned in package.json;
+# PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD: never a browser download), against a real irpos-service on
+# sim:. `npm ci` is a fixture, run in a copy in the build tree so node_modules never lands in the
+# sources. Screenshots: <build>/tests/system/dashboard/artifacts/. DEVELOPERS.md has the recipe.
+find_program(IRPOS_NODE node)
+find_program(IRPOS_NPM npm)
+if(NOT IRPOS_NODE OR NOT IRPOS_NPM)
+  # A missing runtime must not silently drop a test: scripts/install-deps.sh brings node and npm.
+  message(FATAL_ERROR "node/npm not found (run scripts/install-deps.sh): the browser test needs them")
+endif()
+
+set(js_dir ${CMAKE_CURRENT_BINARY_DIR}/node)
+foreach(f package.json package-lock.json browser.test.mjs service.mjs)
+  configure_file(${f} ${js_dir}/${f} COPYONLY)
+endforeach()
+
+add_test(NAME dashboard_npm_ci COMMAND ${IRPOS_NPM} ci --no-audit --no-fund
+  WORKING_DIRECTORY ${js_dir})
+set_tests_properties(dashboard_npm_ci PROPERTIES LABELS system FIXTURES_SETUP dashboard_npm
+  RESOURCE_LOCK dashboard_npm ENVIRONMENT PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1 TIMEOUT 300)
+
+# RUN_SERIAL: the service must hold its frame rate while Chromium renders the page.
+add_test(NAME dashboard_browser COMMAND ${IRPOS_NODE} --test browser.test.mjs
+  WORKING_DIRECTORY ${js_dir})
+set_tests_properties(dashboard_browser PROPERTIES LABELS system FIXTURES_REQUIRED dashboard_npm
+  TIMEOUT 180 RUN_SERIAL TRUE
+  ENVIRONMENT "IRPOS_SERVICE=$<TARGET_FILE:irpos-service>;IRPOS_XML_PROFILES=${PROJECT_SOURCE_DIR}/service/dds/profiles/loopback.xml;IRPOS_ARTIFACTS=${CMAKE_CURRENT_BINARY_DIR}/artifacts;IRPOS_WEB_VENDOR=${PROJECT_SOURCE_DIR}/dashboard/web/vendor")

@@ -1,0 +1,175 @@
+// The dashboard page in Debian's Chromium (driven by playwright-core, no browser download)
+// against a real irpos-service on the simulator: the page loads without console errors, the
+// video shows changing frames, every plot receives points, the panels fill in; then the
+// service is restarted on the same port and the page must recover by itself (WebSocket and
+// video). Screenshots land in IRPOS_ARTIFACTS. Run by ctest (dashboard_browser, label system).
+import assert from 'node:assert/strict';
+import { existsSync, mkdirSync, readFileSync } from 'node:fs';
+import path from 'node:path';
+import { test } from 'node:test';
+import { chromium } from 'playwright-core';
+import { startService, stopService } from './service.mjs';
+
+const env = (name) => {
+  const v = process.env[name];
+  assert.ok(v, `environment variable ${name} is not set (ctest sets it)`);
+  return v;
+};
+const CHROMIUM = process.env.IRPOS_CHROMIUM ?? '/usr/bin/chromium';
+const CHROMIUM_ARGS = ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic',
+  '--no-first-run', '--disable-background-networking', '--disable-component-update',
+  '--disable-sync'];
+
+// Plot data lengths: time series points, and the x–y views' track points.
+const plotLengths = () => Object.fromEntries(Object.entries(window.irposDashboard.plots).map(
+  ([name, plot]) => [name, plot.mode === 2 ? plot.data[4][0].length : plot.data[0].length]));
+
+// A coarse fingerprint of the video image (mean grey of 16×16 px blocks), read from a canvas.
+const videoFingerprint = () => {
+  const img = document.getElementById('video');
+  const canvas = document.createElement('canvas');
+  canvas.width = img.naturalWidth;
+  canvas.height = img.naturalHeight;
+  const ctx = canvas.getContext('2d', { willReadFrequently: true });
+  ctx.drawImage(img, 0, 0);
+  const { data, width, height } = ctx.getImageData(0, 0, canvas.width, canvas.height);
+  const blocks = [];
+  for (let by = 0; by < height; by += 16) {
+    for (let bx = 0; bx < width; bx += 16) {
+      let sum = 0;
+      let n = 0;
+      for (let y = by; y < Math.min(by + 16, height); y++) {
+        for (let x = bx; x < Math.min(bx + 16, width); x++, n++) sum += data[(y * width + x) * 4];
+      }
+      blocks.push(Math.round(sum / n));
+    }
+  }
+  return blocks;
+};
+
+async function expectChangingVideo(page, camera) {
+  await page.waitForFunction(() => {
+    const img = document.getElementById('video');
+    return img.complete && img.naturalWidth > 0;
+  }, null, { timeout: 15000 });
+  const size = await page.evaluate(() => {
+    const img = document.getElementById('video');
+    return [img.naturalWidth, img.naturalHeight];
+  });
+  assert.deepEqual(size, [camera.width, camera.height], 'video frame size = camera size');
+  const first = await page.evaluate(videoFingerprint);
+  let changed = 0;
+  for (let attempt = 0; attempt < 20 && changed === 0; attempt++) {
+    await page.waitForTimeout(250);
+    const next = await page.evaluate(videoFingerprint);
+    changed = next.filter((v, i) => v !== first[i]).length;
+  }
+  assert.ok(changed > 0, 'the video image changed within 5 s');
+  return `${changed} of ${first.length}`;
+}
+
+async function expectGrowingPlots(page) {
+  const before = await page.evaluate(plotLengths);
+  await page.waitForFunction((b) => {
+    const now = Object.entries(window.irposDashboard.plots).map(
+      ([name, plot]) => [name, plot.mode === 2 ? plot.data[4][0].length : plot.data[0].length]);
+    return now.every(([name, n]) => n > b[name]);
+  }, before, { timeout: 15000 }).catch(async () => {
+    assert.fail(`plots did not all grow: before ${JSON.stringify(before)}, ` +
+      `after ${JSON.stringify(await page.evaluate(plotLengths))}`);
+  });
+  return page.evaluate(plotLengths);
+}
+
+test('vendored uPlot is the version package.json pins', () => {
+  const vendor = env('IRPOS_WEB_VENDOR');
+  const pinned = JSON.parse(readFileSync(path.join(vendor, 'package.json'), 'utf8'))
+    .dependencies.uplot;
+  const header = readFileSync(path.join(vendor, 'uplot', 'uPlot.iife.min.js'), 'utf8')
+    .slice(0, 200);
+  assert.match(header, new RegExp(`\\(v${pinned.replaceAll('.', '\\.')}\\)`),
+    `uPlot.iife.min.js is not uPlot ${pinned}: run dashboard/web/vendor/update-uplot.sh`);
+  assert.ok(existsSync(path.join(vendor, 'uplot', 'LICENSE')), 'uPlot LICENSE vendored');
+});
+
+test('dashboard in Chromium against irpos-service on sim:', { timeout: 150000 }, async (t) => {
+  assert.ok(existsSync(CHROMIUM),
+    `${CHROMIUM} not found: Debian's chromium is needed (scripts/install-deps.sh installs it)`);
+  const artifacts = env('IRPOS_ARTIFACTS');
+  mkdirSync(artifacts, { recursive: true });
+  const serviceOptions = { exe: env('IRPOS_SERVICE'), xmlProfiles: process.env.IRPOS_XML_PROFILES };
+
+  let service = await startService(serviceOptions);
+  const browser = await chromium.launch({ executablePath: CHROMIUM, args: CHROMIUM_ARGS });
+  t.after(async () => {
+    await browser.close();
+    if (service) await stopService(service);
+  });
+  const page = await browser.newPage({ viewport: { width: 1440, height: 1400 } });
+  const problems = [];  // console errors and uncaught exceptions, with the phase they came in
+  let phase = 'first start';
+  page.on('console', (m) => {
+    if (m.type() === 'error' || m.type() === 'warning') problems.push({ phase, text: m.text() });
+  });
+  page.on('pageerror', (e) => problems.push({ phase, text: `uncaught: ${e.message}`, fatal: true }));
+
+  await t.test('page loads, video and plots are live', async () => {
+    await page.goto(service.url);
+    await page.waitForFunction(() => {
+      const d = window.irposDashboard;
+      return d && d.counts.hello >= 1 && d.counts.fix >= 10 && d.counts.status >= 1;
+    }, null, { timeout: 20000 });
+    const hello = await page.evaluate(() => window.irposDashboard.hello);
+    assert.equal(hello.simulator, true);
+    assert.match(hello.source, /^sim:/);
+    assert.equal(hello.tripod.leds_m.length, 3);
+    const changed = await expectChangingVideo(page, hello.camera);
+    const lengths = await expectGrowingPlots(page);
+    console.log(`video: ${changed} 16×16 blocks changed; plot points: ${JSON.stringify(lengths)}`);
+
+    const panels = await page.evaluate(() => ({
+      camera: document.getElementById('status-facts').textContent,
+      counts: document.getElementById('fix-counts').textContent,
+      truthColumn: !document.querySelector('th.sim-only').hidden,
+      error: window.irposDashboard.plots.error.data[2].filter((v) => v != null).length,
+      conn: document.getElementById('conn').textContent,
+    }));
+    assert.match(panels.camera, /streaming/);
+    assert.match(panels.counts, /ok\d+/);
+    assert.ok(panels.truthColumn, 'simulator: the truth column is shown');
+    assert.ok(panels.error > 0, 'simulator: the error plot has points');
+    assert.equal(panels.conn, 'live');
+    const shot = path.join(artifacts, 'dashboard.png');
+    await page.screenshot({ path: shot, fullPage: true });
+    console.log(`screenshot: ${shot}`);
+    assert.deepEqual(problems, [], 'no console errors or warnings while the service runs');
+  });
+
+  await t.test('page recovers when the service restarts', async () => {
+    const { port } = service;
+    const fixesBefore = await page.evaluate(() => window.irposDashboard.counts.fix);
+    phase = 'restart';
+    assert.equal(await stopService(service), 0, 'irpos-service exits 0 on SIGTERM');
+    service = null;
+    await page.waitForFunction(() => window.irposDashboard.connection !== 'open', null,
+      { timeout: 10000 });
+    service = await startService({ ...serviceOptions, port });
+    await page.waitForFunction((n) => {
+      const d = window.irposDashboard;
+      return d.connection === 'open' && d.counts.hello >= 2 && d.counts.fix > n + 10;
+    }, fixesBefore, { timeout: 30000 });
+    const hello = await page.evaluate(() => window.irposDashboard.hello);
+    await expectChangingVideo(page, hello.camera);
+    await page.waitForFunction(() => document.getElementById('video-overlay').hidden, null,
+      { timeout: 5000 });
+    await expectGrowingPlots(page);
+    const shot = path.join(artifacts, 'dashboard-after-restart.png');
+    await page.screenshot({ path: shot, fullPage: true });
+    console.log(`screenshot: ${shot}`);
+    // While the service is down the browser reports the refused connections; nothing else.
+    const unexpected = problems.filter((p) => p.fatal || (p.phase === 'restart' &&
+      !/ERR_CONNECTION_REFUSED|ERR_CONNECTION_RESET|ERR_EMPTY_RESPONSE|ERR_INCOMPLETE_CHUNKED_ENCODING|WebSocket connection to .* failed/
+        .test(p.text)));
+    assert.deepEqual(unexpected, [], 'no errors but the refused connections during the restart');
+  });
+});
