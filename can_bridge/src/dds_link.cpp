@@ -18,6 +18,7 @@
 
 #include "irpos/dds/convert.hpp"
 #include "irpos/dds/publisher.hpp"
+#include "irpos/dds/qos.hpp"
 #include "irpos_msgs/msg/CanStatusPubSubTypes.h"
 #include "irpos_msgs/msg/FixPubSubTypes.h"
 
@@ -112,12 +113,8 @@ DdsLink::DdsLink(const DdsLinkConfig& config, FixSlot& slot)
   // Best effort, newest sample only: a late fix is worth less than the next one, and a lost
   // one must not hold the next back for a repair. Deadline and liveliness tell when the
   // service stops delivering or dies.
-  fdds::DataReaderQos rq = sub->get_default_datareader_qos();
+  fdds::DataReaderQos rq = dds::rosDefaultReaderQos(*sub, 1);
   rq.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
-  rq.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-  rq.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-  rq.history().depth = 1;
-  rq.data_sharing().off();
   rq.deadline().period = eprosima::fastrtps::Duration_t(config.fix_deadline_s);
   rq.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
   rq.liveliness().lease_duration = eprosima::fastrtps::Duration_t(config.fix_lease_s);
@@ -125,13 +122,7 @@ DdsLink::DdsLink(const DdsLinkConfig& config, FixSlot& slot)
     throw std::runtime_error("cannot create the DDS reader on " + topics_.fix);
   }
 
-  fdds::DataWriterQos wq = pub->get_default_datawriter_qos();  // the ROS 2 default
-  wq.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
-  wq.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-  wq.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-  wq.history().depth = 10;
-  wq.data_sharing().off();
-  status_writer_ = pub->create_datawriter(status_topic, wq);
+  status_writer_ = pub->create_datawriter(status_topic, dds::rosDefaultWriterQos(*pub));
   if (status_writer_ == nullptr) {
     throw std::runtime_error("cannot create the DDS writer on " + topics_.can_status);
   }

@@ -184,6 +184,7 @@ async function main() {
   const baseline = median(samples.filter((x) => (x.phase === 'before' || x.phase === 'after') &&
     x.fps_out != null).map((x) => x.fps_out));
   const rssLoad = samples.filter((x) => x.phase === 'load' && x.rss != null);
+  const secondHalf = rssLoad.slice(Math.floor(rssLoad.length / 2));
   const mb = (b) => round(b / 1048576, 1);
   const result = {
     bench: 'dashboard_load',
@@ -203,6 +204,10 @@ async function main() {
       load_max: mb(Math.max(...rssLoad.map((x) => x.rss))),
       load_slope_mb_per_min: round((slope(rssLoad.map((x) => x.t), rssLoad.map((x) => x.rss)) ?? 0)
         * 60 / 1048576, 2),
+      // The second half alone: after the allocator has warmed up, flat means no leak.
+      load_second_half_slope_mb_per_min: round((slope(secondHalf.map((x) => x.t),
+        secondHalf.map((x) => x.rss)) ?? 0) * 60 / 1048576, 2),
+      load_every_10s: rssLoad.filter((_, i) => i % 10 === 0).map((x) => mb(x.rss)),
       after_last: mb(samples.filter((x) => x.phase === 'after' && x.rss).at(-1)?.rss),
     },
     mjpeg_viewers: {

@@ -87,9 +87,14 @@ std::string fixJson(const FixRecord& f) {
 std::string statusJson(const StatusFigures& s) {
   json can = nullptr;
   if (s.can) {
-    can = {{"state", s.can->state},           {"sent", s.can->sent},
-           {"dropped", s.can->dropped},       {"errors", s.can->errors},
-           {"reconnects", s.can->reconnects}, {"age_s", s.can_age_s}};
+    can = {{"state", s.can->state},
+           {"sent", s.can->sent},
+           {"dropped", s.can->dropped},
+           {"errors", s.can->errors},
+           {"reconnects", s.can->reconnects},
+           {"age_s", s.can_age_s},
+           {"interface", s.can->interface_name},
+           {"last_error", s.can->last_error}};
   }
   const json j{{"type", "status"},
                {"fps_in", s.stats.fps_in},

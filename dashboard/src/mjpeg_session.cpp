@@ -1,5 +1,8 @@
 #include "mjpeg_session.hpp"
 
+#include <linux/sockios.h>
+#include <sys/ioctl.h>
+
 #include <array>
 
 #include "messages.hpp"
@@ -63,24 +66,43 @@ void MjpegSession::onJpeg() {
   asio::post(stream_.get_executor(), [self = shared_from_this()] { self->maybeSend(); });
 }
 
+namespace {
+// How often a socket that has not drained is looked at again: small against a frame interval.
+constexpr std::chrono::milliseconds kDrainPoll{10};
+}  // namespace
+
 void MjpegSession::maybeSend() {
-  if (closed_ || !started_ || writing_) return;
+  if (closed_ || !started_ || writing_ || pacing_) return;
   auto jpeg = state_->hub.latest();
   if (!jpeg || jpeg == last_) return;  // nothing new: onJpeg will call again
   const auto now = Clock::now();
-  if (now < next_due_) {
-    if (!pacing_) {
-      pacing_ = true;
-      pace_timer_.expires_at(next_due_);
-      pace_timer_.async_wait([self = shared_from_this()](beast::error_code) {
-        self->pacing_ = false;
-        self->maybeSend();
-      });
+  if (now < next_due_) return retryAt(next_due_);
+  if (!socketDrained()) {
+    if (undrained_since_ == Clock::time_point{}) undrained_since_ = now;
+    if (now - undrained_since_ > state_->options.write_timeout) {
+      state_->metrics.clients_timed_out.fetch_add(1);
+      return close();
     }
-    return;
+    return retryAt(now + kDrainPoll);
   }
+  undrained_since_ = {};
   next_due_ = now - next_due_ > interval_ ? now + interval_ : next_due_ + interval_;
   writePart(std::move(jpeg));
+}
+
+void MjpegSession::retryAt(Clock::time_point when) {
+  pacing_ = true;
+  pace_timer_.expires_at(when);
+  pace_timer_.async_wait([self = shared_from_this()](beast::error_code) {
+    self->pacing_ = false;
+    self->maybeSend();
+  });
+}
+
+bool MjpegSession::socketDrained() {
+  int unacknowledged = 0;
+  if (::ioctl(stream_.socket().native_handle(), SIOCOUTQ, &unacknowledged) != 0) return true;
+  return unacknowledged == 0;
 }
 
 void MjpegSession::writePart(std::shared_ptr<const Jpeg> jpeg) {

@@ -3,7 +3,10 @@
 //   <JPEG>\r\n
 // The latest JPEG wins: at most one part is being written, and a JPEG that arrives meanwhile
 // only marks "newer frame there"; parts are at most `fps` a second (phase-locked, so jitter
-// does not lower the rate). A write that does not finish within the write timeout closes the
+// does not lower the rate). A part is written only once the previous one has left the socket
+// (the client acknowledged every byte: SIOCOUTQ is 0), so a client slower than the stream is
+// sent the latest frame when it has taken the last one, not a backlog from the kernel's send
+// buffer. A write not finished, or a socket not drained, within the write timeout closes the
 // client (a client that stops reading costs one JPEG reference, never a queue).
 #pragma once
 
@@ -17,6 +20,8 @@
 namespace irpos::dashboard {
 
 class MjpegSession : public FrameListener, public std::enable_shared_from_this<MjpegSession> {
+  using Clock = std::chrono::steady_clock;
+
  public:
   static constexpr const char* kBoundary = "irposframe";
   static std::string contentType();  // "multipart/x-mixed-replace;boundary=irposframe"
@@ -32,16 +37,17 @@ class MjpegSession : public FrameListener, public std::enable_shared_from_this<M
   void onHeaderWritten(beast::error_code ec);
   void watchPeer();  // notices the client closing while no part is due
   void maybeSend();  // on the strand: a part now, or a timer for when it is due
+  void retryAt(Clock::time_point when);
+  bool socketDrained();  // no byte of this socket unacknowledged (true if it cannot tell)
   void writePart(std::shared_ptr<const Jpeg> jpeg);
   void onPartWritten(beast::error_code ec);
   void close();
 
-  using Clock = std::chrono::steady_clock;
   beast::tcp_stream stream_;
   std::shared_ptr<State> state_;
   ConnectionGuard guard_;
   const Clock::duration interval_;
-  asio::steady_timer pace_timer_;     // armed until the next part is due
+  asio::steady_timer pace_timer_;     // armed until the next part is due or the next drain check
   std::string header_;                // response header, then each part's header
   std::shared_ptr<const Jpeg> last_;  // the JPEG being (or last) written; kept for the write
   bool started_ = false;              // header written, parts may follow
@@ -49,6 +55,7 @@ class MjpegSession : public FrameListener, public std::enable_shared_from_this<M
   bool pacing_ = false;  // pace_timer_ armed
   bool closed_ = false;
   Clock::time_point next_due_{};
+  Clock::time_point undrained_since_{};  // first check that found the socket not drained; 0: none
 };
 
 }  // namespace irpos::dashboard

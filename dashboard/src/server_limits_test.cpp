@@ -157,5 +157,38 @@ TEST(DashboardLimits, ClientsThatNeverReadStayBoundedAndDoNotStallOthers) {
       << "RSS grew from " << rss_before << " kB to " << rss_after << " kB";
 }
 
+// A viewer slower than the stream (one part per 400 ms against 30 fps) with a small receive
+// window, as on a slow link: what it reads is the frame that was latest when it took the
+// previous one, not the next of a backlog in the server's send buffer (without the drain gate
+// the age grows by ~0.37 s per part, ~3 s by the eighth).
+TEST(DashboardLimits, SlowViewerGetsTheLatestFrameNotABacklog) {
+  DashboardOptions o;
+  o.max_fps = 30;
+  Server server(o, 10ms);  // 100 frames/s
+  server.startPublishing();
+  MjpegReader slow(server.port(), "/stream.mjpg?fps=30", 4096);
+  ASSERT_TRUE(slow.header());
+  std::vector<double> ages;
+  std::vector<double> stamps;
+  for (int i = 0; i < 8; ++i) {
+    std::this_thread::sleep_for(400ms);
+    const auto part = slow.part();
+    ASSERT_TRUE(part);
+    const double stamp = std::stod(part->headers.at("x-timestamp"));
+    const double now =
+        std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+    ages.push_back(now - stamp);
+    stamps.push_back(stamp);
+  }
+  for (std::size_t i = 4; i < ages.size(); ++i) {
+    EXPECT_LT(ages[i], 1.0) << "part " << i << " was " << ages[i] << " s old";
+    // Frames in between were skipped, not queued: parts are ~a read interval apart.
+    EXPECT_GT(stamps[i] - stamps[i - 1], 0.2) << "part " << i;
+  }
+  std::printf("slow viewer: part ages");
+  for (double a : ages) std::printf(" %.2f", a);
+  std::printf(" s\n");
+}
+
 }  // namespace
 }  // namespace irpos::dashboard::test

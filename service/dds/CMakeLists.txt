@@ -61,6 +61,7 @@ target_include_directories(irpos_dds_msgs SYSTEM PUBLIC ${gen_root})
 target_link_libraries(irpos_dds_msgs PUBLIC fastrtps fastcdr)
 
 add_library(irpos_dds
+  src/can_status_reader.cpp
   src/convert.cpp
   src/topics.cpp
   src/publisher.cpp)
@@ -72,6 +73,7 @@ target_link_libraries(irpos_dds
 
 if(IRPOS_BUILD_TESTS)
   add_executable(irpos_dds_unit_tests
+    src/can_status_reader_test.cpp
     src/convert_test.cpp
     src/topics_test.cpp
     src/wire_test.cpp)

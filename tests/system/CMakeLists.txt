@@ -7,7 +7,7 @@ add_executable(irpos_system_tests
   qos_test.cpp
   discovery_server_test.cpp)
 target_link_libraries(irpos_system_tests PRIVATE
-  irpos_dds_msgs irpos_sim irpos_vision fastrtps fastcdr GTest::gtest_main irpos_warnings)
+  irpos_dds irpos_dds_msgs irpos_sim irpos_vision fastrtps fastcdr GTest::gtest_main irpos_warnings)
 target_compile_definitions(irpos_system_tests PRIVATE
   IRPOS_SERVICE_EXE="$<TARGET_FILE:irpos-service>")
 add_dependencies(irpos_system_tests irpos-service)
@@ -17,10 +17,13 @@ gtest_discover_tests(irpos_system_tests PROPERTIES LABELS system TIMEOUT 60 RUN_
 # the Beast client of the dashboard's own tests (dashboard/src/test_client.hpp).
 find_package(Boost 1.74 REQUIRED)
 find_package(Threads REQUIRED)
-add_executable(irpos_dashboard_system_tests dashboard_service_test.cpp)
+# dashboard_can_status_test writes irpos/can_status as the CAN bridge does.
+add_executable(irpos_dashboard_system_tests dashboard_service_test.cpp
+  dashboard_can_status_test.cpp)
 target_include_directories(irpos_dashboard_system_tests PRIVATE ${PROJECT_SOURCE_DIR}/dashboard/src)
 target_link_libraries(irpos_dashboard_system_tests PRIVATE Boost::headers Threads::Threads
-  nlohmann_json::nlohmann_json opencv_imgcodecs GTest::gtest_main irpos_warnings)
+  nlohmann_json::nlohmann_json opencv_imgcodecs irpos_dds irpos_dds_msgs fastrtps fastcdr
+  GTest::gtest_main irpos_warnings)
 target_compile_definitions(irpos_dashboard_system_tests PRIVATE
   IRPOS_SERVICE_EXE="$<TARGET_FILE:irpos-service>")
 add_dependencies(irpos_dashboard_system_tests irpos-service)
@@ -82,7 +85,7 @@ add_subdirectory(dashboard)
 # decoded with irpos.dbc by candied and compared with the fixes recorded from DDS
 # (can_uml/check.test.mjs). A missing linux.uml fails: install-deps.sh brings it.
 add_executable(irpos_can_uml_driver can_uml_driver.cpp)
-target_link_libraries(irpos_can_uml_driver PRIVATE irpos_dds_msgs fastrtps fastcdr CLI11::CLI11
+target_link_libraries(irpos_can_uml_driver PRIVATE irpos_dds irpos_dds_msgs fastrtps fastcdr CLI11::CLI11
   nlohmann_json::nlohmann_json irpos_warnings)
 set(can_uml_dir ${CMAKE_CURRENT_BINARY_DIR}/can_uml)
 add_test(NAME can_uml_bridge_run

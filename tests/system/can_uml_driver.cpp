@@ -5,6 +5,11 @@
 // clock, as candump stamps frames) to --out for the candied check on the host
 // (can_uml_check.test.mjs), which decodes the frames with the DBC and compares.
 // --bench-seconds N instead runs the service and the bridge with --latency-report for N s.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <cstdlib>
@@ -44,6 +49,31 @@ bool sh(const std::string& cmd) {
   std::printf("+ %s\n", cmd.c_str());
   std::fflush(stdout);
   return std::system(cmd.c_str()) == 0;
+}
+
+// GET http://127.0.0.1:port/path, HTTP/1.0 so the server closes: the body, or "" on any error.
+std::string httpGet(std::uint16_t port, const std::string& path) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  if (fd < 0) return "";
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_port = htons(port);
+  to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  timeval timeout{2, 0};
+  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
+  std::string response;
+  if (::connect(fd, reinterpret_cast<const sockaddr*>(&to), sizeof to) == 0) {
+    const std::string request = "GET " + path + " HTTP/1.0\r\nHost: 127.0.0.1\r\n\r\n";
+    if (::send(fd, request.data(), request.size(), 0) == static_cast<ssize_t>(request.size())) {
+      char buf[4096];
+      ssize_t n = 0;
+      while ((n = ::recv(fd, buf, sizeof buf, 0)) > 0)
+        response.append(buf, static_cast<std::size_t>(n));
+    }
+  }
+  ::close(fd);
+  const auto body = response.find("\r\n\r\n");
+  return body == std::string::npos ? "" : response.substr(body + 4);
 }
 
 int failures = 0;
@@ -110,6 +140,19 @@ int main(int argc, char** argv) {
             },
             20s),
         "rt/irpos/can_status reports > 100 fixes sent");
+  // The service's own dashboard (default 127.0.0.1:8080, UML's own loopback) shows the bridge:
+  // irpos-service reads irpos/can_status for its CAN panel.
+  nlohmann::json can;
+  for (int i = 0; i < 50; ++i) {
+    const std::string body = httpGet(8080, "/api/status");
+    can = nlohmann::json::parse(body, nullptr, false).value("can", nlohmann::json());
+    if (can.is_object() && can.value("state", "") == "ok" && can.value("sent", 0) > 0) break;
+    std::this_thread::sleep_for(200ms);
+  }
+  std::printf("dashboard /api/status can: %s\n", can.dump().c_str());
+  check(can.is_object() && can.value("state", "") == "ok" && can.value("sent", 0) > 0 &&
+            can.value("interface", "") == "vcan0",
+        "irpos-service's /api/status shows the bridge on vcan0: state ok, fixes sent");
 
   // 1. The service dies without a goodbye: status frames must turn STALE/INVALID.
   events["kill"] = wallNow();

@@ -4,12 +4,11 @@
 // connected still stops it within a second.
 #include <gtest/gtest.h>
 
-#include <fstream>
 #include <opencv2/imgcodecs.hpp>
-#include <regex>
-#include <sstream>
 
 #include "child_process.hpp"
+#include "dds_reader.hpp"
+#include "logged_service.hpp"
 #include "test_client.hpp"
 
 namespace irpos::systest {
@@ -17,43 +16,14 @@ namespace {
 
 using namespace irpos::dashboard::test;
 
-// The port from "dashboard: listening on http://127.0.0.1:PORT/" in the log, 0 if not there.
-std::uint16_t waitForPort(const std::filesystem::path& log, std::chrono::seconds timeout) {
-  const std::regex line(R"(dashboard: listening on http://127\.0\.0\.1:([0-9]+)/)");
-  const auto until = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < until) {
-    std::ifstream in(log);
-    std::stringstream text;
-    text << in.rdbuf();
-    std::smatch m;
-    const std::string s = text.str();
-    if (std::regex_search(s, m, line)) return static_cast<std::uint16_t>(std::stoi(m[1]));
-    std::this_thread::sleep_for(50ms);
-  }
-  return 0;
-}
-
-// A DDS domain of this process alone (as dds_reader.hpp's testDomain(), without Fast DDS here).
-std::uint32_t testDomain() {
-  return 1 + static_cast<std::uint32_t>(getpid()) % 200;
-}
-
-std::string readLog(const std::filesystem::path& log) {
-  std::ifstream in(log);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 TEST(DashboardService, ServesTheSimulatorRunAndStopsOnSigint) {
   TempDir dir;
   const auto log = dir.path() / "service.log";
   const std::string xml = writeFile(dir.path() / "loopback.xml", loopbackProfileXml());
   const std::string domain = std::to_string(testDomain());
-  // Through sh only for the redirection; exec keeps the pid (signals reach the service).
-  ChildProcess service({"/bin/sh", "-c", "exec \"$0\" \"$@\" > '" + log.string() + "' 2>&1",
-                        IRPOS_SERVICE_EXE, "--source", "sim:figure_eight", "--domain-id", domain,
-                        "--xml-profiles", xml, "--dashboard-port", "0"});
+  ChildProcess service = startLogged(log, IRPOS_SERVICE_EXE,
+                                     {"--source", "sim:figure_eight", "--domain-id", domain,
+                                      "--xml-profiles", xml, "--dashboard-port", "0"});
   const std::uint16_t port = waitForPort(log, 15s);
   ASSERT_NE(port, 0) << "no listening line in the log:\n" << readLog(log);
 
@@ -117,13 +87,7 @@ TEST(DashboardService, ServesTheSimulatorRunAndStopsOnSigint) {
   EXPECT_GT(valid, 20);
 
   // SIGINT with an MJPEG and a WebSocket client connected: clean exit within a second.
-  const auto t0 = std::chrono::steady_clock::now();
-  service.kill(SIGINT);
-  const auto exit_status = service.waitExit(5s);
-  const double stop_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  ASSERT_TRUE(exit_status.has_value()) << "irpos-service did not stop within 5 s of SIGINT";
-  EXPECT_TRUE(WIFEXITED(*exit_status) && WEXITSTATUS(*exit_status) == 0) << readLog(log);
+  const double stop_s = stopCleanly(service, log);
   EXPECT_LT(stop_s, 1.0) << "stopped " << stop_s << " s after SIGINT";
   std::printf("irpos-service stopped %.3f s after SIGINT with dashboard clients connected\n",
               stop_s);
@@ -133,16 +97,14 @@ TEST(DashboardService, NoDashboardMeansNoServer) {
   TempDir dir;
   const auto log = dir.path() / "service.log";
   const std::string xml = writeFile(dir.path() / "loopback.xml", loopbackProfileXml());
-  ChildProcess service({"/bin/sh", "-c", "exec \"$0\" \"$@\" > '" + log.string() + "' 2>&1",
-                        IRPOS_SERVICE_EXE, "--source", "sim:roll", "--domain-id",
-                        std::to_string(testDomain()), "--xml-profiles", xml, "--no-dashboard"});
+  ChildProcess service =
+      startLogged(log, IRPOS_SERVICE_EXE,
+                  {"--source", "sim:roll", "--domain-id", std::to_string(testDomain()),
+                   "--xml-profiles", xml, "--no-dashboard"});
   std::this_thread::sleep_for(1500ms);
   EXPECT_TRUE(service.running()) << readLog(log);
   EXPECT_EQ(readLog(log).find("dashboard: listening"), std::string::npos) << readLog(log);
-  service.kill(SIGINT);
-  const auto exit_status = service.waitExit(5s);
-  ASSERT_TRUE(exit_status.has_value());
-  EXPECT_TRUE(WIFEXITED(*exit_status) && WEXITSTATUS(*exit_status) == 0) << readLog(log);
+  stopCleanly(service, log);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // The other side of irpos-service in the system tests: a plain Fast DDS participant, UDPv4 only
 // with unicast discovery to 127.0.0.1 (lo has no multicast here), collecting
-// samples, QoS events and the type names of the writers it discovers.
+// samples, QoS events and the type names of the writers it discovers; and writing what a CAN
+// bridge would (advertise()).
 #pragma once
 
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
@@ -13,6 +14,8 @@
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
@@ -26,6 +29,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "irpos/dds/qos.hpp"
 
 namespace irpos::systest {
 
@@ -153,13 +158,30 @@ class Reader {
       throw std::runtime_error("cannot subscribe to " + topic);
     }
   }
+  // A writer on `topic` with the ROS 2 default QoS (reliable, volatile, keep-last 10), owned by
+  // this participant until removeWriter(). Throws if it cannot be made.
+  fdds::DataWriter* advertise(fdds::TopicDataType* type, const std::string& topic) {
+    fdds::TypeSupport ts(type);
+    const std::string name = ts.get_type_name();
+    if (participant_->find_type(name).empty()) ts.register_type(participant_);
+    if (publisher_ == nullptr)
+      publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+    fdds::Topic* t = participant_->create_topic(topic, name, fdds::TOPIC_QOS_DEFAULT);
+    fdds::DataWriter* w =
+        t == nullptr ? nullptr
+                     : publisher_->create_datawriter(t, dds::rosDefaultWriterQos(*publisher_));
+    if (w == nullptr) throw std::runtime_error("cannot advertise " + topic);
+    return w;
+  }
+  // Deletes a writer of advertise() and its topic: its readers see it unmatched.
+  void removeWriter(fdds::DataWriter* writer) {
+    fdds::Topic* t = writer->get_topic();
+    publisher_->delete_datawriter(writer);
+    participant_->delete_topic(t);
+  }
   static fdds::DataReaderQos rosQos() {
     fdds::DataReaderQos q;
-    q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
-    q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-    q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-    q.history().depth = 10;
-    q.data_sharing().off();
+    dds::applyRosDefaults(q);
     return q;
   }
 
@@ -168,6 +190,7 @@ class Reader {
  private:
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
+  fdds::Publisher* publisher_ = nullptr;  // made by the first advertise()
 };
 
 // Nanoseconds of a builtin_interfaces Time (a header stamp).

@@ -113,11 +113,13 @@ export function showStatus(status) {
   byId('can-block').hidden = !can;
   if (can) {
     facts('can-facts', [
+      ['interface', can.interface || DASH],
       ['state', can.state ?? DASH, can.state !== 'up' && can.state !== 'ok'],
       ['sent / dropped', `${can.sent ?? 0} / ${can.dropped ?? 0}`, can.dropped > 0],
       ['errors', String(can.errors ?? 0), can.errors > 0],
       ['reconnects', String(can.reconnects ?? 0)],
-      ['last sent', can.age_s == null ? DASH : `${fmt(can.age_s, 1)} s ago`],
+      ['last error', can.last_error || 'none', Boolean(can.last_error)],
+      ['last report', can.age_s == null ? DASH : `${fmt(can.age_s, 1)} s ago`],
     ]);
   }
 }

@@ -17,6 +17,7 @@
 
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
 #include "geometry_msgs/msg/PoseWithCovarianceStampedPubSubTypes.h"
+#include "irpos/dds/qos.hpp"
 #include "irpos_msgs/msg/FixPubSubTypes.h"
 #include "irpos_msgs/msg/StatusPubSubTypes.h"
 
@@ -41,18 +42,6 @@ void registerType(fdds::DomainParticipant& p, fdds::TopicDataType* type, std::st
   if (ts.register_type(&p) != ReturnCode_t::RETCODE_OK) {
     throw std::runtime_error("cannot register DDS type " + std::string(name));
   }
-}
-
-// The ROS 2 default QoS: reliable, volatile, keep-last 10. Data sharing off so a writer never
-// needs shared memory (our types are unbounded anyway).
-fdds::DataWriterQos rosDefaultQos(const fdds::Publisher& pub) {
-  fdds::DataWriterQos q = pub.get_default_datawriter_qos();
-  q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
-  q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-  q.history().depth = 10;
-  q.data_sharing().off();
-  return q;
 }
 
 rtps::Locator_t udpPeer(const std::string& address) {
@@ -150,7 +139,7 @@ PosePublisher::PosePublisher(const PublisherConfig& config)
     return w;
   };
 
-  const fdds::DataWriterQos ros = rosDefaultQos(*publisher_);
+  const fdds::DataWriterQos ros = rosDefaultWriterQos(*publisher_);
   fdds::DataWriterQos fix_qos = ros;
   if (config.fix_deadline_s > 0)
     fix_qos.deadline().period = eprosima::fastrtps::Duration_t(config.fix_deadline_s);

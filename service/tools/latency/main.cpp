@@ -5,9 +5,11 @@
 //   flat_out: irpos-service cannot run a sim source unpaced (SourceOptions::realtime is not
 //             exposed), so a child copy of this binary (--publisher) runs the same Service +
 //             DdsSink + PosePublisher on an unpaced sim source re-stamped at capture.
-// Both over UDPv4 on loopback. Prints one JSON object per rate.
+// Both over UDPv4 on loopback, with a plain-UDP floor beside (udp_floor.hpp). Prints one JSON
+// object per rate.
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
+#include <sched.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -19,6 +21,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
+#include <cstring>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -345,8 +348,17 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"udp", "shm"}));
   bool floor = true;
   cli.add_flag("--floor,!--no-floor", floor,
-               "after each rate, plain UDP datagrams between two processes at the same rate: "
-               "the machine's own floor, side by side");
+               "plain UDP datagrams between two other processes at the same rate: the "
+               "machine's own floor, side by side (during the 60 fps run, after flat out)");
+  int pin_cpu = -1;
+  cli.add_option("--pin", pin_cpu,
+                 "run this reader, the publisher (irpos-service) and the floor's sender on this "
+                 "one CPU (children inherit the affinity): no wake-up crosses CPUs")
+      ->check(CLI::NonNegativeNumber);
+  std::string series_path;
+  cli.add_option("--series", series_path,
+                 "CSV of every sample (rate, dds|udp, arrival s, latency us): where the tail is "
+                 "in time");
   std::uint16_t udp_port = 0;
   std::size_t udp_count = 0;
   long udp_period_us = 0;
@@ -358,6 +370,15 @@ int main(int argc, char** argv) {
     return latency::runUdpSender(udp_port, udp_count, std::chrono::microseconds(udp_period_us));
   }
   if (!publisher_xml.empty()) return runPublisher(domain, publisher_xml, paced, hops_file);
+  if (pin_cpu >= 0) {
+    cpu_set_t cpus;
+    CPU_ZERO(&cpus);
+    CPU_SET(pin_cpu, &cpus);
+    if (sched_setaffinity(0, sizeof cpus, &cpus) != 0) {
+      std::fprintf(stderr, "irpos-latency-bench: --pin %d: %s\n", pin_cpu, std::strerror(errno));
+      return 2;
+    }
+  }
   const bool shm = transport == "shm";
   if (shm && xml == IRPOS_LOOPBACK_PROFILE) xml = IRPOS_LOOPBACK_SHM_PROFILE;
 
@@ -370,21 +391,52 @@ int main(int argc, char** argv) {
   const auto timeout = std::chrono::seconds(samples / 60 + 60);  // 60 fps: ~170 s per 10 000
   // One rate: the child publishes, this process reads; with --hops the child is our own
   // publisher and saves its sink times for the join.
-  const auto run = [&](const std::string& name, std::vector<std::string> child_argv) {
+  // Per-sample series for --series: one CSV for every rate, floor datagrams beside.
+  std::FILE* series = nullptr;
+  if (!series_path.empty()) {
+    series = std::fopen(series_path.c_str(), "w");
+    if (series == nullptr) {
+      std::fprintf(stderr, "irpos-latency-bench: cannot write --series '%s'\n",
+                   series_path.c_str());
+      return 2;
+    }
+    std::fprintf(series, "rate,kind,recv_s,latency_us\n");
+  }
+  // One rate: the child publishes, this process reads; with --hops the child is our own
+  // publisher and saves its sink times for the join. At 60 fps the UDP floor runs at the same
+  // time (same rate, other processes): the same scheduler and VM moments hit both. Flat out
+  // it runs after, at the rate measured, so that it does not take the pipeline's CPU.
+  const auto run = [&](const std::string& name, std::vector<std::string> child_argv,
+                       bool concurrent_floor) {
     const std::string times_path = (std::filesystem::temp_directory_path() /
                                     ("irpos-hops-" + std::to_string(getpid()) + "-" + name))
                                        .string();
     if (with_hops) child_argv.insert(child_argv.end(), {"--hops-file", times_path});
+    std::vector<latency::UdpArrival> udp;
+    std::chrono::microseconds udp_period{1'000'000 / 60};
+    std::thread floor_thread;
+    if (floor && concurrent_floor) {
+      floor_thread = std::thread([&] {
+        // Start-up skip as the DDS reader's (~2 s), so both cover the same stretch.
+        udp = latency::measureUdpFloor(self, samples, 120, udp_period);
+      });
+    }
     const std::vector<Arrival> arrivals = collect(domain, shm, child_argv, samples, timeout);
+    if (floor_thread.joinable()) floor_thread.join();
     nlohmann::ordered_json j = summary(name, arrivals);
     j["transport"] = shm ? "shm" : "udp";
-    if (floor && arrivals.size() > 1) {
-      // The same number of datagrams at the same rate, right after: the machine's floor.
+    j["cpu"] = pin_cpu >= 0 ? nlohmann::ordered_json(pin_cpu) : nlohmann::ordered_json("any");
+    if (floor && !concurrent_floor && arrivals.size() > 1) {
       const auto span_ns = arrivals.back().recv_ns - arrivals.front().recv_ns;
-      const auto period = std::chrono::microseconds(span_ns / 1000 /
-                                                    static_cast<std::int64_t>(arrivals.size() - 1));
-      std::vector<double> us = latency::measureUdpFloor(self, arrivals.size(), 120, period);
-      j["udp_floor"] = {{"period_us", period.count()},
+      udp_period = std::chrono::microseconds(span_ns / 1000 /
+                                             static_cast<std::int64_t>(arrivals.size() - 1));
+      udp = latency::measureUdpFloor(self, arrivals.size(), 120, udp_period);
+    }
+    if (!udp.empty()) {
+      std::vector<double> us;
+      for (const auto& u : udp) us.push_back(u.latency_us);
+      j["udp_floor"] = {{"when", concurrent_floor ? "concurrent" : "after"},
+                        {"period_us", udp_period.count()},
                         {"samples", us.size()},
                         {"p50_us", std::round(quantile(us, 0.5))},
                         {"p99_us", std::round(quantile(us, 0.99))},
@@ -394,16 +446,30 @@ int main(int argc, char** argv) {
       j["hops"] = hops(arrivals, loadSinkTimes(times_path));
       std::filesystem::remove(times_path);
     }
+    if (series != nullptr && !arrivals.empty()) {
+      const std::int64_t t0 = arrivals.front().recv_ns;
+      for (const Arrival& a : arrivals) {
+        std::fprintf(series, "%s,dds,%.6f,%.1f\n", name.c_str(),
+                     static_cast<double>(a.recv_ns - t0) * 1e-9, a.latencyUs());
+      }
+      for (const auto& u : udp) {
+        std::fprintf(series, "%s,udp,%.6f,%.1f\n", name.c_str(),
+                     static_cast<double>(u.recv_ns - t0) * 1e-9, u.latency_us);
+      }
+    }
     std::printf("%s\n", j.dump().c_str());
+    std::fflush(stdout);
     return arrivals.size() < samples ? 1 : 0;
   };
   int rc = 0;
   if (rate != "flat_out") {
-    rc |= with_hops
-              ? run("60fps", {self, "--publisher", xml, "--domain-id", d, "--paced"})
-              : run("60fps", {service_exe, "--source", "sim:figure_eight", "--domain-id", d,
-                              "--xml-profiles", xml, "--log-level", "warn", "--no-dashboard"});
+    rc |= with_hops ? run("60fps", {self, "--publisher", xml, "--domain-id", d, "--paced"}, true)
+                    : run("60fps",
+                          {service_exe, "--source", "sim:figure_eight", "--domain-id", d,
+                           "--xml-profiles", xml, "--log-level", "warn", "--no-dashboard"},
+                          true);
   }
-  if (rate != "60fps") rc |= run("flat_out", {self, "--publisher", xml, "--domain-id", d});
+  if (rate != "60fps") rc |= run("flat_out", {self, "--publisher", xml, "--domain-id", d}, false);
+  if (series != nullptr) std::fclose(series);
   return rc;
 }

@@ -70,8 +70,8 @@ int runUdpSender(std::uint16_t port, std::size_t count, std::chrono::microsecond
   return 0;
 }
 
-std::vector<double> measureUdpFloor(const std::string& self, std::size_t samples, std::size_t skip,
-                                    std::chrono::microseconds period) {
+std::vector<UdpArrival> measureUdpFloor(const std::string& self, std::size_t samples,
+                                        std::size_t skip, std::chrono::microseconds period) {
   const Fd r(::socket(AF_INET, SOCK_DGRAM, 0));
   sockaddr_in at = loopback(0);
   socklen_t len = sizeof at;
@@ -91,25 +91,25 @@ std::vector<double> measureUdpFloor(const std::string& self, std::size_t samples
   if (posix_spawn(&child, argv[0], nullptr, nullptr, argv.data(), environ) != 0) {
     throw std::runtime_error("cannot start " + self);
   }
-  std::vector<double> us;
-  us.reserve(samples);
+  std::vector<UdpArrival> arrivals;
+  arrivals.reserve(samples);
   std::array<char, kDatagramBytes> buf{};
   std::size_t seen = 0;
   pollfd p{r.get(), POLLIN, 0};
   // 2 s without a datagram: the sender has finished (or died); what arrived is the result.
-  while (us.size() < samples && ::poll(&p, 1, 2000) == 1) {
+  while (arrivals.size() < samples && ::poll(&p, 1, 2000) == 1) {
     if (::recv(r.get(), buf.data(), buf.size(), 0) < static_cast<ssize_t>(sizeof(std::int64_t))) {
       continue;
     }
     const std::int64_t now = app::steadyNowNs();
     std::int64_t stamp = 0;
     std::memcpy(&stamp, buf.data(), sizeof stamp);
-    if (seen++ >= skip) us.push_back(static_cast<double>(now - stamp) * 1e-3);
+    if (seen++ >= skip) arrivals.push_back({now, static_cast<double>(now - stamp) * 1e-3});
   }
   ::kill(child, SIGTERM);
   int status = 0;
   ::waitpid(child, &status, 0);
-  return us;
+  return arrivals;
 }
 
 }  // namespace irpos::latency

@@ -15,9 +15,15 @@ namespace irpos::latency {
 // Child side: sends `count` datagrams to 127.0.0.1:port every `period` (0: back to back).
 int runUdpSender(std::uint16_t port, std::size_t count, std::chrono::microseconds period);
 
-// Parent side: spawns `self --udp-sender ...`, returns the one-way latencies in microseconds
-// of `samples` datagrams after `skip`. Throws std::runtime_error on socket or spawn failure.
-std::vector<double> measureUdpFloor(const std::string& self, std::size_t samples, std::size_t skip,
-                                    std::chrono::microseconds period);
+// One datagram as the receiver got it.
+struct UdpArrival {
+  std::int64_t recv_ns;  // arrival, steady clock
+  double latency_us;     // one way, sender's stamp to arrival
+};
+
+// Parent side: spawns `self --udp-sender ...`, returns the arrivals of `samples` datagrams
+// after `skip`. Throws std::runtime_error on socket or spawn failure.
+std::vector<UdpArrival> measureUdpFloor(const std::string& self, std::size_t samples,
+                                        std::size_t skip, std::chrono::microseconds period);
 
 }  // namespace irpos::latency

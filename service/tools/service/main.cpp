@@ -1,17 +1,20 @@
 // irpos-service: camera frames in, poses out on DDS. Thin: the config, the source, the vision
 // pipeline and the DDS publisher are libraries; this wires them and handles signals.
+#include <pthread.h>
+#include <spdlog/spdlog.h>
+
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <csignal>
 #include <iostream>
-#include <pthread.h>
-#include <spdlog/spdlog.h>
+#include <optional>
 #include <thread>
 
 #include "irpos/app/cli.hpp"
 #include "irpos/app/config.hpp"
 #include "irpos/app/source.hpp"
 #include "irpos/dashboard/dashboard_sink.hpp"
+#include "irpos/dds/can_status_reader.hpp"
 #include "irpos/dds/publisher.hpp"
 #include "irpos/runtime/dds_sink.hpp"
 #include "irpos/runtime/recorder_sink.hpp"
@@ -30,8 +33,9 @@ constexpr int kExitBadConfig = 2;
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App cli{"irpos-service: infrared LED positioning; publishes the camera pose on DDS "
-               "(rt/irpos/fix, rt/irpos/pose, rt/irpos/pose_cov, rt/irpos/status)"};
+  CLI::App cli{
+      "irpos-service: infrared LED positioning; publishes the camera pose on DDS "
+      "(rt/irpos/fix, rt/irpos/pose, rt/irpos/pose_cov, rt/irpos/status)"};
   std::string config_path;
   app::Overrides overrides;
   app::addConfigOptions(cli, config_path, overrides);
@@ -112,6 +116,22 @@ int main(int argc, char** argv) {
     }
     dash_sink = std::make_unique<dashboard::DashboardSink>(*dash);
     sink.add(*dash_sink);
+  }
+  // The dashboard's CAN panel: irpos-can-bridge's irpos/can_status, while a bridge runs.
+  std::unique_ptr<dds::CanStatusReader> can_status;
+  if (dash) {
+    try {
+      can_status = std::make_unique<dds::CanStatusReader>(
+          publisher->participant(), publisher->topics().can_status,
+          [&dash = *dash](std::optional<dds::CanBridgeStatus> s) {
+            if (!s) return dash.setCanStatus(std::nullopt);
+            dash.setCanStatus(dashboard::CanStatus{s->summary(), s->fixes_sent, s->fixes_dropped,
+                                                   s->errors, s->reconnects, s->interface_name,
+                                                   s->last_error});
+          });
+    } catch (const std::exception& e) {
+      spdlog::warn("dds: {}; the dashboard will show no CAN bridge", e.what());
+    }
   }
   // --record / record.dir: frames, fixes and stamps into a replay folder, on its own thread.
   std::unique_ptr<runtime::RecorderSink> recorder;

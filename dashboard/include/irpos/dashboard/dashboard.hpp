@@ -78,6 +78,8 @@ struct CanStatus {
   std::uint64_t dropped = 0;     // fixes dropped (queue full)
   std::uint64_t errors = 0;      // write errors and error frames
   std::uint64_t reconnects = 0;  // CAN socket reopenings
+  std::string interface_name;    // e.g. "can0"
+  std::string last_error;        // the bridge's last error, empty if none
 };
 
 // Cannot bind, bad address, no web root: the message says which.

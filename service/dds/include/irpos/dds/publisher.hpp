@@ -67,6 +67,9 @@ class PosePublisher {
   bool publishStatus(const ServiceStatus& status);
 
   const TopicNames& topics() const { return topics_; }
+  // The participant, for the service's other entities on it (CanStatusReader); they must be
+  // deleted before this publisher.
+  eprosima::fastdds::dds::DomainParticipant& participant() { return *participant_; }
   // Readers currently matched with each writer (what the writer side knows).
   struct Subscriptions {
     int fix = 0;       // on topics().fix
