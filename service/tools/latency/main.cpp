@@ -4,7 +4,8 @@
 //   60fps:    irpos-service (sim:figure_eight, real time) as a child process.
 //   flat_out: irpos-service cannot run a sim source unpaced (SourceOptions::realtime is not
 //             exposed), so a child copy of this binary (--publisher) runs the same Service +
-//             DdsSink + PosePublisher on an unpaced sim source re-stamped at capture.
+//             DdsSink + PosePublisher on an unpaced sim source re-stamped at capture, one frame
+//             in flight (OneInFlight).
 // Both over UDPv4 on loopback, with a plain-UDP floor beside (udp_floor.hpp). Prints one JSON
 // object per rate.
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
@@ -65,15 +66,42 @@ using namespace std::chrono_literals;
 #define IRPOS_LOOPBACK_SHM_PROFILE ""
 #endif
 
+// Flat out with one frame in flight: the source takes the next frame only after the sink has
+// published the previous one. The simulator renders on the capture thread, and a camera's DMA
+// costs no CPU; this way the rendering never competes with the frame in flight, and the rate
+// is as fast as rendering + pipeline go. A missed release (not expected: every frame is
+// published) costs a 100 ms wait, never a hang.
+class OneInFlight {
+ public:
+  void acquire() {
+    std::unique_lock lock(mutex_);
+    cv_.wait_for(lock, 100ms, [&] { return !busy_; });
+    busy_ = true;
+  }
+  void release() {
+    {
+      std::lock_guard lock(mutex_);
+      busy_ = false;
+    }
+    cv_.notify_one();
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool busy_ = false;
+};
+
 // An unpaced source stamped with the steady clock when the frame is handed over, as a live
 // camera is; the vision pipeline and the DDS path are then the service's own.
 class StampAtCapture final : public app::FrameSource {
  public:
-  explicit StampAtCapture(std::unique_ptr<app::FrameSource> inner)
-      : FrameSource(inner->uri()), inner_(std::move(inner)) {
+  StampAtCapture(std::unique_ptr<app::FrameSource> inner, OneInFlight* gate)
+      : FrameSource(inner->uri()), inner_(std::move(inner)), gate_(gate) {
     setState(app::SourceState::kStreaming);
   }
   std::optional<app::Frame> next() override {
+    if (gate_ != nullptr) gate_->acquire();
     std::optional<app::Frame> f = inner_->next();
     if (f) f->stamp_ns = app::steadyNowNs();
     return f;
@@ -81,6 +109,7 @@ class StampAtCapture final : public app::FrameSource {
 
  private:
   std::unique_ptr<app::FrameSource> inner_;
+  OneInFlight* gate_;  // nullptr: no gate (paced)
 };
 
 // When each frame reached the sink and left it, steady clock; written by the child at exit for
@@ -95,10 +124,13 @@ struct SinkTimes {
 
 class TimingSink final : public runtime::FixSink {
  public:
-  explicit TimingSink(runtime::FixSink& inner) : inner_(inner) { times_.reserve(1 << 16); }
+  TimingSink(runtime::FixSink& inner, OneInFlight* gate) : inner_(inner), gate_(gate) {
+    times_.reserve(1 << 16);
+  }
   void publish(const runtime::ProcessedFrame& frame) override {
     const std::int64_t in = app::steadyNowNs();
     inner_.publish(frame);
+    if (gate_ != nullptr) gate_->release();
     if (times_.size() < times_.capacity()) {
       times_.push_back({frame.fix.sequence, frame.fix.stamp_ns, in, app::steadyNowNs(),
                         frame.fix.timings.total_us});
@@ -114,6 +146,7 @@ class TimingSink final : public runtime::FixSink {
 
  private:
   runtime::FixSink& inner_;
+  OneInFlight* gate_;
   std::vector<SinkTimes> times_;
 };
 
@@ -144,10 +177,13 @@ int runPublisher(std::uint32_t domain, const std::string& xml, bool paced,
   pc.xml_profiles_file = xml;
   irpos::dds::PosePublisher publisher(pc);
   runtime::DdsSink dds_sink(publisher, "latency-bench");
-  TimingSink sink(dds_sink);
+  OneInFlight gate;
+  OneInFlight* const flat_out_gate = paced ? nullptr : &gate;
+  TimingSink sink(dds_sink, flat_out_gate);
   runtime::Service service(
       app::toVisionConfig(config, camera),
-      std::make_unique<StampAtCapture>(app::openSource("sim:figure_eight", so)), sink);
+      std::make_unique<StampAtCapture>(app::openSource("sim:figure_eight", so), flat_out_gate),
+      sink);
   std::thread stopper([&] {
     int sig = 0;
     sigwait(&signals, &sig);
@@ -263,6 +299,13 @@ nlohmann::ordered_json summary(const std::string& rate, const std::vector<Arriva
   j["p50_us"] = std::round(quantile(us, 0.5));
   j["p99_us"] = std::round(quantile(us, 0.99));
   j["max_us"] = std::round(us.back());
+  if (arrivals.size() > 1) {  // arrival order: the reader's
+    const double span_s =
+        static_cast<double>(arrivals.back().recv_ns - arrivals.front().recv_ns) * 1e-9;
+    if (span_s > 0) {
+      j["fixes_per_s"] = std::round(static_cast<double>(arrivals.size() - 1) / span_s);
+    }
+  }
   return j;
 }
 
