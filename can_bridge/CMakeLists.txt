@@ -17,7 +17,7 @@ add_library(irpos_can_bridge
 add_library(irpos::can_bridge ALIAS irpos_can_bridge)
 target_link_libraries(irpos_can_bridge
   PUBLIC irpos_can_frames irpos_dds
-  PRIVATE CLI11::CLI11 yaml-cpp spdlog::spdlog irpos_warnings)
+  PRIVATE CLI11::CLI11 irpos_yaml spdlog::spdlog irpos_warnings)
 
 add_executable(irpos-can-bridge tools/bridge_main.cpp)
 target_compile_definitions(irpos-can-bridge PRIVATE IRPOS_VERSION="${PROJECT_VERSION}")

@@ -1,8 +1,9 @@
 # The vision service. vision/ is the plain core library (OpenCV + Eigen only); sim/ and replay/
 # are frame sources with ground truth; baseline/ is the paper's chain to measure against;
 # dds/ the DDS types and publisher; app/ the service's config, sources and frame slot; runtime/
-# its threads; calib/ the chessboard calibration; tools/ holds the thin binaries (irpos-service
-# and irpos-calibrate among them).
+# its threads; calib/ the chessboard calibration; yaml/ the config-file reader (the CAN bridge
+# uses it too); tools/ holds the thin binaries (irpos-service and irpos-calibrate among them).
+add_subdirectory(yaml)
 add_subdirectory(vision)
 add_subdirectory(dds)
 add_subdirectory(replay)

@@ -1,5 +1,4 @@
-// Table-driven YAML reading as in irpos-service's config: every section lists its keys, so an
-// unknown key is found by lookup and reported with its dotted path.
+// Table-driven YAML reading (irpos/yaml/table.hpp), as irpos-service's config.
 #include "irpos/can/config.hpp"
 
 #include <net/if.h>
@@ -8,90 +7,31 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <functional>
-#include <map>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "irpos/dds/topics.hpp"
+#include "irpos/yaml/table.hpp"
 
 namespace irpos::can {
 namespace {
 
-using Errors = std::vector<std::string>;
-using Handler = std::function<void(const YAML::Node&, const std::string& key)>;
-using Table = std::map<std::string, Handler>;
-
-std::string text(const YAML::Node& n) {
-  if (n.IsScalar()) return "'" + n.Scalar() + "'";
-  if (n.IsSequence()) return "a sequence";
-  if (n.IsMap()) return "a mapping";
-  return "nothing";
-}
-
-template <class T>
-Handler scalar(T& out, Errors& errors) {
-  return [&out, &errors](const YAML::Node& n, const std::string& key) {
-    if constexpr (std::is_same_v<T, std::string>) {
-      if (n.IsNull()) {  // `vehicle:` with no value: empty
-        out.clear();
-        return;
-      }
-    }
-    try {
-      if (!n.IsScalar()) throw YAML::BadConversion(n.Mark());
-      out = n.as<T>();
-    } catch (const YAML::Exception&) {
-      const char* want = std::is_same_v<T, bool>     ? "true or false"
-                         : std::is_same_v<T, int>    ? "an integer"
-                         : std::is_same_v<T, double> ? "a number"
-                                                     : "a string";
-      errors.push_back(key + ": expected " + want + ", got " + text(n));
-    }
-  };
-}
+using yaml::Errors;
+using yaml::Handler;
+using yaml::scalar;
+using yaml::section;
+using yaml::Table;
 
 Handler identifier(long long& out, Errors& errors) {
   return [&out, &errors](const YAML::Node& n, const std::string& key) {
     const std::optional<long long> v = n.IsScalar() ? parseCanId(n.Scalar()) : std::nullopt;
     if (!v) {
-      errors.push_back(key + ": expected an identifier (decimal or 0x hex), got " + text(n));
+      errors.push_back(key + ": expected an identifier (decimal or 0x hex), got " +
+                       yaml::describe(n));
       return;
     }
     out = *v;
-  };
-}
-
-void readMap(const YAML::Node& node, const std::string& path, const Table& table, Errors& errors) {
-  if (node.IsNull()) return;  // empty section: all defaults
-  if (!node.IsMap()) {
-    errors.push_back((path.empty() ? "top level" : path) + ": expected a mapping, got " +
-                     text(node));
-    return;
-  }
-  std::set<std::string> seen;
-  for (const auto& kv : node) {
-    const std::string name = kv.first.Scalar();
-    const std::string key = path.empty() ? name : path + "." + name;
-    if (!seen.insert(name).second) {
-      errors.push_back(key + ": duplicate key");
-      continue;
-    }
-    const auto it = table.find(name);
-    if (it == table.end()) {
-      std::string known;
-      for (const auto& [k, h] : table) known += (known.empty() ? "" : ", ") + k;
-      errors.push_back(key + ": unknown key (known here: " + known + ")");
-      continue;
-    }
-    it->second(kv.second, key);
-  }
-}
-
-Handler section(Table table, Errors& errors) {
-  return [table = std::move(table), &errors](const YAML::Node& n, const std::string& key) {
-    readMap(n, key, table, errors);
   };
 }
 
@@ -119,12 +59,6 @@ std::optional<long long> parseCanId(const std::string& s) {
 }
 
 BridgeConfig parseBridgeConfig(const std::string& yaml, const std::string& name) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(name + ": " + e.what());
-  }
   BridgeConfig c;
   Errors errors;
   const Table can{{"interface", scalar(c.can.interface_name, errors)},
@@ -143,21 +77,19 @@ BridgeConfig parseBridgeConfig(const std::string& yaml, const std::string& name)
                   {"bridge", section(bridge, errors)},
                   {"dds", section(dds, errors)},
                   {"log_level", scalar(c.log_level, errors)}};
-  readMap(root, "", top, errors);
-  if (!errors.empty()) {
-    std::string msg;
-    for (const auto& e : errors) msg += (msg.empty() ? "" : "\n") + name + ": " + e;
-    throw ConfigError(msg);
+  try {
+    yaml::readDocument(yaml, name, top, errors);
+  } catch (const std::runtime_error& e) {
+    throw ConfigError(e.what());
   }
+  if (!errors.empty()) throw ConfigError(yaml::joinErrors(name, errors));
   return c;
 }
 
 BridgeConfig loadBridgeConfig(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot open the config file");
-  std::stringstream s;
-  s << in.rdbuf();
-  return parseBridgeConfig(s.str(), path);
+  const std::optional<std::string> text = yaml::readFile(path);
+  if (!text) throw ConfigError(path + ": cannot open the config file");
+  return parseBridgeConfig(*text, path);
 }
 
 void applyOverrides(BridgeConfig& c, const BridgeOverrides& o) {

@@ -1,54 +1,18 @@
-// Table-driven YAML reading: every section lists its keys, so an unknown key is found by lookup
-// and reported with its full dotted path.
+// Table-driven YAML reading (irpos/yaml/table.hpp): every section lists its keys.
 #include "irpos/app/config.hpp"
 
-#include <yaml-cpp/yaml.h>
+#include <stdexcept>
 
-#include <fstream>
-#include <functional>
-#include <map>
-#include <set>
-#include <sstream>
+#include "irpos/yaml/table.hpp"
 
 namespace irpos::app {
 namespace {
 
-using Errors = std::vector<std::string>;
-using Handler = std::function<void(const YAML::Node&, const std::string& key)>;
-using Table = std::map<std::string, Handler>;
-
-template <class T>
-const char* typeName() {
-  if constexpr (std::is_same_v<T, bool>) return "true or false";
-  if constexpr (std::is_same_v<T, int>) return "an integer";
-  if constexpr (std::is_same_v<T, double>) return "a number";
-  return "a string";
-}
-
-std::string text(const YAML::Node& n) {
-  if (n.IsScalar()) return "'" + n.Scalar() + "'";
-  if (n.IsSequence()) return "a sequence";
-  if (n.IsMap()) return "a mapping";
-  return "nothing";
-}
-
-template <class T>
-Handler scalar(T& out, Errors& errors) {
-  return [&out, &errors](const YAML::Node& n, const std::string& key) {
-    if constexpr (std::is_same_v<T, std::string>) {
-      if (n.IsNull()) {  // `vehicle:` with no value: empty
-        out.clear();
-        return;
-      }
-    }
-    try {
-      if (!n.IsScalar()) throw YAML::BadConversion(n.Mark());
-      out = n.as<T>();
-    } catch (const YAML::Exception&) {
-      errors.push_back(key + ": expected " + typeName<T>() + ", got " + text(n));
-    }
-  };
-}
+using yaml::Errors;
+using yaml::Handler;
+using yaml::scalar;
+using yaml::section;
+using yaml::Table;
 
 Handler vector3(Eigen::Vector3d& out, Errors& errors) {
   return [&out, &errors](const YAML::Node& n, const std::string& key) {
@@ -56,43 +20,9 @@ Handler vector3(Eigen::Vector3d& out, Errors& errors) {
       if (!n.IsSequence() || n.size() != 3) throw YAML::BadConversion(n.Mark());
       for (std::size_t i = 0; i < 3; ++i) out[static_cast<Eigen::Index>(i)] = n[i].as<double>();
     } catch (const YAML::Exception&) {
-      errors.push_back(key + ": expected [x, y, z] in metres, got " + text(n));
+      errors.push_back(key + ": expected [x, y, z] in metres, got " + yaml::describe(n));
     }
   };
-}
-
-void readMap(const YAML::Node& node, const std::string& path, const Table& table, Errors& errors);
-
-Handler section(const Table& table, Errors& errors) {
-  return [table, &errors](const YAML::Node& n, const std::string& key) {
-    readMap(n, key, table, errors);
-  };
-}
-
-void readMap(const YAML::Node& node, const std::string& path, const Table& table, Errors& errors) {
-  if (node.IsNull()) return;  // empty section: all defaults
-  if (!node.IsMap()) {
-    errors.push_back((path.empty() ? "top level" : path) + ": expected a mapping, got " +
-                     text(node));
-    return;
-  }
-  std::set<std::string> seen;
-  for (const auto& kv : node) {
-    const std::string name = kv.first.Scalar();
-    const std::string key = path.empty() ? name : path + "." + name;
-    if (!seen.insert(name).second) {  // yaml-cpp would let the last one win silently
-      errors.push_back(key + ": duplicate key");
-      continue;
-    }
-    const auto it = table.find(name);
-    if (it == table.end()) {
-      std::string known;
-      for (const auto& [k, h] : table) known += (known.empty() ? "" : ", ") + k;
-      errors.push_back(key + ": unknown key (known here: " + known + ")");
-      continue;
-    }
-    it->second(kv.second, key);
-  }
 }
 
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
@@ -100,12 +30,6 @@ constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 }  // namespace
 
 ServiceConfig parseConfig(const std::string& yaml, const std::string& name) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(name + ": " + e.what());
-  }
   ServiceConfig c;
   Errors errors;
   VisionSettings& v = c.vision;
@@ -142,27 +66,28 @@ ServiceConfig parseConfig(const std::string& yaml, const std::string& name) {
                         {"jpeg_quality", scalar(c.dashboard.jpeg_quality, errors)}};
   const Table v4l2{{"exposure_us", scalar(c.v4l2.exposure_us, errors)},
                    {"gain", scalar(c.v4l2.gain, errors)}};
-  const Table top{
-      {"source", scalar(c.source, errors)}, {"calibration", scalar(c.calibration, errors)},
-      {"sim", section(sim, errors)},        {"v4l2", section(v4l2, errors)},
-      {"dds", section(dds, errors)},        {"status_period_s", scalar(c.status_period_s, errors)},
-      {"vision", section(vision, errors)},  {"record", section(record, errors)},
-      {"dashboard", section(dashboard, errors)}};
-  readMap(root, "", top, errors);
-  if (!errors.empty()) {
-    std::string msg;
-    for (const auto& e : errors) msg += (msg.empty() ? "" : "\n") + name + ": " + e;
-    throw ConfigError(msg);
+  const Table top{{"source", scalar(c.source, errors)},
+                  {"calibration", scalar(c.calibration, errors)},
+                  {"sim", section(sim, errors)},
+                  {"v4l2", section(v4l2, errors)},
+                  {"dds", section(dds, errors)},
+                  {"status_period_s", scalar(c.status_period_s, errors)},
+                  {"vision", section(vision, errors)},
+                  {"record", section(record, errors)},
+                  {"dashboard", section(dashboard, errors)}};
+  try {
+    yaml::readDocument(yaml, name, top, errors);
+  } catch (const std::runtime_error& e) {
+    throw ConfigError(e.what());
   }
+  if (!errors.empty()) throw ConfigError(yaml::joinErrors(name, errors));
   return c;
 }
 
 ServiceConfig loadConfig(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot open the config file");
-  std::stringstream s;
-  s << in.rdbuf();
-  return parseConfig(s.str(), path);
+  const std::optional<std::string> text = yaml::readFile(path);
+  if (!text) throw ConfigError(path + ": cannot open the config file");
+  return parseConfig(*text, path);
 }
 
 void applyOverrides(ServiceConfig& c, const Overrides& o) {
