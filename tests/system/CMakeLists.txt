@@ -29,6 +29,23 @@ target_compile_definitions(irpos_dashboard_system_tests PRIVATE
 add_dependencies(irpos_dashboard_system_tests irpos-service)
 gtest_discover_tests(irpos_dashboard_system_tests PROPERTIES LABELS system TIMEOUT 60 RUN_SERIAL TRUE)
 
+# One test per "name|flag|value|exit code|output regex" case: `exe flag value` must exit with
+# that code and print a match (run_service_cli.cmake: stdout + stderr).
+function(add_cli_cases prefix exe)
+  foreach(case IN LISTS ARGN)
+    string(REPLACE "|" ";" parts "${case}")
+    list(GET parts 0 name)
+    list(GET parts 1 flag)
+    list(GET parts 2 value)
+    list(GET parts 3 rc)
+    list(GET parts 4 regex)
+    add_test(NAME ${prefix}_${name}
+      COMMAND ${CMAKE_COMMAND} -DEXE=${exe} "-DARGS=${flag}|${value}" -DEXPECT_RC=${rc}
+        "-DEXPECT_OUTPUT=${regex}" -P ${CMAKE_CURRENT_SOURCE_DIR}/run_service_cli.cmake)
+    set_tests_properties(${prefix}_${name} PROPERTIES LABELS system TIMEOUT 30)
+  endforeach()
+endfunction()
+
 # irpos-service's command line on bad input: exit code 2 and a message naming the problem.
 # run_service_cli.cmake is run_cli.cmake matching stdout + stderr: spdlog logs to stdout.
 set(run_cli ${CMAKE_CURRENT_SOURCE_DIR}/run_service_cli.cmake)
@@ -41,18 +58,7 @@ set(cli_cases
   "missing_dir|--source|dir:/nonexistent|2|/nonexistent"
   "domain_out_of_range|--domain-id|999|2|dds.domain_id: 999"
   "unknown_yaml_key|--config|${unknown_key_yaml}|2|dds.domian_id: unknown key")
-foreach(case IN LISTS cli_cases)
-  string(REPLACE "|" ";" parts "${case}")
-  list(GET parts 0 name)
-  list(GET parts 1 flag)
-  list(GET parts 2 value)
-  list(GET parts 3 rc)
-  list(GET parts 4 regex)
-  add_test(NAME irpos_service_cli_${name}
-    COMMAND ${CMAKE_COMMAND} -DEXE=${service_exe} "-DARGS=${flag}|${value}" -DEXPECT_RC=${rc}
-      "-DEXPECT_OUTPUT=${regex}" -P ${run_cli})
-  set_tests_properties(irpos_service_cli_${name} PROPERTIES LABELS system TIMEOUT 30)
-endforeach()
+add_cli_cases(irpos_service_cli ${service_exe} ${cli_cases})
 
 # A replay folder with one unreadable PNG: the frame is skipped with a warning, the replay ends
 # by itself (dir: sources are finite) and the service exits 0. DDS on lo only, its own domain.
@@ -116,18 +122,7 @@ set(bridge_cli_cases
   "bad_interface|--interface|can/0|2|can.interface: 'can/0'"
   "domain_out_of_range|--domain-id|999|2|dds.domain_id: 999"
   "unknown_yaml_key|--config|${bad_bridge_yaml}|2|can.interfase: unknown key")
-foreach(case IN LISTS bridge_cli_cases)
-  string(REPLACE "|" ";" parts "${case}")
-  list(GET parts 0 name)
-  list(GET parts 1 flag)
-  list(GET parts 2 value)
-  list(GET parts 3 rc)
-  list(GET parts 4 regex)
-  add_test(NAME irpos_can_bridge_cli_${name}
-    COMMAND ${CMAKE_COMMAND} -DEXE=${bridge_exe} "-DARGS=${flag}|${value}" -DEXPECT_RC=${rc}
-      "-DEXPECT_OUTPUT=${regex}" -P ${run_cli})
-  set_tests_properties(irpos_can_bridge_cli_${name} PROPERTIES LABELS system TIMEOUT 30)
-endforeach()
+add_cli_cases(irpos_can_bridge_cli ${bridge_exe} ${bridge_cli_cases})
 add_test(NAME irpos_can_bridge_cli_no_af_can
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/can_no_af_can.sh ${bridge_exe})
 set_tests_properties(irpos_can_bridge_cli_no_af_can PROPERTIES LABELS system TIMEOUT 30
