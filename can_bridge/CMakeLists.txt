@@ -65,7 +65,7 @@ if(IRPOS_BUILD_TESTS)
   if(IRPOS_NODE AND IRPOS_NPM)
     # Copied to the build tree so node_modules never lands in the sources.
     set(dbc_dir ${CMAKE_CURRENT_BINARY_DIR}/test-dbc)
-    foreach(f package.json package-lock.json dbc.test.mjs)
+    foreach(f package.json package-lock.json dbc.test.mjs crc8.mjs)
       configure_file(test-dbc/${f} ${dbc_dir}/${f} COPYONLY)
     endforeach()
     add_test(NAME can_dbc_npm_ci COMMAND ${IRPOS_NPM} ci --no-audit --no-fund

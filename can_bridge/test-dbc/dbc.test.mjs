@@ -8,20 +8,12 @@ import {test} from 'node:test';
 
 import {Can, Dbc} from 'candied';
 
+import {crc8} from './crc8.mjs';
+
 const db = new Dbc().load(fs.readFileSync(process.env.IRPOS_DBC, 'utf8'));
 const {frames} = JSON.parse(fs.readFileSync(process.env.IRPOS_FRAMES, 'utf8'));
 const can = new Can();
 can.database = db;
-
-// CRC-8/SAE-J1850 from its published parameters, to check byte 0 as the DBC comment describes.
-function crc8(bytes) {
-  let crc = 0xff;
-  for (const b of bytes) {
-    crc ^= b;
-    for (let i = 0; i < 8; i++) crc = crc & 0x80 ? ((crc << 1) ^ 0x1d) & 0xff : (crc << 1) & 0xff;
-  }
-  return crc ^ 0xff;
-}
 
 test('CRC-8/SAE-J1850 check value', () => {
   assert.equal(crc8([...Buffer.from('123456789')]), 0x4b);

@@ -9,6 +9,8 @@ import {test} from 'node:test';
 
 import {Can, Dbc} from 'candied';
 
+import {crc8} from './crc8.mjs';
+
 const dir = process.env.IRPOS_UML_DIR;
 const db = new Dbc().load(fs.readFileSync(process.env.IRPOS_DBC, 'utf8'));
 const can = new Can();
@@ -21,15 +23,6 @@ const SLACK_S = 0.1;  // scheduling under UML on a shared 2-core machine
 // The reopen backoff is at most 1 s (unit-tested on an injected clock); the rest is room for the
 // emulated kernel crawling under host load (seen: `ip link add` taking 6 s on a busy machine).
 const RESUME_BOUND_S = 5;
-
-function crc8(bytes) {
-  let crc = 0xff;
-  for (const b of bytes) {
-    crc ^= b;
-    for (let i = 0; i < 8; i++) crc = crc & 0x80 ? ((crc << 1) ^ 0x1d) & 0xff : (crc << 1) & 0xff;
-  }
-  return crc ^ 0xff;
-}
 
 // candump -L: "(1797199075.417742) vcan0 303#A1B2...".
 function readDump(file) {
