@@ -9,7 +9,6 @@
 #include <filesystem>
 #include <set>
 #include <sstream>
-#include <stdexcept>
 
 #include "irpos/dds/topics.hpp"
 #include "irpos/yaml/table.hpp"
@@ -77,19 +76,13 @@ BridgeConfig parseBridgeConfig(const std::string& yaml, const std::string& name)
                   {"bridge", section(bridge, errors)},
                   {"dds", section(dds, errors)},
                   {"log_level", scalar(c.log_level, errors)}};
-  try {
-    yaml::readDocument(yaml, name, top, errors);
-  } catch (const std::runtime_error& e) {
-    throw ConfigError(e.what());
-  }
-  if (!errors.empty()) throw ConfigError(yaml::joinErrors(name, errors));
+  const std::string problems = yaml::readDocument(yaml, name, top, errors);
+  if (!problems.empty()) throw ConfigError(problems);
   return c;
 }
 
 BridgeConfig loadBridgeConfig(const std::string& path) {
-  const std::optional<std::string> text = yaml::readFile(path);
-  if (!text) throw ConfigError(path + ": cannot open the config file");
-  return parseBridgeConfig(*text, path);
+  return parseBridgeConfig(yaml::readConfigFile<ConfigError>(path), path);
 }
 
 void applyOverrides(BridgeConfig& c, const BridgeOverrides& o) {

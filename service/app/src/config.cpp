@@ -1,7 +1,6 @@
 // Table-driven YAML reading (irpos/yaml/table.hpp): every section lists its keys.
 #include "irpos/app/config.hpp"
 
-#include <stdexcept>
 
 #include "irpos/yaml/table.hpp"
 
@@ -75,19 +74,13 @@ ServiceConfig parseConfig(const std::string& yaml, const std::string& name) {
                   {"vision", section(vision, errors)},
                   {"record", section(record, errors)},
                   {"dashboard", section(dashboard, errors)}};
-  try {
-    yaml::readDocument(yaml, name, top, errors);
-  } catch (const std::runtime_error& e) {
-    throw ConfigError(e.what());
-  }
-  if (!errors.empty()) throw ConfigError(yaml::joinErrors(name, errors));
+  const std::string problems = yaml::readDocument(yaml, name, top, errors);
+  if (!problems.empty()) throw ConfigError(problems);
   return c;
 }
 
 ServiceConfig loadConfig(const std::string& path) {
-  const std::optional<std::string> text = yaml::readFile(path);
-  if (!text) throw ConfigError(path + ": cannot open the config file");
-  return parseConfig(*text, path);
+  return parseConfig(yaml::readConfigFile<ConfigError>(path), path);
 }
 
 void applyOverrides(ServiceConfig& c, const Overrides& o) {

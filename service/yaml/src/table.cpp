@@ -3,7 +3,6 @@
 #include <fstream>
 #include <set>
 #include <sstream>
-#include <stdexcept>
 
 namespace irpos::yaml {
 
@@ -46,18 +45,15 @@ void readMap(const YAML::Node& node, const std::string& path, const Table& table
   }
 }
 
-void readDocument(const std::string& text, const std::string& name, const Table& top,
-                  Errors& errors) {
+std::string readDocument(const std::string& text, const std::string& name, const Table& top,
+                         Errors& errors) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw std::runtime_error(name + ": " + e.what());
+    return name + ": " + e.what();
   }
   readMap(root, "", top, errors);
-}
-
-std::string joinErrors(const std::string& name, const Errors& errors) {
   std::string msg;
   for (const auto& e : errors) msg += (msg.empty() ? "" : "\n") + name + ": " + e;
   return msg;

@@ -53,15 +53,21 @@ Handler section(Table table, Errors& errors);
 // node keeps every default.
 void readMap(const YAML::Node& node, const std::string& path, const Table& table, Errors& errors);
 
-// Parses `text` and reads its top level with `top`. A YAML syntax error throws
-// std::runtime_error("name: what"); everything else goes to `errors`.
-void readDocument(const std::string& text, const std::string& name, const Table& top,
-                  Errors& errors);
-
-// "name: e1\nname: e2 ...": the errors as one message naming the file.
-std::string joinErrors(const std::string& name, const Errors& errors);
+// Parses `text` and reads its top level with `top`. Returns "" if all is well, else every
+// problem as one message, a line each: "name: key: what" ("name: what" for a YAML syntax
+// error).
+std::string readDocument(const std::string& text, const std::string& name, const Table& top,
+                         Errors& errors);
 
 // The whole file, or nullopt if it cannot be opened.
 std::optional<std::string> readFile(const std::string& path);
+
+// The whole file; throws Error("path: cannot open the config file") if it cannot be opened.
+template <class Error>
+std::string readConfigFile(const std::string& path) {
+  std::optional<std::string> text = readFile(path);
+  if (!text) throw Error(path + ": cannot open the config file");
+  return std::move(*text);
+}
 
 }  // namespace irpos::yaml
