@@ -1,7 +1,6 @@
 // Table-driven YAML reading (irpos/yaml/table.hpp): every section lists its keys.
 #include "irpos/app/config.hpp"
 
-
 #include "irpos/yaml/table.hpp"
 
 namespace irpos::app {
