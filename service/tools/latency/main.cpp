@@ -457,11 +457,17 @@ int main(int argc, char** argv) {
     if (with_hops) child_argv.insert(child_argv.end(), {"--hops-file", times_path});
     std::vector<latency::UdpArrival> udp;
     std::chrono::microseconds udp_period{1'000'000 / 60};
-    std::thread floor_thread;
+    std::string floor_error;
+    // A jthread: joined on every path out of here, a throwing collect() included.
+    std::jthread floor_thread;
     if (floor && concurrent_floor) {
-      floor_thread = std::thread([&] {
-        // Start-up skip as the DDS reader's (~2 s), so both cover the same stretch.
-        udp = latency::measureUdpFloor(self, samples, 120, udp_period);
+      floor_thread = std::jthread([&] {
+        try {
+          // Start-up skip as the DDS reader's (~2 s), so both cover the same stretch.
+          udp = latency::measureUdpFloor(self, samples, 120, udp_period);
+        } catch (const std::exception& e) {
+          floor_error = e.what();
+        }
       });
     }
     const std::vector<Arrival> arrivals = collect(domain, shm, child_argv, samples, timeout);
@@ -475,6 +481,7 @@ int main(int argc, char** argv) {
                                              static_cast<std::int64_t>(arrivals.size() - 1));
       udp = latency::measureUdpFloor(self, arrivals.size(), 120, udp_period);
     }
+    if (!floor_error.empty()) j["udp_floor"] = {{"error", floor_error}};
     if (!udp.empty()) {
       std::vector<double> us;
       for (const auto& u : udp) us.push_back(u.latency_us);
@@ -505,14 +512,21 @@ int main(int argc, char** argv) {
     return arrivals.size() < samples ? 1 : 0;
   };
   int rc = 0;
-  if (rate != "flat_out") {
-    rc |= with_hops ? run("60fps", {self, "--publisher", xml, "--domain-id", d, "--paced"}, true)
-                    : run("60fps",
-                          {service_exe, "--source", "sim:figure_eight", "--domain-id", d,
-                           "--xml-profiles", xml, "--log-level", "warn", "--no-dashboard"},
-                          true);
+  try {
+    if (rate != "flat_out") {
+      rc |= with_hops ? run("60fps", {self, "--publisher", xml, "--domain-id", d, "--paced"}, true)
+                      : run("60fps",
+                            {service_exe, "--source", "sim:figure_eight", "--domain-id", d,
+                             "--xml-profiles", xml, "--log-level", "warn", "--no-dashboard"},
+                            true);
+    }
+    if (rate != "60fps") {
+      rc |= run("flat_out", {self, "--publisher", xml, "--domain-id", d}, false);
+    }
+  } catch (const std::exception& e) {  // a participant, a socket or a child that cannot be made
+    std::fprintf(stderr, "irpos-latency-bench: %s\n", e.what());
+    rc = 1;
   }
-  if (rate != "60fps") rc |= run("flat_out", {self, "--publisher", xml, "--domain-id", d}, false);
   if (series != nullptr) std::fclose(series);
   return rc;
 }
