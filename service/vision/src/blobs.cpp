@@ -1,6 +1,7 @@
 #include "irpos/vision/blobs.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -21,6 +22,27 @@ void unite(std::vector<int>& parent, int a, int b) {
   a = findRoot(parent, a);
   b = findRoot(parent, b);
   if (a != b) parent[std::max(a, b)] = std::min(a, b);
+}
+
+// 0^2 + 1^2 + ... + k^2 (0 for k < 0).
+double sumOfSquares(int k) {
+  if (k <= 0) return 0;
+  const double n = k;
+  return n * (n + 1) * (2 * n + 1) / 6.0;
+}
+
+// sqrt(l_max / l_min) of the area covariance; a pixel is a unit square (+1/12 on each axis).
+double elongationOf(const BlobWorkspace::Moments& m) {
+  const double n = m.area;
+  const double mx = m.sx / n;
+  const double my = m.sy / n;
+  const double cxx = m.sxx / n - mx * mx + 1.0 / 12.0;
+  const double cyy = m.syy / n - my * my + 1.0 / 12.0;
+  const double cxy = m.sxy / n - mx * my;
+  const double half_trace = 0.5 * (cxx + cyy);
+  const double root = std::sqrt(std::max(0.0, 0.25 * (cxx - cyy) * (cxx - cyy) + cxy * cxy));
+  const double l_min = std::max(half_trace - root, 1e-12);
+  return std::sqrt((half_trace + root) / l_min);
 }
 
 }  // namespace
@@ -120,7 +142,8 @@ BlobStatus findBlobs(const cv::Mat& gray, const cv::Rect& roi_in, int threshold_
     if (id < 0) {
       if (static_cast<int>(moments.size()) >= params.max_blobs) return BlobStatus::TooMany;
       id = static_cast<int>(moments.size());
-      moments.push_back({0, 0, 0, 0, 0, 0, runs[i].x0, runs[i].y, runs[i].x1, runs[i].y});
+      moments.push_back(
+          {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, runs[i].x0, runs[i].y, runs[i].x1, runs[i].y});
     }
     const auto& r = runs[i];
     BlobWorkspace::Moments& m = moments[id];
@@ -128,6 +151,13 @@ BlobStatus findBlobs(const cv::Mat& gray, const cv::Rect& roi_in, int threshold_
     m.wx += r.wx;
     m.wy += r.w * r.y;
     m.flux += r.flux;
+    const double count = r.x1 - r.x0 + 1;
+    const double sum_x = 0.5 * count * (r.x0 + r.x1);
+    m.sx += sum_x;
+    m.sxx += sumOfSquares(r.x1) - sumOfSquares(r.x0 - 1);
+    m.sy += count * r.y;
+    m.syy += count * r.y * static_cast<double>(r.y);
+    m.sxy += sum_x * r.y;
     m.area += r.x1 - r.x0 + 1;
     m.peak = std::max(m.peak, r.peak);
     m.x0 = std::min(m.x0, r.x0);
@@ -144,33 +174,87 @@ BlobStatus findBlobs(const cv::Mat& gray, const cv::Rect& roi_in, int threshold_
     b.peak_dn = m.peak;
     b.flux_dn = m.flux;
     b.bbox = cv::Rect(m.x0, m.y0, m.x1 - m.x0 + 1, m.y1 - m.y0 + 1);
+    b.elongation = elongationOf(m);
     out.push_back(b);
   }
   return BlobStatus::Ok;
 }
 
-cv::Point2d refineCentroid(const cv::Mat& gray, const Blob& blob, int level_dn, int pad_px) {
+bool ownsPixel(const Blob& self, const Blob& other, double x, double y) {
+  const double own = std::hypot(x - self.centroid_px.x, y - self.centroid_px.y) - self.radius_px;
+  const double theirs =
+      std::hypot(x - other.centroid_px.x, y - other.centroid_px.y) - other.radius_px;
+  return own <= theirs;
+}
+
+cv::Point2d refineCentroid(const cv::Mat& gray, std::span<const Blob> blobs, int index,
+                           int level_dn, int pad_px) {
   CV_Assert(gray.type() == CV_8UC1);
+  const Blob& blob = blobs[static_cast<std::size_t>(index)];
   const cv::Rect box = cv::Rect(blob.bbox.x - pad_px, blob.bbox.y - pad_px,
                                 blob.bbox.width + 2 * pad_px, blob.bbox.height + 2 * pad_px) &
                        cv::Rect(0, 0, gray.cols, gray.rows);
-  double w = 0, wx = 0, wy = 0;
-  for (int y = box.y; y < box.y + box.height; ++y) {
-    const std::uint8_t* row = gray.ptr<std::uint8_t>(y);
-    double rw = 0, rwx = 0;
-    for (int x = box.x; x < box.x + box.width; ++x) {
-      const int v = row[x] - level_dn;
-      if (v > 0) {
-        rw += v;
-        rwx += static_cast<double>(v) * x;
+  // The blobs whose own grown box reaches into this one compete for its pixels; usually none.
+  constexpr int kMaxNeighbours = 8;
+  std::array<const Blob*, kMaxNeighbours> near{};
+  int n_near = 0;
+  for (int k = 0; k < static_cast<int>(blobs.size()); ++k) {
+    if (k == index) continue;
+    const cv::Rect other(blobs[k].bbox.x - pad_px, blobs[k].bbox.y - pad_px,
+                         blobs[k].bbox.width + 2 * pad_px, blobs[k].bbox.height + 2 * pad_px);
+    if ((other & box).empty()) continue;
+    if (n_near == kMaxNeighbours) return blob.centroid_px;  // a cluster: keep the plain centroid
+    near[n_near++] = &blobs[k];
+  }
+  if (n_near == 0) {
+    double w = 0, wx = 0, wy = 0;
+    for (int y = box.y; y < box.y + box.height; ++y) {
+      const std::uint8_t* row = gray.ptr<std::uint8_t>(y);
+      double rw = 0, rwx = 0;
+      for (int x = box.x; x < box.x + box.width; ++x) {
+        const int v = row[x] - level_dn;
+        if (v > 0) {
+          rw += v;
+          rwx += static_cast<double>(v) * x;
+        }
+      }
+      w += rw;
+      wx += rwx;
+      wy += rw * y;
+    }
+    if (!(w > 0)) return blob.centroid_px;
+    return {wx / w, wy / w};
+  }
+  // A neighbour shares the halo. Pixels past the nearest-core boundary are its (ownsPixel), but a
+  // plain cut there is biased: this blob loses its own tail on the neighbour's side and gains the
+  // neighbour's on its own, both pushing the centre away. A disc centred on the estimate, out to
+  // the boundary, is symmetric about the true centre; a few iterations move it there.
+  cv::Point2d c = blob.centroid_px;
+  for (int iteration = 0; iteration < 4; ++iteration) {
+    double reach = blob.radius_px + pad_px;
+    for (int k = 0; k < n_near; ++k) {
+      const double d = cv::norm(near[k]->centroid_px - c);
+      reach = std::min(reach, 0.5 * (d + blob.radius_px - near[k]->radius_px));
+    }
+    reach = std::max(reach, blob.radius_px);
+    const double reach2 = reach * reach;
+    double w = 0, wx = 0, wy = 0;
+    for (int y = box.y; y < box.y + box.height; ++y) {
+      const std::uint8_t* row = gray.ptr<std::uint8_t>(y);
+      const double dy2 = (y - c.y) * (y - c.y);
+      if (dy2 > reach2) continue;
+      for (int x = box.x; x < box.x + box.width; ++x) {
+        const int v = row[x] - level_dn;
+        if (v <= 0 || (x - c.x) * (x - c.x) + dy2 > reach2) continue;
+        w += v;
+        wx += static_cast<double>(v) * x;
+        wy += static_cast<double>(v) * y;
       }
     }
-    w += rw;
-    wx += rwx;
-    wy += rw * y;
+    if (!(w > 0)) return blob.centroid_px;
+    c = {wx / w, wy / w};
   }
-  if (!(w > 0)) return blob.centroid_px;
-  return {wx / w, wy / w};
+  return c;
 }
 
 }  // namespace irpos::vision

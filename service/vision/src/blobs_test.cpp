@@ -29,7 +29,7 @@ TEST(Blobs, SubPixelCentroidsOfSpots) {
     EXPECT_EQ(blobs[0].peak_dn, 255);
     EXPECT_GT(blobs[0].flux_dn, 0);
     const cv::Point2d plain = blobs[0].centroid_px - c;
-    const cv::Point2d refined = refineCentroid(img, blobs[0], 40, 3) - c;
+    const cv::Point2d refined = refineCentroid(img, blobs, 0, 40, 3) - c;
     EXPECT_LT(cv::norm(plain), 0.12);
     EXPECT_LT(cv::norm(refined), 0.04);
     sq_plain += plain.dot(plain);
@@ -149,6 +149,67 @@ TEST(Blobs, BrightBlocksFromTheThresholdGiveTheSameBlobs) {
     EXPECT_EQ(from_blocks[i].centroid_px, scanned[i].centroid_px);
     EXPECT_EQ(from_blocks[i].area_px, scanned[i].area_px);
     EXPECT_EQ(from_blocks[i].bbox, scanned[i].bbox);
+  }
+}
+
+// Mechanism 1 of issue #11: two LEDs 3-8 px apart (seen 25-45 deg off the tripod's axis). The
+// refinement that summed every pixel of the grown box took the neighbour's core too and pulled
+// both centres together by up to ~2 px; with each pixel going to the nearest core, the error is
+// that of a lone spot. Pairs that merge into one blob are too elongated to be an LED.
+TEST(Blobs, CloseNeighbourDoesNotPullTheRefinedCentroid) {
+  for (const double separation : {3.0, 4.0, 5.0, 6.0, 7.0, 8.0}) {
+    for (const double angle : {0.0, 0.6, 1.2}) {
+      cv::Mat img = testing::darkFrame(752, 480, 10, 2.0, 11);
+      const cv::Point2d a(300.3, 200.6);
+      const cv::Point2d b = a + separation * cv::Point2d(std::cos(angle), std::sin(angle));
+      testing::addSpot(img, a, 1.0, 1500);
+      testing::addSpot(img, b, 1.0, 1500);
+      BlobWorkspace ws;
+      std::vector<Blob> blobs;
+      ASSERT_EQ(findBlobs(img, kAll, 130, 10, {}, ws, blobs), BlobStatus::Ok);
+      if (blobs.size() == 1) {
+        // One blob for two LEDs: its shape gives it away.
+        EXPECT_GT(blobs[0].elongation, 1.6) << "merged pair at " << separation << " px";
+        continue;
+      }
+      ASSERT_EQ(blobs.size(), 2u) << separation;
+      const int ia =
+          cv::norm(blobs[0].centroid_px - a) < cv::norm(blobs[1].centroid_px - a) ? 0 : 1;
+      const double own = cv::norm(refineCentroid(img, blobs, ia, 40, 3) - a);
+      // Without the neighbour in the list: the old refinement, every pixel of the box.
+      const double all_pixels =
+          cv::norm(refineCentroid(img, std::span(&blobs[ia], 1), 0, 40, 3) - a);
+      std::printf("separation %.0f px angle %.1f: refined error %.3f px (all pixels %.3f px)\n",
+                  separation, angle, own, all_pixels);
+      EXPECT_LT(own, 0.1) << "separation " << separation << " px, angle " << angle;
+    }
+  }
+}
+
+TEST(Blobs, ElongationOfDiscPairAndPane) {
+  cv::Mat img(480, 752, CV_8UC1, cv::Scalar(0));
+  cv::circle(img, {100, 100}, 6, cv::Scalar(255), cv::FILLED);
+  cv::circle(img, {300, 100}, 4, cv::Scalar(255), cv::FILLED);
+  cv::circle(img, {308, 100}, 4, cv::Scalar(255), cv::FILLED);  // touching pair
+  cv::rectangle(img, cv::Rect(500, 100, 30, 10), cv::Scalar(255), cv::FILLED);
+  cv::ellipse(img, {100, 300}, {9, 6}, 30, 0, 360, cv::Scalar(255), cv::FILLED);  // astigmatic
+  BlobWorkspace ws;
+  std::vector<Blob> blobs;
+  ASSERT_EQ(findBlobs(img, kAll, 128, 0, {}, ws, blobs), BlobStatus::Ok);
+  ASSERT_EQ(blobs.size(), 4u);
+  for (const Blob& b : blobs) {
+    if (b.bbox.contains({100, 100})) {
+      EXPECT_NEAR(b.elongation, 1.0, 0.05);
+    }
+    if (b.bbox.contains({304, 100})) {
+      EXPECT_NEAR(b.elongation, 2.1, 0.2);
+    }
+    if (b.bbox.contains({515, 105})) {
+      EXPECT_NEAR(b.elongation, 3.0, 0.05);
+    }
+    if (b.bbox.contains({100, 300})) {
+      EXPECT_NEAR(b.elongation, 1.5, 0.1);
+    }
   }
 }
 

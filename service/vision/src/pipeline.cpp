@@ -33,6 +33,13 @@ Pipeline::Pipeline(VisionConfig config) : config_(std::move(config)) {
 
 void Pipeline::reset() {
   last_.reset();
+  candidate_.reset();
+}
+
+std::optional<AttitudeObservation> Pipeline::currentAttitude(const FrameInfo& info) const {
+  const std::optional<AttitudeObservation>& a = info.attitude ? info.attitude : attitude_;
+  if (a && attitudeCurrent(*a, info.stamp_ns, config_.orientation)) return a;
+  return std::nullopt;
 }
 
 Fix Pipeline::process(const cv::Mat& frame, const FrameInfo& info) {
@@ -69,13 +76,25 @@ Fix Pipeline::process(const cv::Mat& frame, const FrameInfo& info) {
     }
     fix = found ? *found : locate(*gray, cv::Rect(0, 0, gray->cols, gray->rows), false, info);
   }
+  admitToTrack(fix);
+  fix.timings.total_us = microsSince(t0);
+  return fix;
+}
+
+void Pipeline::admitToTrack(Fix& fix) {
+  if (fix.valid() && new_track_ && !attitude_confirmed_) {
+    // After a loss, a pose away from the old track is a new track: published once confirmed.
+    if (!confirmNewTrack(candidate_, fix.position_m, fix.stamp_ns, maxSigma(fix.position_cov_m2),
+                         config_.plausibility)) {
+      fix = rejected(fix, FixStatus::Implausible, "new track not confirmed yet");
+    }
+  }
   if (fix.valid()) {
     last_ = Last{fix, tripod_from_world_ * fix.position_m, 0};
+    candidate_.reset();
   } else if (last_) {
     ++last_->frames_since;
   }
-  fix.timings.total_us = microsSince(t0);
-  return fix;
 }
 
 Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
@@ -84,6 +103,8 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
   f.sequence = info.sequence;
   f.stamp_ns = info.stamp_ns;
   f.tracking = tracking;
+  new_track_ = false;
+  attitude_confirmed_ = false;
   const auto& cfg = config_;
 
   auto t = Clock::now();
@@ -121,79 +142,93 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
   }
 
   // Resect the best triple. Rivals are resected too while no triple has given a plausible pose,
-  // or when they score within rival_margin of the best plausible one; then resection and
-  // plausibility decide. A triple whose floor reflection is seen where its pose predicts it is
-  // the LEDs (see VisionConfig::led_height_above_floor_m); otherwise two rivals with different
-  // plausible poses are Ambiguous: no guess.
+  // or when they score within rival_margin of the best plausible one; then the evidence decides
+  // (resolveRivals). A triple whose floor reflection is seen where its pose predicts it is the
+  // LEDs (see VisionConfig::led_height_above_floor_m).
   constexpr int kMax = TripletResult::kMaxRanked;
   const int halo_level =
       th.background_dn + static_cast<int>(std::lround(cfg.centroid_halo_fraction *
                                                       (th.threshold_dn - th.background_dn)));
+  const std::optional<AttitudeObservation> attitude = currentAttitude(info);
   std::array<Fix, kMax> plausible;
-  std::array<double, kMax> plausible_score{};
+  std::array<RivalEvidence, kMax> evidence;
   int n_plausible = 0;
   std::optional<Fix> first_failure;
-  std::optional<Fix> chosen;
+  std::optional<int> mirrored;
   StageTimings spent = f.timings;
   for (int r = 0; r < tr.ranked_count; ++r) {
     const RankedTriple& cand = tr.ranked[r];
-    if (n_plausible > 0 && cand.score - plausible_score[0] >= cfg.triplet.rival_margin) break;
+    if (n_plausible > 0 && cand.score - evidence[0].cost >= cfg.triplet.rival_margin) break;
     Fix c = f;
     for (int i = 0; i < 3; ++i) {
-      const Blob& b = blobs_[cand.abc[i]];
       c.image_points_px[i] = cfg.centroid_halo_fraction > 0
-                                 ? refineCentroid(gray, b, halo_level, kHaloPadPx)
-                                 : b.centroid_px;
+                                 ? refineCentroid(gray, blobs_, cand.abc[i], halo_level, kHaloPadPx)
+                                 : blobs_[cand.abc[i]].centroid_px;
     }
     solveTriple(c,
                 {blobs_[cand.abc[0]].radius_px, blobs_[cand.abc[1]].radius_px,
                  blobs_[cand.abc[2]].radius_px},
-                recent);
+                recent, attitude);
     spent.undistort_us += c.timings.undistort_us;
     spent.resection_us += c.timings.resection_us;
     spent.pose_us += c.timings.pose_us;
     spent.plausibility_us += c.timings.plausibility_us;
-    if (c.valid()) {
-      // The LEDs' floor reflection, where it is in view, confirms a triple beyond doubt: no
-      // need to look at further rivals.
-      if (mirrorConfirmed(c, cand.abc)) {
-        chosen = c;
-        break;
-      }
-      plausible_score[n_plausible] = cand.score;
-      plausible[n_plausible++] = c;
-    } else if (!first_failure) {
-      first_failure = c;
+    if (!c.valid()) {
+      if (!first_failure) first_failure = c;
+      continue;
+    }
+    RivalEvidence& e = evidence[n_plausible];
+    e.position_m = c.position_m;
+    e.range_m = c.range_m;
+    e.cost = cand.score;
+    e.agrees_with_attitude = attitude.has_value();  // solveTriple rejected any disagreement
+    e.agrees_with_track =
+        recent && relateToTrack(c.position_m, c.stamp_ns, maxSigma(c.position_cov_m2),
+                                PreviousFix{last_->fix.position_m, last_->fix.stamp_ns},
+                                cfg.plausibility) == TrackRelation::Continues;
+    plausible[n_plausible++] = c;
+    // The LEDs' floor reflection, where it is in view, confirms a triple beyond doubt: no need to
+    // look at further rivals.
+    if (mirrorConfirmed(c, cand.abc)) {
+      mirrored = n_plausible - 1;
+      break;
     }
   }
-  if (!chosen && n_plausible == 0) {
+  if (n_plausible == 0) {
     first_failure->timings = spent;
     return *first_failure;
   }
-  if (!chosen) {
-    const double tolerance = 0.1 + 0.05 * plausible[0].range_m;
-    for (int i = 1; i < n_plausible; ++i) {
-      if ((plausible[i].position_m - plausible[0].position_m).norm() > tolerance) {
-        plausible[0].timings = spent;
-        return rejected(plausible[0], FixStatus::Ambiguous,
-                        "two triples of blobs give plausible poses");
-      }
+  int chosen_index = mirrored.value_or(-1);
+  if (!mirrored) {
+    const RivalChoice choice = resolveRivals(
+        std::span(evidence.data(), static_cast<std::size_t>(n_plausible)), cfg.rivals);
+    if (choice.ambiguous) {
+      plausible[choice.index].timings = spent;
+      return rejected(plausible[choice.index], FixStatus::Ambiguous,
+                      "two triples of blobs give plausible poses");
     }
-    chosen = plausible[0];
+    chosen_index = choice.index;
   }
-  chosen->timings = spent;
+  Fix& chosen = plausible[chosen_index];
+  chosen.timings = spent;
+  attitude_confirmed_ = attitude.has_value();
   // The motion check comes last, on the chosen pose only: were it applied to every rival, a
   // correct pose after a jump would be dropped as too fast and a wrong triple near the old
-  // position kept.
+  // position kept. After a loss longer than loss_timeout_s the bound stops growing, and a pose
+  // elsewhere is a new track (admitToTrack confirms it).
   if (last_) {
     const auto t_motion = Clock::now();
-    const auto why =
-        checkMotion(chosen->position_m, chosen->stamp_ns, maxSigma(chosen->position_cov_m2),
-                    PreviousFix{last_->fix.position_m, last_->fix.stamp_ns}, cfg.plausibility);
-    chosen->timings.plausibility_us += microsSince(t_motion);
-    if (why) return rejected(*chosen, FixStatus::Implausible, *why);
+    const TrackRelation relation =
+        relateToTrack(chosen.position_m, chosen.stamp_ns, maxSigma(chosen.position_cov_m2),
+                      PreviousFix{last_->fix.position_m, last_->fix.stamp_ns}, cfg.plausibility);
+    chosen.timings.plausibility_us += microsSince(t_motion);
+    if (relation == TrackRelation::TooFast) {
+      return rejected(chosen, FixStatus::Implausible,
+                      "moved faster than max_speed_mps since the last fix");
+    }
+    new_track_ = relation == TrackRelation::NewTrack;
   }
-  return *chosen;
+  return chosen;
 }
 
 bool Pipeline::lastFixRecent(std::int64_t stamp_ns) const {
@@ -204,7 +239,7 @@ bool Pipeline::lastFixRecent(std::int64_t stamp_ns) const {
   // Frame counts alone would carry a fix into an unrelated scene (a replay of snapshots, a
   // camera that was away for seconds): the fix must also be recent in time.
   const double dt = static_cast<double>(stamp_ns - last_->fix.stamp_ns) * 1e-9;
-  return dt > 0 && dt <= config_.plausibility.speed_window_s;
+  return dt > 0 && dt <= config_.plausibility.loss_timeout_s;
 }
 
 }  // namespace irpos::vision

@@ -2,10 +2,16 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <chrono>
+#include <opencv2/core.hpp>
+#include <optional>
 #include <string_view>
 
+#include "irpos/vision/camera_model.hpp"
 #include "irpos/vision/fix.hpp"
+#include "irpos/vision/geometry.hpp"
+#include "irpos/vision/resection.hpp"
 
 namespace irpos::vision::detail {
 
@@ -23,5 +29,37 @@ inline Fix rejected(Fix f, FixStatus status, std::string_view detail) {
 
 // sqrt of the largest eigenvalue of a covariance: the worst-direction 1-sigma.
 double maxSigma(const Eigen::Matrix3d& cov);
+
+// The three LED centres undistorted (issue #13: undistort / resect / pose are separate steps).
+struct UndistortedTriple {
+  std::array<Eigen::Vector2d, 3> normalized{};  // undistorted normalised image points, A, B, C
+  Bearings bearings{};                          // unit rays through them, camera frame
+  // Covariance of (x_A, y_A, x_B, y_B, x_C, y_C) from centroid_sigma_px through the local
+  // Jacobian of the undistortion, unitless.
+  Eigen::Matrix<double, 6, 6> cov_xy = Eigen::Matrix<double, 6, 6>::Zero();
+};
+
+UndistortedTriple undistortTriple(const std::array<cv::Point2d, 3>& image_px,
+                                  const CameraModel& camera, double centroid_sigma_px);
+
+// The camera position from three bearings: Newton from previous_m (undamped) or the default start
+// (damped), AP3P as cross-check (always when cross_check or without previous_m) and as restart.
+struct ResectedTriple {
+  NewtonResult newton;  // the final Newton run (position in the tripod frame)
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // tripod_from_camera
+  bool admissible = false;         // the paper's constraints hold (isAdmissible)
+  double p3p_disagreement_m = -1;  // |Newton - matching AP3P|, -1 if AP3P did not run
+};
+
+ResectedTriple resectTriple(const Bearings& bearings, const LedPoints& leds,
+                            const std::optional<Eigen::Vector3d>& previous_m,
+                            const NewtonParams& newton, bool cross_check,
+                            double max_p3p_disagreement_m);
+
+// RMS distance between the LEDs projected with the pose and the measured centres, pixels;
+// nullopt if an LED projects behind the camera.
+std::optional<double> reprojectionResidualPx(const CameraModel& camera,
+                                             const Pose& tripod_from_camera, const LedPoints& leds,
+                                             const std::array<cv::Point2d, 3>& image_px);
 
 }  // namespace irpos::vision::detail

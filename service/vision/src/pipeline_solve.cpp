@@ -62,91 +62,125 @@ bool Pipeline::mirrorConfirmed(const Fix& fix, const std::array<int, 3>& abc) co
   return in_view > 0 && matched == in_view;
 }
 
-void Pipeline::solveTriple(Fix& f, const std::array<double, 3>& radii, bool recent) const {
-  const auto& cfg = config_;
+namespace detail {
+
+UndistortedTriple undistortTriple(const std::array<cv::Point2d, 3>& image_px,
+                                  const CameraModel& camera, double centroid_sigma_px) {
   // Undistort only the three centres, plus each nudged in u and v for the noise Jacobian.
-  auto t = Clock::now();
   std::array<cv::Point2d, 9> raw;
   std::array<cv::Point2d, 9> und;
   for (int i = 0; i < 3; ++i) {
-    raw[i] = f.image_points_px[i];
+    raw[i] = image_px[i];
     raw[3 + 2 * i] = raw[i] + cv::Point2d(kJacobianStepPx, 0);
     raw[4 + 2 * i] = raw[i] + cv::Point2d(0, kJacobianStepPx);
   }
   cv::Mat raw_mat(9, 1, CV_64FC2, raw.data());
   cv::Mat und_mat(9, 1, CV_64FC2, und.data());
-  cv::undistortPoints(raw_mat, und_mat, cfg.camera.cameraMatrix(), cfg.camera.distortion,
-                      cv::noArray(), cv::noArray(),
-                      cv::TermCriteria(cv::TermCriteria::COUNT, 20, 0));
+  cv::undistortPoints(raw_mat, und_mat, camera.cameraMatrix(), camera.distortion, cv::noArray(),
+                      cv::noArray(), cv::TermCriteria(cv::TermCriteria::COUNT, 20, 0));
   CV_Assert(und_mat.data == reinterpret_cast<uchar*>(und.data()));
-  std::array<Eigen::Vector2d, 3> normalized;
-  Bearings bearings;
-  Eigen::Matrix<double, 6, 6> cov_xy = Eigen::Matrix<double, 6, 6>::Zero();
-  const double var = cfg.centroid_sigma_px * cfg.centroid_sigma_px;
+  UndistortedTriple u;
+  const double var = centroid_sigma_px * centroid_sigma_px;
   for (int i = 0; i < 3; ++i) {
-    normalized[i] = {und[i].x, und[i].y};
-    bearings[i] = bearingFromNormalized(normalized[i]);
+    u.normalized[i] = {und[i].x, und[i].y};
+    u.bearings[i] = bearingFromNormalized(u.normalized[i]);
     Eigen::Matrix2d d;  // d(normalised) / d(pixel)
     d << und[3 + 2 * i].x - und[i].x, und[4 + 2 * i].x - und[i].x, und[3 + 2 * i].y - und[i].y,
         und[4 + 2 * i].y - und[i].y;
     d /= kJacobianStepPx;
-    cov_xy.block<2, 2>(2 * i, 2 * i) = var * d * d.transpose();
+    u.cov_xy.block<2, 2>(2 * i, 2 * i) = var * d * d.transpose();
   }
-  f.timings.undistort_us = microsSince(t);
+  return u;
+}
 
-  // Resection: the paper's Newton from the last fix (or its default start), AP3P as cross-check
-  // and as the start when Newton fails or lands on another P3P root.
-  t = Clock::now();
-  const LedPoints leds = cfg.leds.imageOrder();
+ResectedTriple resectTriple(const Bearings& bearings, const LedPoints& leds,
+                            const std::optional<Eigen::Vector3d>& previous_m,
+                            const NewtonParams& newton, bool cross_check,
+                            double max_p3p_disagreement_m) {
+  // The paper's Newton from the last fix (or its default start), AP3P as cross-check and as the
+  // start when Newton fails or lands on another P3P root.
   const ResectionAngles measured = anglesFromBearings(bearings);
-  const std::optional<Eigen::Vector3d> previous =
-      recent ? std::optional(last_->tripod_position_m) : std::nullopt;
   // The paper damps the first steps because its start is far; from the last fix it is not, and
   // undamped Newton converges quadratically there.
-  NewtonParams near = cfg.newton;
+  NewtonParams near = newton;
   near.damped_iterations = 0;
-  NewtonResult nr = previous ? resectNewton(measured, leds, *previous, near)
-                             : resectNewton(measured, leds, cfg.newton.default_start_m, cfg.newton);
-  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
-  bool admissible = false;
-  if (nr.converged) {
-    q = orientationFromBearings(nr.position_m, bearings, leds);
-    admissible = isAdmissible(Pose{q, nr.position_m}, leds);
+  ResectedTriple r;
+  r.newton = previous_m ? resectNewton(measured, leds, *previous_m, near)
+                        : resectNewton(measured, leds, newton.default_start_m, newton);
+  if (r.newton.converged) {
+    r.orientation = orientationFromBearings(r.newton.position_m, bearings, leds);
+    r.admissible = isAdmissible(Pose{r.orientation, r.newton.position_m}, leds);
   }
-  if (cfg.cross_check_every_frame || !previous || !admissible) {
-    const auto choice = chooseSolution(solveAp3p(bearings, leds),
-                                       admissible ? std::optional(nr.position_m) : previous, leds);
+  if (cross_check || !previous_m || !r.admissible) {
+    const auto choice =
+        chooseSolution(solveAp3p(bearings, leds),
+                       r.admissible ? std::optional(r.newton.position_m) : previous_m, leds);
     if (choice) {
       const Eigen::Vector3d p3p = choice->tripod_from_camera.translation;
-      f.p3p_disagreement_m = admissible ? (p3p - nr.position_m).norm() : -1.0;
-      if (!admissible || f.p3p_disagreement_m > cfg.max_p3p_disagreement_m) {
-        nr = resectNewton(measured, leds, p3p, near);
-        if (nr.converged) {
-          q = orientationFromBearings(nr.position_m, bearings, leds);
-          admissible = isAdmissible(Pose{q, nr.position_m}, leds);
-          f.p3p_disagreement_m = (p3p - nr.position_m).norm();
+      r.p3p_disagreement_m = r.admissible ? (p3p - r.newton.position_m).norm() : -1.0;
+      if (!r.admissible || r.p3p_disagreement_m > max_p3p_disagreement_m) {
+        r.newton = resectNewton(measured, leds, p3p, near);
+        if (r.newton.converged) {
+          r.orientation = orientationFromBearings(r.newton.position_m, bearings, leds);
+          r.admissible = isAdmissible(Pose{r.orientation, r.newton.position_m}, leds);
+          r.p3p_disagreement_m = (p3p - r.newton.position_m).norm();
         }
       }
     }
   }
-  f.newton_iterations = nr.iterations;
+  return r;
+}
+
+std::optional<double> reprojectionResidualPx(const CameraModel& camera,
+                                             const Pose& tripod_from_camera, const LedPoints& leds,
+                                             const std::array<cv::Point2d, 3>& image_px) {
+  const Pose camera_from_tripod = tripod_from_camera.inverse();
+  double sq = 0;
+  for (int i = 0; i < 3; ++i) {
+    const auto px = project(camera, camera_from_tripod * leds[i]);
+    if (!px) return std::nullopt;
+    const cv::Point2d e = *px - image_px[i];
+    sq += e.dot(e);
+  }
+  return std::sqrt(sq / 3.0);
+}
+
+}  // namespace detail
+
+void Pipeline::solveTriple(Fix& f, const std::array<double, 3>& radii, bool recent,
+                           const std::optional<AttitudeObservation>& attitude) const {
+  const auto& cfg = config_;
+  auto t = Clock::now();
+  const detail::UndistortedTriple u =
+      detail::undistortTriple(f.image_points_px, cfg.camera, cfg.centroid_sigma_px);
+  f.timings.undistort_us = microsSince(t);
+
+  t = Clock::now();
+  const LedPoints leds = cfg.leds.imageOrder();
+  const std::optional<Eigen::Vector3d> previous =
+      recent ? std::optional(last_->tripod_position_m) : std::nullopt;
+  const detail::ResectedTriple r =
+      detail::resectTriple(u.bearings, leds, previous, cfg.newton, cfg.cross_check_every_frame,
+                           cfg.max_p3p_disagreement_m);
+  f.newton_iterations = r.newton.iterations;
+  f.p3p_disagreement_m = r.p3p_disagreement_m;
   f.timings.resection_us = microsSince(t);
-  if (!nr.converged) {
+  if (!r.newton.converged) {
     f = rejected(f, FixStatus::NoSolution, "resection did not converge");
     return;
   }
-  if (!admissible) {
+  if (!r.admissible) {
     f = rejected(f, FixStatus::NoSolution, "no admissible resection solution");
     return;
   }
 
   // Full pose, covariance, residual.
   t = Clock::now();
-  const Pose tripod_from_camera{q, nr.position_m};
+  const Pose tripod_from_camera{r.orientation, r.newton.position_m};
   const Pose world_from_camera = cfg.world_from_tripod * tripod_from_camera;
   f.position_m = world_from_camera.translation;
   f.orientation = world_from_camera.rotation;
-  f.range_m = nr.position_m.norm();
+  f.range_m = r.newton.position_m.norm();
   // Most rivals of a cluttered frame land outside the flight volume: say so before the
   // covariance and residual are computed for nothing.
   if (!insideVolume(f.position_m, cfg.plausibility)) {
@@ -154,36 +188,29 @@ void Pipeline::solveTriple(Fix& f, const std::array<double, 3>& radii, bool rece
     f = rejected(f, FixStatus::Implausible, "outside the flight volume");
     return;
   }
-  const auto cov = positionCovariance(normalized, cov_xy, nr.position_m, leds);
+  const auto cov = positionCovariance(u.normalized, u.cov_xy, r.newton.position_m, leds);
   if (!cov) {
     f = rejected(f, FixStatus::NoSolution, "degenerate geometry (singular Jacobian)");
     return;
   }
-  const Eigen::Matrix3d r = cfg.world_from_tripod.rotation.toRotationMatrix();
-  f.position_cov_m2 = r * *cov * r.transpose();
-  const Pose camera_from_tripod = tripod_from_camera.inverse();
-  double sq = 0;
-  for (int i = 0; i < 3; ++i) {
-    const auto px = project(cfg.camera, camera_from_tripod * leds[i]);
-    if (!px) {
-      f = rejected(f, FixStatus::NoSolution, "an LED projects behind the camera");
-      return;
-    }
-    const cv::Point2d e = *px - f.image_points_px[i];
-    sq += e.dot(e);
+  const Eigen::Matrix3d rot = cfg.world_from_tripod.rotation.toRotationMatrix();
+  f.position_cov_m2 = rot * *cov * rot.transpose();
+  const auto residual =
+      detail::reprojectionResidualPx(cfg.camera, tripod_from_camera, leds, f.image_points_px);
+  if (!residual) {
+    f = rejected(f, FixStatus::NoSolution, "an LED projects behind the camera");
+    return;
   }
-  f.residual_px = std::sqrt(sq / 3.0);
-  const double max_sigma = std::sqrt(std::max(
-      0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(f.position_cov_m2, Eigen::EigenvaluesOnly)
-               .eigenvalues()
-               .maxCoeff()));
+  f.residual_px = *residual;
+  const double max_sigma = maxSigma(f.position_cov_m2);
   f.timings.pose_us = microsSince(t);
 
   t = Clock::now();
   // Without the motion check: that one is for the chosen pose only (see locate()).
   PlausibilityInput input{f.position_m, f.stamp_ns, f.residual_px, max_sigma, {}, radii};
-  for (int i = 0; i < 3; ++i) input.led_distance_m[i] = (leds[i] - nr.position_m).norm();
-  const auto why = checkPlausibility(input, std::nullopt, cfg.plausibility);
+  for (int i = 0; i < 3; ++i) input.led_distance_m[i] = (leds[i] - r.newton.position_m).norm();
+  auto why = checkPlausibility(input, std::nullopt, cfg.plausibility);
+  if (!why) why = checkOrientation(f.orientation, f.stamp_ns, attitude, cfg.orientation);
   f.timings.plausibility_us = microsSince(t);
   if (why) {
     f = rejected(f, FixStatus::Implausible, *why);

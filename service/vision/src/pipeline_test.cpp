@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <numbers>
 #include <opencv2/imgproc.hpp>
+#include <string>
 
 #include "test_frames.hpp"
 
@@ -116,6 +119,93 @@ TEST(Pipeline, HiddenLedGivesNoFix) {
     const Fix fix = pipeline.process(render(cam, lookingAtTripod({5, 0, 0.5}), hidden), {});
     EXPECT_EQ(fix.status, FixStatus::NoTriplet) << hidden;
   }
+}
+
+// Mechanism 1 of issue #11 end to end: 24-30 deg off the tripod's axis at 8-12 m the front LED
+// comes within 5-11 px of a side LED (0.5 (cos a - sin a) m across the line of sight). Each centre
+// must come from its own blob only. Summing the neighbour's core too gave 6-13 % errors here
+// (wrong fixes); now <= 0.7 % where the pair is 6-8 px apart and ~0.1 % elsewhere (0, 10, 20 deg
+// are the reference without close pairs).
+TEST(Pipeline, CloseLedPairsOffAxisKeepTheirAccuracy) {
+  const CameraModel cam = CameraModel::reference();
+  Pipeline pipeline{VisionConfig{}};
+  int fixed = 0;
+  for (const double range : {8.0, 10.0, 12.0}) {
+    for (const double azimuth_deg : {0.0, 10.0, 20.0, -30.0, -27.0, -24.0, 24.0, 27.0, 30.0}) {
+      const double a = azimuth_deg * std::numbers::pi / 180.0;
+      const Eigen::Vector3d p(range * std::cos(a), range * std::sin(a), 0.3);
+      pipeline.reset();
+      const Fix fix = pipeline.process(render(cam, lookingAtTripod(p)), {0, 0});
+      if (!fix.valid()) {  // a merged pair gives no fix, never a wrong one
+        std::printf("%.0f m at %.0f deg: %s (%s), %d blobs\n", range, azimuth_deg,
+                    std::string(toString(fix.status)).c_str(), std::string(fix.detail).c_str(),
+                    fix.blob_count);
+        continue;
+      }
+      ++fixed;
+      std::printf("%.0f m at %.0f deg: error %.3f %%\n", range, azimuth_deg,
+                  100 * (fix.position_m - p).norm() / range);
+      EXPECT_LT((fix.position_m - p).norm(), 0.01 * range)
+          << range << " m at " << azimuth_deg << " deg: " << fix.position_m.transpose();
+    }
+  }
+  EXPECT_GE(fixed, 20);
+}
+
+// Mechanism 4: after a loss longer than loss_timeout_s, a pose away from the old track is a new
+// track and is published once confirmed (one frame later), or at once with the attitude.
+TEST(Pipeline, NewTrackAfterALossIsConfirmedFirst) {
+  const CameraModel cam = CameraModel::reference();
+  Pipeline pipeline{VisionConfig{}};
+  constexpr std::int64_t kFrame = 16'666'667;
+  const Pose a = lookingAtTripod({4, 0, 0.2});
+  ASSERT_TRUE(pipeline.process(render(cam, a), {0, 0}).valid());
+  const cv::Mat dark = testing::darkFrame(cam.width_px, cam.height_px);
+  std::int64_t t = kFrame;
+  for (int i = 0; i < 24; ++i, t += kFrame) {  // 0.4 s without LEDs
+    EXPECT_FALSE(pipeline.process(dark, {0, t}).valid());
+  }
+  const Pose b = lookingAtTripod({6, 1.5, 0.2});
+  const Fix first = pipeline.process(render(cam, b), {0, t});
+  EXPECT_EQ(first.status, FixStatus::Implausible);
+  EXPECT_EQ(first.detail, "new track not confirmed yet");
+  t += kFrame;
+  const Fix second = pipeline.process(render(cam, b), {0, t});
+  EXPECT_TRUE(second.valid()) << second.detail;
+
+  // The same with the vehicle's attitude: the gravity the pose implies confirms it at once.
+  pipeline.reset();
+  ASSERT_TRUE(pipeline.process(render(cam, a), {0, 0}).valid());
+  t = 30 * kFrame;
+  AttitudeObservation imu;
+  imu.gravity_camera = b.rotation.conjugate() * Eigen::Vector3d(0, 0, -1);
+  imu.stamp_ns = t;
+  FrameInfo info{0, t, imu};
+  EXPECT_TRUE(pipeline.process(render(cam, b), info).valid());
+
+  // A wrong attitude (15 deg off) rejects the pose.
+  pipeline.reset();
+  imu.gravity_camera = Eigen::AngleAxisd(0.26, Eigen::Vector3d::UnitZ()) * imu.gravity_camera;
+  info.attitude = imu;
+  const Fix tilted = pipeline.process(render(cam, b), info);
+  EXPECT_EQ(tilted.status, FixStatus::Implausible);
+  EXPECT_EQ(tilted.detail, "orientation disagrees with the vehicle's attitude");
+  // setAttitude gives the same when FrameInfo has none.
+  pipeline.reset();
+  pipeline.setAttitude(imu);
+  EXPECT_EQ(pipeline.process(render(cam, b), {0, t}).status, FixStatus::Implausible);
+}
+
+// Back on the old track within the capped bound after a loss: no confirmation needed.
+TEST(Pipeline, ReturnToTheOldTrackIsPublishedAtOnce) {
+  const CameraModel cam = CameraModel::reference();
+  Pipeline pipeline{VisionConfig{}};
+  constexpr std::int64_t kFrame = 16'666'667;
+  ASSERT_TRUE(pipeline.process(render(cam, lookingAtTripod({4, 0, 0.2})), {0, 0}).valid());
+  const cv::Mat dark = testing::darkFrame(cam.width_px, cam.height_px);
+  for (int i = 1; i <= 30; ++i) pipeline.process(dark, {0, i * kFrame});
+  EXPECT_TRUE(
+      pipeline.process(render(cam, lookingAtTripod({4.3, 0.2, 0.2})), {0, 31 * kFrame}).valid());
 }
 
 TEST(Pipeline, WorldFrameFromTheTripodPose) {

@@ -1,5 +1,6 @@
 #include "irpos/vision/plausibility.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -12,7 +13,10 @@ std::string validate(const PlausibilityParams& p) {
     why << "flight volume min must be below max on every axis; ";
   }
   if (!(p.max_speed_mps > 0)) why << "max_speed_mps must be > 0; ";
-  if (!(p.speed_window_s >= 0)) why << "speed_window_s must be >= 0; ";
+  if (!(p.loss_timeout_s > 0)) why << "loss_timeout_s must be > 0; ";
+  if (p.confirm_frames < 1 || p.confirm_frames > 3) {
+    why << "confirm_frames must be 1..3 (fixes must be back within 3 frames); ";
+  }
   if (!(p.max_residual_px > 0)) why << "max_residual_px must be > 0; ";
   if (!(p.max_position_sigma_m > 0)) why << "max_position_sigma_m must be > 0; ";
   if (!(p.size_distance_ratio == 0 || p.size_distance_ratio >= 1)) {
@@ -47,16 +51,43 @@ bool insideVolume(const Eigen::Vector3d& position_m, const PlausibilityParams& p
          (position_m.array() <= p.volume_max_m.array()).all();
 }
 
+double motionBoundM(double dt_s, double sigma_m, const PlausibilityParams& p) {
+  return p.max_speed_mps * std::min(dt_s, p.loss_timeout_s) + 4.0 * std::sqrt(2.0) * sigma_m;
+}
+
+TrackRelation relateToTrack(const Eigen::Vector3d& position_m, std::int64_t stamp_ns,
+                            double sigma_m, const PreviousFix& previous,
+                            const PlausibilityParams& p) {
+  const double dt = static_cast<double>(stamp_ns - previous.stamp_ns) * 1e-9;
+  // A clock step back says nothing about where we can be.
+  if (!(dt > 0)) return TrackRelation::NewTrack;
+  if ((position_m - previous.position_m).norm() <= motionBoundM(dt, sigma_m, p)) {
+    return TrackRelation::Continues;
+  }
+  return dt <= p.loss_timeout_s ? TrackRelation::TooFast : TrackRelation::NewTrack;
+}
+
+bool confirmNewTrack(std::optional<TrackCandidate>& candidate, const Eigen::Vector3d& position_m,
+                     std::int64_t stamp_ns, double sigma_m, const PlausibilityParams& p) {
+  const bool continues =
+      candidate && relateToTrack(position_m, stamp_ns, sigma_m,
+                                 PreviousFix{candidate->position_m, candidate->stamp_ns},
+                                 p) == TrackRelation::Continues;
+  if (continues) {
+    candidate->position_m = position_m;
+    candidate->stamp_ns = stamp_ns;
+    ++candidate->frames;
+  } else {
+    candidate = TrackCandidate{position_m, stamp_ns, 1};
+  }
+  return candidate->frames >= p.confirm_frames;
+}
+
 std::optional<std::string_view> checkMotion(const Eigen::Vector3d& position_m,
                                             std::int64_t stamp_ns, double sigma_m,
                                             const PreviousFix& previous,
                                             const PlausibilityParams& p) {
-  const double dt = static_cast<double>(stamp_ns - previous.stamp_ns) * 1e-9;
-  // Only a recent fix says where we can be; an old one (or a clock step back) says nothing.
-  if (!(dt > 0 && dt <= p.speed_window_s)) return std::nullopt;
-  // Measurement noise alone moves a fix; at 60 fps it would look like speed, so allow it.
-  const double allowed = p.max_speed_mps * dt + 4.0 * std::sqrt(2.0) * sigma_m;
-  if ((position_m - previous.position_m).norm() > allowed) {
+  if (relateToTrack(position_m, stamp_ns, sigma_m, previous, p) == TrackRelation::TooFast) {
     return "moved faster than max_speed_mps since the last fix";
   }
   return std::nullopt;

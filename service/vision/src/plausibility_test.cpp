@@ -32,6 +32,35 @@ TEST(Plausibility, SpeedAgainstARecentFix) {
   EXPECT_FALSE(checkPlausibility(at(8, 0, 0, 2000 * kMs), prev, {}));
 }
 
+// Mechanism 4 of issue #11: the allowed jump grew with the time since the last fix, so 0.35 s
+// after it a wrong triple 1.7 m off passed. Now the bound stops at max_speed * loss_timeout_s and
+// a pose beyond it after a longer loss is a new track, to be confirmed.
+TEST(Plausibility, MotionBoundStopsGrowingAfterALoss) {
+  const PlausibilityParams p;  // 8 m/s, loss_timeout 0.1 s
+  EXPECT_NEAR(motionBoundM(0.05, 0, p), 0.4, 1e-12);
+  EXPECT_NEAR(motionBoundM(0.35, 0, p), 0.8, 1e-12);
+  const PreviousFix prev{{5, 0, 0}, 0};
+  EXPECT_EQ(relateToTrack({5.5, 0, 0}, 350 * kMs, 0, prev, p), TrackRelation::Continues);
+  EXPECT_EQ(relateToTrack({6.7, 0, 0}, 350 * kMs, 0, prev, p), TrackRelation::NewTrack);
+  EXPECT_EQ(relateToTrack({6.7, 0, 0}, 50 * kMs, 0, prev, p), TrackRelation::TooFast);
+  EXPECT_EQ(relateToTrack({5, 0, 0}, -10 * kMs, 0, prev, p), TrackRelation::NewTrack);
+}
+
+TEST(Plausibility, NewTrackNeedsConsistentFrames) {
+  const PlausibilityParams p;  // confirm_frames 2
+  std::optional<TrackCandidate> cand;
+  EXPECT_FALSE(confirmNewTrack(cand, {7, 0, 0}, 0, 0.01, p));
+  // The next frame elsewhere: starts over.
+  EXPECT_FALSE(confirmNewTrack(cand, {9, 0, 0}, 17 * kMs, 0.01, p));
+  EXPECT_EQ(cand->frames, 1);
+  // Consistent with it: confirmed.
+  EXPECT_TRUE(confirmNewTrack(cand, {9.05, 0, 0}, 33 * kMs, 0.01, p));
+  // A gap longer than the loss timeout does not continue a candidate far away.
+  std::optional<TrackCandidate> gap;
+  EXPECT_FALSE(confirmNewTrack(gap, {7, 0, 0}, 0, 0.01, p));
+  EXPECT_FALSE(confirmNewTrack(gap, {8.5, 0, 0}, 500 * kMs, 0.01, p));
+}
+
 TEST(Plausibility, NoiseIsNotSpeed) {
   // Two fixes 1/60 s apart that differ by their noise (sigma 0.1 m at long range).
   PlausibilityInput c = at(15.3, 0, 0, 16 * kMs);

@@ -14,6 +14,8 @@ std::string validate(const TripletParams& p) {
     why << "need 0 <= min_radius_px < max_radius_px; ";
   }
   if (p.max_candidates < 3 || p.max_candidates > 64) why << "max_candidates must be 3..64; ";
+  if (!(p.max_elongation >= 1)) why << "max_elongation must be >= 1; ";
+  if (p.shape_min_area_px < 1) why << "shape_min_area_px must be >= 1; ";
   if (!(p.max_radius_deviation > 0)) why << "max_radius_deviation must be > 0; ";
   if (!(p.close_range_gain >= 0)) why << "close_range_gain must be >= 0; ";
   if (!(p.min_middle_t >= 0 && p.max_middle_t <= 1 && p.min_middle_t < p.max_middle_t)) {
@@ -26,6 +28,11 @@ std::string validate(const TripletParams& p) {
     why << "need 0 <= ambiguity_margin <= rival_margin; ";
   }
   return why.str();
+}
+
+bool ledShaped(const Blob& b, const TripletParams& p) {
+  if (!(b.radius_px >= p.min_radius_px && b.radius_px <= p.max_radius_px)) return false;
+  return b.area_px < p.shape_min_area_px || b.elongation <= p.max_elongation;
 }
 
 namespace {
@@ -91,8 +98,7 @@ TripletResult selectTriplet(std::span<const Blob> blobs, const TripletParams& p,
   std::vector<int> sized;
   sized.reserve(blobs.size());
   for (int i = 0; i < static_cast<int>(blobs.size()); ++i) {
-    const double r = blobs[i].radius_px;
-    if (r >= p.min_radius_px && r <= p.max_radius_px) sized.push_back(i);
+    if (ledShaped(blobs[i], p)) sized.push_back(i);
   }
   const int keep = std::min<int>(static_cast<int>(sized.size()), std::min(p.max_candidates, 64));
   std::partial_sort(sized.begin(), sized.begin() + keep, sized.end(),

@@ -38,6 +38,8 @@ std::string validate(const VisionConfig& c) {
   add("threshold", validate(c.threshold));
   add("triplet", validate(c.triplet));
   add("plausibility", validate(c.plausibility));
+  add("orientation", validate(c.orientation));
+  add("rivals", validate(c.rivals));
   const auto leds = c.leds.imageOrder();
   for (const auto& p : leds) {
     if (!p.allFinite()) add("leds", "positions must be finite");

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <opencv2/core.hpp>
+#include <span>
 #include <vector>
 
 #include "irpos/vision/threshold.hpp"
@@ -18,6 +19,10 @@ struct Blob {
   int peak_dn = 0;       // brightest pixel, DN
   double flux_dn = 0;    // sum of (I - background) over the blob, DN * pixels
   cv::Rect bbox;         // bounding box, pixels
+  // sqrt(largest / smallest eigenvalue) of the covariance of the blob's pixel area (each pixel a
+  // unit square): 1 for a disc, 2.2 for two touching equal discs (a merged LED pair), 3 for a
+  // 3:1 window pane. >= 1.
+  double elongation = 1;
 };
 
 struct BlobParams {
@@ -43,9 +48,10 @@ struct BlobWorkspace {
   std::vector<int> row_start;  // index of the first run of each row (+1 sentinel)
   std::vector<int> component;  // run root -> blob index
   struct Moments {
-    double w, wx, wy, flux;  // sums of weight, weight * x, weight * y, I - background
-    int area, peak;          // pixel count, brightest pixel
-    int x0, y0, x1, y1;      // bounding box, inclusive
+    double w, wx, wy, flux;        // sums of weight, weight * x, weight * y, I - background
+    double sx, sy, sxx, syy, sxy;  // unweighted pixel moments (shape)
+    int area, peak;                // pixel count, brightest pixel
+    int x0, y0, x1, y1;            // bounding box, inclusive
   };
   std::vector<Moments> moments;  // per component
 };
@@ -58,10 +64,21 @@ BlobStatus findBlobs(const cv::Mat& gray, const cv::Rect& roi, int threshold_dn,
                      const BlobParams& params, BlobWorkspace& workspace, std::vector<Blob>& out,
                      const std::vector<BrightBlock>* bright_blocks = nullptr);
 
-// Intensity-weighted centroid over the blob's box grown by pad_px, weight = I - level_dn for the
-// pixels above level_dn. A saturated LED core has a sharp edge, so the centroid of the pixels
-// above the (high) threshold locks to the pixel grid by up to ~0.05 px; the smooth halo below the
-// threshold carries the sub-pixel position. Falls back to the blob's centroid if nothing is above.
-cv::Point2d refineCentroid(const cv::Mat& gray, const Blob& blob, int level_dn, int pad_px);
+// Intensity-weighted centroid of blob `index` of `blobs` over its box grown by pad_px, weight =
+// I - level_dn for the pixels above level_dn. A saturated LED core has a sharp edge, so the
+// centroid of the pixels above the (high) threshold locks to the pixel grid by up to ~0.05 px; the
+// smooth halo below the threshold carries the sub-pixel position.
+// Only this blob's own pixels count: with a neighbour whose grown box overlaps (two LEDs 3-8 px
+// apart, seen off axis), the sum runs over a disc about the current estimate that reaches no
+// farther than the nearest-core boundary between them (ownsPixel), iterated so that the disc is
+// centred on the blob: the neighbour's core never pulls the centre, and its tail hardly.
+// Falls back to the blob's centroid if nothing is above level_dn.
+cv::Point2d refineCentroid(const cv::Mat& gray, std::span<const Blob> blobs, int index,
+                           int level_dn, int pad_px);
+
+// Whether pixel (x, y) is nearer to the core edge of `self` than to that of `other`: distance to
+// the centroid minus the radius, the nearest-core split of the halo two blobs share. Ties go to
+// self.
+bool ownsPixel(const Blob& self, const Blob& other, double x, double y);
 
 }  // namespace irpos::vision

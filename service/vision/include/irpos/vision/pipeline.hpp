@@ -9,6 +9,7 @@
 
 #include "irpos/vision/blobs.hpp"
 #include "irpos/vision/camera_model.hpp"
+#include "irpos/vision/evidence.hpp"
 #include "irpos/vision/fix.hpp"
 #include "irpos/vision/geometry.hpp"
 #include "irpos/vision/plausibility.hpp"
@@ -34,6 +35,8 @@ struct VisionConfig {
   TripletParams triplet;
   NewtonParams newton;
   PlausibilityParams plausibility;  // flight volume in the world frame
+  OrientationPrior orientation;     // camera roll/pitch bounds, use of the vehicle's attitude
+  RivalParams rivals;               // when two plausible triples are one pose, when ambiguous
   TrackingParams tracking;
   // Solve AP3P as a cross-check on every frame. Off: only where Newton has no recent fix to start
   // from (cold start, after a loss) or fails; from the last fix Newton converges to the nearest
@@ -55,8 +58,18 @@ struct VisionConfig {
 std::string validate(const VisionConfig& config);
 
 struct FrameInfo {
+  FrameInfo() = default;
+  // Constructor rather than aggregate, so that {sequence, stamp} keeps working without naming the
+  // optional attitude.
+  FrameInfo(std::uint64_t sequence_in, std::int64_t stamp_in,
+            std::optional<AttitudeObservation> attitude_in = std::nullopt)
+      : sequence(sequence_in), stamp_ns(stamp_in), attitude(std::move(attitude_in)) {}
+
   std::uint64_t sequence = 0;  // source frame counter
   std::int64_t stamp_ns = 0;   // capture timestamp, nanoseconds (monotonic clock of the source)
+  // The vehicle's attitude at (about) this frame, if the flight controller gave one; otherwise the
+  // last one passed to Pipeline::setAttitude is used when it is current.
+  std::optional<AttitudeObservation> attitude;
 };
 
 class Pipeline {
@@ -71,6 +84,11 @@ class Pipeline {
   // Forget the last fix (a new flight, or a jump in the source).
   void reset();
 
+  // The latest attitude from the flight controller, for frames whose FrameInfo has none (used
+  // while it is within OrientationPrior::max_attitude_age_s of the frame). Not fed from DDS or
+  // the flight-controller link yet.
+  void setAttitude(const AttitudeObservation& attitude) { attitude_ = attitude; }
+
   const VisionConfig& config() const { return config_; }
   // Blobs found in the last processed frame (full search or tracking window), for annotation.
   const std::vector<Blob>& lastBlobs() const { return blobs_; }
@@ -80,7 +98,13 @@ class Pipeline {
   Fix locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking, const FrameInfo& info);
   // Undistortion, resection, full pose and plausibility for f.image_points_px (blobs of `radii`);
   // sets f.status.
-  void solveTriple(Fix& f, const std::array<double, 3>& radii, bool recent) const;
+  void solveTriple(Fix& f, const std::array<double, 3>& radii, bool recent,
+                   const std::optional<AttitudeObservation>& attitude) const;
+  // Publishes a valid fix that starts a new track only once confirmed (else Implausible), and
+  // keeps the last fix.
+  void admitToTrack(Fix& fix);
+  // The attitude that describes this frame, if any is current.
+  std::optional<AttitudeObservation> currentAttitude(const FrameInfo& info) const;
   // Whether the last fix may seed this frame (tracking window, Newton start): few frames and
   // little time ago.
   bool lastFixRecent(std::int64_t stamp_ns) const;
@@ -100,6 +124,13 @@ class Pipeline {
     std::uint64_t frames_since = 0;     // frames processed since it
   };
   std::optional<Last> last_;
+  // A new track after a loss, while it is confirmed (PlausibilityParams::confirm_frames).
+  std::optional<TrackCandidate> candidate_;
+  // locate() found a plausible pose that does not continue the track (TrackRelation::NewTrack).
+  bool new_track_ = false;
+  // The frame's attitude agreed with the chosen pose.
+  bool attitude_confirmed_ = false;
+  std::optional<AttitudeObservation> attitude_;  // from setAttitude
 };
 
 }  // namespace irpos::vision

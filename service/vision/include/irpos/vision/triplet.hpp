@@ -33,8 +33,14 @@
 namespace irpos::vision {
 
 struct TripletParams {
-  double min_radius_px = 0.8;          // smaller blobs are noise or hot pixels
-  double max_radius_px = 40.0;         // larger blobs are windows and lamps
+  double min_radius_px = 0.8;   // smaller blobs are noise or hot pixels
+  double max_radius_px = 40.0;  // larger blobs are windows and lamps
+  // Roundness (ledShaped): an LED blob is a disc, an ellipse under astigmatism or a short streak
+  // under motion blur; a window pane is a rectangle, a merged LED pair two touching discs
+  // (elongation 2.2). Blobs of at least shape_min_area_px pixels (smaller ones are too coarse to
+  // have a shape) with Blob::elongation above max_elongation are not LED candidates.
+  double max_elongation = 2.0;
+  int shape_min_area_px = 9;
   int max_candidates = 16;             // brightest candidates kept (C(16,3) = 560 triples)
   double max_radius_deviation = 0.35;  // max |r_A - r_C| / r_AC (see above)
   double close_range_gain = 2.0;       // how much larger B may be per unit |AC| / focal_px
@@ -50,6 +56,9 @@ struct TripletParams {
 };
 
 std::string validate(const TripletParams& params);
+
+// Whether a blob's size and shape can be an LED's (radius bounds, roundness; see above).
+bool ledShaped(const Blob& blob, const TripletParams& params);
 
 enum class TripletStatus {
   Ok,           // abc holds the LEDs

@@ -1,0 +1,97 @@
+// Evidence that a resected triple is the LEDs, beyond a zero-residual resection (any three points
+// resect to some pose): the camera's orientation against the configured roll/pitch bounds and the
+// vehicle's own attitude, agreement with the track, and the rule that picks one of several
+// plausible rival triples or calls the frame ambiguous. Each rule is a free function with its own
+// unit tests (evidence_test.cpp); the pipeline only wires them.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+
+namespace irpos::vision {
+
+// The vehicle's attitude for one frame, as the flight controller's IMU sees it: the direction of
+// gravity in the camera optical frame (x right, y down, z forward). World z is up, so gravity is
+// world -z. Not wired to DDS or the flight-controller link yet: set FrameInfo::attitude.
+struct AttitudeObservation {
+  Eigen::Vector3d gravity_camera = Eigen::Vector3d::UnitY();  // unit vector, camera frame
+  std::int64_t stamp_ns = 0;  // when the IMU measured it, same clock as FrameInfo::stamp_ns
+  double sigma_rad = 0.035;   // 1-sigma angular uncertainty of gravity_camera, radians
+};
+
+struct OrientationPrior {
+  // Camera roll about its optical axis (0: image rows horizontal) and pitch of the optical axis
+  // above the horizon, bounds in degrees. 90 / 90: no bound beyond the paper's roll within +-90.
+  double max_abs_roll_deg = 90.0;
+  double max_abs_pitch_deg = 90.0;
+  // The pose's gravity must lie within max(gate_sigmas * sigma, min_gate_deg) of the attitude.
+  double attitude_gate_sigmas = 4.0;
+  double attitude_min_gate_deg = 3.0;  // floor: the camera-to-IMU mounting is never exact, degrees
+  double max_attitude_age_s = 0.05;    // an attitude older (or newer) than this says nothing, s
+};
+
+std::string validate(const OrientationPrior& prior);
+
+// Roll of the camera about its optical axis and pitch of the axis above the horizon, degrees,
+// for the rotation world_from_camera (world z up).
+double cameraRollDeg(const Eigen::Quaterniond& world_from_camera);
+double cameraPitchDeg(const Eigen::Quaterniond& world_from_camera);
+
+// Angle between the gravity the pose implies in the camera frame and the measured one, degrees.
+double attitudeErrorDeg(const Eigen::Quaterniond& world_from_camera,
+                        const AttitudeObservation& attitude);
+
+// Whether an attitude taken at its stamp describes the frame at stamp_ns.
+bool attitudeCurrent(const AttitudeObservation& attitude, std::int64_t stamp_ns,
+                     const OrientationPrior& prior);
+
+// nullopt if the orientation is within the roll/pitch bounds and (when a current attitude is
+// given) agrees with it; otherwise why not (static text).
+std::optional<std::string_view> checkOrientation(const Eigen::Quaterniond& world_from_camera,
+                                                 std::int64_t stamp_ns,
+                                                 const std::optional<AttitudeObservation>& attitude,
+                                                 const OrientationPrior& prior);
+
+// When two poses are "the same" for the ambiguity rule: the triples that gave them are the LEDs
+// with a blob swapped, not different explanations of the frame.
+struct RivalParams {
+  double same_pose_m = 0.1;                // two poses closer than this + ...
+  double same_pose_range_fraction = 0.05;  // ... this fraction of the range are the same pose
+  // A plausible rival whose evidence cost (triplet score + shape) is within this of the best
+  // one's, with a different pose, makes the frame Ambiguous; farther, the best wins.
+  double evidence_margin = 0.1;
+};
+
+std::string validate(const RivalParams& params);
+
+bool samePose(const Eigen::Vector3d& a_m, const Eigen::Vector3d& b_m, double range_m,
+              const RivalParams& params);
+
+// One plausible triple, as the rival rule sees it.
+struct RivalEvidence {
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  // world frame
+  double range_m = 0;                                    // distance to the tripod, metres
+  double cost = 0;                    // triplet score + shape evidence, lower is better
+  bool agrees_with_track = false;     // within the motion bound of a recent fix
+  bool agrees_with_attitude = false;  // a current attitude was given and the pose matches it
+};
+
+struct RivalChoice {
+  int index = -1;          // the chosen rival, -1 if none
+  bool ambiguous = false;  // two different poses equally supported: no fix
+};
+
+// Picks one of the plausible rivals (best first by triplet score, as the pipeline resects them):
+//  1. if some agree with a current attitude, only those count; then, if some agree with a
+//     recent track, only those count (a wrong triple rarely matches gravity or continues the
+//     track);
+//  2. the lowest cost wins unless a rival with a different pose (samePose) costs within
+//     evidence_margin of it: then Ambiguous.
+RivalChoice resolveRivals(std::span<const RivalEvidence> rivals, const RivalParams& params);
+
+}  // namespace irpos::vision

@@ -1,0 +1,121 @@
+#include "irpos/vision/evidence.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+namespace irpos::vision {
+namespace {
+
+constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+
+}  // namespace
+
+std::string validate(const OrientationPrior& p) {
+  std::ostringstream why;
+  if (!(p.max_abs_roll_deg > 0 && p.max_abs_roll_deg <= 180)) {
+    why << "max_abs_roll_deg must be in (0, 180]; ";
+  }
+  if (!(p.max_abs_pitch_deg > 0 && p.max_abs_pitch_deg <= 90)) {
+    why << "max_abs_pitch_deg must be in (0, 90]; ";
+  }
+  if (!(p.attitude_gate_sigmas > 0)) why << "attitude_gate_sigmas must be > 0; ";
+  if (!(p.attitude_min_gate_deg >= 0)) why << "attitude_min_gate_deg must be >= 0; ";
+  if (!(p.max_attitude_age_s >= 0)) why << "max_attitude_age_s must be >= 0; ";
+  return why.str();
+}
+
+double cameraRollDeg(const Eigen::Quaterniond& world_from_camera) {
+  const Eigen::Vector3d right = world_from_camera * Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d down = world_from_camera * Eigen::Vector3d::UnitY();
+  return std::atan2(-right.z(), -down.z()) * kDegPerRad;
+}
+
+double cameraPitchDeg(const Eigen::Quaterniond& world_from_camera) {
+  const Eigen::Vector3d axis = world_from_camera * Eigen::Vector3d::UnitZ();
+  return std::asin(std::clamp(axis.z(), -1.0, 1.0)) * kDegPerRad;
+}
+
+double attitudeErrorDeg(const Eigen::Quaterniond& world_from_camera,
+                        const AttitudeObservation& attitude) {
+  const Eigen::Vector3d predicted = world_from_camera.conjugate() * Eigen::Vector3d(0, 0, -1);
+  const double n = attitude.gravity_camera.norm();
+  if (!(n > 0) || !std::isfinite(n)) return 180.0;
+  const double c = std::clamp(predicted.dot(attitude.gravity_camera) / n, -1.0, 1.0);
+  return std::acos(c) * kDegPerRad;
+}
+
+bool attitudeCurrent(const AttitudeObservation& attitude, std::int64_t stamp_ns,
+                     const OrientationPrior& prior) {
+  const double age_s = std::abs(static_cast<double>(stamp_ns - attitude.stamp_ns)) * 1e-9;
+  return age_s <= prior.max_attitude_age_s && attitude.gravity_camera.allFinite() &&
+         attitude.gravity_camera.norm() > 0 && std::isfinite(attitude.sigma_rad) &&
+         attitude.sigma_rad >= 0;
+}
+
+std::optional<std::string_view> checkOrientation(const Eigen::Quaterniond& world_from_camera,
+                                                 std::int64_t stamp_ns,
+                                                 const std::optional<AttitudeObservation>& attitude,
+                                                 const OrientationPrior& prior) {
+  if (prior.max_abs_pitch_deg < 90 &&
+      std::abs(cameraPitchDeg(world_from_camera)) > prior.max_abs_pitch_deg) {
+    return "camera pitch outside the configured bound";
+  }
+  if (prior.max_abs_roll_deg < 180 &&
+      std::abs(cameraRollDeg(world_from_camera)) > prior.max_abs_roll_deg) {
+    return "camera roll outside the configured bound";
+  }
+  if (attitude && attitudeCurrent(*attitude, stamp_ns, prior)) {
+    const double gate_deg = std::max(prior.attitude_gate_sigmas * attitude->sigma_rad * kDegPerRad,
+                                     prior.attitude_min_gate_deg);
+    if (attitudeErrorDeg(world_from_camera, *attitude) > gate_deg) {
+      return "orientation disagrees with the vehicle's attitude";
+    }
+  }
+  return std::nullopt;
+}
+
+std::string validate(const RivalParams& p) {
+  std::ostringstream why;
+  if (!(p.same_pose_m >= 0 && p.same_pose_range_fraction >= 0)) {
+    why << "same_pose_m and same_pose_range_fraction must be >= 0; ";
+  }
+  if (!(p.evidence_margin >= 0)) why << "evidence_margin must be >= 0; ";
+  return why.str();
+}
+
+bool samePose(const Eigen::Vector3d& a_m, const Eigen::Vector3d& b_m, double range_m,
+              const RivalParams& p) {
+  return (a_m - b_m).norm() <= p.same_pose_m + p.same_pose_range_fraction * range_m;
+}
+
+RivalChoice resolveRivals(std::span<const RivalEvidence> rivals, const RivalParams& p) {
+  RivalChoice choice;
+  if (rivals.empty()) return choice;
+  const bool any_attitude = std::any_of(
+      rivals.begin(), rivals.end(), [](const RivalEvidence& r) { return r.agrees_with_attitude; });
+  const auto counts = [&](const RivalEvidence& r) {
+    return !any_attitude || r.agrees_with_attitude;
+  };
+  bool any_track = false;
+  for (const RivalEvidence& r : rivals) any_track = any_track || (counts(r) && r.agrees_with_track);
+  const auto eligible = [&](const RivalEvidence& r) {
+    return counts(r) && (!any_track || r.agrees_with_track);
+  };
+  for (int i = 0; i < static_cast<int>(rivals.size()); ++i) {
+    if (!eligible(rivals[i])) continue;
+    if (choice.index < 0 || rivals[i].cost < rivals[choice.index].cost) choice.index = i;
+  }
+  const RivalEvidence& best = rivals[choice.index];
+  for (int i = 0; i < static_cast<int>(rivals.size()); ++i) {
+    if (i == choice.index || !eligible(rivals[i])) continue;
+    if (rivals[i].cost - best.cost < p.evidence_margin &&
+        !samePose(rivals[i].position_m, best.position_m, best.range_m, p)) {
+      choice.ambiguous = true;
+    }
+  }
+  return choice;
+}
+
+}  // namespace irpos::vision

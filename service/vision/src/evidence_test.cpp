@@ -1,0 +1,121 @@
+#include "irpos/vision/evidence.hpp"
+
+#include <gtest/gtest.h>
+
+#include <numbers>
+#include <vector>
+
+namespace irpos::vision {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr std::int64_t kMs = 1'000'000;
+
+// world_from_camera of a camera looking along world +x (horizontal), upright, then pitched up by
+// pitch_deg and rolled about its optical axis by roll_deg.
+Eigen::Quaterniond camera(double roll_deg, double pitch_deg) {
+  Eigen::Matrix3d level;  // columns: camera x, y, z in the world
+  level.col(0) = Eigen::Vector3d(0, -1, 0);
+  level.col(1) = Eigen::Vector3d(0, 0, -1);
+  level.col(2) = Eigen::Vector3d(1, 0, 0);
+  const Eigen::Quaterniond pitch(Eigen::AngleAxisd(pitch_deg * kDeg, Eigen::Vector3d::UnitX()));
+  const Eigen::Quaterniond roll(Eigen::AngleAxisd(roll_deg * kDeg, Eigen::Vector3d::UnitZ()));
+  return Eigen::Quaterniond(level) * pitch * roll;
+}
+
+TEST(Evidence, RollAndPitchOfTheCamera) {
+  EXPECT_NEAR(cameraRollDeg(camera(0, 0)), 0, 1e-9);
+  EXPECT_NEAR(cameraPitchDeg(camera(0, 0)), 0, 1e-9);
+  EXPECT_NEAR(cameraPitchDeg(camera(0, 20)), 20, 1e-9);
+  EXPECT_NEAR(std::abs(cameraRollDeg(camera(30, 0))), 30, 1e-9);
+  EXPECT_NEAR(std::abs(cameraRollDeg(camera(30, 15))), 30, 1e-6);
+  EXPECT_NEAR(std::abs(cameraRollDeg(camera(180, 0))), 180, 1e-9);
+}
+
+TEST(Evidence, RollPitchBounds) {
+  OrientationPrior prior;
+  EXPECT_FALSE(checkOrientation(camera(80, 60), 0, std::nullopt, prior));  // defaults: no bound
+  prior.max_abs_roll_deg = 30;
+  prior.max_abs_pitch_deg = 45;
+  EXPECT_FALSE(checkOrientation(camera(25, 40), 0, std::nullopt, prior));
+  EXPECT_TRUE(checkOrientation(camera(35, 0), 0, std::nullopt, prior));
+  EXPECT_TRUE(checkOrientation(camera(0, 50), 0, std::nullopt, prior));
+}
+
+TEST(Evidence, AttitudeConfirmsOrRejectsAPose) {
+  const OrientationPrior prior;
+  const Eigen::Quaterniond truth = camera(10, 5);
+  AttitudeObservation imu;
+  imu.gravity_camera = truth.conjugate() * Eigen::Vector3d(0, 0, -1);
+  imu.stamp_ns = 100 * kMs;
+  imu.sigma_rad = 1 * kDeg;
+  EXPECT_NEAR(attitudeErrorDeg(truth, imu), 0, 1e-6);
+  EXPECT_FALSE(checkOrientation(truth, 110 * kMs, imu, prior));
+  EXPECT_NEAR(attitudeErrorDeg(camera(20, 5), imu), 10, 0.1);
+  // A wrong triple's pose is tilted against gravity: 10 deg > max(4 sigma, 3 deg).
+  EXPECT_TRUE(checkOrientation(camera(20, 5), 110 * kMs, imu, prior));
+  // Within the gate: 2 deg < 4 deg.
+  EXPECT_FALSE(checkOrientation(camera(12, 5), 110 * kMs, imu, prior));
+  // A stale attitude says nothing.
+  EXPECT_FALSE(attitudeCurrent(imu, 200 * kMs, prior));
+  EXPECT_FALSE(checkOrientation(camera(20, 5), 200 * kMs, imu, prior));
+  imu.gravity_camera = Eigen::Vector3d::Zero();
+  EXPECT_FALSE(attitudeCurrent(imu, 100 * kMs, prior));
+}
+
+RivalEvidence rival(double x, double cost, bool track = false, bool attitude = false) {
+  RivalEvidence r;
+  r.position_m = {x, 0, 0};
+  r.range_m = x;
+  r.cost = cost;
+  r.agrees_with_track = track;
+  r.agrees_with_attitude = attitude;
+  return r;
+}
+
+TEST(Evidence, SamePoseScalesWithRange) {
+  const RivalParams p;
+  EXPECT_TRUE(samePose({10, 0, 0}, {10.5, 0, 0}, 10, p));   // 0.5 <= 0.1 + 0.5
+  EXPECT_FALSE(samePose({10, 0, 0}, {10.7, 0, 0}, 10, p));  // 0.7 > 0.6
+  EXPECT_FALSE(samePose({2, 0, 0}, {2.3, 0, 0}, 2, p));     // 0.3 > 0.2
+}
+
+TEST(Evidence, RivalsResolvedByEvidence) {
+  const RivalParams p;  // evidence_margin 0.1
+  const std::vector<RivalEvidence> one{rival(5, 0.1)};
+  EXPECT_EQ(resolveRivals(one, p).index, 0);
+  EXPECT_FALSE(resolveRivals(one, p).ambiguous);
+  // Same pose (a blob swapped): not a rival.
+  const std::vector<RivalEvidence> same{rival(5, 0.1), rival(5.05, 0.11)};
+  EXPECT_FALSE(resolveRivals(same, p).ambiguous);
+  // Different poses, equally supported: ambiguous.
+  const std::vector<RivalEvidence> tie{rival(5, 0.10), rival(7, 0.15)};
+  EXPECT_TRUE(resolveRivals(tie, p).ambiguous);
+  // Clearly better supported: it wins.
+  const std::vector<RivalEvidence> clear{rival(5, 0.30), rival(7, 0.05)};
+  EXPECT_EQ(resolveRivals(clear, p).index, 1);
+  EXPECT_FALSE(resolveRivals(clear, p).ambiguous);
+  // The recent track decides a tie.
+  const std::vector<RivalEvidence> tracked{rival(5, 0.10), rival(7, 0.12, true)};
+  EXPECT_EQ(resolveRivals(tracked, p).index, 1);
+  EXPECT_FALSE(resolveRivals(tracked, p).ambiguous);
+  // Two on the track with different poses: still ambiguous.
+  const std::vector<RivalEvidence> both{rival(5, 0.10, true), rival(7, 0.12, true)};
+  EXPECT_TRUE(resolveRivals(both, p).ambiguous);
+  // The attitude outranks the track.
+  const std::vector<RivalEvidence> gravity{rival(5, 0.10, true), rival(7, 0.12, false, true)};
+  EXPECT_EQ(resolveRivals(gravity, p).index, 1);
+  EXPECT_TRUE(resolveRivals({}, p).index < 0);
+}
+
+TEST(Evidence, ValidateNamesBadParameters) {
+  OrientationPrior prior;
+  prior.max_abs_pitch_deg = 120;
+  EXPECT_NE(validate(prior).find("max_abs_pitch_deg"), std::string::npos);
+  RivalParams rivals;
+  rivals.evidence_margin = -1;
+  EXPECT_NE(validate(rivals).find("evidence_margin"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace irpos::vision
