@@ -47,6 +47,14 @@ vision:
   max_speed_mps: 8.0          # a fix faster than this from the last one is implausible, m/s
   tracking: true              # search near the last fix first (off: full search every frame)
   led_height_above_floor_m: 1.2  # LED plane above a reflecting floor, metres (0: no floor)
+  loss_timeout_s: 0.1         # a loss longer than this ends the track (motion bound stops growing), s
+  confirm_frames: 2           # a new track is published after this many consistent frames (1..3)
+  max_abs_roll_deg: 90        # camera roll about its optical axis, bound, degrees (<= 180)
+  max_abs_pitch_deg: 90       # camera optical axis above/below the horizon, bound, degrees (<= 90)
+  max_elongation: 2.0         # LED blobs are rounder than this (panes, merged pairs are not)
+  same_pose_m: 0.1            # two triples' poses closer than this + fraction * range are one pose
+  same_pose_range_fraction: 0.05
+  evidence_margin: 0.1        # a rival pose this close in evidence to the best: AMBIGUOUS
 
 record:                       # recording into a replay folder (docs/replay-format.md)
   dir: ""                     # folder (created; a recording there is replaced); empty: off

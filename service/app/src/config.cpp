@@ -44,7 +44,15 @@ ServiceConfig parseConfig(const std::string& yaml, const std::string& name) {
                      {"volume_max_m", vector3(v.volume_max_m, errors)},
                      {"max_speed_mps", scalar(v.max_speed_mps, errors)},
                      {"tracking", scalar(v.tracking, errors)},
-                     {"led_height_above_floor_m", scalar(v.led_height_above_floor_m, errors)}};
+                     {"led_height_above_floor_m", scalar(v.led_height_above_floor_m, errors)},
+                     {"loss_timeout_s", scalar(v.loss_timeout_s, errors)},
+                     {"confirm_frames", scalar(v.confirm_frames, errors)},
+                     {"max_abs_roll_deg", scalar(v.max_abs_roll_deg, errors)},
+                     {"max_abs_pitch_deg", scalar(v.max_abs_pitch_deg, errors)},
+                     {"max_elongation", scalar(v.max_elongation, errors)},
+                     {"same_pose_m", scalar(v.same_pose_m, errors)},
+                     {"same_pose_range_fraction", scalar(v.same_pose_range_fraction, errors)},
+                     {"evidence_margin", scalar(v.evidence_margin, errors)}};
   const Table dds{{"domain_id", scalar(c.dds.domain_id, errors)},
                   {"namespace", scalar(c.dds.ns, errors)},
                   {"vehicle", scalar(c.dds.vehicle, errors)},
@@ -127,6 +135,14 @@ vision::VisionConfig toVisionConfig(const ServiceConfig& c, const vision::Camera
   vc.plausibility.max_speed_mps = c.vision.max_speed_mps;
   vc.tracking.enabled = c.vision.tracking;
   vc.led_height_above_floor_m = c.vision.led_height_above_floor_m;
+  vc.plausibility.loss_timeout_s = c.vision.loss_timeout_s;
+  vc.plausibility.confirm_frames = c.vision.confirm_frames;
+  vc.orientation.max_abs_roll_deg = c.vision.max_abs_roll_deg;
+  vc.orientation.max_abs_pitch_deg = c.vision.max_abs_pitch_deg;
+  vc.triplet.max_elongation = c.vision.max_elongation;
+  vc.rivals.same_pose_m = c.vision.same_pose_m;
+  vc.rivals.same_pose_range_fraction = c.vision.same_pose_range_fraction;
+  vc.rivals.evidence_margin = c.vision.evidence_margin;
   return vc;
 }
 

@@ -226,6 +226,45 @@ TEST(Config, EachBadValueIsNamed) {
   EXPECT_EQ(e.size(), 13u) << join(e);
 }
 
+TEST(Config, EachBadEvidenceKeyIsNamed) {
+  ServiceConfig c;
+  c.vision.loss_timeout_s = 0;
+  c.vision.confirm_frames = 4;
+  c.vision.max_abs_roll_deg = 200;
+  c.vision.max_abs_pitch_deg = 0;
+  c.vision.max_elongation = 0.5;
+  c.vision.same_pose_m = -1;
+  c.vision.same_pose_range_fraction = 2;
+  c.vision.evidence_margin = std::numeric_limits<double>::quiet_NaN();
+  const auto e = validate(c);
+  EXPECT_TRUE(mentions(e, "vision.loss_timeout_s: 0 ")) << join(e);
+  EXPECT_TRUE(mentions(e, "vision.confirm_frames: 4 ")) << join(e);
+  EXPECT_TRUE(mentions(e, "vision.max_abs_roll_deg: 200 ")) << join(e);
+  EXPECT_TRUE(mentions(e, "vision.max_abs_pitch_deg: 0 ")) << join(e);
+  EXPECT_TRUE(mentions(e, "vision.max_elongation: 0.5 ")) << join(e);
+  EXPECT_TRUE(mentions(e, "vision.same_pose_m: -1 ")) << join(e);
+  EXPECT_TRUE(mentions(e, "vision.same_pose_range_fraction: 2 ")) << join(e);
+  EXPECT_TRUE(mentions(e, "vision.evidence_margin: nan ")) << join(e);
+  EXPECT_EQ(e.size(), 8u) << join(e);
+}
+
+TEST(Config, EvidenceKeysReachTheVisionConfig) {
+  const ServiceConfig c = parseConfig(
+      "vision:\n  loss_timeout_s: 0.2\n  confirm_frames: 3\n  max_abs_roll_deg: 40\n"
+      "  max_abs_pitch_deg: 30\n  max_elongation: 2.5\n  same_pose_m: 0.2\n"
+      "  same_pose_range_fraction: 0.03\n  evidence_margin: 0.2\n",
+      "test.yaml");
+  const vision::VisionConfig vc = toVisionConfig(c, vision::CameraModel::reference());
+  EXPECT_EQ(vc.plausibility.loss_timeout_s, 0.2);
+  EXPECT_EQ(vc.plausibility.confirm_frames, 3);
+  EXPECT_EQ(vc.orientation.max_abs_roll_deg, 40);
+  EXPECT_EQ(vc.orientation.max_abs_pitch_deg, 30);
+  EXPECT_EQ(vc.triplet.max_elongation, 2.5);
+  EXPECT_EQ(vc.rivals.same_pose_m, 0.2);
+  EXPECT_EQ(vc.rivals.same_pose_range_fraction, 0.03);
+  EXPECT_EQ(vc.rivals.evidence_margin, 0.2);
+}
+
 TEST(Config, BadSourcesAreNamed) {
   ServiceConfig c;
   c.source = "rtsp://camera";

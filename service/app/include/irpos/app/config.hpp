@@ -42,6 +42,19 @@ struct VisionSettings {
   double max_speed_mps = 8.0;                      // faster than this is implausible, m/s
   bool tracking = true;                            // search near the last fix first
   double led_height_above_floor_m = 1.2;           // LED plane above a reflecting floor, m
+  // Re-acquisition (vision::PlausibilityParams): a loss longer than loss_timeout_s (s) ends the
+  // track; a new one is published after confirm_frames (1..3) consistent frames.
+  double loss_timeout_s = 0.1;
+  int confirm_frames = 2;
+  // Camera roll about its optical axis and pitch of the axis, bounds, degrees (orientation prior).
+  double max_abs_roll_deg = 90.0;
+  double max_abs_pitch_deg = 90.0;
+  double max_elongation = 2.0;  // rounder than this to be an LED (vision::TripletParams)
+  // Ambiguity rule (vision::RivalParams): poses closer than same_pose_m + same_pose_range_fraction
+  // * range are one pose; a rival within evidence_margin of the best evidence makes it ambiguous.
+  double same_pose_m = 0.1;
+  double same_pose_range_fraction = 0.05;
+  double evidence_margin = 0.1;
 };
 
 // Recording of the processed frames into a replay folder (runtime::RecorderSink).
@@ -52,14 +65,14 @@ struct RecordSettings {
 
 // The embedded dashboard server (dashboard/README.md).
 struct DashboardSettings {
-  bool enabled = true;              // serve the dashboard at all
+  bool enabled = true;                // serve the dashboard at all
   std::string address = "127.0.0.1";  // IP address to bind; beyond loopback is an explicit choice
-  int port = 8080;                  // TCP port, 0..65535 (0: ephemeral, logged)
-  std::string token;                // access token ([A-Za-z0-9._~-]); empty: none
-  int max_clients = 16;             // TCP connections at once (1..1000)
-  std::string web_root;             // folder of the page; empty: installed or source dashboard/web
-  double max_fps = 15;              // MJPEG rate cap per client and for the encoder (0.1..120)
-  int jpeg_quality = 80;            // JPEG quality of the stream (1..100)
+  int port = 8080;                    // TCP port, 0..65535 (0: ephemeral, logged)
+  std::string token;                  // access token ([A-Za-z0-9._~-]); empty: none
+  int max_clients = 16;               // TCP connections at once (1..1000)
+  std::string web_root;   // folder of the page; empty: installed or source dashboard/web
+  double max_fps = 15;    // MJPEG rate cap per client and for the encoder (0.1..120)
+  int jpeg_quality = 80;  // JPEG quality of the stream (1..100)
 };
 
 struct ServiceConfig {
