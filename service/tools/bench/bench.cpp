@@ -1,12 +1,15 @@
 // irpos-bench: speed of the vision pipeline against the paper's plain OpenCV chain, all on the
 // same frames in one run (Google Benchmark; --benchmark_format=json for machines).
-// The frames: the first 240 frames (4 s) of the simulator's figure_eight flight, rendered once.
+// The frames: the first 240 frames (4 s) of the simulator's figure_eight flight, rendered once;
+// pipeline_full_search_distractors: the first 240 frames of the distractors scenario (lamps,
+// windows, reflections, stray LEDs: the cost of resecting rivals).
 // OpenCV runs single-threaded (cv::setNumThreads(1)); pin the process to one core with taskset.
 #include <benchmark/benchmark.h>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
+#include <string>
 #include <vector>
 
 #include "irpos/baseline/paper_chain.hpp"
@@ -27,35 +30,41 @@ struct Frames {
   std::vector<Eigen::Vector3d> positions;
 };
 
-const Frames& frames() {
-  static const Frames f = [] {
-    Frames out;
-    const auto scenario = sim::makeScenario("figure_eight");
-    vision::VisionConfig config;
-    vision::Pipeline pipeline{config};
-    for (std::size_t i = 0; i < kFrames; ++i) {
-      sim::SimFrame s = scenario->frame(i);
-      const vision::Fix fix = pipeline.process(s.image, {s.sequence, s.stamp_ns});
-      if (fix.valid()) {
-        std::vector<cv::Point2d> raw(fix.image_points_px.begin(), fix.image_points_px.end());
-        std::vector<cv::Point2d> und;
-        cv::undistortPoints(raw, und, config.camera.cameraMatrix(), config.camera.distortion);
-        vision::Bearings b;
-        for (int k = 0; k < 3; ++k) b[k] = vision::bearingFromNormalized({und[k].x, und[k].y});
-        out.bearings.push_back(b);
-        out.positions.push_back(config.world_from_tripod.inverse() * fix.position_m);
-      }
-      out.images.push_back(std::move(s.image));
-      out.infos.push_back({s.sequence, s.stamp_ns});
+Frames render(const std::string& name) {
+  Frames out;
+  const auto scenario = sim::makeScenario(name);
+  vision::VisionConfig config;
+  vision::Pipeline pipeline{config};
+  for (std::size_t i = 0; i < kFrames; ++i) {
+    sim::SimFrame s = scenario->frame(i);
+    const vision::Fix fix = pipeline.process(s.image, {s.sequence, s.stamp_ns});
+    if (fix.valid()) {
+      std::vector<cv::Point2d> raw(fix.image_points_px.begin(), fix.image_points_px.end());
+      std::vector<cv::Point2d> und;
+      cv::undistortPoints(raw, und, config.camera.cameraMatrix(), config.camera.distortion);
+      vision::Bearings b;
+      for (int k = 0; k < 3; ++k) b[k] = vision::bearingFromNormalized({und[k].x, und[k].y});
+      out.bearings.push_back(b);
+      out.positions.push_back(config.world_from_tripod.inverse() * fix.position_m);
     }
-    return out;
-  }();
+    out.images.push_back(std::move(s.image));
+    out.infos.push_back({s.sequence, s.stamp_ns});
+  }
+  return out;
+}
+
+const Frames& frames() {
+  static const Frames f = render("figure_eight");
+  return f;
+}
+
+const Frames& distractorFrames() {
+  static const Frames f = render("distractors");
   return f;
 }
 
 template <typename Process>
-void runOverFrames(benchmark::State& state, Process&& process) {
-  const Frames& f = frames();
+void runOverFrames(benchmark::State& state, Process&& process, const Frames& f = frames()) {
   std::size_t i = 0, valid = 0, total = 0;
   for (auto _ : state) {
     const vision::Fix fix = process(f.images[i], f.infos[i]);
@@ -74,6 +83,15 @@ void pipeline_full_search(benchmark::State& state) {
   vision::Pipeline p{config};
   runOverFrames(
       state, [&](const cv::Mat& m, const vision::FrameInfo& info) { return p.process(m, info); });
+}
+
+void pipeline_full_search_distractors(benchmark::State& state) {
+  vision::VisionConfig config;
+  config.tracking.enabled = false;
+  vision::Pipeline p{config};
+  runOverFrames(
+      state, [&](const cv::Mat& m, const vision::FrameInfo& info) { return p.process(m, info); },
+      distractorFrames());
 }
 
 void pipeline_tracking(benchmark::State& state) {
@@ -176,6 +194,7 @@ void stage_blobs(benchmark::State& state) {
 }
 
 BENCHMARK(pipeline_full_search);
+BENCHMARK(pipeline_full_search_distractors);
 BENCHMARK(pipeline_tracking);
 BENCHMARK(baseline_paper_opencv);
 BENCHMARK(baseline_simpleblob);
@@ -191,6 +210,7 @@ BENCHMARK(stage_blobs);
 int main(int argc, char** argv) {
   cv::setNumThreads(1);
   frames();  // render outside the timed region
+  distractorFrames();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
   benchmark::RunSpecifiedBenchmarks();
