@@ -2,6 +2,7 @@
 add_library(irpos_sim
   src/noise.cpp
   src/draw.cpp
+  src/psf.cpp
   src/render.cpp
   src/camera_pose.cpp
   src/scenarios.cpp
@@ -16,10 +17,18 @@ target_link_libraries(irpos_sim
 if(IRPOS_BUILD_TESTS)
   add_executable(irpos_sim_tests
     src/render_test.cpp
+    src/optics_test.cpp
     src/scenarios_test.cpp)
   # The tests check internals (renderer, figure-eight parameters): they see src/.
   target_include_directories(irpos_sim_tests PRIVATE src)
   target_link_libraries(irpos_sim_tests
     PRIVATE irpos_sim opencv_imgproc GTest::gtest_main irpos_warnings)
   gtest_discover_tests(irpos_sim_tests PROPERTIES LABELS unit)
+endif()
+
+# irpos-sim-bench: render time per frame (the service renders the simulator at 60 fps).
+if(IRPOS_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_executable(irpos-sim-bench bench/render_bench.cpp)
+  target_link_libraries(irpos-sim-bench PRIVATE irpos_sim benchmark::benchmark irpos_warnings)
 endif()

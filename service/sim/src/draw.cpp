@@ -95,17 +95,97 @@ cv::Rect addPolygon(cv::Mat& signal, const std::vector<cv::Point2d>& outline, do
   return r;
 }
 
-void composite(const cv::Mat& signal, const cv::Mat& noise, const cv::Rect& rect,
-               double pedestal_dn, double read_noise_dn, double shot_gain, cv::Mat& out) {
+void composite(const cv::Mat& signal, const cv::Mat& noise, const FixedPattern& pattern,
+               const cv::Rect& rect, double pedestal_dn, double read_noise_dn, double shot_gain,
+               cv::Mat& out) {
   const double read2 = read_noise_dn * read_noise_dn;
+  const bool has_gain = !pattern.gain.empty();
   for (int y = rect.y; y < rect.y + rect.height; ++y) {
     const float* s = signal.ptr<float>(y);
     const float* n = noise.ptr<float>(y);
+    const float* off = pattern.offset_dn.ptr<float>(y);
+    const float* g = has_gain ? pattern.gain.ptr<float>(y) : nullptr;
     auto* o = out.ptr<std::uint8_t>(y);
     for (int x = rect.x; x < rect.x + rect.width; ++x) {
-      const double level = pedestal_dn + static_cast<double>(s[x]);
+      const double lit = has_gain ? static_cast<double>(s[x] * g[x]) : static_cast<double>(s[x]);
+      const double level = pedestal_dn + lit;
       const double sigma = std::sqrt(read2 + shot_gain * std::max(level, 0.0));
-      o[x] = cv::saturate_cast<std::uint8_t>(level + sigma * static_cast<double>(n[x]));
+      o[x] = cv::saturate_cast<std::uint8_t>(level + static_cast<double>(off[x]) +
+                                             sigma * static_cast<double>(n[x]));
+    }
+  }
+}
+
+cv::Rect addEllipticalGaussian(cv::Mat& signal, const cv::Point2d& centre, double amp, double su,
+                               double sv, double dir_x, double dir_y) {
+  if (amp <= kCutoffDn || su <= 0 || sv <= 0) return {};
+  const double reach = std::max(su, sv) * std::sqrt(2.0 * std::log(amp / kCutoffDn));
+  const cv::Rect r = box(signal, centre, reach);
+  const double ku = -0.5 / (su * su), kv = -0.5 / (sv * sv);
+  for (int y = r.y; y < r.y + r.height; ++y) {
+    float* row = signal.ptr<float>(y);
+    const double dy = y - centre.y;
+    for (int x = r.x; x < r.x + r.width; ++x) {
+      const double dx = x - centre.x;
+      const double u = dx * dir_x + dy * dir_y, v = -dx * dir_y + dy * dir_x;
+      row[x] += static_cast<float>(amp * std::exp(ku * u * u + kv * v * v));
+    }
+  }
+  return r;
+}
+
+cv::Rect addMoffat(cv::Mat& signal, const cv::Point2d& centre, double amp, double alpha) {
+  if (amp <= kCutoffDn || alpha <= 0) return {};
+  // amp * (r / alpha)^-3 = cutoff far out.
+  const double reach = alpha * std::cbrt(amp / kCutoffDn);
+  const cv::Rect r = box(signal, centre, reach);
+  const double k = 1.0 / (alpha * alpha);
+  for (int y = r.y; y < r.y + r.height; ++y) {
+    float* row = signal.ptr<float>(y);
+    const double dy2 = (y - centre.y) * (y - centre.y);
+    for (int x = r.x; x < r.x + r.width; ++x) {
+      const double dx = x - centre.x;
+      const double s = 1.0 + (dx * dx + dy2) * k;
+      row[x] += static_cast<float>(amp / (s * std::sqrt(s)));
+    }
+  }
+  return r;
+}
+
+void bloomColumns(cv::Mat& signal, const cv::Rect& rect, double pedestal_dn, double full_well_dn,
+                  double fraction, std::vector<cv::Rect>& touched) {
+  if (fraction <= 0 || rect.empty()) return;
+  const auto cap = static_cast<float>(full_well_dn - pedestal_dn);  // signal at full well
+  const int rows = signal.rows;
+  for (int x = rect.x; x < rect.x + rect.width; ++x) {
+    int y = rect.y;
+    while (y < rect.y + rect.height) {
+      if (signal.at<float>(y, x) <= cap) {
+        ++y;
+        continue;
+      }
+      const int top = y;
+      double excess = 0;
+      for (; y < rect.y + rect.height && signal.at<float>(y, x) > cap; ++y) {
+        excess += static_cast<double>(signal.at<float>(y, x) - cap);
+        signal.at<float>(y, x) = cap;
+      }
+      const int bottom = y - 1;
+      // Half of the spilled charge goes up, half down; each pixel fills to full well.
+      int lo = top, hi = bottom;
+      for (const int dir : {-1, 1}) {
+        double left = 0.5 * fraction * excess;
+        int yy = dir < 0 ? top - 1 : bottom + 1;
+        for (; left > 0 && yy >= 0 && yy < rows; yy += dir) {
+          float& v = signal.at<float>(yy, x);
+          const double room = std::max(0.0, static_cast<double>(cap - v));
+          const double add = std::min(room, left);
+          v += static_cast<float>(add);
+          left -= add;
+          if (room > 0) (dir < 0 ? lo : hi) = yy;
+        }
+      }
+      if (lo < rect.y || hi >= rect.y + rect.height) touched.emplace_back(x, lo, 1, hi - lo + 1);
     }
   }
 }

@@ -19,21 +19,31 @@ namespace {
 constexpr double kOpticsSigmaPx = 1.2;      // lens blur, pixels
 constexpr double kEmitterRadiusM = 0.0057;  // emitter size as a Gaussian sigma, metres
 constexpr double kLedIntensity = 1.0e5;     // peak signal at 1 m on the LED axis, DN * m^2
-// Glare halo: a wider, weaker Gaussian around every light; visible only at close range.
-constexpr double kHaloFraction = 0.001;  // halo peak / core peak
-constexpr double kHaloSigmaScale = 3.0;  // halo sigma = scale * core sigma + add
-constexpr double kHaloSigmaAddPx = 2.0;
-constexpr double kReflectionBlur = 1.4;   // floor reflections: sigma factor (rough floor)
-constexpr double kLampEdgePx = 0.8;       // lamp disc edge softness, pixels
-constexpr double kVisibleMarginPx = 4.0;  // LED visible only this far inside the image
-constexpr double kMinGain = 0.05;         // LED seen from behind (cos law) below this
+constexpr double kReflectionBlur = 1.4;     // floor reflections: sigma factor (rough floor)
+constexpr double kLampEdgePx = 0.8;         // lamp disc edge softness, pixels
+constexpr double kVisibleMarginPx = 4.0;    // LED visible only this far inside the image
+constexpr double kMinGain = 0.05;           // LED seen from behind (cos law) below this
 constexpr double kSaturationDn = 255.0;
+// The detector's floor (docs/vision.md, section 1: min_contrast_dn): nothing dimmer is a blob.
+constexpr double kDetectorFloorDn = 40.0;
+// Separability rule (see separable()): sample step, required width of the dip below the
+// threshold and its required depth as a fraction of the threshold's contrast.
+constexpr double kDipStepPx = 0.25;
+constexpr double kMinDipWidthPx = 2.0;
+constexpr double kMinDipDepth = 0.25;
+constexpr double kSeparationCheckPx = 60.0;  // spots farther apart than this are not checked
 
 std::array<Eigen::Vector3d, 3> ledsWorld(const SimConfig& c) {
   std::array<Eigen::Vector3d, 3> out;
   const auto leds = c.leds.imageOrder();
   for (std::size_t i = 0; i < 3; ++i) out[i] = c.world_from_tripod * leds[i];
   return out;
+}
+
+// Blur sigma of a point source of Gaussian size emitter_m at range_m: optics and emitter.
+double sigmaPx(double fx_px, double range_m, double emitter_m) {
+  const double emitter_px = emitter_m * fx_px / std::max(range_m, 0.05);
+  return std::sqrt(kOpticsSigmaPx * kOpticsSigmaPx + emitter_px * emitter_px);
 }
 
 // Largest normalised radius (<= 3) up to which the radial distortion is increasing.
@@ -55,12 +65,22 @@ double monotonicRadius(const std::vector<double>& d) {
 
 Renderer::Renderer(const SimConfig& config)
     : config_(config),
-      noise_(config.camera.width_px, config.camera.height_px, config.seed),
+      noise_(config.camera.width_px, config.camera.height_px, config.seed, config.sensor),
+      psf_(config.camera, config.optics),
       max_radius_norm_(monotonicRadius(config.camera.distortion)) {}
 
 double Renderer::ledSigmaPx(double range_m) const {
-  const double emitter_px = kEmitterRadiusM * config_.camera.fx_px / std::max(range_m, 0.05);
-  return std::sqrt(kOpticsSigmaPx * kOpticsSigmaPx + emitter_px * emitter_px);
+  return sigmaPx(config_.camera.fx_px, range_m, kEmitterRadiusM);
+}
+
+std::optional<Spot> Renderer::spot(const std::optional<cv::Point2d>& centre, double range_m,
+                                   double gain, double blur, double emitter_m) const {
+  if (!centre || gain <= 0) return std::nullopt;
+  Spot s;
+  s.centre = *centre;
+  s.amp_dn = gain * ledPeakDn(range_m);
+  s.sigma_px = sigmaPx(config_.camera.fx_px, range_m, emitter_m) * blur;
+  return s;
 }
 
 double Renderer::ledPeakDn(double range_m) const {
@@ -114,6 +134,24 @@ ImageLights Renderer::imageLights(const vision::Pose& world_from_camera, const S
       out.lamps.emplace_back(*p, std::max(l.min_radius_px, l.radius_factor * coreRadiusPx(range)));
     }
   }
+  out.spots.resize(kFirstStraySpot + scene.strays.size());
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (scene.led_hidden[i]) continue;
+    out.spots[i] = spot(out.leds[i], out.led_range_m[i], out.led_gain[i], 1.0, kEmitterRadiusM);
+    if (scene.floor_reflections) {
+      Eigen::Vector3d mirror = leds[i];
+      mirror.z() = 2.0 * scene.floor_z_m - mirror.z();
+      out.spots[kFirstReflectionSpot + i] =
+          spot(projectWorld(camera_from_world, mirror), (eye - mirror).norm(),
+               scene.reflection_gain * out.led_gain[i], kReflectionBlur, kEmitterRadiusM);
+    }
+  }
+  for (std::size_t k = 0; k < scene.strays.size(); ++k) {
+    const StrayLed& st = scene.strays[k];
+    out.spots[kFirstStraySpot + k] =
+        spot(projectWorld(camera_from_world, st.position_m), (eye - st.position_m).norm(),
+             st.intensity, 1.0, st.size_m);
+  }
   return out;
 }
 
@@ -158,9 +196,17 @@ GroundTruth Renderer::truth(const vision::Pose& world_from_camera, const Scene& 
   t.fix_expected = all;
   if (!all) return t;
 
-  // The three blobs must be separable and clear of distractors, and not drowned by a flash.
-  constexpr double kMinClearancePx = 3.0;
-  if (ledClearancePx(lights) < kMinClearancePx) t.fix_expected = false;
+  // The three blobs must be separable (from each other and from every other point light), clear
+  // of windows and lamps, B between A and C (the paper's image order), not drowned by a flash.
+  if (ledClearancePx(lights) < 0) t.fix_expected = false;
+  for (std::size_t i = 0; i < 3 && t.fix_expected; ++i) {
+    for (std::size_t j = 0; j < lights.spots.size(); ++j) {
+      if (j != i && lights.spots[j] && (j > i || j >= 3) && !separable(lights, i, j)) {
+        t.fix_expected = false;
+        break;
+      }
+    }
+  }
   const double core = coreRadiusPx(t.range_m);
   const double sigma = ledSigmaPx(t.range_m);
   const double clear = core + 3.0 * sigma + 4.0;
@@ -181,10 +227,10 @@ GroundTruth Renderer::truth(const vision::Pose& world_from_camera, const Scene& 
   }
   if (scene.flash_dn > 0) {
     const double r = core + 2.0;
-    const double halo_sigma = kHaloSigmaScale * sigma + kHaloSigmaAddPx;
-    const double peak = ledPeakDn(t.range_m);
-    const double around = peak * std::exp(-r * r / (2 * sigma * sigma)) +
-                          kHaloFraction * peak * std::exp(-r * r / (2 * halo_sigma * halo_sigma));
+    Spot s;
+    s.amp_dn = ledPeakDn(t.range_m);
+    s.sigma_px = sigma;
+    const double around = psf_.value(s, cv::Point2d(r, 0));
     if (config_.background_dn + scene.flash_dn + around >= kSaturationDn - 5.0) {
       t.fix_expected = false;
     }
@@ -192,25 +238,58 @@ GroundTruth Renderer::truth(const vision::Pose& world_from_camera, const Scene& 
   return t;
 }
 
-void Renderer::addLed(cv::Mat& signal, std::vector<cv::Rect>& touched, const cv::Point2d& centre,
-                      double range_m, double gain, double blur) const {
-  const double sigma = ledSigmaPx(range_m) * blur;
-  const double amp = gain * ledPeakDn(range_m);
-  touched.push_back(addGaussian(signal, centre, amp, sigma));
-  touched.push_back(
-      addGaussian(signal, centre, kHaloFraction * amp, kHaloSigmaScale * sigma + kHaloSigmaAddPx));
+double Renderer::signalAt(const ImageLights& lights, const cv::Point2d& p) const {
+  double v = 0;
+  for (const auto& s : lights.spots) {
+    if (s) v += psf_.value(*s, p);
+  }
+  return v;
+}
+
+// The separability rule. The detector thresholds at half the LED contrast (docs/vision.md,
+// section 1): T = b + 0.5 (P - b), P the brightest level (255 for a saturated LED), and never
+// below its floor b + 40. Two spots give two blobs when, on the straight line between their true
+// centres, the noise-free signal (all lights, clipped at 255) stays below T over at least 2 px (so
+// no 8-connected path of pixels at or above T crosses between them) and dips at least 25 % of the
+// threshold's contrast below T (so 2-3 DN of noise cannot bridge the gap). P is taken as the
+// dimmer of the two peaks: the threshold of a frame is set by its brightest lights, so this is
+// the lowest threshold the pair can meet. Blooming is left out (it runs along columns; the pairs
+// that close in are side by side).
+bool Renderer::separable(const ImageLights& lights, std::size_t i, std::size_t j) const {
+  const Spot& a = *lights.spots[i];
+  const Spot& b = *lights.spots[j];
+  const cv::Point2d d = b.centre - a.centre;
+  const double len = std::hypot(d.x, d.y);
+  if (len > kSeparationCheckPx) return true;
+  const double bg = config_.background_dn;
+  const auto level = [&](const cv::Point2d& p) {
+    return std::min(kSaturationDn, bg + signalAt(lights, p));
+  };
+  const double peak = std::min(level(a.centre), level(b.centre));
+  const double threshold = std::max(bg + kDetectorFloorDn, bg + 0.5 * (peak - bg));
+  if (peak < threshold) return true;  // the dimmer one is no blob at all: nothing merges
+  double below_px = 0, lowest = kSaturationDn;
+  const int n = static_cast<int>(std::floor(len / kDipStepPx));
+  for (int k = 1; k < n; ++k) {
+    const double v = level(a.centre + d * (k * kDipStepPx / len));
+    if (v < threshold) below_px += kDipStepPx;
+    lowest = std::min(lowest, v);
+  }
+  return below_px >= kMinDipWidthPx && lowest <= threshold - kMinDipDepth * (threshold - bg);
 }
 
 cv::Mat Renderer::render(const vision::Pose& world_from_camera, const Scene& scene,
-                         std::uint64_t index) const {
+                         std::uint64_t index, const std::optional<Exposure>& exposure) const {
   const auto& cam = config_.camera;
   const double pedestal = config_.background_dn + scene.flash_dn;
   const double read = config_.read_noise_dn, gain = config_.shot_noise_gain;
   const cv::Mat noise = noise_.frame(index);
+  const FixedPattern pattern{noise_.offset(), noise_.gain()};
 
   // Plain pixels in one vectorised pass; lit pixels are recomposited below.
-  cv::Mat out;
-  noise.convertTo(out, CV_8U, std::sqrt(read * read + gain * pedestal), pedestal);
+  cv::Mat dark, out;
+  cv::scaleAdd(noise, std::sqrt(read * read + gain * pedestal), noise_.offset(), dark);
+  dark.convertTo(out, CV_8U, 1.0, pedestal);
 
   cv::Mat signal = cv::Mat::zeros(cam.height_px, cam.width_px, CV_32F);
   std::vector<cv::Rect> touched;
@@ -223,26 +302,27 @@ cv::Mat Renderer::render(const vision::Pose& world_from_camera, const Scene& sce
     const auto& [centre, radius] = lights.lamps[k];
     touched.push_back(addDisc(signal, centre, radius, scene.lamps[k].peak_dn, kLampEdgePx));
   }
-  const vision::Pose camera_from_world = world_from_camera.inverse();
-  const auto leds = ledsWorld(config_);
-  for (std::size_t i = 0; i < 3; ++i) {
-    if (scene.led_hidden[i] || lights.led_gain[i] <= 0) continue;
-    if (lights.leds[i]) {
-      addLed(signal, touched, *lights.leds[i], lights.led_range_m[i], lights.led_gain[i], 1.0);
-    }
-    if (scene.floor_reflections) {
-      Eigen::Vector3d mirror = leds[i];
-      mirror.z() = 2.0 * scene.floor_z_m - mirror.z();
-      if (auto p = projectWorld(camera_from_world, mirror)) {
-        const double range = (world_from_camera.translation - mirror).norm();
-        addLed(signal, touched, *p, range, scene.reflection_gain * lights.led_gain[i],
-               kReflectionBlur);
-      }
-    }
+  std::optional<ImageLights> start, end;
+  if (exposure) {
+    start = imageLights(exposure->start, scene);
+    end = imageLights(exposure->end, scene);
   }
+  for (std::size_t k = 0; k < lights.spots.size(); ++k) {
+    if (!lights.spots[k]) continue;
+    Spot s = *lights.spots[k];
+    if (start && end && start->spots[k] && end->spots[k]) {
+      s.motion_px = end->spots[k]->centre - start->spots[k]->centre;
+    }
+    psf_.add(signal, touched, s);
+  }
+  // Blooming over the region of all lights (one pass, so overlapping rectangles spill once).
+  cv::Rect all;
+  for (const auto& r : touched) all |= r;
+  const SensorConfig& sensor = config_.sensor;
+  bloomColumns(signal, all, pedestal, sensor.full_well_dn, sensor.bloom_fraction, touched);
   // Overlapping rectangles are simply recomposited: the result depends only on signal and noise.
   for (const auto& r : touched) {
-    if (!r.empty()) composite(signal, noise, r, pedestal, read, gain, out);
+    if (!r.empty()) composite(signal, noise, pattern, r, pedestal, read, gain, out);
   }
   return out;
 }

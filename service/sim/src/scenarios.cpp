@@ -32,14 +32,53 @@ GroundTruth TableScenario::truth(std::size_t index) const {
   return t;
 }
 
+namespace {
+
+// Pose a fraction t of the way from a to b (t may be negative: extrapolation).
+vision::Pose interpolate(const vision::Pose& a, const vision::Pose& b, double t) {
+  Eigen::AngleAxisd delta(a.rotation.inverse() * b.rotation);
+  delta.angle() *= t;
+  vision::Pose p;
+  p.translation = a.translation + t * (b.translation - a.translation);
+  p.rotation = (a.rotation * Eigen::Quaterniond(delta)).normalized();
+  return p;
+}
+
+}  // namespace
+
+std::optional<Exposure> TableScenario::exposureOf(std::size_t i) const {
+  const SimConfig& cfg = renderer_->config();
+  if (cfg.exposure_s <= 0) return std::nullopt;
+  const bool has_prev = i > 0 && frames_[i].continues_previous;
+  const bool has_next = i + 1 < frames_.size() && frames_[i + 1].continues_previous;
+  if (!has_prev && !has_next) return std::nullopt;
+  const double f = 0.5 * cfg.exposure_s * cfg.fps;  // half the exposure, in frame intervals
+  const vision::Pose& p = frames_[i].world_from_camera;
+  const vision::Pose& prev = frames_[has_prev ? i - 1 : i + 1].world_from_camera;
+  const vision::Pose& next = frames_[has_next ? i + 1 : i - 1].world_from_camera;
+  return Exposure{interpolate(p, prev, has_prev ? f : -f), interpolate(p, next, has_next ? f : -f)};
+}
+
 SimFrame TableScenario::frame(std::size_t index) const {
   const Scene s = sceneOf(index);
   SimFrame f;
   f.sequence = index;
   f.stamp_ns = std::llround(static_cast<double>(index) * 1e9 / renderer_->config().fps);
-  f.image = renderer_->render(frames_[index].world_from_camera, s, index);
+  f.image = renderer_->render(frames_[index].world_from_camera, s, index, exposureOf(index));
   f.truth = truth(index);
   return f;
+}
+
+vision::CameraModel secondCamera() {
+  vision::CameraModel c;
+  c.width_px = 752;
+  c.height_px = 480;
+  c.fx_px = 520.0;
+  c.fy_px = 521.5;  // slightly non-square pixels, as a real calibration gives
+  c.cx_px = 368.2;
+  c.cy_px = 246.7;
+  c.distortion = {-0.12, 0.03, 0.0008, -0.0005, 0.0};
+  return c;
 }
 
 double floorZWorld(const SimConfig& config) {

@@ -36,6 +36,9 @@ class TableScenario final : public Scenario {
 
  private:
   Scene sceneOf(std::size_t index) const;  // throws std::out_of_range
+  // Camera poses at the start and end of frame index's exposure, interpolated between the
+  // neighbouring frames of the trajectory; nullopt for a snapshot or without exposure time.
+  std::optional<Exposure> exposureOf(std::size_t index) const;
 
   std::string name_;                    // scenario name
   std::unique_ptr<Renderer> renderer_;  // owns the noise bank of the seed

@@ -15,6 +15,45 @@
 
 namespace irpos::sim {
 
+// The lens: what a real lab camera adds to the ideal blurred point (all on by default; set a
+// fraction or factor to 0 to switch that effect off).
+struct OpticsConfig {
+  // Wide PSF skirt: a Moffat profile peak * (1 + r^2 / alpha^2)^-1.5 (power-law tail ~ r^-3, as
+  // scattering in real lenses), peak = skirt_fraction * core peak. 0.004 puts ~1.5 % of an LED's
+  // light in the skirt.
+  double skirt_fraction = 0.004;  // skirt peak / core peak
+  double skirt_alpha_px = 3.0;    // Moffat width alpha, pixels
+  // Veiling glare: a very wide, weak Gaussian around every point light (visible up close).
+  double glare_fraction = 1.5e-4;  // glare peak / core peak
+  double glare_sigma_px = 18.0;    // glare sigma, pixels
+  // Astigmatism: towards the image corners the spot becomes an ellipse oriented along the radius
+  // from the principal point. Sigma along the radius grows by radial * rho^2, across it by
+  // tangential * rho^2, rho = distance from the principal point / half the image diagonal (1 in
+  // the corners).
+  double astigmatism_radial = 0.8;      // radial sigma growth at rho = 1 (0.8: 1.8 x)
+  double astigmatism_tangential = 0.2;  // tangential sigma growth at rho = 1
+};
+
+// The sensor: blooming and fixed-pattern defects (fixed for a seed: the same in every frame).
+struct SensorConfig {
+  // Blooming: charge above the full well of a pixel spills along its column (CCD-like, or CMOS
+  // with weak anti-blooming); bloom_fraction of the excess is not drained and fills the pixels
+  // above and below the saturated run to full well, half each way. 0.01: a ~1 px streak at 2 m,
+  // ~7 px each way at 1 m.
+  double full_well_dn = 400.0;   // charge a pixel holds, DN (> 255: the ADC saturates first)
+  double bloom_fraction = 0.01;  // fraction of the excess charge that spills, 0..1
+  // Hot pixels at fixed random positions, a few as 2-pixel clusters; some saturate.
+  double hot_pixel_fraction = 2e-4;     // fraction of all pixels that are hot
+  double hot_saturated_fraction = 0.3;  // of those, the fraction that reads 255
+  double hot_min_dn = 15.0;             // dark signal of the others, DN above background: min
+  double hot_max_dn = 150.0;            // ... and max (uniform)
+  double hot_cluster_fraction = 0.15;   // of the hot pixels, the fraction with a hot neighbour
+  // Fixed-pattern noise.
+  double column_offset_dn = 0.8;  // per-column offset, Gaussian sigma, DN
+  double dsnu_dn = 0.5;           // per-pixel dark offset, Gaussian sigma, DN
+  double prnu = 0.01;             // per-pixel gain variation, Gaussian sigma, fraction of signal
+};
+
 struct SimConfig {
   vision::CameraModel camera = vision::CameraModel::reference();  // rendering camera
   vision::LedLayout leds;                                         // LED positions, tripod frame
@@ -24,7 +63,19 @@ struct SimConfig {
   double background_dn = 12.0;     // mean background level, digital numbers (0..255)
   double read_noise_dn = 2.0;      // Gaussian read noise, standard deviation in DN
   double shot_noise_gain = 0.05;   // shot noise variance per DN of signal (DN)
+  // Exposure time, seconds. Trajectory frames are blurred along the image motion of each light
+  // from the pose at stamp - exposure/2 to stamp + exposure/2 (0: no motion blur). The pose of
+  // the ground truth is the one at the stamp (mid-exposure).
+  double exposure_s = 0.004;
+  OpticsConfig optics;  // PSF skirt, glare, astigmatism
+  SensorConfig sensor;  // blooming, hot pixels, fixed-pattern noise
 };
+
+// A second camera, unlike the reference one: a longer lens (fx = fy = 520 px, 72 deg horizontal
+// angle of view) with less barrel distortion and a tangential term, principal point off centre,
+// same 752x480 sensor. Select it with SimConfig::camera (irpos-sim / irpos-eval --camera second);
+// the pipeline must then be given the same calibration.
+vision::CameraModel secondCamera();
 
 // Ground truth for one rendered frame.
 struct GroundTruth {
@@ -62,7 +113,8 @@ class Scenario {
   virtual GroundTruth truth(std::size_t index) const = 0;
 };
 
-// Known names: distance_sweep, figure_eight, distractors, roll, occlusion.
+// Known names: distance_sweep, figure_eight, distractors, roll, occlusion, window_panes,
+// stray_leds, stray_leds_hidden, occlusion_flight.
 std::vector<std::string> scenarioNames();
 // Throws std::invalid_argument naming the unknown scenario and listing the known ones.
 std::unique_ptr<Scenario> makeScenario(const std::string& name, const SimConfig& config = {});
