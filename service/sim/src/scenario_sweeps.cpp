@@ -1,4 +1,6 @@
 // distance_sweep and distractors: random viewpoints per frame, grouped by nominal distance.
+// distance_sweep: azimuth uniform in +-45 deg at every distance (close and merged LED pairs
+// included; merged ones have fix_expected = 0), height up to min(1 m, d / 2), attitude noise.
 #include <cmath>
 #include <numbers>
 
@@ -14,9 +16,15 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr std::uint64_t kSweepStream = 0x7377656570ULL;       // "sweep"
 constexpr std::uint64_t kDistractorStream = 0x6469737472ULL;  // "distr"
 constexpr double kMaxAzimuthRad = 35 * kDeg;
-// In the image, the front LED B approaches the nearer outer LED as the azimuth grows (and up close
-// leaves the A-C span); keep at least this gap between the saturated cores at the nominal pose.
-constexpr double kMinClearancePx = 5.0;  // truth requires 3 px for fix_expected
+// distance_sweep: views up to this far off the tripod axis at every range. The paper puts the
+// tripod in a corner of the hall, so a MAV sees it from up to +-45 deg; there the front LED B
+// comes within a few pixels of the nearer side LED (at 45 deg it is in line with it), and up close
+// B leaves the A-C span. The truth's separability rule (Renderer::separable) says which of these
+// frames can give a fix.
+constexpr double kSweepMaxAzimuthRad = 45 * kDeg;
+// distractors: in the image, the front LED B approaches the nearer outer LED as the azimuth grows;
+// keep at least this gap between the saturated cores at the nominal pose.
+constexpr double kMinClearancePx = 5.0;
 
 // Largest azimuth (<= 35 deg) at which a camera at distance_m and any height up to h_max_m,
 // looking at the LEDs, keeps the cores kMinClearancePx apart.
@@ -71,10 +79,9 @@ std::vector<FrameSpec> buildDistanceSweep(const Renderer& renderer) {
   std::vector<FrameSpec> frames;
   frames.reserve(kSweepDistancesM.size() * kSweepFramesPerDistance);
   for (const double d : kSweepDistancesM) {
-    const double az_max = maxAzimuth(renderer, d, maxHeight(d));
     for (std::size_t k = 0; k < kSweepFramesPerDistance; ++k) {
       Rng rng(frameSeed(cfg.seed, kSweepStream, frames.size()));
-      const Eigen::Vector3d eye = randomEye(rng, d, az_max);
+      const Eigen::Vector3d eye = randomEye(rng, d, kSweepMaxAzimuthRad);
       const Attitude att = randomAttitude(rng, 20.0 * kDeg);
       FrameSpec f;
       f.world_from_camera = aimAtLeds(renderer, eye, att, marginPx(renderer, d));

@@ -71,14 +71,21 @@ TEST(Scenarios, VisibilityAndFixExpected) {
       fixes += t.fix_expected;
       if (name == "occlusion") continue;
       for (const auto& p : t.led_pixels_px) ASSERT_TRUE(inside(p, 20)) << name << " frame " << i;
-      // B between A and C along A -> C; upright camera: A left of C.
-      ASSERT_GE(ledGapPx(t.led_pixels_px), 3.0) << name << " frame " << i;
+      // B between A and C along A -> C (distance_sweep: where a fix is expected); upright camera:
+      // A left of C.
+      if (name != "distance_sweep") {
+        ASSERT_GE(ledGapPx(t.led_pixels_px), 3.0) << name << " frame " << i;
+      } else if (t.fix_expected) {  // up close B may sit just inside the span, far above AC
+        ASSERT_GT(ledGapPx(t.led_pixels_px), 0.0) << name << " frame " << i;
+      }
       if (name != "roll") {
         ASSERT_LT(t.led_pixels_px[0].x, t.led_pixels_px[2].x) << name << " frame " << i;
       }
     }
     if (name == "distractors") {
       EXPECT_GE(fixes, s->frameCount() * 95 / 100) << name;
+    } else if (name == "distance_sweep") {
+      EXPECT_GE(fixes, s->frameCount() / 2) << name;  // views to +-45 deg: pairs merge
     } else if (name != "occlusion") {
       EXPECT_EQ(fixes, s->frameCount()) << name;
     }
@@ -116,6 +123,31 @@ TEST(Scenarios, DistanceGroups) {
   }
   EXPECT_EQ(makeScenario("roll")->truth(10).group_distance_m, 0.0);
   EXPECT_TRUE(makeScenario("roll")->truth(10).continues_previous);
+}
+
+// distance_sweep looks from up to +-45 deg off the tripod axis at every range: at 10-15 m the
+// front LED comes within a few pixels of a side LED, and some pairs merge (no fix expected).
+TEST(Scenarios, DistanceSweepHasCloseAndMergedPairs) {
+  const auto s = makeScenario("distance_sweep");
+  std::size_t close_expected = 0, merged = 0;
+  double max_az = 0;
+  for (std::size_t i = 0; i < s->frameCount(); ++i) {
+    const GroundTruth t = s->truth(i);
+    const Eigen::Vector3d e = eye(t);
+    max_az = std::max(max_az, std::abs(std::atan2(e.y(), e.x())));
+    if (t.group_distance_m < 10) continue;
+    const auto& p = t.led_pixels_px;
+    const double nearest = std::min(cv::norm(p[0] - p[1]), cv::norm(p[1] - p[2]));
+    close_expected += t.fix_expected && nearest < 8.0;
+    merged += !t.fix_expected;
+    // A merged pair is what makes a frame unexpected here (all LEDs are in view).
+    if (!t.fix_expected) {
+      EXPECT_LT(nearest, 8.0) << "frame " << i;
+    }
+  }
+  EXPECT_GT(max_az, 44.0 * std::numbers::pi / 180);
+  EXPECT_GE(close_expected, 20U);
+  EXPECT_GE(merged, 60U);
 }
 
 TEST(Scenarios, FigureEightSpeedAndPeriod) {
