@@ -51,7 +51,7 @@ vision:
   confirm_frames: 2           # a new track is published after this many consistent frames (1..3)
   max_abs_roll_deg: 90        # camera roll about its optical axis, bound, degrees (<= 180)
   max_abs_pitch_deg: 90       # camera optical axis above/below the horizon, bound, degrees (<= 90)
-  max_elongation: 2.0         # LED blobs are rounder than this (panes, merged pairs are not)
+  max_elongation: 4.0         # LED blobs are rounder than this (long panes, mullion strips are not)
   same_pose_m: 0.1            # two triples' poses closer than this + fraction * range are one pose
   same_pose_range_fraction: 0.05
   evidence_margin: 0.1        # a rival pose this close in evidence to the best: AMBIGUOUS

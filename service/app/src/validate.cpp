@@ -157,21 +157,21 @@ std::vector<std::string> validate(const ServiceConfig& c) {
     e.push_back("vision.led_height_above_floor_m: " + fmt(v.led_height_above_floor_m) +
                 " must be >= 0 (0: no reflecting floor)");
   }
-  const auto range = [&](const std::string& key, double value, double lo, double hi,
-                         const std::string& what) {
+  const auto bounded = [&](const std::string& key, double value, double lo, double hi,
+                           const std::string& what) {
     if (!(value >= lo && value <= hi)) e.push_back(key + ": " + fmt(value) + " " + what);
   };
-  range("vision.loss_timeout_s", v.loss_timeout_s, 1e-3, 10, "must be in [0.001, 10] s");
+  bounded("vision.loss_timeout_s", v.loss_timeout_s, 1e-3, 10, "must be in [0.001, 10] s");
   if (v.confirm_frames < 1 || v.confirm_frames > 3) {
     e.push_back("vision.confirm_frames: " + std::to_string(v.confirm_frames) +
                 " must be 1..3 (fixes must be back within 3 frames)");
   }
-  range("vision.max_abs_roll_deg", v.max_abs_roll_deg, 1, 180, "must be in [1, 180] degrees");
-  range("vision.max_abs_pitch_deg", v.max_abs_pitch_deg, 1, 90, "must be in [1, 90] degrees");
-  range("vision.max_elongation", v.max_elongation, 1, 100, "must be in [1, 100]");
-  range("vision.same_pose_m", v.same_pose_m, 0, 10, "must be in [0, 10] m");
-  range("vision.same_pose_range_fraction", v.same_pose_range_fraction, 0, 1, "must be in [0, 1]");
-  range("vision.evidence_margin", v.evidence_margin, 0, 10, "must be in [0, 10]");
+  bounded("vision.max_abs_roll_deg", v.max_abs_roll_deg, 1, 180, "must be in [1, 180] degrees");
+  bounded("vision.max_abs_pitch_deg", v.max_abs_pitch_deg, 1, 90, "must be in [1, 90] degrees");
+  bounded("vision.max_elongation", v.max_elongation, 1, 100, "must be in [1, 100]");
+  bounded("vision.same_pose_m", v.same_pose_m, 0, 10, "must be in [0, 10] m");
+  bounded("vision.same_pose_range_fraction", v.same_pose_range_fraction, 0, 1, "must be in [0, 1]");
+  bounded("vision.evidence_margin", v.evidence_margin, 0, 10, "must be in [0, 10]");
   if (e.empty()) {
     // Anything the vision core refuses beyond the checks above (reported with its own names).
     std::istringstream why(vision::validate(toVisionConfig(c, vision::CameraModel::reference())));

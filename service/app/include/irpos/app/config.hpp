@@ -49,7 +49,7 @@ struct VisionSettings {
   // Camera roll about its optical axis and pitch of the axis, bounds, degrees (orientation prior).
   double max_abs_roll_deg = 90.0;
   double max_abs_pitch_deg = 90.0;
-  double max_elongation = 2.0;  // rounder than this to be an LED (vision::TripletParams)
+  double max_elongation = 4.0;  // rounder than this to be an LED (vision::TripletParams)
   // Ambiguity rule (vision::RivalParams): poses closer than same_pose_m + same_pose_range_fraction
   // * range are one pose; a rival within evidence_margin of the best evidence makes it ambiguous.
   double same_pose_m = 0.1;

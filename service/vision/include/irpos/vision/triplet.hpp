@@ -39,7 +39,7 @@ struct TripletParams {
   // under motion blur; a window pane is a rectangle, a merged LED pair two touching discs
   // (elongation 2.2). Blobs of at least shape_min_area_px pixels (smaller ones are too coarse to
   // have a shape) with Blob::elongation above max_elongation are not LED candidates.
-  double max_elongation = 2.0;
+  double max_elongation = 4.0;
   int shape_min_area_px = 9;
   int max_candidates = 16;             // brightest candidates kept (C(16,3) = 560 triples)
   double max_radius_deviation = 0.35;  // max |r_A - r_C| / r_AC (see above)
