@@ -13,10 +13,11 @@ namespace irpos::integration {
 namespace {
 
 // The irpos pipeline as irpos-eval runs it: reset on frames that do not continue the last one.
-std::vector<eval::Row> evaluateScenario(const std::string& name) {
+std::vector<eval::Row> evaluateScenario(const std::string& name, std::uint64_t seed = 1) {
   const vision::VisionConfig config;
   sim::SimConfig sim_config;
   sim_config.camera = config.camera;
+  sim_config.seed = seed;
   const auto scenario = sim::makeScenario(name, sim_config);
   auto pipeline = std::make_shared<vision::Pipeline>(config);
   const eval::Processor process = [pipeline](const cv::Mat& m, const vision::FrameInfo& info,
@@ -29,10 +30,10 @@ std::vector<eval::Row> evaluateScenario(const std::string& name) {
   const auto rows = eval::evaluate(*eval::simSource(*scenario), process, options);
   for (const eval::Row& r : rows) {
     std::printf(
-        "accuracy %-14s %5.1f m: frames %4zu valid_rate %.4f wrong %zu rms %.4f m "
+        "accuracy seed %llu %-14s %5.1f m: frames %4zu valid_rate %.4f wrong %zu rms %.4f m "
         "(%.3f %%) max %.4f m\n",
-        r.name.c_str(), r.distance_m, r.frames, r.valid_rate, r.wrong, r.rms_error_m,
-        r.rms_error_pct, r.max_error_m);
+        static_cast<unsigned long long>(seed), r.name.c_str(), r.distance_m, r.frames, r.valid_rate,
+        r.wrong, r.rms_error_m, r.rms_error_pct, r.max_error_m);
   }
   std::fflush(stdout);
   return rows;
@@ -73,8 +74,24 @@ TEST(Accuracy, DistanceSweepRmsErrorAt10And15m) {
   ASSERT_NE(at15, nullptr) << "no 15 m group";
   ASSERT_GT(at10->valid, 0U);
   ASSERT_GT(at15->valid, 0U);
-  EXPECT_LE(at10->rms_error_pct, 0.5) << "RMS error at 10 m, % of range";
-  EXPECT_LE(at15->rms_error_pct, 1.5) << "RMS error at 15 m, % of range";
+  // Issue #11: over all frames where a fix is expected, off-axis views included.
+  EXPECT_LE(at10->rms_error_pct, 0.25) << "RMS error at 10 m, % of range";
+  EXPECT_LE(at15->rms_error_pct, 1.0) << "RMS error at 15 m, % of range";
+  for (const eval::Row& r : rows) {
+    EXPECT_GE(r.valid_rate, 0.99) << r.distance_m << " m";
+    EXPECT_EQ(r.wrong, 0U) << r.distance_m << " m";
+  }
+}
+
+// Issue #11: no wrong fix on any scenario, at two seeds.
+TEST(Accuracy, NoScenarioEverGivesAWrongFix) {
+  for (const std::uint64_t seed : {1ULL, 7ULL}) {
+    for (const std::string& name : sim::scenarioNames()) {
+      const Totals t = total(evaluateScenario(name, seed));
+      EXPECT_EQ(t.wrong, 0U) << name << " seed " << seed;
+      EXPECT_EQ(t.unreadable, 0U) << name << " seed " << seed;
+    }
+  }
 }
 
 TEST(Accuracy, DistractorsValidAndNeverWrong) {
@@ -83,7 +100,7 @@ TEST(Accuracy, DistractorsValidAndNeverWrong) {
               t.expected, t.valid, t.validRate(), t.wrong);
   ASSERT_GT(t.expected, 0U);
   EXPECT_EQ(t.unreadable, 0U);
-  EXPECT_GE(t.validRate(), 0.995);
+  EXPECT_GE(t.validRate(), 0.999);
   EXPECT_EQ(t.wrong, 0U);
 }
 

@@ -4,7 +4,11 @@
 // fix), but a valid fix must be a right one.
 #include <gtest/gtest.h>
 
+#include <string>
+
+#include "evaluation.hpp"
 #include "irpos/replay/replay.hpp"
+#include "irpos/sim/scenario.hpp"
 #include "irpos/vision/pipeline.hpp"
 #include "support.hpp"
 
@@ -49,6 +53,56 @@ TEST(Continuity, IndependentSnapshotsAllFix) {
     const vision::Fix fix = pipeline.process(f.image, {f.sequence, f.stamp_ns});
     EXPECT_TRUE(fix.valid()) << "frame " << i << ": " << fix.detail;
   }
+}
+
+// Issue #11, mechanism 4: under tracking, when the LEDs come back after an occlusion (with
+// distractors in view where the scenario has them), a valid fix must follow within 3 frames, and
+// no fix while they are hidden may be wrong. Every scenario whose name says "occlusion".
+TEST(Continuity, FixesBackWithinThreeFramesAfterAnOcclusion) {
+  int scenarios = 0;
+  for (const std::uint64_t seed : {1ULL, 7ULL}) {
+    for (const std::string& name : sim::scenarioNames()) {
+      if (name.find("occlusion") == std::string::npos) continue;
+      ++scenarios;
+      vision::VisionConfig config;
+      sim::SimConfig sim_config;
+      sim_config.camera = config.camera;
+      sim_config.seed = seed;
+      const auto scenario = sim::makeScenario(name, sim_config);
+      const auto source = eval::simSource(*scenario);
+      vision::Pipeline pipeline{config};
+      bool expected_before = true;
+      int returns = 0;
+      std::size_t waiting_since = 0;
+      bool waiting = false;
+      for (std::size_t i = 0; i < source->size(); ++i) {
+        const eval::FrameSample f = source->get(i);
+        ASSERT_FALSE(f.error) << *f.error;
+        if (!f.continues_previous) pipeline.reset();
+        const vision::Fix fix = pipeline.process(f.image, f.info);
+        if (fix.valid() && f.world_from_camera) {
+          const Eigen::Vector3d truth = f.world_from_camera->translation;
+          EXPECT_LT((fix.position_m - truth).norm(), 0.05 * truth.norm())
+              << name << " seed " << seed << " frame " << i << ": a wrong fix";
+        }
+        if (f.fix_expected && !expected_before && f.continues_previous) {
+          waiting = true;
+          waiting_since = i;
+          ++returns;
+        }
+        if (waiting && fix.valid()) waiting = false;
+        if (waiting && f.fix_expected && i - waiting_since >= 2) {
+          ADD_FAILURE() << name << " seed " << seed << ": no fix 3 frames after the LEDs returned "
+                        << "at frame " << waiting_since << " (" << fix.detail << ")";
+          waiting = false;
+        }
+        if (!f.fix_expected) waiting = false;
+        expected_before = f.fix_expected;
+      }
+      EXPECT_GT(returns, 0) << name << ": the LEDs never return";
+    }
+  }
+  EXPECT_GT(scenarios, 0);
 }
 
 }  // namespace
