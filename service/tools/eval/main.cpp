@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> dirs;
   std::string calibration;
   std::string pipeline = "irpos";
+  std::string camera = "reference";
   std::size_t frames = 0;
   std::uint64_t seed = 1;
   bool json = false, progress = false, quiet = false, list = false, no_tracking = false,
@@ -54,6 +55,10 @@ int main(int argc, char** argv) {
   app.add_option("-c,--calibration", calibration,
                  "camera calibration YAML (default: the folder's calibration.yaml, or the "
                  "reference camera)");
+  app.add_option("--camera", camera,
+                 "built-in camera for the scenarios and the pipeline: reference or second "
+                 "(sim::secondCamera: fx 520 px, other distortion); --calibration overrides it")
+      ->check(CLI::IsMember({"reference", "second"}));
   app.add_option("-p,--pipeline", pipeline, "irpos, paper (the paper's OpenCV chain) or simpleblob")
       ->check(CLI::IsMember({"irpos", "paper", "simpleblob"}));
   app.add_option("-n,--frames", frames, "at most this many frames per scenario (0: all)");
@@ -96,6 +101,7 @@ int main(int argc, char** argv) {
   try {
     vision::VisionConfig config;
     config.tracking.enabled = !no_tracking;
+    if (camera == "second") config.camera = sim::secondCamera();
     if (!calibration.empty()) config.camera = vision::loadCameraModel(calibration);
     for (const auto& name : scenarios) {
       sim::SimConfig sc;

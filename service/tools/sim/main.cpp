@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
   CLI::App app{
       "Renders a simulator scenario (LED tripod seen by the MAV camera) into a replay folder:\n"
       "frame_NNNNNN.png, frames.csv with the camera ground truth, calibration.yaml."};
-  std::string scenario, out, calibration;
+  std::string scenario, out, calibration, camera = "reference";
   std::size_t frames = 0, first = 0;
   std::uint64_t seed = 1;
   bool list = false, append = false, expected = false, force = false;
@@ -62,6 +62,10 @@ int main(int argc, char** argv) {
   app.add_option("--calibration", calibration,
                  "Camera calibration to render with (OpenCV or ROS YAML; default: reference)")
       ->check(CLI::ExistingFile);
+  app.add_option("--camera", camera,
+                 "Built-in camera: reference (fx 345 px) or second (fx 520 px, other distortion); "
+                 "--calibration overrides it")
+      ->check(CLI::IsMember({"reference", "second"}));
   app.add_flag("--list", list, "List the scenarios and their frame counts, then exit");
   app.add_flag("--append", append,
                "Append to an existing replay; sequence numbers continue after its last frame");
@@ -76,6 +80,7 @@ int main(int argc, char** argv) {
 
   irpos::sim::SimConfig config;
   config.seed = seed;
+  if (camera == "second") config.camera = irpos::sim::secondCamera();
   if (list) {
     for (const auto& n : irpos::sim::scenarioNames()) {
       std::cout << n << " (" << irpos::sim::makeScenario(n, config)->frameCount() << " frames)\n";
