@@ -3,6 +3,8 @@ add_library(irpos_sim
   src/noise.cpp
   src/draw.cpp
   src/psf.cpp
+  src/lookalike.cpp
+  src/scenario_hard.cpp
   src/render.cpp
   src/camera_pose.cpp
   src/scenarios.cpp
@@ -12,7 +14,7 @@ add_library(irpos::sim ALIAS irpos_sim)
 target_include_directories(irpos_sim PUBLIC include)
 target_link_libraries(irpos_sim
   PUBLIC irpos_vision opencv_core Eigen3::Eigen
-  PRIVATE opencv_imgproc irpos_warnings)
+  PRIVATE opencv_imgproc opencv_calib3d irpos_warnings)
 
 if(IRPOS_BUILD_TESTS)
   add_executable(irpos_sim_tests

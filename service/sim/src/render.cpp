@@ -7,6 +7,7 @@
 
 #include "camera_pose.hpp"
 #include "draw.hpp"
+#include "lookalike.hpp"
 
 namespace irpos::sim {
 
@@ -224,6 +225,10 @@ GroundTruth Renderer::truth(const vision::Pose& world_from_camera, const Scene& 
     for (const auto& [centre, radius] : lights.lamps) {
       if (cv::norm(p - centre) < radius + clear + 4.0 * kLampEdgePx) t.fix_expected = false;
     }
+  }
+  // A stray that could be an LED by every measure: no pipeline can know which triple is right.
+  if (t.fix_expected && !scene.strays.empty() && strayLookAlike(*this, lights)) {
+    t.fix_expected = false;
   }
   if (scene.flash_dn > 0) {
     const double r = core + 2.0;

@@ -26,6 +26,8 @@ constexpr double kSweepMaxAzimuthRad = 45 * kDeg;
 // keep at least this gap between the saturated cores at the nominal pose.
 constexpr double kMinClearancePx = 5.0;
 
+}  // namespace
+
 // Largest azimuth (<= 35 deg) at which a camera at distance_m and any height up to h_max_m,
 // looking at the LEDs, keeps the cores kMinClearancePx apart.
 double maxAzimuth(const Renderer& renderer, double distance_m, double h_max_m) {
@@ -71,8 +73,6 @@ Attitude randomAttitude(Rng& rng, double max_yaw_rad) {
 double marginPx(const Renderer& r, double distance_m) {
   return 20.0 + 2.0 * r.coreRadiusPx(distance_m);
 }
-
-}  // namespace
 
 std::vector<FrameSpec> buildDistanceSweep(const Renderer& renderer) {
   const SimConfig& cfg = renderer.config();

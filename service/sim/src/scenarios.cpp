@@ -21,6 +21,7 @@ Scene TableScenario::sceneOf(std::size_t index) const {
   Scene s = scene_;
   s.led_hidden = frames_[index].led_hidden;
   s.flash_dn = frames_[index].flash_dn;
+  s.strays.insert(s.strays.end(), frames_[index].strays.begin(), frames_[index].strays.end());
   return s;
 }
 
@@ -86,7 +87,9 @@ double floorZWorld(const SimConfig& config) {
 }
 
 std::vector<std::string> scenarioNames() {
-  return {"distance_sweep", "figure_eight", "distractors", "roll", "occlusion"};
+  return {"distance_sweep", "figure_eight",      "distractors",
+          "roll",           "occlusion",         "window_panes",
+          "stray_leds",     "stray_leds_hidden", "occlusion_flight"};
 }
 
 std::unique_ptr<Scenario> makeScenario(const std::string& name, const SimConfig& config) {
@@ -107,6 +110,15 @@ std::unique_ptr<Scenario> makeScenario(const std::string& name, const SimConfig&
   } else if (name == "occlusion") {
     scene = occlusionScene(config);
     frames = buildOcclusion(*renderer);
+  } else if (name == "window_panes") {
+    scene = windowPanesScene(config);
+    frames = buildWindowPanes(*renderer, scene);
+  } else if (name == "stray_leds" || name == "stray_leds_hidden") {
+    scene = strayScene(config);
+    frames = buildStrayLeds(*renderer, scene, name == "stray_leds_hidden");
+  } else if (name == "occlusion_flight") {
+    scene = hallScene(config);
+    frames = buildOcclusionFlight(*renderer);
   } else {
     std::string known;
     for (const auto& n : scenarioNames()) known += (known.empty() ? "" : ", ") + n;

@@ -18,6 +18,7 @@ struct FrameSpec {
   std::array<bool, 3> led_hidden{};  // LEDs A, B, C occluded in this frame
   double flash_dn = 0;               // camera flash in this frame, DN added to every pixel
   bool continues_previous = true;    // pose follows on from the previous frame (trajectory)
+  std::vector<StrayLed> strays;      // stray point lights of this frame, besides the scene's
 };
 
 // A scenario backed by a FrameSpec table.
@@ -73,6 +74,30 @@ std::vector<FrameSpec> buildFigureEight(const Renderer& renderer);
 std::vector<FrameSpec> buildRoll(const Renderer& renderer);
 Scene occlusionScene(const SimConfig& config);
 std::vector<FrameSpec> buildOcclusion(const Renderer& renderer);
+
+// Snapshot helpers of scenario_sweeps.cpp. Largest azimuth (<= 35 deg) at which the LED cores
+// stay 5 px apart from distance_m and heights up to h_max_m; height bound min(1, d/2) m; a random
+// viewpoint at exactly distance_m (tripod frame); a random attitude perturbation; the image margin
+// that keeps the LEDs well inside.
+double maxAzimuth(const Renderer& renderer, double distance_m, double h_max_m);
+double maxHeight(double distance_m);
+class Rng;
+Eigen::Vector3d randomEye(Rng& rng, double distance_m, double az_max_rad);
+struct Attitude;
+Attitude randomAttitude(Rng& rng, double max_yaw_rad);
+double marginPx(const Renderer& r, double distance_m);
+
+// Scenarios of issue #11 (scenario_hard.cpp): look-alikes of the LEDs, occlusions with them.
+Scene windowPanesScene(const SimConfig& config);
+std::vector<FrameSpec> buildWindowPanes(const Renderer& renderer, const Scene& scene);
+Scene strayScene(const SimConfig& config);
+std::vector<FrameSpec> buildStrayLeds(const Renderer& renderer, const Scene& scene, bool hide_one);
+Scene hallScene(const SimConfig& config);
+std::vector<FrameSpec> buildOcclusionFlight(const Renderer& renderer);
+inline constexpr std::array<double, 5> kHardDistancesM{2, 4, 6, 8, 10};
+inline constexpr std::size_t kHardFramesPerDistance = 120;
+inline constexpr std::size_t kOcclusionFlightFrames = 1800;  // 30 s at 60 fps
+inline constexpr std::size_t kOcclusionFlightEvery = 90;     // one occlusion event per 1.5 s
 
 // Floor height in the world for the configured tripod (LEDs 1.2 m above the floor).
 double floorZWorld(const SimConfig& config);

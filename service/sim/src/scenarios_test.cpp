@@ -20,11 +20,12 @@ bool inside(const cv::Point2d& p, double margin) {
 }
 
 TEST(Scenarios, NamesAndCounts) {
-  const std::vector<std::pair<std::string, std::size_t>> expected{{"distance_sweep", 1200},
-                                                                  {"figure_eight", 3600},
-                                                                  {"distractors", 600},
-                                                                  {"roll", 600},
-                                                                  {"occlusion", 540}};
+  const std::vector<std::pair<std::string, std::size_t>> expected{
+      {"distance_sweep", 1200},  {"figure_eight", 3600},
+      {"distractors", 600},      {"roll", 600},
+      {"occlusion", 540},        {"window_panes", 600},
+      {"stray_leds", 600},       {"stray_leds_hidden", 600},
+      {"occlusion_flight", 1800}};
   ASSERT_EQ(scenarioNames().size(), expected.size());
   for (const auto& [name, count] : expected) {
     const auto s = makeScenario(name);
@@ -69,7 +70,9 @@ TEST(Scenarios, VisibilityAndFixExpected) {
         ASSERT_TRUE(all) << name << " frame " << i;
       }
       fixes += t.fix_expected;
-      if (name == "occlusion") continue;
+      if (name == "occlusion" || name == "occlusion_flight" || name == "stray_leds_hidden") {
+        continue;
+      }
       for (const auto& p : t.led_pixels_px) ASSERT_TRUE(inside(p, 20)) << name << " frame " << i;
       // B between A and C along A -> C (distance_sweep: where a fix is expected); upright camera:
       // A left of C.
@@ -86,6 +89,12 @@ TEST(Scenarios, VisibilityAndFixExpected) {
       EXPECT_GE(fixes, s->frameCount() * 95 / 100) << name;
     } else if (name == "distance_sweep") {
       EXPECT_GE(fixes, s->frameCount() / 2) << name;  // views to +-45 deg: pairs merge
+    } else if (name == "window_panes" || name == "stray_leds") {
+      EXPECT_GE(fixes, s->frameCount() * 90 / 100) << name;
+    } else if (name == "occlusion_flight") {
+      EXPECT_GE(fixes, s->frameCount() * 60 / 100) << name;
+    } else if (name == "stray_leds_hidden") {
+      EXPECT_EQ(fixes, 0U) << name;
     } else if (name != "occlusion") {
       EXPECT_EQ(fixes, s->frameCount()) << name;
     }
@@ -148,6 +157,63 @@ TEST(Scenarios, DistanceSweepHasCloseAndMergedPairs) {
   EXPECT_GT(max_az, 44.0 * std::numbers::pi / 180);
   EXPECT_GE(close_expected, 20U);
   EXPECT_GE(merged, 60U);
+}
+
+TEST(Scenarios, WindowPanesShowManyLedSizedPanes) {
+  const auto s = makeScenario("window_panes");
+  const auto& table = dynamic_cast<const TableScenario&>(*s);
+  EXPECT_EQ(table.scene().windows.size(), 25U);  // 4 x 4 and 3 x 3 panes
+  std::size_t with_panes = 0;
+  for (std::size_t i = 0; i < s->frameCount(); i += 10) {
+    const GroundTruth t = s->truth(i);
+    const ImageLights l = table.renderer().imageLights(t.world_from_camera, table.scene());
+    int inside_image = 0;
+    for (const auto& outline : l.windows) {
+      if (outline.size() == 48 && inside(outline.front(), 0)) ++inside_image;
+    }
+    with_panes += inside_image >= 9;
+    EXPECT_FALSE(t.continues_previous);
+  }
+  EXPECT_GE(with_panes, s->frameCount() / 10 * 9 / 10);
+}
+
+TEST(Scenarios, StrayLedsNearTheTripod) {
+  const auto all = makeScenario("stray_leds");
+  const auto hidden = makeScenario("stray_leds_hidden");
+  for (std::size_t i = 0; i < all->frameCount(); ++i) {
+    const GroundTruth t = all->truth(i);
+    EXPECT_TRUE(t.led_visible[0] && t.led_visible[1] && t.led_visible[2]) << "frame " << i;
+    const GroundTruth h = hidden->truth(i);
+    const int n = h.led_visible[0] + h.led_visible[1] + h.led_visible[2];
+    EXPECT_EQ(n, 2) << "frame " << i;
+    EXPECT_FALSE(h.led_visible[i % 3]) << "frame " << i;
+    EXPECT_FALSE(h.fix_expected) << "frame " << i;
+  }
+}
+
+TEST(Scenarios, OcclusionFlightHidesOneOrTwoLedsForATenthToHalfASecond) {
+  const auto s = makeScenario("occlusion_flight");
+  std::size_t run = 0, events1 = 0, events2 = 0, expected = 0;
+  int last_hidden = 0;
+  for (std::size_t i = 0; i < s->frameCount(); ++i) {
+    const GroundTruth t = s->truth(i);
+    EXPECT_TRUE(i == 0 || t.continues_previous);
+    const int hidden = 3 - t.led_visible[0] - t.led_visible[1] - t.led_visible[2];
+    if (hidden > 0) {
+      EXPECT_FALSE(t.fix_expected) << "frame " << i;
+      ++run;
+      if (last_hidden == 0) (hidden == 1 ? events1 : events2) += 1;
+    } else if (run > 0) {
+      EXPECT_GE(run, 6U) << "frame " << i;
+      EXPECT_LE(run, 30U) << "frame " << i;
+      run = 0;
+    }
+    expected += t.fix_expected;
+    last_hidden = hidden;
+  }
+  EXPECT_GE(events1, 9U);
+  EXPECT_GE(events2, 9U);
+  EXPECT_GE(expected, s->frameCount() * 6 / 10);
 }
 
 TEST(Scenarios, FigureEightSpeedAndPeriod) {
