@@ -54,7 +54,7 @@ vision:
   max_elongation: 4.0         # LED blobs are rounder than this (long panes, mullion strips are not)
   same_pose_m: 0.1            # two triples' poses closer than this + fraction * range are one pose
   same_pose_range_fraction: 0.05
-  evidence_margin: 0.1        # a rival pose this close in evidence to the best: AMBIGUOUS
+  evidence_margin: 10         # a rival pose this close in evidence to the best: AMBIGUOUS (10: any)
 
 record:                       # recording into a replay folder (docs/replay-format.md)
   dir: ""                     # folder (created; a recording there is replaced); empty: off

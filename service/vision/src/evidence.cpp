@@ -99,7 +99,9 @@ RivalChoice resolveRivals(std::span<const RivalEvidence> rivals, const RivalPara
     return !any_attitude || r.agrees_with_attitude;
   };
   bool any_track = false;
-  for (const RivalEvidence& r : rivals) any_track = any_track || (counts(r) && r.agrees_with_track);
+  for (const RivalEvidence& r : rivals) {
+    any_track = any_track || (p.prefer_track && counts(r) && r.agrees_with_track);
+  }
   const auto eligible = [&](const RivalEvidence& r) {
     return counts(r) && (!any_track || r.agrees_with_track);
   };

@@ -81,7 +81,9 @@ TEST(Evidence, SamePoseScalesWithRange) {
 }
 
 TEST(Evidence, RivalsResolvedByEvidence) {
-  const RivalParams p;  // evidence_margin 0.1
+  RivalParams p;
+  p.evidence_margin = 0.1;
+  p.prefer_track = true;
   const std::vector<RivalEvidence> one{rival(5, 0.1)};
   EXPECT_EQ(resolveRivals(one, p).index, 0);
   EXPECT_FALSE(resolveRivals(one, p).ambiguous);
@@ -93,6 +95,7 @@ TEST(Evidence, RivalsResolvedByEvidence) {
   EXPECT_TRUE(resolveRivals(tie, p).ambiguous);
   // Clearly better supported: it wins.
   const std::vector<RivalEvidence> clear{rival(5, 0.30), rival(7, 0.05)};
+  EXPECT_TRUE(resolveRivals(clear, RivalParams{}).ambiguous);  // default: any rival is ambiguous
   EXPECT_EQ(resolveRivals(clear, p).index, 1);
   EXPECT_FALSE(resolveRivals(clear, p).ambiguous);
   // The recent track decides a tie.

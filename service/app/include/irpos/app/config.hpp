@@ -54,7 +54,7 @@ struct VisionSettings {
   // * range are one pose; a rival within evidence_margin of the best evidence makes it ambiguous.
   double same_pose_m = 0.1;
   double same_pose_range_fraction = 0.05;
-  double evidence_margin = 0.1;
+  double evidence_margin = 10.0;
 };
 
 // Recording of the processed frames into a replay folder (runtime::RecorderSink).

@@ -62,9 +62,14 @@ std::optional<std::string_view> checkOrientation(const Eigen::Quaterniond& world
 struct RivalParams {
   double same_pose_m = 0.1;                // two poses closer than this + ...
   double same_pose_range_fraction = 0.05;  // ... this fraction of the range are the same pose
-  // A plausible rival whose evidence cost (triplet score + shape) is within this of the best
-  // one's, with a different pose, makes the frame Ambiguous; farther, the best wins.
-  double evidence_margin = 0.1;
+  // A plausible rival whose evidence cost (triplet score) is within this of the best one's, with
+  // a different pose, makes the frame Ambiguous; farther, the best wins. Default 10: any plausible
+  // rival with another pose is Ambiguous (as before issue #11): on the sim's stray_leds_hidden and
+  // occlusion_flight, choosing by a 0.1 score margin turned AMBIGUOUS frames into wrong fixes.
+  double evidence_margin = 10.0;
+  // Rivals that continue the recent track win over those that do not. Off by default: on
+  // occlusion_flight it locked onto a wrong track (42 % wrong fixes instead of 5 %).
+  bool prefer_track = false;
 };
 
 std::string validate(const RivalParams& params);
