@@ -2,6 +2,7 @@
 # requirements (irpos_eval), bad input, and irpos-eval's command line. ctest label: integration.
 add_executable(irpos_integration_tests
   golden_test.cpp
+  golden_hard_test.cpp
   roundtrip_test.cpp
   accuracy_test.cpp
   bad_input_test.cpp

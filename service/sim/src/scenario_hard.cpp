@@ -1,7 +1,7 @@
 // The scenarios of issue #11: look-alikes of the LEDs that a real lab has and our first
 // simulator did not, and occlusions with them in continuous flight.
 //  - window_panes: snapshots at 2-10 m; two windows on the back wall near the tripod, each a grid
-//    of small panes (12 and 10 cm) between mullions, with the sunlit facade of the building
+//    of small panes (10 and 8 cm) between 5-6 cm glazing bars, with the sunlit facade of the building
 //    opposite behind them (panes bright or dim where the facade has its own windows). At 6-10 m
 //    a pane is as large as an LED blob; any three panes make a triangle.
 //  - stray_leds: snapshots at 2-10 m, all three LEDs visible, one or two stray IR LEDs per frame
@@ -107,10 +107,10 @@ Scene windowPanesScene(const SimConfig& cfg) {
   const auto& wt = cfg.world_from_tripod;
   Scene s;
   s.floor_z_m = floorZWorld(cfg);
-  // Back wall 1.5 m behind the tripod: a 4 x 4 window of 12 cm panes to the left, a 3 x 3 one of
-  // 10 cm panes to the right, 3 cm mullions.
-  addPanedWindow(s, wt, -1.5, 1.5, 0.0, 4, 4, 0.12, 0.03);
-  addPanedWindow(s, wt, -1.5, -2.1, -0.4, 3, 3, 0.10, 0.03);
+  // Back wall 1.5 m behind the tripod: a 4 x 4 window of 10 cm panes between 6 cm glazing bars to
+  // the left, a 3 x 3 one of 8 cm panes and 5 cm bars to the right (old lattice windows).
+  addPanedWindow(s, wt, -1.5, 1.5, 0.0, 4, 4, 0.10, 0.06);
+  addPanedWindow(s, wt, -1.5, -2.1, -0.4, 3, 3, 0.08, 0.05);
   return s;
 }
 
