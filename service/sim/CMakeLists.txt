@@ -20,6 +20,7 @@ if(IRPOS_BUILD_TESTS)
   add_executable(irpos_sim_tests
     src/render_test.cpp
     src/optics_test.cpp
+    src/lookalike_test.cpp
     src/scenarios_test.cpp)
   # The tests check internals (renderer, figure-eight parameters): they see src/.
   target_include_directories(irpos_sim_tests PRIVATE src)
