@@ -150,7 +150,9 @@ TEST(RecorderSink, ReplayOfARecordingGivesBitIdenticalFixes) {
 }
 
 TEST(RecorderSink, ReplayKeepsTheRecordedSceneBreaks) {
-  recordAndReplay("sim:distance_sweep", 24);  // independent snapshots: a reset at every frame
+  // Independent snapshots: a reset at every frame. (Not distance_sweep: its first frames, 1 m at
+  // up to 45 deg off axis, are mostly merged pairs that give no fix.)
+  recordAndReplay("sim:distractors", 24);
 }
 
 // Fails from the `fail_at`th frame on with a disk-full message; optionally slow.
