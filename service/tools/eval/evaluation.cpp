@@ -120,7 +120,10 @@ std::vector<Row> evaluate(const FrameSource& source, const Processor& process, c
         g.sq_pct += std::pow(100.0 * err / range, 2);
         ++g.with_truth;
         g.row.max_error_m = std::max(g.row.max_error_m, err);
-        if (err > opt.wrong_fraction * range) ++g.row.wrong;
+        if (err > opt.wrong_fraction * range) {
+          ++g.row.wrong;
+          if (opt.on_wrong) opt.on_wrong(i, s, fix);
+        }
       }
     }
     if (opt.progress && std::chrono::steady_clock::now() - last_report > std::chrono::seconds(1)) {

@@ -79,6 +79,8 @@ struct Options {
   vision::Pose world_from_tripod;  // for the range of a frame
   // Called now and then with (frames done, frames total), for progress output.
   std::function<void(std::size_t, std::size_t)> progress;
+  // Called for every wrong fix with (frame index, the frame, the fix), for diagnosis.
+  std::function<void(std::size_t, const FrameSample&, const vision::Fix&)> on_wrong;
 };
 
 std::vector<Row> evaluate(const FrameSource& source, const Processor& process,

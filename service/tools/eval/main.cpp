@@ -3,11 +3,14 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 
 #include "evaluation.hpp"
 #include "irpos/baseline/paper_chain.hpp"
 #include "irpos/replay/replay.hpp"
 #include "irpos/sim/scenario.hpp"
+#include "irpos/vision/camera_model.hpp"
+#include "irpos/vision/evidence.hpp"
 #include "progress.hpp"
 
 namespace {
@@ -34,6 +37,37 @@ eval::Processor makeProcessor(const std::string& pipeline, const vision::VisionC
   };
 }
 
+// One line per wrong fix: where it is and where the camera truly was (range, roll and pitch of
+// the camera relative to the horizon), then per chosen image point the true LED it lies on
+// (nearest projected LED within 3 px, '-' if none).
+void writeWrongFix(std::FILE* out, const std::string& scenario, std::size_t index,
+                   const eval::FrameSample& s, const vision::Fix& fix,
+                   const vision::VisionConfig& config) {
+  const vision::Pose& truth = *s.world_from_camera;
+  const Eigen::Vector3d tripod = config.world_from_tripod.translation;
+  std::fprintf(out,
+               "%s %zu fix_expected %d range %.2f/%.2f roll %.1f/%.1f pitch %.1f/%.1f "
+               "err %.2f m residual %.2f px tracking %d blobs %d |",
+               scenario.c_str(), index, s.fix_expected ? 1 : 0, (fix.position_m - tripod).norm(),
+               (truth.translation - tripod).norm(), vision::cameraRollDeg(fix.orientation),
+               vision::cameraRollDeg(truth.rotation), vision::cameraPitchDeg(fix.orientation),
+               vision::cameraPitchDeg(truth.rotation), (fix.position_m - truth.translation).norm(),
+               fix.residual_px, fix.tracking ? 1 : 0, fix.blob_count);
+  const vision::Pose camera_from_world = truth.inverse();
+  const auto leds = config.leds.imageOrder();
+  for (const auto& pt : fix.image_points_px) {
+    char which = '-';
+    double best = 3.0;
+    for (int k = 0; k < 3; ++k) {
+      const auto px =
+          vision::project(config.camera, camera_from_world * (config.world_from_tripod * leds[k]));
+      if (px && cv::norm(*px - pt) < best) best = cv::norm(*px - pt), which = "ABC"[k];
+    }
+    std::fprintf(out, " (%.1f,%.1f)%c", pt.x, pt.y, which);
+  }
+  std::fprintf(out, "\n");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -45,6 +79,7 @@ int main(int argc, char** argv) {
   std::string calibration;
   std::string pipeline = "irpos";
   std::string camera = "reference";
+  std::string dump_wrong;
   std::size_t frames = 0;
   std::uint64_t seed = 1;
   bool json = false, progress = false, quiet = false, list = false, no_tracking = false,
@@ -67,6 +102,9 @@ int main(int argc, char** argv) {
   app.add_flag("--independent", independent,
                "replay frames are independent snapshots (e.g. tests/data/golden): the pipeline "
                "restarts on every frame instead of carrying the last fix over");
+  app.add_option("--dump-wrong", dump_wrong,
+                 "write one line per wrong fix to FILE: the chosen blobs, the resected and the "
+                 "true pose, and which true LED each blob is");
   app.add_flag("--json", json, "print JSON instead of a table");
   app.add_flag("--progress", progress,
                "progress lines on stderr even when it is not a terminal (on a terminal: always)");
@@ -83,6 +121,14 @@ int main(int argc, char** argv) {
   }
   if (scenarios.empty() && dirs.empty()) scenarios = sim::scenarioNames();
 
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> dump(nullptr, &std::fclose);
+  if (!dump_wrong.empty()) {
+    dump.reset(std::fopen(dump_wrong.c_str(), "w"));
+    if (!dump) {
+      std::cerr << "irpos-eval: cannot write --dump-wrong file " << dump_wrong << "\n";
+      return 2;
+    }
+  }
   std::vector<eval::Row> rows;
   eval::Options options;
   options.max_frames = frames;
@@ -95,6 +141,12 @@ int main(int argc, char** argv) {
       };
     }
     options.world_from_tripod = config.world_from_tripod;
+    if (dump) {
+      options.on_wrong = [&, name = source.name()](std::size_t i, const eval::FrameSample& s,
+                                                   const vision::Fix& fix) {
+        writeWrongFix(dump.get(), name, i, s, fix, config);
+      };
+    }
     const auto r = eval::evaluate(source, makeProcessor(pipeline, config), options);
     rows.insert(rows.end(), r.begin(), r.end());
   };
