@@ -34,6 +34,7 @@ Pipeline::Pipeline(VisionConfig config) : config_(std::move(config)) {
 void Pipeline::reset() {
   last_.reset();
   candidate_.reset();
+  tracked_since_audit_ = 0;
 }
 
 std::optional<AttitudeObservation> Pipeline::currentAttitude(const FrameInfo& info) const {
@@ -72,13 +73,44 @@ Fix Pipeline::process(const cv::Mat& frame, const FrameInfo& info) {
       const cv::Rect roi(cv::Point(static_cast<int>(x0 - m), static_cast<int>(y0 - m)),
                          cv::Point(static_cast<int>(x1 + m) + 1, static_cast<int>(y1 + m) + 1));
       Fix tracked = locate(*gray, roi, true, info);
-      if (tracked.valid()) found = tracked;
+      if (tracked.valid()) found = auditTrack(*gray, tracked, info);
     }
     fix = found ? *found : locate(*gray, cv::Rect(0, 0, gray->cols, gray->rows), false, info);
   }
   admitToTrack(fix);
   fix.timings.total_us = microsSince(t0);
   return fix;
+}
+
+std::optional<Fix> Pipeline::auditTrack(const cv::Mat& gray, const Fix& tracked,
+                                        const FrameInfo& info) {
+  const int every = config_.tracking.audit_every_frames;
+  if (every <= 0 || ++tracked_since_audit_ < every) return tracked;
+  tracked_since_audit_ = 0;
+  // The search within the window sees only the track's own blobs; the whole frame shows its
+  // rivals. Save the flags the tracked locate() set: admitToTrack needs them.
+  const bool new_track = new_track_;
+  const bool attitude_confirmed = attitude_confirmed_;
+  const std::vector<Blob> tracked_blobs = blobs_;
+  const Fix full = locate(gray, cv::Rect(0, 0, gray.cols, gray.rows), false, info);
+  const bool same = full.valid() &&
+                    samePose(full.position_m, tracked.position_m, tracked.range_m, config_.rivals);
+  if (same) {
+    new_track_ = new_track;
+    attitude_confirmed_ = attitude_confirmed;
+    blobs_ = tracked_blobs;
+    return tracked;
+  }
+  // Not confirmed by the whole frame: drop the track; this frame gives no fix (the full search's
+  // answer, or AMBIGUOUS when it found another pose), the next frames start afresh.
+  last_.reset();
+  candidate_.reset();
+  new_track_ = false;
+  attitude_confirmed_ = false;
+  if (full.valid()) {
+    return rejected(full, FixStatus::Ambiguous, "the full-frame search disagrees with the track");
+  }
+  return full;
 }
 
 void Pipeline::admitToTrack(Fix& fix) {

@@ -93,6 +93,32 @@ TEST(Pipeline, TracksNearTheLastFixAndFallsBack) {
   EXPECT_FALSE(third.tracking);
 }
 
+// Issue #11: a track is confirmed only by its own window. When the whole frame shows another
+// plausible triple with another pose (here a second LED tripod image), the periodic full-frame
+// audit drops the track instead of publishing it on and on.
+TEST(Pipeline, TrackOnlyConfirmedByItsWindowIsAudited) {
+  Pipeline pipeline{VisionConfig{}};
+  const CameraModel cam = CameraModel::reference();
+  constexpr std::int64_t kFrame = 16'666'667;
+  const Pose a = lookingAtTripod({4, 0.5, 0.2});
+  ASSERT_TRUE(pipeline.process(render(cam, a), {0, 0}).valid());
+  cv::Mat both;
+  cv::max(render(cam, a), render(cam, lookingAtTripod({6, 1.5, 0.2}, 0, 0.4)), both);
+  int tracked_valid = 0;
+  bool dropped = false;
+  for (int i = 1; i <= 4 && !dropped; ++i) {
+    const Fix f = pipeline.process(both, {static_cast<std::uint64_t>(i), i * kFrame});
+    if (f.valid()) {
+      ++tracked_valid;
+    } else {
+      dropped = true;
+      EXPECT_EQ(f.status, FixStatus::Ambiguous) << f.detail;
+    }
+  }
+  EXPECT_TRUE(dropped) << "the track was never checked against the whole frame";
+  EXPECT_LT(tracked_valid, VisionConfig{}.tracking.audit_every_frames);
+}
+
 TEST(Pipeline, FloorReflectionsAreNotTakenForTheLeds) {
   const CameraModel cam = CameraModel::reference();
   // Low enough that the reflection's pose (2.4 m higher) is still inside the flight volume, so

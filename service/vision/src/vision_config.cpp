@@ -63,6 +63,7 @@ std::string validate(const VisionConfig& c) {
   if (c.tracking.max_age_frames < 1 || !(c.tracking.margin_px > 0)) {
     add("tracking", "max_age_frames >= 1 and margin_px > 0");
   }
+  if (c.tracking.audit_every_frames < 0) add("tracking.audit_every_frames", "must be >= 0");
   return why;
 }
 

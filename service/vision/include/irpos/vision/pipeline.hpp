@@ -24,6 +24,10 @@ struct TrackingParams {
   int max_age_frames = 3;             // the last fix is used for tracking this many frames later
   double margin_px = 24.0;            // the window around the last LED points grows by this...
   double margin_span_fraction = 0.5;  // ...or by this fraction of |AC|, whichever is larger
+  // Every this many tracked frames the whole frame is searched too (issue #11): a track that is
+  // only ever confirmed by its own window (three static look-alikes locked onto while the LEDs
+  // were hidden) is dropped when the full search does not give the same pose. 0: never.
+  int audit_every_frames = 3;
 };
 
 struct VisionConfig {
@@ -103,6 +107,9 @@ class Pipeline {
   // Publishes a valid fix that starts a new track only once confirmed (else Implausible), and
   // keeps the last fix.
   void admitToTrack(Fix& fix);
+  // A valid tracked fix, or (every TrackingParams::audit_every_frames) the verdict of a
+  // full-frame search on it: the same pose keeps it, anything else drops the track.
+  std::optional<Fix> auditTrack(const cv::Mat& gray, const Fix& tracked, const FrameInfo& info);
   // The attitude that describes this frame, if any is current.
   std::optional<AttitudeObservation> currentAttitude(const FrameInfo& info) const;
   // Whether the last fix may seed this frame (tracking window, Newton start): few frames and
@@ -124,6 +131,7 @@ class Pipeline {
     std::uint64_t frames_since = 0;     // frames processed since it
   };
   std::optional<Last> last_;
+  int tracked_since_audit_ = 0;  // tracked fixes since the last full-frame audit
   // A new track after a loss, while it is confirmed (PlausibilityParams::confirm_frames).
   std::optional<TrackCandidate> candidate_;
   // locate() found a plausible pose that does not continue the track (TrackRelation::NewTrack).
