@@ -17,7 +17,9 @@ namespace {
 
 using namespace irpos;
 
-eval::Processor makeProcessor(const std::string& pipeline, const vision::VisionConfig& config) {
+// `irpos`: the pipeline is also kept in *keep (for --dump-wrong's blob details).
+eval::Processor makeProcessor(const std::string& pipeline, const vision::VisionConfig& config,
+                              std::shared_ptr<vision::Pipeline>* keep) {
   if (pipeline == "paper") {
     auto chain = std::make_shared<baseline::PaperChain>(config);
     return [chain](const cv::Mat& m, const vision::FrameInfo& i, bool) {
@@ -31,6 +33,7 @@ eval::Processor makeProcessor(const std::string& pipeline, const vision::VisionC
     };
   }
   auto p = std::make_shared<vision::Pipeline>(config);
+  *keep = p;
   return [p](const cv::Mat& m, const vision::FrameInfo& i, bool restart) {
     if (restart) p->reset();
     return p->process(m, i);
@@ -42,7 +45,7 @@ eval::Processor makeProcessor(const std::string& pipeline, const vision::VisionC
 // (nearest projected LED within 3 px, '-' if none).
 void writeWrongFix(std::FILE* out, const std::string& scenario, std::size_t index,
                    const eval::FrameSample& s, const vision::Fix& fix,
-                   const vision::VisionConfig& config) {
+                   const vision::VisionConfig& config, const vision::Pipeline* pipeline) {
   const vision::Pose& truth = *s.world_from_camera;
   const Eigen::Vector3d tripod = config.world_from_tripod.translation;
   std::fprintf(out,
@@ -64,6 +67,16 @@ void writeWrongFix(std::FILE* out, const std::string& scenario, std::size_t inde
       if (px && cv::norm(*px - pt) < best) best = cv::norm(*px - pt), which = "ABC"[k];
     }
     std::fprintf(out, " (%.1f,%.1f)%c", pt.x, pt.y, which);
+    if (!pipeline) continue;
+    // The blob the point came from: radius, area, peak, flux, elongation.
+    const vision::Blob* blob = nullptr;
+    for (const auto& b : pipeline->lastBlobs()) {
+      if (!blob || cv::norm(b.centroid_px - pt) < cv::norm(blob->centroid_px - pt)) blob = &b;
+    }
+    if (blob) {
+      std::fprintf(out, "[r %.1f a %d pk %d fx %.0f el %.2f]", blob->radius_px, blob->area_px,
+                   blob->peak_dn, blob->flux_dn, blob->elongation);
+    }
   }
   std::fprintf(out, "\n");
 }
@@ -141,13 +154,15 @@ int main(int argc, char** argv) {
       };
     }
     options.world_from_tripod = config.world_from_tripod;
+    std::shared_ptr<vision::Pipeline> kept;
+    const eval::Processor processor = makeProcessor(pipeline, config, &kept);
     if (dump) {
       options.on_wrong = [&, name = source.name()](std::size_t i, const eval::FrameSample& s,
                                                    const vision::Fix& fix) {
-        writeWrongFix(dump.get(), name, i, s, fix, config);
+        writeWrongFix(dump.get(), name, i, s, fix, config, kept.get());
       };
     }
-    const auto r = eval::evaluate(source, makeProcessor(pipeline, config), options);
+    const auto r = eval::evaluate(source, processor, options);
     rows.insert(rows.end(), r.begin(), r.end());
   };
   try {
