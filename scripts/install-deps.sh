@@ -15,6 +15,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev python3
   # DDS: Fast DDS (service/dds, code generated with fastddsgen), Cyclone DDS (interop test)
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools cyclonedds-dev cyclonedds-tools
+  # DDS Security: scripts/irpos-keystore (openssl), enclave checks (libssl-dev: OpenSSL::Crypto)
+  openssl libssl-dev
   # CAN bridge system test: a real kernel with SocketCAN/vcan as a process (user-mode-linux),
   # insmod of its modules (kmod), candump/cansend (can-utils); see DEVELOPERS.md
   user-mode-linux kmod can-utils

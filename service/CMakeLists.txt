@@ -6,6 +6,7 @@
 add_subdirectory(yaml)
 add_subdirectory(vision)
 add_subdirectory(dds)
+add_subdirectory(dds/security)
 add_subdirectory(replay)
 add_subdirectory(sim)
 add_subdirectory(baseline)

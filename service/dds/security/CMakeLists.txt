@@ -1,0 +1,22 @@
+# DDS Security (issue #12): irpos_dds_security turns a keystore in the SROS 2 layout and an
+# enclave name (config keys dds.security.*, or ROS_SECURITY_* as ROS 2 reads them) into Fast DDS
+# participant properties, after checking the enclave's files with OpenSSL. templates/ holds the
+# governance and permissions documents scripts/irpos-keystore fills and signs.
+find_package(OpenSSL REQUIRED)
+
+add_library(irpos_dds_security src/security.cpp)
+add_library(irpos::dds_security ALIAS irpos_dds_security)
+target_include_directories(irpos_dds_security PUBLIC include)
+target_link_libraries(irpos_dds_security PUBLIC fastrtps PRIVATE OpenSSL::Crypto irpos_warnings)
+
+if(IRPOS_BUILD_TESTS)
+  add_executable(irpos_dds_security_unit_tests src/security_test.cpp)
+  target_link_libraries(irpos_dds_security_unit_tests PRIVATE irpos_dds_security OpenSSL::Crypto
+    GTest::gtest_main irpos_warnings)
+  target_compile_definitions(irpos_dds_security_unit_tests PRIVATE
+    IRPOS_KEYSTORE_TOOL="${PROJECT_SOURCE_DIR}/scripts/irpos-keystore")
+  gtest_discover_tests(irpos_dds_security_unit_tests PROPERTIES LABELS unit TIMEOUT 60)
+endif()
+
+install(FILES templates/governance.xml templates/permissions.xml DESTINATION share/irpos/security)
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/irpos-keystore DESTINATION bin)
