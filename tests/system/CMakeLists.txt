@@ -13,6 +13,16 @@ target_compile_definitions(irpos_system_tests PRIVATE
 add_dependencies(irpos_system_tests irpos-service)
 gtest_discover_tests(irpos_system_tests PROPERTIES LABELS system TIMEOUT 60 RUN_SERIAL TRUE)
 
+# DDS Security with Fast DDS on a keystore of scripts/irpos-keystore (dds_security_test.cpp):
+# who may read and write the fix, and a capture of the UDP payloads. Each test process runs in a
+# network namespace of its own (loopback only, nothing of other processes on its wire).
+add_executable(irpos_dds_security_system_tests dds_security_test.cpp)
+target_link_libraries(irpos_dds_security_system_tests PRIVATE irpos_dds irpos_dds_security
+  irpos_dds_msgs fastrtps fastcdr GTest::gtest irpos_warnings)
+target_compile_definitions(irpos_dds_security_system_tests PRIVATE
+  IRPOS_KEYSTORE_TOOL="${PROJECT_SOURCE_DIR}/scripts/irpos-keystore")
+gtest_discover_tests(irpos_dds_security_system_tests PROPERTIES LABELS system TIMEOUT 60)
+
 # irpos-service's dashboard over HTTP/WebSocket (--dashboard-port 0, port read from the log);
 # the Beast client of the dashboard's own tests (dashboard/src/test_client.hpp).
 find_package(Boost 1.74 REQUIRED)
