@@ -21,6 +21,11 @@ target_link_libraries(irpos_dds_security_system_tests PRIVATE irpos_dds irpos_dd
   irpos_dds_msgs fastrtps fastcdr GTest::gtest irpos_warnings)
 target_compile_definitions(irpos_dds_security_system_tests PRIVATE
   IRPOS_KEYSTORE_TOOL="${PROJECT_SOURCE_DIR}/scripts/irpos-keystore")
+if(TARGET irpos_cyclone_pose_reader)  # Cyclone DDS with its security plugins reads the pose
+  target_compile_definitions(irpos_dds_security_system_tests PRIVATE
+    IRPOS_CYCLONE_READER="$<TARGET_FILE:irpos_cyclone_pose_reader>")
+  add_dependencies(irpos_dds_security_system_tests irpos_cyclone_pose_reader)
+endif()
 gtest_discover_tests(irpos_dds_security_system_tests PROPERTIES LABELS system TIMEOUT 60)
 
 # irpos-service's dashboard over HTTP/WebSocket (--dashboard-port 0, port read from the log);

@@ -22,15 +22,18 @@
 #include <sched.h>
 #include <sys/ioctl.h>
 #include <sys/socket.h>
+#include <sys/wait.h>
 
 #include <atomic>
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <thread>
 
 #include "dds_reader.hpp"
+#include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
 #include "irpos/dds/security.hpp"
 #include "irpos/dds/topics.hpp"
 #include "irpos_msgs/msg/FixPubSubTypes.h"
@@ -75,6 +78,14 @@ class Node {
   // A fix writer on `topic`, or nullptr when access control refuses it.
   fdds::DataWriter* writer(const std::string& topic) {
     fdds::Topic* t = topic_(topic);
+    return t ? publisher_->create_datawriter(t, dds::rosDefaultWriterQos(*publisher_)) : nullptr;
+  }
+  // A geometry_msgs/PoseStamped writer on `topic`, or nullptr when access control refuses it.
+  fdds::DataWriter* poseWriter(const std::string& topic) {
+    fdds::TypeSupport pose(new geometry_msgs::msg::PoseStampedPubSubType());
+    if (participant_->find_type(pose.get_type_name()).empty()) pose.register_type(participant_);
+    fdds::Topic* t =
+        participant_->create_topic(topic, pose.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
     return t ? publisher_->create_datawriter(t, dds::rosDefaultWriterQos(*publisher_)) : nullptr;
   }
   // A fix reader on `topic` into `collector`; false when access control refuses it.
@@ -209,7 +220,8 @@ class DdsSecurity : public ::testing::Test {
           "create-enclave " + ks + " /irpos/v1/bridge --role bridge --vehicle v1",
           "create-enclave " + ks + " /irpos/dashboard --role reader",
           "create-enclave " + ks + " /irpos/v2/service --role service --vehicle v2",
-          "create-keystore " + other,
+          "create-enclave " + ks + " /irpos/monitoring --role reader", "create-keystore " + other,
+          "create-enclave " + other + " /irpos/monitoring --role reader",
           // The dashboard's name with the v1 service's grant, signed by the other CA.
           "create-enclave " + other + " /irpos/dashboard --role service --vehicle v1"}) {
       const std::string cmd = std::string(IRPOS_KEYSTORE_TOOL) + " " + args + " >/dev/null";
@@ -392,6 +404,79 @@ TEST_F(DdsSecurity, CaptureOfUnsecuredDomainShowsTheFix) {
   EXPECT_GE(c.marker, 20);
   EXPECT_GE(c.position, 20);
 }
+
+#ifdef IRPOS_CYCLONE_READER
+// Cyclone DDS (Debian's libddsc with its dds_security_{auth,ac,crypto} plugins) reads the
+// secured pose with the dashboard's enclave: service/dds/interop/cyclone_pose_reader.c, the
+// plain C reader of the interop test, configured by CYCLONEDDS_URI alone.
+// Its enclave is /irpos/monitoring, not /irpos/dashboard: the authentication handshake between
+// Fast DDS 2.9.1 and Cyclone 0.10 only completes when Cyclone starts it (Cyclone cannot read the
+// DH public key Fast DDS sends as initiator: "Failed to convert octet sequence to ASN1 integer",
+// cyclonedds#701, Fast-DDS#3259), and the participant with the lower GUID starts; a secured
+// participant's GUID prefix is 0x80 | SHA-256(DER subject) >> 1, so the order is that of the
+// certificate subjects' hashes: CN=/irpos/monitoring (9e40...) < CN=/irpos/v1/service
+// (c013...) < CN=/irpos/dashboard (d883...). docs/security.md says how to check a pair.
+std::string cycloneSecurityConfig(const fs::path& enclave) {
+  const auto uri = [&](const char* f) { return "file://" + (enclave / f).string(); };
+  return "<CycloneDDS><Domain Id=\"any\"><General><Interfaces><NetworkInterface "
+         "address=\"127.0.0.1\"/></Interfaces><AllowMulticast>false</AllowMulticast></General>"
+         "<Discovery><ParticipantIndex>auto</ParticipantIndex><Peers><Peer "
+         "address=\"127.0.0.1\"/></Peers></Discovery><Security><Authentication><IdentityCA>" +
+         uri("identity_ca.cert.pem") + "</IdentityCA><IdentityCertificate>" + uri("cert.pem") +
+         "</IdentityCertificate><PrivateKey>" + uri("key.pem") +
+         "</PrivateKey></Authentication><AccessControl><PermissionsCA>" +
+         uri("permissions_ca.cert.pem") + "</PermissionsCA><Governance>" + uri("governance.p7s") +
+         "</Governance><Permissions>" + uri("permissions.p7s") +
+         "</Permissions></AccessControl></Security></Domain></CycloneDDS>";
+}
+
+// Runs the Cyclone reader on the v1 pose while a secured service writes it; its exit status and
+// output.
+std::pair<int, std::string> cycloneReadsPose(std::uint32_t domain,
+                                             const std::vector<sec::Property>& writer_props,
+                                             const fs::path& reader_enclave) {
+  Node service(domain, writer_props);
+  const std::string topic = dds::topicNames("irpos", "v1").pose;
+  fdds::DataWriter* w = service.poseWriter(topic);
+  if (w == nullptr) return {-1, "no pose writer"};
+  std::atomic<bool> done{false};
+  std::jthread writer([&] {
+    geometry_msgs::msg::PoseStamped m;
+    m.header().frame_id("world");
+    m.header().stamp().sec(2);
+    m.pose().position().x(kKnownX);
+    m.pose().orientation().w(1.0);
+    while (!done) {
+      w->write(&m);
+      std::this_thread::sleep_for(50ms);
+    }
+  });
+  const std::string cmd = "CYCLONEDDS_URI='" + cycloneSecurityConfig(reader_enclave) + "' " +
+                          IRPOS_CYCLONE_READER + " " + std::to_string(domain) + " " + topic +
+                          " 10 2>&1";
+  std::string out;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (p == nullptr) return {-1, "popen failed"};
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p) != nullptr) out += buf;
+  const int status = pclose(p);
+  done = true;
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+TEST_F(DdsSecurity, CycloneReaderWithEnclaveReadsSecuredPose) {
+  const auto [rc, out] = cycloneReadsPose(domain_, enclave("/irpos/v1/service"),
+                                          root_ / "ks/enclaves/irpos/monitoring");
+  ASSERT_EQ(rc, 0) << out;
+  EXPECT_NE(out.find("frame_id=world sec=2 nanosec=0 x=12.346"), std::string::npos) << out;
+}
+
+TEST_F(DdsSecurity, CycloneReaderOfAnotherCaReadsNothing) {
+  const auto [rc, out] = cycloneReadsPose(domain_, enclave("/irpos/v1/service"),
+                                          root_ / "other/enclaves/irpos/monitoring");
+  EXPECT_EQ(rc, 1) << out;  // 1: no sample within the timeout
+}
+#endif
 
 // Moves this (still single-threaded) process into a new network namespace with lo up; as root
 // directly, otherwise inside a new user namespace. "" on success, else why not.
