@@ -20,3 +20,11 @@ endif()
 
 install(FILES templates/governance.xml templates/permissions.xml DESTINATION share/irpos/security)
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/irpos-keystore DESTINATION bin)
+
+# irpos-dds-security-bench: writer -> reader latency with security on and off in one run
+# (docs/security.md). Not installed: it needs the source tree's irpos-keystore by default.
+add_executable(irpos-dds-security-bench bench/latency.cpp)
+target_link_libraries(irpos-dds-security-bench PRIVATE irpos_dds_security irpos_dds irpos_dds_msgs
+  CLI11::CLI11 irpos_warnings)
+target_compile_definitions(irpos-dds-security-bench PRIVATE
+  IRPOS_KEYSTORE_TOOL="${PROJECT_SOURCE_DIR}/scripts/irpos-keystore")
