@@ -453,7 +453,7 @@ std::pair<int, std::string> cycloneReadsPose(std::uint32_t domain,
   });
   const std::string cmd = "CYCLONEDDS_URI='" + cycloneSecurityConfig(reader_enclave) + "' " +
                           IRPOS_CYCLONE_READER + " " + std::to_string(domain) + " " + topic +
-                          " 10 2>&1";
+                          " 20 2>&1";
   std::string out;
   FILE* p = popen(cmd.c_str(), "r");
   if (p == nullptr) return {-1, "popen failed"};
