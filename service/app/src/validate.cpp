@@ -45,8 +45,8 @@ void validateDashboard(const DashboardSettings& d, std::vector<std::string>& e) 
     e.push_back("dashboard.port: " + std::to_string(d.port) + " is out of range 0..65535");
   }
   for (const char ch : d.token) {
-    if (!std::isalnum(static_cast<unsigned char>(ch)) && std::string_view("._~-").find(ch) ==
-                                                             std::string_view::npos) {
+    if (!std::isalnum(static_cast<unsigned char>(ch)) &&
+        std::string_view("._~-").find(ch) == std::string_view::npos) {
       e.push_back("dashboard.token: has '" + std::string(1, ch) +
                   "'; use letters, digits and . _ ~ - only");
       break;

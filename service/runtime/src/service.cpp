@@ -26,7 +26,9 @@ Service::Service(const vision::VisionConfig& vision, std::unique_ptr<app::FrameS
       options_(options),
       stats_(app::steadyNowNs()) {}
 
-Service::~Service() { stop(); }
+Service::~Service() {
+  stop();
+}
 
 void Service::stop() {
   stopping_ = true;
@@ -60,8 +62,8 @@ void Service::statusTick() {
   while (!stopping_) {
     // Short sleeps, so that stop() is seen within 50 ms.
     const auto now = std::chrono::steady_clock::now();
-    std::this_thread::sleep_for(std::min<std::chrono::nanoseconds>(
-        next - now, std::chrono::milliseconds(50)));
+    std::this_thread::sleep_for(
+        std::min<std::chrono::nanoseconds>(next - now, std::chrono::milliseconds(50)));
     if (std::chrono::steady_clock::now() >= next) {
       sink_.publishStatus(status());
       next += options_.status_period;

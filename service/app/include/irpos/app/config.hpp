@@ -52,14 +52,14 @@ struct RecordSettings {
 
 // The embedded dashboard server (dashboard/README.md).
 struct DashboardSettings {
-  bool enabled = true;              // serve the dashboard at all
+  bool enabled = true;                // serve the dashboard at all
   std::string address = "127.0.0.1";  // IP address to bind; beyond loopback is an explicit choice
-  int port = 8080;                  // TCP port, 0..65535 (0: ephemeral, logged)
-  std::string token;                // access token ([A-Za-z0-9._~-]); empty: none
-  int max_clients = 16;             // TCP connections at once (1..1000)
-  std::string web_root;             // folder of the page; empty: installed or source dashboard/web
-  double max_fps = 15;              // MJPEG rate cap per client and for the encoder (0.1..120)
-  int jpeg_quality = 80;            // JPEG quality of the stream (1..100)
+  int port = 8080;                    // TCP port, 0..65535 (0: ephemeral, logged)
+  std::string token;                  // access token ([A-Za-z0-9._~-]); empty: none
+  int max_clients = 16;               // TCP connections at once (1..1000)
+  std::string web_root;   // folder of the page; empty: installed or source dashboard/web
+  double max_fps = 15;    // MJPEG rate cap per client and for the encoder (0.1..120)
+  int jpeg_quality = 80;  // JPEG quality of the stream (1..100)
 };
 
 struct ServiceConfig {

@@ -23,12 +23,13 @@ namespace irpos::runtime {
 
 // What the status topic carries.
 struct StatusReport {
-  app::StatsSnapshot stats;   // rates, drops, processing percentiles, uptime
-  app::SourceStatus source;   // camera state, last error, frames, skipped, reconnects
+  app::StatsSnapshot stats;  // rates, drops, processing percentiles, uptime
+  app::SourceStatus source;  // camera state, last error, frames, skipped, reconnects
 };
 
 // One processed frame as the vision thread hands it to the sinks. Everything is borrowed for the
-// call only: a sink that keeps the image (dashboard, recorder) clones it, and only when it needs it.
+// call only: a sink that keeps the image (dashboard, recorder) clones it, and only when it needs
+// it.
 struct ProcessedFrame {
   const cv::Mat& image;                     // the frame as captured (8-bit mono, or colour)
   const vision::Fix& fix;                   // its fix, valid or not
