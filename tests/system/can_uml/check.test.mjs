@@ -84,19 +84,52 @@ test('every frame decodes and passes its E2E CRC', () => {
   for (const f of all) assert.ok(f.crcOk, `CRC of 0x${f.id.toString(16)} at ${f.t}`);
 });
 
+// A group is matched only against the fixes the test's reader got within MATCH_WINDOW_S of it
+// (both stamped on UML's wall clock; either path may lag under host load). A group whose fix the
+// reader never saw may stay unmatched only where the reader's frame sequences have a gap near it,
+// one group per missing sequence; anything else unmatched is a wrong value on CAN.
+const MATCH_WINDOW_S = 1.0;
+
+// For each i with fixes[i + 1].seq - fixes[i].seq > 1: the sequences the reader missed there.
+function readerGaps() {
+  const gaps = [];
+  for (let i = 0; i + 1 < fixes.length; i++) {
+    const missing = fixes[i + 1].seq - fixes[i].seq - 1;
+    if (missing > 0) gaps.push({from: fixes[i].t, to: fixes[i + 1].t, left: missing});
+  }
+  return gaps;
+}
+
+// The index of the fix group `g` carries: the first fix at or after `from` that arrived within the
+// window and equals the group's position within the resolution; -1 if there is none.
+function matchGroup(g, from) {
+  const near = (f) => f.status === 0 && [0, 1, 2].every(
+      (a) => Math.abs(f.pos[a] * 1000 - [g.p.PosX, g.p.PosY, g.p.PosZ][a]) <= 0.5 + 1e-6);
+  for (let j = from; j < fixes.length && fixes[j].t <= g.t + MATCH_WINDOW_S; j++) {
+    if (fixes[j].t >= g.t - MATCH_WINDOW_S && near(fixes[j])) return j;
+  }
+  return -1;
+}
+
 test('positions and orientations equal the published fixes within the resolution', () => {
   const first = fixes[0].t, last = fixes[fixes.length - 1].t;
   const gs = groups(dump1).filter((g) => g.t < events.kill && g.t > first && g.t < last &&
                                          g.q.FixStatus === 0);
   assert.ok(gs.length >= 150, `only ${gs.length} complete valid groups before the kill`);
-  let k = 0, matched = 0, worstPos = 0, worstAng = 0;
+  const gaps = readerGaps();
+  let k = 0, matched = 0, unseen = 0, worstPos = 0, worstAng = 0;
   for (const g of gs) {
     // The fixes come in order on both paths: search forward from the last match.
-    let j = k;
-    const near = (f) => f.status === 0 && [0, 1, 2].every(
-        (a) => Math.abs(f.pos[a] * 1000 - [g.p.PosX, g.p.PosY, g.p.PosZ][a]) <= 0.5 + 1e-6);
-    while (j < fixes.length && !near(fixes[j])) j++;
-    assert.ok(j < fixes.length, `group at ${g.t} (x ${g.p.PosX} mm) matches no published fix`);
+    const j = matchGroup(g, k);
+    if (j < 0) {
+      const gap = gaps.find((x) => x.left > 0 && x.from <= g.t + MATCH_WINDOW_S &&
+                                   x.to >= g.t - MATCH_WINDOW_S);
+      assert.ok(gap, `group at ${g.t} (x ${g.p.PosX} mm) matches no published fix within ` +
+                     `${MATCH_WINDOW_S} s and the reader missed no fix then`);
+      gap.left--;
+      unseen++;
+      continue;
+    }
     const f = fixes[j];
     for (let a = 0; a < 3; a++) {
       worstPos = Math.max(worstPos, Math.abs(f.pos[a] * 1000 - [g.p.PosX, g.p.PosY, g.p.PosZ][a]));
@@ -111,8 +144,10 @@ test('positions and orientations equal the published fixes within the resolution
     k = j + 1;
     matched++;
   }
-  console.log(`${matched} groups matched published fixes; worst |position error| ` +
-              `${worstPos.toFixed(3)} mm (resolution 1 mm), worst angle ${worstAng.toFixed(4)} deg`);
+  console.log(`${matched} groups matched published fixes, ${unseen} carried fixes the reader ` +
+              `missed; worst |position error| ${worstPos.toFixed(3)} mm (resolution 1 mm), ` +
+              `worst angle ${worstAng.toFixed(4)} deg`);
+  assert.ok(matched >= 150, `only ${matched} groups matched`);
 });
 
 test('after the SIGKILL: STALE/INVALID within the timeout plus a heartbeat, at 10 Hz', () => {
