@@ -1,4 +1,6 @@
 # System tests: whole-pipeline round trips, golden frames and tool-level behaviour.
 # (Unit tests live beside the code they test.)
 add_subdirectory(integration)
-add_subdirectory(system)
+if(IRPOS_BUILD_SYSTEM_TESTS)
+  add_subdirectory(system)
+endif()
