@@ -7,6 +7,9 @@ set -euo pipefail
 packages=(
   # toolchain
   build-essential cmake ninja-build pkg-config git ca-certificates clang-format
+  # libFuzzer targets (scripts/fuzz.sh): clang and its runtimes (libclang_rt.fuzzer, asan, ubsan
+  # are in libclang-rt-dev, only a Recommends of clang)
+  clang libclang-rt-dev
   # vision core
   libopencv-dev libeigen3-dev
   # tools: CLI, config, JSON output, logging

@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (tests/fuzz) with Debian's clang into build-fuzz/ and runs each for
+# a fixed time from its seed corpus (tests/fuzz/corpus/<target>/). CI: scripts/test.sh runs it.
+# A crash, leak, sanitizer report or timeout fails the run and leaves the input in
+# build-fuzz/findings/<target>/; docs/fuzzing.md says how to minimise it and keep it.
+# Usage: scripts/fuzz.sh [seconds-per-target] [target...]   (default 30 s, every target)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+seconds=${1:-30}
+shift || true
+root=$PWD
+build=$root/build-fuzz
+
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DIRPOS_FUZZ=ON \
+  -DIRPOS_BUILD_TESTS=OFF -DIRPOS_BUILD_BENCH=OFF >"$build.configure.log" 2>&1 ||
+  { cat "$build.configure.log" >&2; exit 1; }
+targets=("$@")
+if [ ${#targets[@]} -eq 0 ]; then
+  mapfile -t targets < <(cd tests/fuzz && ls fuzz_*.c fuzz_*.cpp | sed 's/\.c\(pp\)\{0,1\}$//')
+fi
+cmake --build "$build" --target "${targets[@]}"
+
+# Reports from the libraries we link but do not instrument are still reports: nothing suppressed.
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+failed=()
+for t in "${targets[@]}"; do
+  corpus=$root/tests/fuzz/corpus/$t
+  work=$build/corpus/$t          # what the run adds (not committed)
+  findings=$build/findings/$t
+  mkdir -p "$work" "$findings"
+  dict=()
+  if [ -f "$root/tests/fuzz/$t.dict" ]; then dict=(-dict="$root/tests/fuzz/$t.dict"); fi
+  echo "fuzz: $t for ${seconds} s"
+  # First every committed input once (the regression inputs must pass), then fuzz.
+  if ! "$build/fuzz/$t" -runs=0 "$corpus" >"$findings/regress.log" 2>&1; then
+    echo "fuzz: $t FAILED on its committed corpus:" >&2
+    tail -40 "$findings/regress.log" >&2
+    failed+=("$t")
+    continue
+  fi
+  if ! "$build/fuzz/$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+      -max_len=65536 -artifact_prefix="$findings/" -print_final_stats=1 \
+      "${dict[@]}" "$work" "$corpus" >"$findings/run.log" 2>&1; then
+    echo "fuzz: $t FOUND a problem (input in $findings/):" >&2
+    grep -E "ERROR|SUMMARY|==[0-9]+==|Test unit written" "$findings/run.log" | head -20 >&2
+    failed+=("$t")
+    continue
+  fi
+  grep -E "^stat::number_of_executed_units|^stat::peak_rss_mb|cov: " "$findings/run.log" |
+    tail -3 | sed "s/^/fuzz: $t: /"
+done
+
+if [ ${#failed[@]} -gt 0 ]; then
+  echo "fuzz: problems in ${failed[*]}" >&2
+  exit 1
+fi
+echo "fuzz: ${#targets[@]} targets ran ${seconds} s each, no findings"

@@ -1,0 +1,53 @@
+# libFuzzer targets for every parser that reads outside input (docs/fuzzing.md). Built only with
+# IRPOS_FUZZ=ON (Clang; cmake/Sanitizers.cmake instruments the whole build), in a build folder of
+# their own: scripts/fuzz.sh configures build-fuzz/ and builds just these targets and the
+# libraries they need. Seed corpora: tests/fuzz/corpus/<target>/ (small, in the repo; every crash
+# found is kept there, minimised, as a regression input).
+find_package(Boost 1.74 REQUIRED)
+enable_language(C)
+
+set(IRPOS_FUZZ_TARGETS "" CACHE INTERNAL "the libFuzzer targets")
+function(irpos_fuzz_target name)
+  add_executable(${name} ${ARGN})
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)
+  set(IRPOS_FUZZ_TARGETS ${IRPOS_FUZZ_TARGETS} ${name} CACHE INTERNAL "the libFuzzer targets")
+endfunction()
+
+# Replay folders: frames.csv, fixes.csv.
+irpos_fuzz_target(fuzz_frames_csv fuzz_frames_csv.cpp)
+target_link_libraries(fuzz_frames_csv PRIVATE irpos_replay irpos_warnings)
+irpos_fuzz_target(fuzz_fixes_csv fuzz_fixes_csv.cpp)
+target_link_libraries(fuzz_fixes_csv PRIVATE irpos_replay irpos_warnings)
+
+# Calibration: OpenCV YAML/JSON/XML and ROS camera_info, through vision::loadCameraModel.
+irpos_fuzz_target(fuzz_calibration fuzz_calibration.cpp)
+target_link_libraries(fuzz_calibration PRIVATE irpos_vision irpos_warnings)
+
+# The configs. The bridge's is compiled from its sources (config.cpp and the ROS name rules in
+# topics.cpp) so that this build does not need Fast DDS and the generated types.
+irpos_fuzz_target(fuzz_service_config fuzz_service_config.cpp)
+target_link_libraries(fuzz_service_config PRIVATE irpos_service_core irpos_warnings)
+irpos_fuzz_target(fuzz_bridge_config fuzz_bridge_config.cpp
+  ${PROJECT_SOURCE_DIR}/can_bridge/src/config.cpp ${PROJECT_SOURCE_DIR}/service/dds/src/topics.cpp)
+target_include_directories(fuzz_bridge_config PRIVATE ${PROJECT_SOURCE_DIR}/service/dds/include)
+target_link_libraries(fuzz_bridge_config PRIVATE irpos_can_frames irpos_yaml CLI11::CLI11
+  irpos_warnings)
+
+# The dashboard: requests without a socket (private headers of dashboard/src), and the server
+# over loopback (HTTP and WebSocket sessions).
+irpos_fuzz_target(fuzz_dashboard_request fuzz_dashboard_request.cpp)
+target_include_directories(fuzz_dashboard_request PRIVATE ${PROJECT_SOURCE_DIR}/dashboard/src)
+target_link_libraries(fuzz_dashboard_request PRIVATE irpos_dashboard Boost::headers irpos_warnings)
+irpos_fuzz_target(fuzz_dashboard_server fuzz_dashboard_server.cpp)
+target_link_libraries(fuzz_dashboard_server PRIVATE irpos_dashboard irpos_warnings)
+
+# The flight controller's C99 decoder, as C99.
+irpos_fuzz_target(fuzz_fc_decoder fuzz_fc_decoder.c)
+set_target_properties(fuzz_fc_decoder PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+  C_EXTENSIONS OFF)
+target_compile_options(fuzz_fc_decoder PRIVATE -Wall -Wextra -pedantic)
+target_include_directories(fuzz_fc_decoder PRIVATE ${PROJECT_SOURCE_DIR}/can_bridge/fc)
+
+add_custom_target(irpos_fuzz DEPENDS ${IRPOS_FUZZ_TARGETS})

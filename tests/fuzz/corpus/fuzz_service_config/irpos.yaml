@@ -1,0 +1,67 @@
+# irpos-service configuration. Every key is optional; the values below are the defaults.
+# Unknown keys are an error (a typo must not be silently ignored). CLI flags override the file.
+# Frames: world = lab frame, tripod = origin at the tripod centre at LED height, x along the front
+# arm into the flight area, y left seen from the tripod, z up (irpos/vision/geometry.hpp).
+
+# Frame source:
+#   sim:<scenario>   built-in simulator at its frame rate (distance_sweep, figure_eight,
+#                    distractors, roll, occlusion)
+#   dir:<folder>     replay folder (docs/replay-format.md); unreadable frames are skipped
+#   file:<video>     video file, converted to mono
+#   v4l2:/dev/videoN camera; reopened with backoff (0.1 .. 5 s) if it disappears
+source: sim:figure_eight
+
+# Camera calibration (OpenCV FileStorage YAML or ROS camera_info YAML). Empty: a dir: source's
+# calibration.yaml, else the reference camera (752x480, fx = fy = 345 px).
+calibration: ""
+
+sim:
+  loop: true          # restart the scenario at its end, so the service runs until stopped
+
+v4l2:
+  exposure_us: 100    # manual exposure, microseconds (1..1000000): short, so only the LEDs show
+  gain: 0             # manual analogue gain, device units (>= 0; the driver clamps)
+
+dds:
+  domain_id: 0                # DDS domain (ROS_DOMAIN_ID), 0..232
+  namespace: irpos            # first topic name component (letters, digits, '_')
+  vehicle: ""                 # second topic name component; empty: none
+  frame_id: irpos_tripod      # header.frame_id of the published poses
+  udp_only: false             # UDPv4 transport only (no shared memory)
+  xml_profiles: ""            # Fast DDS XML profiles file; empty: built-in QoS
+
+status_period_s: 1.0          # period of the status topic, seconds (0.1..60)
+
+vision:
+  tripod:                     # tripod pose in the world frame
+    translation_m: [0, 0, 0]  # tripod origin (LED height), metres
+    yaw_deg: 0                # rotation R = Rz(yaw) Ry(pitch) Rx(roll), degrees
+    pitch_deg: 0
+    roll_deg: 0
+  leds:                       # LED positions, tripod frame, metres
+    right_m: [0, -0.5, 0]
+    front_m: [0.5, 0, 0]
+    left_m: [0, 0.5, 0]
+  volume_min_m: [0.2, -20, -1.2]  # flight volume lower corner, world frame, metres
+  volume_max_m: [20, 20, 1.8]     # upper corner (default: 3 m room, LEDs 1.2 m above the floor)
+  max_speed_mps: 8.0          # a fix faster than this from the last one is implausible, m/s
+  tracking: true              # search near the last fix first (off: full search every frame)
+  led_height_above_floor_m: 1.2  # LED plane above a reflecting floor, metres (0: no floor)
+
+record:                       # recording into a replay folder (docs/replay-format.md)
+  dir: ""                     # folder (created; a recording there is replaced); empty: off
+  queue_frames: 64            # frames waiting for the disk at most (1..10000); when the disk is
+                              # slower, frames are dropped (counted, logged), the service never
+                              # waits; a write error (disk full) stops the recording, not the service
+
+dashboard:                    # browser dashboard embedded in irpos-service (dashboard/README.md)
+  enabled: true               # false (or --no-dashboard): no HTTP server
+  address: 127.0.0.1          # IP address to bind; anything beyond loopback is an explicit choice
+  port: 8080                  # TCP port (0: ephemeral; the log says "dashboard: listening on ...")
+  token: ""                   # access token (letters, digits, . _ ~ -); empty: none. Then every
+                              # request needs ?token=, Authorization: Bearer or the cookie
+  max_clients: 16             # TCP connections at once (1..1000); more get 503
+  web_root: ""                # folder of the page; empty: installed share/irpos/dashboard/web,
+                              # else the source tree's dashboard/web
+  max_fps: 15                 # MJPEG frames per second per client at most (0.1..120); ?fps= lowers it
+  jpeg_quality: 80            # JPEG quality of the stream (1..100)
