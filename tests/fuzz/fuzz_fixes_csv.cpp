@@ -4,8 +4,8 @@
 // round trip, compared bit for bit by fixDifference). The input is the file.
 #include <cstddef>
 #include <cstdint>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 
 #include "fuzz_support.hpp"
 #include "irpos/replay/fixes.hpp"
