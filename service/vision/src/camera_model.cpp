@@ -76,7 +76,8 @@ cv::Mat readMatrix(const cv::FileNode& node, const std::string& path, const std:
       const int cols = static_cast<int>(node["cols"]);
       std::vector<double> data;
       node["data"] >> data;
-      if (rows <= 0 || cols <= 0 || data.size() != static_cast<std::size_t>(rows * cols)) {
+      if (rows <= 0 || cols <= 0 ||
+          data.size() != static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols)) {
         fail(path, field,
              "has rows=" + std::to_string(rows) + ", cols=" + std::to_string(cols) + " but " +
                  std::to_string(data.size()) + " data values");

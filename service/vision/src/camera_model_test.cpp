@@ -150,6 +150,18 @@ distortion_coefficients: {rows: 1, cols: 4, data: [0, 0, 0, 0]}
   EXPECT_NE(loadError(model).find("'distortion_model'"), std::string::npos);
 }
 
+// rows * cols must not overflow int: 4 x 1073741825 wrapped to 4, matched the 4 values and made a
+// 4 x 1073741825 matrix over them (a read of 32 GB). Found by tests/fuzz/fuzz_calibration.
+TEST(CameraModel, RosMatrixSizeOverflowIsAnError) {
+  const auto huge = writeTemp("huge.yaml", R"(image_width: 752
+image_height: 480
+camera_matrix: {rows: 4, cols: 1073741825, data: [1, 2, 3, 4]}
+distortion_coefficients: {rows: 1, cols: 5, data: [0, 0, 0, 0, 0]}
+)");
+  EXPECT_NE(loadError(huge).find("'camera_matrix' has rows=4, cols=1073741825 but 4 data values"),
+            std::string::npos);
+}
+
 TEST(CameraModel, ValidateRejectsNonsense) {
   CameraModel c = CameraModel::reference();
   c.cx_px = 2000;
