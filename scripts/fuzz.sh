@@ -6,6 +6,11 @@
 # Usage: scripts/fuzz.sh [seconds-per-target] [target...]   (default 30 s, every target)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# ccache when it is installed, unless IRPOS_CCACHE=0 (a CI that keeps its folder rebuilds fast).
+launcher=()
+if [ "${IRPOS_CCACHE:-1}" != 0 ] && command -v ccache >/dev/null 2>&1; then
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+fi
 
 seconds=${1:-30}
 shift || true
@@ -13,7 +18,7 @@ root=$PWD
 build=$root/build-fuzz
 
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DIRPOS_FUZZ=ON \
+  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DIRPOS_FUZZ=ON "${launcher[@]}" \
   -DIRPOS_BUILD_TESTS=OFF -DIRPOS_BUILD_BENCH=OFF >"$build.configure.log" 2>&1 ||
   { cat "$build.configure.log" >&2; exit 1; }
 targets=("$@")

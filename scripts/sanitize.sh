@@ -10,13 +10,18 @@
 # Suppressions: tests/sanitizers/*.supp, each entry with its reason (none hides our own code).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# ccache when it is installed, unless IRPOS_CCACHE=0 (a CI that keeps its folder rebuilds fast).
+launcher=()
+if [ "${IRPOS_CCACHE:-1}" != 0 ] && command -v ccache >/dev/null 2>&1; then
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+fi
 root=$PWD
 jobs=$(nproc)
 runs=("$@")
 if [ ${#runs[@]} -eq 0 ]; then runs=(asan tsan); fi
 
 configure() {  # build-dir sanitizers
-  cmake -S . -B "$1" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DIRPOS_WERROR=ON \
+  cmake -S . -B "$1" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DIRPOS_WERROR=ON "${launcher[@]}" \
     -DIRPOS_SANITIZE="$2" -DIRPOS_BUILD_BENCH=OFF -DIRPOS_BUILD_SYSTEM_TESTS=OFF \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" >/dev/null
 }
