@@ -3,6 +3,7 @@
 # dds/ the DDS types and publisher; app/ the service's config, sources and frame slot; runtime/
 # its threads; calib/ the chessboard calibration; yaml/ the config-file reader (the CAN bridge
 # uses it too); tools/ holds the thin binaries (irpos-service and irpos-calibrate among them).
+add_subdirectory(common)
 add_subdirectory(yaml)
 add_subdirectory(vision)
 add_subdirectory(dds)
