@@ -86,7 +86,7 @@ void Bridge::reopen(std::int64_t now) {
       spdlog::info("CAN socket open");
     }
     opened_once_ = true;
-    backoff_ns_ = 0;
+    open_failures_ = 0;
     last_open_error_.clear();
     return;
   }
@@ -96,13 +96,16 @@ void Bridge::reopen(std::int64_t now) {
     spdlog::error("{}", error);
     return;
   }
-  backoff_ns_ =
-      backoff_ns_ == 0 ? options_.reopen_min_ns : std::min(2 * backoff_ns_, options_.reopen_max_ns);
-  reopen_at_ = now + backoff_ns_;
+  reopen_at_ = now + reopenBackoff().delay(++open_failures_).count();
   if (error != last_open_error_) {  // the same failure again is not logged again
     spdlog::warn("{}; retrying with backoff up to {} ms", error, options_.reopen_max_ns / kNsPerMs);
     last_open_error_ = error;
   }
+}
+
+common::Backoff Bridge::reopenBackoff() const {
+  return {std::chrono::nanoseconds(options_.reopen_min_ns),
+          std::chrono::nanoseconds(options_.reopen_max_ns)};
 }
 
 void Bridge::linkLost(std::int64_t now, const std::string& why) {
@@ -114,8 +117,8 @@ void Bridge::linkLost(std::int64_t now, const std::string& why) {
   }
   pending_.clear();
   retry_at_ = -1;
-  backoff_ns_ = options_.reopen_min_ns;
-  reopen_at_ = now + backoff_ns_;
+  open_failures_ = 1;  // a lost link is retried as after one failure, at the shortest delay
+  reopen_at_ = now + reopenBackoff().delay(open_failures_).count();
 }
 
 void Bridge::takeFix(std::int64_t now) {
@@ -237,15 +240,6 @@ BridgeCounters Bridge::counters() const {
 std::vector<std::int64_t> Bridge::latencies() const {
   std::lock_guard lock(counters_mutex_);
   return latencies_;
-}
-
-std::int64_t percentile(std::vector<std::int64_t> values, double p) {
-  if (values.empty()) return 0;
-  std::sort(values.begin(), values.end());
-  const double rank =
-      std::ceil(std::clamp(p, 0.0, 100.0) / 100.0 * static_cast<double>(values.size()));
-  const std::size_t i = rank < 1 ? 0 : static_cast<std::size_t>(rank) - 1;
-  return values[std::min(i, values.size() - 1)];
 }
 
 }  // namespace irpos::can

@@ -10,6 +10,8 @@
 #include <set>
 #include <sstream>
 
+#include "irpos/common/dds_domain.hpp"
+#include "irpos/common/ros_name.hpp"
 #include "irpos/dds/topics.hpp"
 #include "irpos/yaml/table.hpp"
 
@@ -164,14 +166,12 @@ std::vector<std::string> validate(const BridgeConfig& c) {
   // timeout for both, and DDS matches a reader only if it requests no less than is offered.
   range("bridge.stale_timeout_ms", c.bridge.stale_timeout_ms, 100, 10000);
   range("bridge.heartbeat_hz", c.bridge.heartbeat_hz, 1, 100);
-  range("dds.domain_id", c.dds.domain_id, 0, 232);
-  if (!dds::isValidNamePart(c.dds.ns)) {
-    e.push_back("dds.namespace: '" + c.dds.ns +
-                "' is not a ROS name (tokens of [A-Za-z0-9_] joined by '/')");
+  range("dds.domain_id", c.dds.domain_id, 0, static_cast<int>(common::kMaxDdsDomainId));
+  if (!common::isValidRosName(c.dds.ns)) {
+    e.push_back(common::rosNameError("dds.namespace:", c.dds.ns));
   }
-  if (!c.dds.vehicle.empty() && !dds::isValidNamePart(c.dds.vehicle)) {
-    e.push_back("dds.vehicle: '" + c.dds.vehicle +
-                "' is not a ROS name (tokens of [A-Za-z0-9_] joined by '/')");
+  if (!c.dds.vehicle.empty() && !common::isValidRosName(c.dds.vehicle)) {
+    e.push_back(common::rosNameError("dds.vehicle:", c.dds.vehicle));
   }
   std::error_code ec;
   if (!c.dds.xml_profiles.empty() && !std::filesystem::is_regular_file(c.dds.xml_profiles, ec)) {

@@ -328,16 +328,6 @@ TEST(Bridge, LatencyIsReceiveToLastWrite) {
   EXPECT_EQ(r.bridge.latencies()[0], 3 * kMs);
 }
 
-TEST(Bridge, Percentile) {
-  std::vector<std::int64_t> v;
-  for (int i = 100; i >= 1; --i) v.push_back(i);
-  EXPECT_EQ(percentile(v, 50), 50);
-  EXPECT_EQ(percentile(v, 99), 99);
-  EXPECT_EQ(percentile(v, 100), 100);
-  EXPECT_EQ(percentile(v, 0), 1);
-  EXPECT_EQ(percentile({}, 50), 0);
-}
-
 TEST(Bridge, RejectsUnworkableOptions) {
   FixSlot slot;
   FakeBus bus;

@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <atomic>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -14,6 +15,9 @@
 #include "irpos/can/config.hpp"
 #include "irpos/can/dds_link.hpp"
 #include "irpos/can/socketcan.hpp"
+#include "irpos/common/clock.hpp"
+#include "irpos/common/exit_codes.hpp"
+#include "irpos/common/percentile.hpp"
 
 #ifndef IRPOS_VERSION
 #define IRPOS_VERSION "unknown"
@@ -23,12 +27,15 @@ namespace {
 
 using namespace irpos;
 
-constexpr int kExitBadConfig = 2;
-constexpr int kExitNoAfCan = 3;
+using common::kExitBadConfig;
+constexpr int kExitNoAfCan = common::kExitCannotRun;
 
 // --latency-report: the receive -> write latencies as JSON (microseconds).
 bool writeLatencyReport(const std::string& path, const std::vector<std::int64_t>& ns) {
-  const auto us = [&](double p) { return static_cast<double>(can::percentile(ns, p)) / 1e3; };
+  std::vector<double> us_values;
+  for (const std::int64_t v : ns) us_values.push_back(static_cast<double>(v) / 1e3);
+  std::sort(us_values.begin(), us_values.end());
+  const auto us = [&](double p) { return common::percentileOfSorted(us_values, p); };
   const nlohmann::json j = {
       {"what", "DDS sample taken in the listener -> write() of the fix's last CAN frame returned"},
       {"samples", ns.size()},
@@ -98,17 +105,17 @@ int main(int argc, char** argv) {
   options.record_latency = !latency_report.empty();
   can::FixSlot slot;
   can::Bridge bridge(options, std::make_unique<can::SocketCan>(config.can.interface_name), slot,
-                     can::steadyNowNs);
+                     common::steadyNowNs);
 
   can::DdsLinkConfig dc;
-  dc.domain_id = static_cast<std::uint32_t>(config.dds.domain_id);
+  dc.participant.domain_id = static_cast<std::uint32_t>(config.dds.domain_id);
   dc.ns = config.dds.ns;
   dc.vehicle = config.dds.vehicle;
-  dc.udp_only = config.dds.udp_only;
-  dc.xml_profiles = config.dds.xml_profiles;
+  dc.participant.udp_only = config.dds.udp_only;
+  dc.participant.xml_profiles_file = config.dds.xml_profiles;
   dc.fix_deadline_s = config.bridge.stale_timeout_ms * 1e-3;
   dc.fix_lease_s = config.bridge.stale_timeout_ms * 1e-3;
-  if (!config.dds.vehicle.empty()) dc.participant_name += "_" + config.dds.vehicle;
+  if (!config.dds.vehicle.empty()) dc.participant.name += "_" + config.dds.vehicle;
   std::unique_ptr<can::DdsLink> link;
   try {
     link = std::make_unique<can::DdsLink>(dc, slot);
@@ -134,13 +141,13 @@ int main(int argc, char** argv) {
                config.dds.domain_id);
 
   // This thread: signals, and the status topic once a second.
-  const std::int64_t started = can::steadyNowNs();
+  const std::int64_t started = common::steadyNowNs();
   int exit_code = 0;
   for (;;) {
     const timespec period{1, 0};
     const int sig = sigtimedwait(&signals, nullptr, &period);
     const can::BridgeCounters c = bridge.counters();
-    const std::int64_t now = can::steadyNowNs();
+    const std::int64_t now = common::steadyNowNs();
     link->publishStatus(
         c, {config.can.interface_name, static_cast<double>(now - started) * 1e-9, now});
     if (c.fatal) {

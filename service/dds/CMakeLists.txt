@@ -1,5 +1,6 @@
 # DDS side of the service: code generated from idl/ by fastddsgen at build time (irpos_dds_msgs)
-# and irpos_dds (Fix -> message conversion, ROS 2 topic names, PosePublisher).
+# and irpos_dds (the participant factory, typed topics, Fix -> message conversion, ROS 2 topic
+# names, ServicePublisher).
 find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
 find_program(FASTDDSGEN fastddsgen REQUIRED)
@@ -63,12 +64,14 @@ target_link_libraries(irpos_dds_msgs PUBLIC fastrtps fastcdr)
 add_library(irpos_dds
   src/can_status_reader.cpp
   src/convert.cpp
+  src/participant.cpp
+  src/topic.cpp
   src/topics.cpp
   src/publisher.cpp)
 add_library(irpos::dds ALIAS irpos_dds)
 target_include_directories(irpos_dds PUBLIC include)
 target_link_libraries(irpos_dds
-  PUBLIC irpos_dds_msgs irpos_vision fastrtps fastcdr
+  PUBLIC irpos_dds_msgs irpos_vision irpos_common fastrtps fastcdr
   PRIVATE irpos_warnings)
 
 if(IRPOS_BUILD_TESTS)
@@ -88,7 +91,7 @@ if(IRPOS_BUILD_TESTS)
   gtest_discover_tests(irpos_dds_loopback_tests PROPERTIES LABELS integration TIMEOUT 30)
 endif()
 
-# Interop: a Cyclone DDS C program reads rt/irpos/pose from PosePublisher (cyclonedds-dev and
+# Interop: a Cyclone DDS C program reads rt/irpos/pose from ServicePublisher (cyclonedds-dev and
 # cyclonedds-tools' idlc; skipped with a message when they are missing).
 find_package(CycloneDDS QUIET)
 find_program(CYCLONE_IDLC idlc)
@@ -114,8 +117,8 @@ if(IRPOS_BUILD_TESTS AND CycloneDDS_FOUND AND CYCLONE_IDLC)
   target_link_libraries(irpos_cyclone_pose_reader PRIVATE CycloneDDS::ddsc)
 
   add_executable(irpos_dds_interop_tests src/interop_test.cpp)
-  target_link_libraries(irpos_dds_interop_tests PRIVATE irpos_dds GTest::gtest_main
-    irpos_warnings)
+  target_link_libraries(irpos_dds_interop_tests PRIVATE irpos_dds irpos_test_support
+    GTest::gtest_main irpos_warnings)
   target_compile_definitions(irpos_dds_interop_tests PRIVATE
     IRPOS_CYCLONE_READER="$<TARGET_FILE:irpos_cyclone_pose_reader>")
   add_dependencies(irpos_dds_interop_tests irpos_cyclone_pose_reader)

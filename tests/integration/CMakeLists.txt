@@ -7,7 +7,8 @@ add_executable(irpos_integration_tests
   bad_input_test.cpp
   continuity_test.cpp)
 target_link_libraries(irpos_integration_tests PRIVATE
-  irpos_vision irpos_sim irpos_replay irpos_eval opencv_core GTest::gtest_main irpos_warnings)
+  irpos_vision irpos_sim irpos_replay irpos_eval irpos_test_support opencv_core GTest::gtest_main
+  irpos_warnings)
 target_compile_definitions(irpos_integration_tests PRIVATE
   IRPOS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 gtest_discover_tests(irpos_integration_tests PROPERTIES LABELS integration)

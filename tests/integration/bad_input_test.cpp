@@ -7,12 +7,15 @@
 #include <opencv2/core.hpp>
 
 #include "irpos/replay/replay.hpp"
+#include "irpos/testing/temp_dir.hpp"
 #include "irpos/vision/pipeline.hpp"
 #include "support.hpp"
-#include "temp_dir.hpp"
 
 namespace irpos::integration {
 namespace {
+
+using testing::copyFolder;
+using testing::TempDir;
 
 using vision::FixStatus;
 

@@ -7,7 +7,7 @@ add_executable(irpos_system_tests
   qos_test.cpp
   discovery_server_test.cpp)
 target_link_libraries(irpos_system_tests PRIVATE
-  irpos_dds irpos_dds_msgs irpos_sim irpos_vision fastrtps fastcdr GTest::gtest_main irpos_warnings)
+  irpos_test_dds irpos_sim irpos_vision fastrtps fastcdr GTest::gtest_main irpos_warnings)
 target_compile_definitions(irpos_system_tests PRIVATE
   IRPOS_SERVICE_EXE="$<TARGET_FILE:irpos-service>")
 add_dependencies(irpos_system_tests irpos-service)
@@ -22,7 +22,7 @@ add_executable(irpos_dashboard_system_tests dashboard_service_test.cpp
   dashboard_can_status_test.cpp)
 target_include_directories(irpos_dashboard_system_tests PRIVATE ${PROJECT_SOURCE_DIR}/dashboard/src)
 target_link_libraries(irpos_dashboard_system_tests PRIVATE Boost::headers Threads::Threads
-  nlohmann_json::nlohmann_json opencv_imgcodecs irpos_dds irpos_dds_msgs fastrtps fastcdr
+  nlohmann_json::nlohmann_json opencv_imgcodecs irpos_test_dds fastrtps fastcdr
   GTest::gtest_main irpos_warnings)
 target_compile_definitions(irpos_dashboard_system_tests PRIVATE
   IRPOS_SERVICE_EXE="$<TARGET_FILE:irpos-service>")
@@ -57,7 +57,8 @@ set(cli_cases
   "missing_v4l2_device|--source|v4l2:/dev/video99|2|no such device '/dev/video99'"
   "missing_dir|--source|dir:/nonexistent|2|/nonexistent"
   "domain_out_of_range|--domain-id|999|2|dds.domain_id: 999"
-  "unknown_yaml_key|--config|${unknown_key_yaml}|2|dds.domian_id: unknown key")
+  "unknown_yaml_key|--config|${unknown_key_yaml}|2|dds.domian_id: unknown key"
+  "namespace_double_slash|--namespace|loc//ir|2|dds.namespace: 'loc//ir' is not a ROS name")
 add_cli_cases(irpos_service_cli ${service_exe} ${cli_cases})
 
 # A replay folder with one unreadable PNG: the frame is skipped with a warning, the replay ends
@@ -73,6 +74,13 @@ add_test(NAME irpos_service_cli_dir_with_garbage_png
     -DEXPECT_RC=0 "-DEXPECT_OUTPUT=skipping.*frame_000003.*stopped: 5 frames in, 5 out"
     -P ${run_cli})
 set_tests_properties(irpos_service_cli_dir_with_garbage_png PROPERTIES LABELS system TIMEOUT 30)
+# A multi-token namespace (ROS 2 allows '/'-separated tokens; the bridge and the topic names
+# always did): accepted, and the topics are under it.
+add_test(NAME irpos_service_cli_namespace_with_slash
+  COMMAND ${CMAKE_COMMAND} -DEXE=${service_exe}
+    "-DARGS=--source|dir:${PROJECT_SOURCE_DIR}/tests/data/golden|--namespace|loc/ir|--domain-id|231|--xml-profiles|${lo_xml}|--no-dashboard"
+    -DEXPECT_RC=0 "-DEXPECT_OUTPUT=topics rt/loc/ir/fix rt/loc/ir/pose" -P ${run_cli})
+set_tests_properties(irpos_service_cli_namespace_with_slash PROPERTIES LABELS system TIMEOUT 30)
 
 # --record: a replay of a recording, recorded again, is bit-identical to it; an unwritable
 # folder is reported (path, reason) and the service goes on. Domain 231, loopback only.
@@ -91,7 +99,7 @@ add_subdirectory(dashboard)
 # decoded with irpos.dbc by candied and compared with the fixes recorded from DDS
 # (can_uml/check.test.mjs). A missing linux.uml fails: install-deps.sh brings it.
 add_executable(irpos_can_uml_driver can_uml_driver.cpp)
-target_link_libraries(irpos_can_uml_driver PRIVATE irpos_dds irpos_dds_msgs fastrtps fastcdr CLI11::CLI11
+target_link_libraries(irpos_can_uml_driver PRIVATE irpos_test_dds fastrtps fastcdr CLI11::CLI11
   nlohmann_json::nlohmann_json irpos_warnings)
 set(can_uml_dir ${CMAKE_CURRENT_BINARY_DIR}/can_uml)
 add_test(NAME can_uml_bridge_run
@@ -121,7 +129,8 @@ set(bridge_cli_cases
   "stale_too_short|--stale-timeout-ms|20|2|bridge.stale_timeout_ms: 20 is out of range"
   "bad_interface|--interface|can/0|2|can.interface: 'can/0'"
   "domain_out_of_range|--domain-id|999|2|dds.domain_id: 999"
-  "unknown_yaml_key|--config|${bad_bridge_yaml}|2|can.interfase: unknown key")
+  "unknown_yaml_key|--config|${bad_bridge_yaml}|2|can.interfase: unknown key"
+  "namespace_double_slash|--namespace|loc//ir|2|dds.namespace: 'loc//ir' is not a ROS name")
 add_cli_cases(irpos_can_bridge_cli ${bridge_exe} ${bridge_cli_cases})
 add_test(NAME irpos_can_bridge_cli_no_af_can
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/can_no_af_can.sh ${bridge_exe})

@@ -17,14 +17,15 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
-#include "child_process.hpp"
-#include "dds_reader.hpp"
+#include "irpos/testing/child_process.hpp"
+#include "irpos/testing/dds_reader.hpp"
+#include "irpos/testing/temp_dir.hpp"
 #include "irpos_msgs/msg/CanStatusPubSubTypes.h"
 #include "irpos_msgs/msg/FixPubSubTypes.h"
 
 namespace {
 
-using namespace irpos::systest;
+using namespace irpos::testing;
 using namespace std::chrono_literals;
 
 double wallNow() {

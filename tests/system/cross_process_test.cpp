@@ -9,13 +9,14 @@
 #include <set>
 #include <thread>
 
-#include "child_process.hpp"
-#include "dds_reader.hpp"
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
 #include "irpos/sim/scenario.hpp"
+#include "irpos/testing/child_process.hpp"
+#include "irpos/testing/dds_reader.hpp"
+#include "irpos/testing/temp_dir.hpp"
 #include "irpos_msgs/msg/FixPubSubTypes.h"
 
-namespace irpos::systest {
+namespace irpos::testing {
 namespace {
 
 using namespace std::chrono_literals;
@@ -159,4 +160,4 @@ TEST(CrossProcess, OcclusionNoFixFramesGetFixButNoPose) {
 }
 
 }  // namespace
-}  // namespace irpos::systest
+}  // namespace irpos::testing

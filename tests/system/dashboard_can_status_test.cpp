@@ -6,13 +6,14 @@
 
 #include <nlohmann/json.hpp>
 
-#include "child_process.hpp"
-#include "dds_reader.hpp"
+#include "irpos/testing/child_process.hpp"
+#include "irpos/testing/dds_reader.hpp"
+#include "irpos/testing/temp_dir.hpp"
 #include "irpos_msgs/msg/CanStatusPubSubTypes.h"
 #include "logged_service.hpp"
 #include "test_client.hpp"
 
-namespace irpos::systest {
+namespace irpos::testing {
 namespace {
 
 using namespace irpos::dashboard::test;
@@ -90,4 +91,4 @@ TEST(DashboardCanStatus, ShowsTheBridgeStatusFromDdsAndForgetsAGoneBridge) {
 }
 
 }  // namespace
-}  // namespace irpos::systest
+}  // namespace irpos::testing

@@ -6,12 +6,13 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "child_process.hpp"
-#include "dds_reader.hpp"
+#include "irpos/testing/child_process.hpp"
+#include "irpos/testing/dds_reader.hpp"
+#include "irpos/testing/temp_dir.hpp"
 #include "logged_service.hpp"
 #include "test_client.hpp"
 
-namespace irpos::systest {
+namespace irpos::testing {
 namespace {
 
 using namespace irpos::dashboard::test;
@@ -108,4 +109,4 @@ TEST(DashboardService, NoDashboardMeansNoServer) {
 }
 
 }  // namespace
-}  // namespace irpos::systest
+}  // namespace irpos::testing

@@ -10,11 +10,12 @@
 #include <filesystem>
 #include <thread>
 
-#include "child_process.hpp"
-#include "dds_reader.hpp"
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
+#include "irpos/testing/child_process.hpp"
+#include "irpos/testing/dds_reader.hpp"
+#include "irpos/testing/temp_dir.hpp"
 
-namespace irpos::systest {
+namespace irpos::testing {
 namespace {
 
 using namespace std::chrono_literals;
@@ -72,4 +73,4 @@ TEST(DiscoveryServer, ReaderGetsPosesOfTwoVehiclesThroughTheServer) {
 }
 
 }  // namespace
-}  // namespace irpos::systest
+}  // namespace irpos::testing

@@ -17,9 +17,10 @@
 #include <thread>
 #include <vector>
 
-#include "child_process.hpp"
+#include "irpos/testing/child_process.hpp"
+#include "irpos/testing/temp_dir.hpp"
 
-namespace irpos::systest {
+namespace irpos::testing {
 
 inline std::string readLog(const std::filesystem::path& log) {
   std::ifstream in(log);
@@ -66,4 +67,4 @@ inline double stopCleanly(ChildProcess& service, const std::filesystem::path& lo
   return took;
 }
 
-}  // namespace irpos::systest
+}  // namespace irpos::testing

@@ -5,12 +5,13 @@
 #include <cstdio>
 #include <thread>
 
-#include "child_process.hpp"
-#include "dds_reader.hpp"
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
+#include "irpos/testing/child_process.hpp"
+#include "irpos/testing/dds_reader.hpp"
+#include "irpos/testing/temp_dir.hpp"
 #include "irpos_msgs/msg/FixPubSubTypes.h"
 
-namespace irpos::systest {
+namespace irpos::testing {
 namespace {
 
 using namespace std::chrono_literals;
@@ -107,4 +108,4 @@ TEST(Qos, LateJoinerGetsOnlyFreshPoses) {
 }
 
 }  // namespace
-}  // namespace irpos::systest
+}  // namespace irpos::testing

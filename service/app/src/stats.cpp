@@ -3,17 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "irpos/common/percentile.hpp"
+
 namespace irpos::app {
 namespace {
 
 constexpr std::size_t kMaxStamps = 100'000;  // ~1.6 s at the bench's 60 000 fps: plenty
-
-// Nearest-rank percentile of sorted values.
-double percentile(const std::vector<double>& sorted, double p) {
-  if (sorted.empty()) return 0;
-  const auto rank = static_cast<std::size_t>(std::ceil(p * static_cast<double>(sorted.size())));
-  return sorted[std::clamp<std::size_t>(rank, 1, sorted.size()) - 1];
-}
 
 }  // namespace
 
@@ -76,9 +71,9 @@ StatsSnapshot Stats::snapshot(std::int64_t now_ns) const {
   std::vector<double> sorted = times_ms_;
   std::sort(sorted.begin(), sorted.end());
   s.samples = sorted.size();
-  s.processing_p50_ms = percentile(sorted, 0.50);
-  s.processing_p90_ms = percentile(sorted, 0.90);
-  s.processing_p99_ms = percentile(sorted, 0.99);
+  s.processing_p50_ms = common::percentileOfSorted(sorted, 50);
+  s.processing_p90_ms = common::percentileOfSorted(sorted, 90);
+  s.processing_p99_ms = common::percentileOfSorted(sorted, 99);
   return s;
 }
 

@@ -38,9 +38,10 @@ TEST(Stats, PercentilesOverTheLastFrames) {
   for (int i = 1; i <= 100; ++i) s.frameOut(i, static_cast<double>(i));
   auto snap = s.snapshot(200);
   EXPECT_EQ(snap.samples, 100u);
-  EXPECT_DOUBLE_EQ(snap.processing_p50_ms, 50);
-  EXPECT_DOUBLE_EQ(snap.processing_p90_ms, 90);
-  EXPECT_DOUBLE_EQ(snap.processing_p99_ms, 99);
+  // common::percentile (linear between closest ranks) of 1..100.
+  EXPECT_DOUBLE_EQ(snap.processing_p50_ms, 50.5);
+  EXPECT_NEAR(snap.processing_p90_ms, 90.1, 1e-9);
+  EXPECT_NEAR(snap.processing_p99_ms, 99.01, 1e-9);
   // 100 more at 1000 ms replace the old ones: the buffer is bounded.
   for (int i = 0; i < 100; ++i) s.frameOut(300 + i, 1000);
   snap = s.snapshot(500);

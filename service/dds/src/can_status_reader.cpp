@@ -11,6 +11,8 @@
 #include <stdexcept>
 
 #include "irpos/dds/qos.hpp"
+#include "irpos/dds/sample_listener.hpp"
+#include "irpos/dds/topic.hpp"
 #include "irpos/dds/topics.hpp"
 #include "irpos_msgs/msg/CanStatusPubSubTypes.h"
 
@@ -20,38 +22,35 @@ namespace fdds = eprosima::fastdds::dds;
 
 std::string CanBridgeStatus::summary() const {
   if (link_state != "up") return link_state;
+  namespace state = irpos_msgs::msg::CanStatus_Constants;
   switch (bridge_state) {
-    case 0:
+    case state::BRIDGE_OK:
       return "ok";
-    case 1:
+    case state::BRIDGE_INVALID:
       return "invalid";
     default:
       return "stale";
   }
 }
 
-class CanStatusReader::Listener final : public fdds::DataReaderListener {
+class CanStatusReader::Listener final
+    : public SampleListener<irpos_msgs::msg::CanStatusPubSubType> {
  public:
   explicit Listener(Handler handler) : handler_(std::move(handler)) {}
 
-  void on_data_available(fdds::DataReader* reader) override {
-    irpos_msgs::msg::CanStatus m;
-    fdds::SampleInfo info;
-    while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      CanBridgeStatus s;
-      s.interface_name = m.interface_name();
-      s.link_state = m.link_state();
-      s.bridge_state = m.bridge_state();
-      s.publisher_alive = m.publisher_alive();
-      s.fix_age_s = m.fix_age_s();
-      s.fixes_sent = m.fixes_sent();
-      s.fixes_dropped = m.fixes_dropped();
-      s.errors = m.write_errors() + m.error_frames();
-      s.reconnects = m.reconnects();
-      s.last_error = m.last_error();
-      handler_(std::move(s));
-    }
+  void onSample(const irpos_msgs::msg::CanStatus& m, const fdds::SampleInfo&) override {
+    CanBridgeStatus s;
+    s.interface_name = m.interface_name();
+    s.link_state = m.link_state();
+    s.bridge_state = m.bridge_state();
+    s.publisher_alive = m.publisher_alive();
+    s.fix_age_s = m.fix_age_s();
+    s.fixes_sent = m.fixes_sent();
+    s.fixes_dropped = m.fixes_dropped();
+    s.errors = m.write_errors() + m.error_frames();
+    s.reconnects = m.reconnects();
+    s.last_error = m.last_error();
+    handler_(std::move(s));
   }
   void on_subscription_matched(fdds::DataReader*,
                                const fdds::SubscriptionMatchedStatus& status) override {
@@ -66,28 +65,18 @@ class CanStatusReader::Listener final : public fdds::DataReaderListener {
 CanStatusReader::CanStatusReader(fdds::DomainParticipant& participant, const std::string& topic,
                                  Handler handler)
     : participant_(participant), listener_(std::make_unique<Listener>(std::move(handler))) {
-  fdds::TypeSupport type(new irpos_msgs::msg::CanStatusPubSubType());
-  if (type.get_type_name() != kCanStatusTypeName) {
-    throw std::runtime_error("DDS type registered as '" + type.get_type_name() + "', expected '" +
-                             std::string(kCanStatusTypeName) + "'");
-  }
-  if (participant_.find_type(type.get_type_name()).empty() &&
-      type.register_type(&participant_) != ReturnCode_t::RETCODE_OK) {
-    throw std::runtime_error("cannot register DDS type " + type.get_type_name());
-  }
-  topic_ = participant_.create_topic(topic, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
-  if (topic_ == nullptr) throw std::runtime_error("cannot create the DDS topic " + topic);
   subscriber_ = participant_.create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (subscriber_ == nullptr) {
-    participant_.delete_topic(topic_);
     throw std::runtime_error("cannot create the DDS subscriber for " + topic);
   }
-  // Matches the bridge's writer (reliable, volatile, keep-last 10); only the newest matters.
-  if (subscriber_->create_datareader(topic_, rosDefaultReaderQos(*subscriber_, 1),
-                                     listener_.get()) == nullptr) {
+  try {
+    // Matches the bridge's writer (reliable, volatile, keep-last 10); only the newest matters.
+    makeReader<irpos_msgs::msg::CanStatusPubSubType>(
+        participant_, *subscriber_, topic, rosDefaultReaderQos(*subscriber_, 1), listener_.get());
+    topic_ = dynamic_cast<fdds::Topic*>(participant_.lookup_topicdescription(topic));
+  } catch (...) {
     participant_.delete_subscriber(subscriber_);
-    participant_.delete_topic(topic_);
-    throw std::runtime_error("cannot create the DDS reader on " + topic);
+    throw;
   }
 }
 
@@ -95,7 +84,8 @@ CanStatusReader::~CanStatusReader() {
   // The reader first (no more listener calls), then what it used; the listener goes last.
   subscriber_->delete_contained_entities();
   participant_.delete_subscriber(subscriber_);
-  participant_.delete_topic(topic_);
+  // Refused (and left to the participant) while another reader or writer of ours uses it.
+  if (topic_ != nullptr) participant_.delete_topic(topic_);
 }
 
 }  // namespace irpos::dds

@@ -1,4 +1,4 @@
-// PosePublisher -> plain Fast DDS readers in a second participant, UDPv4 on loopback only
+// ServicePublisher -> plain Fast DDS readers in a second participant, UDPv4 on loopback only
 // (no shared memory, unicast discovery to 127.0.0.1: lo has no multicast here).
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
@@ -49,10 +49,10 @@ std::string testVehicle() {
 
 PublisherConfig loopbackConfig() {
   PublisherConfig c;
-  c.domain_id = testDomain();
+  c.participant.domain_id = testDomain();
   c.vehicle = testVehicle();
-  c.udp_only = true;
-  c.initial_peers = {"127.0.0.1"};
+  c.participant.udp_only = true;
+  c.participant.initial_peers = {"127.0.0.1"};
   return c;
 }
 
@@ -175,7 +175,7 @@ TEST(Loopback, PoseOnlyForValidFixesFixAlwaysAndStatus) {
   Collector<irpos_msgs::msg::Fix> fixes;
   Collector<irpos_msgs::msg::Status> statuses;
   Reader reader;
-  PosePublisher pub(loopbackConfig());
+  ServicePublisher pub(loopbackConfig());
   ASSERT_EQ(pub.topics().pose, "rt/" + testVehicle() + "/irpos/pose");
   reader.subscribe(new geometry_msgs::msg::PoseStampedPubSubType(),
                    "geometry_msgs::msg::dds_::PoseStamped_", pub.topics().pose, &poses);
@@ -244,7 +244,7 @@ TEST(Loopback, PoseOnlyForValidFixesFixAlwaysAndStatus) {
 TEST(Loopback, WrongTypeNameDoesNotMatch) {
   Collector<geometry_msgs::msg::PoseStamped> poses;
   Reader reader;
-  PosePublisher pub(loopbackConfig());
+  ServicePublisher pub(loopbackConfig());
   reader.subscribe(new geometry_msgs::msg::PoseStampedPubSubType(),
                    "geometry_msgs::msg::PoseStamped", pub.topics().pose, &poses);
   std::this_thread::sleep_for(1500ms);  // discovery on loopback takes well under this
@@ -258,7 +258,7 @@ TEST(Loopback, LivelinessLostSoonAfterPublisherIsKilled) {
   const pid_t child = fork();  // before any DDS entity exists in this process
   ASSERT_GE(child, 0);
   if (child == 0) {
-    PosePublisher pub(loopbackConfig());
+    ServicePublisher pub(loopbackConfig());
     for (std::uint64_t i = 0; i < 50 * 30; ++i) {  // 30 s at most, killed long before
       pub.publish(validFix(i));
       std::this_thread::sleep_for(20ms);

@@ -1,4 +1,4 @@
-// PosePublisher's configuration checks and XML profiles (creates participants: integration).
+// ServicePublisher's configuration checks and XML profiles (creates participants: integration).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -13,10 +13,10 @@ namespace {
 // Loopback only, in a domain of this process (see loopback_test.cpp).
 PublisherConfig testConfig() {
   PublisherConfig c;
-  c.domain_id = 1 + static_cast<std::uint32_t>(getpid()) % 200;
+  c.participant.domain_id = 1 + static_cast<std::uint32_t>(getpid()) % 200;
   c.vehicle = "p" + std::to_string(getpid());
-  c.udp_only = true;
-  c.initial_peers = {"127.0.0.1"};
+  c.participant.udp_only = true;
+  c.participant.initial_peers = {"127.0.0.1"};
   return c;
 }
 
@@ -25,19 +25,21 @@ TEST(PublisherConfig, RejectsBadValuesWithReasons) {
     PublisherConfig c = testConfig();
     edit(c);
     try {
-      PosePublisher pub(c);
+      ServicePublisher pub(c);
       ADD_FAILURE() << "accepted: " << what;
     } catch (const std::exception& e) {
       EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
     }
   };
-  fails([](PublisherConfig& c) { c.domain_id = 233; }, "domain id 233");
+  fails([](PublisherConfig& c) { c.participant.domain_id = 233; }, "domain id 233");
   fails([](PublisherConfig& c) { c.ns = "bad name"; }, "'bad name'");
   fails([](PublisherConfig& c) { c.vehicle = "/v1"; }, "'/v1'");
-  fails([](PublisherConfig& c) { c.initial_peers = {"localhost:7400"}; }, "'localhost:7400'");
-  fails([](PublisherConfig& c) { c.interface_whitelist = {"lo"}; }, "interface 'lo'");
+  fails([](PublisherConfig& c) { c.participant.initial_peers = {"localhost:7400"}; },
+        "'localhost:7400'");
+  fails([](PublisherConfig& c) { c.participant.interface_whitelist = {"lo"}; }, "interface 'lo'");
   fails([](PublisherConfig& c) { c.fix_liveliness_lease_s = 0; }, "liveliness lease");
-  fails([](PublisherConfig& c) { c.xml_profiles_file = "/nonexistent.xml"; }, "/nonexistent.xml");
+  fails([](PublisherConfig& c) { c.participant.xml_profiles_file = "/nonexistent.xml"; },
+        "/nonexistent.xml");
 }
 
 TEST(PublisherConfig, LoadsXmlProfiles) {
@@ -51,8 +53,8 @@ TEST(PublisherConfig, LoadsXmlProfiles) {
       f);
   std::fclose(f);
   PublisherConfig c = testConfig();
-  c.xml_profiles_file = path;
-  EXPECT_NO_THROW(PosePublisher pub(c));
+  c.participant.xml_profiles_file = path;
+  EXPECT_NO_THROW(ServicePublisher pub(c));
   std::remove(path.c_str());
 }
 

@@ -2,40 +2,20 @@
 
 #include <stdexcept>
 
+#include "irpos/common/ros_name.hpp"
+
 namespace irpos::dds {
 
-namespace {
-
-bool isTokenChar(char c) {
-  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
-}
-
-}  // namespace
-
 bool isValidNamePart(std::string_view name) {
-  if (name.empty()) return false;
-  bool token_start = true;
-  for (const char c : name) {
-    if (c == '/') {
-      if (token_start) return false;  // leading or double '/'
-      token_start = true;
-      continue;
-    }
-    if (!isTokenChar(c)) return false;
-    if (token_start && c >= '0' && c <= '9') return false;  // ROS: tokens do not start with a digit
-    token_start = false;
-  }
-  return !token_start;  // no trailing '/'
+  return common::isValidRosName(name);
 }
 
 TopicNames topicNames(std::string_view ns, std::string_view vehicle) {
   if (!isValidNamePart(ns)) {
-    throw std::invalid_argument("DDS namespace '" + std::string(ns) +
-                                "' is not a ROS name (tokens of [A-Za-z0-9_] joined by '/')");
+    throw std::invalid_argument(common::rosNameError("DDS namespace", ns));
   }
   if (!vehicle.empty() && !isValidNamePart(vehicle)) {
-    throw std::invalid_argument("vehicle name '" + std::string(vehicle) +
-                                "' is not a ROS name (tokens of [A-Za-z0-9_] joined by '/')");
+    throw std::invalid_argument(common::rosNameError("vehicle name", vehicle));
   }
   std::string prefix = "rt/";
   if (!vehicle.empty()) prefix.append(vehicle).append("/");

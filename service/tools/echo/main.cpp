@@ -4,28 +4,25 @@
 // host with it) and for looking at a live service without ROS 2.
 // Exit codes: 0 after --count fixes, 1 if they did not all arrive within --timeout, 2 bad
 // arguments or a DDS participant that cannot be made.
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastrtps/utils/IPLocator.h>
-
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <cstdio>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
-#include <fastdds/dds/topic/Topic.hpp>
-#include <fastdds/dds/topic/TypeSupport.hpp>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "irpos/common/dds_domain.hpp"
+#include "irpos/dds/participant.hpp"
+#include "irpos/dds/topic.hpp"
 #include "irpos/dds/topics.hpp"
 #include "irpos_msgs/msg/FixPubSubTypes.h"
 
@@ -97,28 +94,14 @@ class FixPrinter : public fdds::DataReaderListener {
   std::size_t received_ = 0;
 };
 
-fdds::DomainParticipantQos participantQos(const EchoOptions& o) {
-  auto* factory = fdds::DomainParticipantFactory::get_instance();
-  if (!o.xml_profiles.empty() &&
-      factory->load_XML_profiles_file(o.xml_profiles) != ReturnCode_t::RETCODE_OK) {
-    throw std::invalid_argument("cannot load Fast DDS XML profiles '" + o.xml_profiles + "'");
-  }
-  fdds::DomainParticipantQos q = factory->get_default_participant_qos();
-  q.name("irpos_dds_echo");
-  if (o.udp_only) {
-    q.transport().use_builtin_transports = false;
-    q.transport().user_transports.clear();
-    q.transport().user_transports.push_back(
-        std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
-  }
-  for (const std::string& address : o.peers) {
-    eprosima::fastrtps::rtps::Locator_t peer;
-    if (!eprosima::fastrtps::rtps::IPLocator::setIPv4(peer, address)) {
-      throw std::invalid_argument("--peer '" + address + "' is not an IPv4 address");
-    }
-    q.wire_protocol().builtin.initialPeersList.push_back(peer);
-  }
-  return q;
+irpos::dds::ParticipantConfig participantConfig(const EchoOptions& o) {
+  irpos::dds::ParticipantConfig c;
+  c.domain_id = o.domain_id;
+  c.name = "irpos_dds_echo";
+  c.xml_profiles_file = o.xml_profiles;
+  c.udp_only = o.udp_only;
+  c.initial_peers = o.peers;
+  return c;
 }
 
 // The service's fix QoS as far as a reader must match it: reliable, volatile, keep-last 10.
@@ -133,22 +116,24 @@ fdds::DataReaderQos fixReaderQos() {
 
 int run(const EchoOptions& o) {
   const std::string topic_name = irpos::dds::topicNames(o.ns, o.vehicle).fix;  // may throw
-  auto* factory = fdds::DomainParticipantFactory::get_instance();
-  fdds::DomainParticipant* participant = factory->create_participant(
-      o.domain_id, participantQos(o), nullptr, fdds::StatusMask::none());
-  if (participant == nullptr) {
-    std::fprintf(stderr, "irpos-dds-echo: cannot create a DDS participant in domain %u\n",
-                 o.domain_id);
+  FixPrinter printer;  // outlives the participant and so its reader
+  irpos::dds::ParticipantPtr participant;
+  try {
+    participant = irpos::dds::makeParticipant(participantConfig(o));
+  } catch (const std::runtime_error& e) {
+    std::fprintf(stderr, "irpos-dds-echo: %s\n", e.what());
     return kExitBadArgs;
   }
-  FixPrinter printer;
-  fdds::TypeSupport type(new irpos_msgs::msg::FixPubSubType());
-  type.register_type(participant);
-  fdds::Topic* topic =
-      participant->create_topic(topic_name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
   fdds::Subscriber* subscriber = participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-  const bool subscribed = topic != nullptr && subscriber != nullptr &&
-                          subscriber->create_datareader(topic, fixReaderQos(), &printer) != nullptr;
+  bool subscribed = subscriber != nullptr;
+  try {
+    if (subscribed) {
+      irpos::dds::makeReader<irpos_msgs::msg::FixPubSubType>(*participant, *subscriber, topic_name,
+                                                             fixReaderQos(), &printer);
+    }
+  } catch (const std::runtime_error&) {
+    subscribed = false;
+  }
   int rc = kExitBadArgs;
   if (!subscribed) {
     std::fprintf(stderr, "irpos-dds-echo: cannot subscribe to %s\n", topic_name.c_str());
@@ -159,8 +144,6 @@ int run(const EchoOptions& o) {
                  topic_name.c_str(), o.count, o.timeout_s);
     rc = o.count == 0 ? 0 : kExitTimeout;  // without --count, the timeout is the normal end
   }
-  participant->delete_contained_entities();
-  factory->delete_participant(participant);
   return rc;
 }
 
@@ -172,7 +155,7 @@ int main(int argc, char** argv) {
       "lines"};
   EchoOptions o;
   cli.add_option("-d,--domain-id", o.domain_id, "DDS domain (ROS_DOMAIN_ID)")
-      ->check(CLI::Range(0, 232));
+      ->check(CLI::Range(0u, irpos::common::kMaxDdsDomainId));
   cli.add_option("--namespace", o.ns, "first topic name component");
   cli.add_option("--vehicle", o.vehicle, "second topic name component (irpos-service --vehicle)");
   cli.add_option("-n,--count", o.count, "exit 0 after this many fixes (0: run until --timeout)");

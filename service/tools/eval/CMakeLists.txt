@@ -4,7 +4,7 @@ add_library(irpos_eval evaluation.cpp)
 target_include_directories(irpos_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(irpos_eval
   PUBLIC irpos_vision
-  PRIVATE irpos_sim irpos_replay nlohmann_json::nlohmann_json irpos_warnings)
+  PRIVATE irpos_common irpos_sim irpos_replay nlohmann_json::nlohmann_json irpos_warnings)
 
 add_executable(irpos-eval main.cpp)
 target_link_libraries(irpos-eval

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "irpos/common/percentile.hpp"
 #include "irpos/replay/replay.hpp"
 #include "irpos/sim/scenario.hpp"
 
@@ -60,14 +61,6 @@ class ReplaySource final : public FrameSource {
   std::string name_;
   bool continuous_;
 };
-
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  const auto k =
-      static_cast<std::size_t>(std::clamp(q, 0.0, 1.0) * static_cast<double>(v.size() - 1));
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
-}
 
 struct Group {
   Row row;
@@ -138,8 +131,8 @@ std::vector<Row> evaluate(const FrameSource& source, const Processor& process, c
       r.rms_error_m = std::sqrt(g.sq_m / static_cast<double>(g.with_truth));
       r.rms_error_pct = std::sqrt(g.sq_pct / static_cast<double>(g.with_truth));
     }
-    r.median_time_us = percentile(g.times_us, 0.5);
-    r.p99_time_us = percentile(g.times_us, 0.99);
+    r.median_time_us = common::percentile(g.times_us, 50);
+    r.p99_time_us = common::percentile(g.times_us, 99);
     rows.push_back(std::move(r));
   }
   return rows;

@@ -4,12 +4,10 @@
 //   60fps:    irpos-service (sim:figure_eight, real time) as a child process.
 //   flat_out: irpos-service cannot run a sim source unpaced (SourceOptions::realtime is not
 //             exposed), so a child copy of this binary (--publisher) runs the same Service +
-//             DdsSink + PosePublisher on an unpaced sim source re-stamped at capture, one frame
+//             DdsSink + ServicePublisher on an unpaced sim source re-stamped at capture, one frame
 //             in flight (OneInFlight).
 // Both over UDPv4 on loopback, with a plain-UDP floor beside (udp_floor.hpp). Prints one JSON
 // object per rate.
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastrtps/utils/IPLocator.h>
 #include <sched.h>
 #include <signal.h>
 #include <spawn.h>
@@ -24,14 +22,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/dds/subscriber/DataReader.hpp>
-#include <fastdds/dds/subscriber/DataReaderListener.hpp>
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
-#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
-#include <fastdds/dds/topic/Topic.hpp>
-#include <fastdds/dds/topic/TypeSupport.hpp>
 #include <filesystem>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -43,7 +34,14 @@
 #include "irpos/app/clock.hpp"
 #include "irpos/app/config.hpp"
 #include "irpos/app/source.hpp"
+#include "irpos/common/clock.hpp"
+#include "irpos/common/exit_codes.hpp"
+#include "irpos/common/percentile.hpp"
+#include "irpos/dds/participant.hpp"
 #include "irpos/dds/publisher.hpp"
+#include "irpos/dds/qos.hpp"
+#include "irpos/dds/sample_listener.hpp"
+#include "irpos/dds/topic.hpp"
 #include "irpos/runtime/dds_sink.hpp"
 #include "irpos/runtime/service.hpp"
 #include "irpos_msgs/msg/FixPubSubTypes.h"
@@ -103,7 +101,7 @@ class StampAtCapture final : public app::FrameSource {
   std::optional<app::Frame> next() override {
     if (gate_ != nullptr) gate_->acquire();
     std::optional<app::Frame> f = inner_->next();
-    if (f) f->stamp_ns = app::steadyNowNs();
+    if (f) f->stamp_ns = common::steadyNowNs();
     return f;
   }
 
@@ -128,11 +126,11 @@ class TimingSink final : public runtime::FixSink {
     times_.reserve(1 << 16);
   }
   void publish(const runtime::ProcessedFrame& frame) override {
-    const std::int64_t in = app::steadyNowNs();
+    const std::int64_t in = common::steadyNowNs();
     inner_.publish(frame);
     if (gate_ != nullptr) gate_->release();
     if (times_.size() < times_.capacity()) {
-      times_.push_back({frame.fix.sequence, frame.fix.stamp_ns, in, app::steadyNowNs(),
+      times_.push_back({frame.fix.sequence, frame.fix.stamp_ns, in, common::steadyNowNs(),
                         frame.fix.timings.total_us});
     }
   }
@@ -173,9 +171,9 @@ int runPublisher(std::uint32_t domain, const std::string& xml, bool paced,
   app::SourceOptions so = app::sourceOptions(config, camera);
   so.realtime = paced;
   irpos::dds::PublisherConfig pc;
-  pc.domain_id = domain;
-  pc.xml_profiles_file = xml;
-  irpos::dds::PosePublisher publisher(pc);
+  pc.participant.domain_id = domain;
+  pc.participant.xml_profiles_file = xml;
+  irpos::dds::ServicePublisher publisher(pc);
   runtime::DdsSink dds_sink(publisher, "latency-bench");
   OneInFlight gate;
   OneInFlight* const flat_out_gate = paced ? nullptr : &gate;
@@ -204,22 +202,17 @@ struct Arrival {
 };
 
 // The fix samples after the first `skip` (start-up).
-class LatencyReader : public fdds::DataReaderListener {
+class LatencyReader : public irpos::dds::SampleListener<irpos_msgs::msg::FixPubSubType> {
  public:
   LatencyReader(std::size_t skip, std::size_t wanted) : skip_(skip), wanted_(wanted) {
     arrivals_.reserve(wanted);
   }
-  void on_data_available(fdds::DataReader* reader) override {
-    irpos_msgs::msg::Fix msg;
-    fdds::SampleInfo info;
-    while (reader->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
-      const std::int64_t now = app::steadyNowNs();
-      if (!info.valid_data) continue;
-      std::lock_guard lock(mutex_);
-      if (seen_++ < skip_ || arrivals_.size() >= wanted_) continue;
-      arrivals_.push_back({msg.frame_sequence(), msg.source_stamp_ns(), now});
-      if (arrivals_.size() == 1 || arrivals_.size() >= wanted_) cv_.notify_all();
-    }
+  void onSample(const irpos_msgs::msg::Fix& msg, const fdds::SampleInfo&) override {
+    const std::int64_t now = common::steadyNowNs();
+    std::lock_guard lock(mutex_);
+    if (seen_++ < skip_ || arrivals_.size() >= wanted_) return;
+    arrivals_.push_back({msg.frame_sequence(), msg.source_stamp_ns(), now});
+    if (arrivals_.size() == 1 || arrivals_.size() >= wanted_) cv_.notify_all();
   }
   // Waits until `wanted` samples or `timeout`; returns what was collected.
   // Gives up after 20 s without any sample (no match).
@@ -242,29 +235,22 @@ class LatencyReader : public fdds::DataReaderListener {
 std::vector<Arrival> collect(std::uint32_t domain, bool shm,
                              const std::vector<std::string>& child_argv, std::size_t samples,
                              std::chrono::seconds timeout) {
-  auto* factory = fdds::DomainParticipantFactory::get_instance();
   // UDPv4 with a unicast peer on 127.0.0.1, but no interface whitelist: with 127.0.0.1
   // whitelisted on both sides Fast DDS 2.9 does not match here (the children whitelist it).
-  fdds::DomainParticipantQos pq;
-  if (!shm) {  // else the built-in transports: shared memory, and UDPv4 for discovery
-    pq.transport().use_builtin_transports = false;
-    pq.transport().user_transports.push_back(
-        std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
-  }
-  eprosima::fastrtps::rtps::Locator_t peer;
-  eprosima::fastrtps::rtps::IPLocator::setIPv4(peer, "127.0.0.1");
-  pq.wire_protocol().builtin.initialPeersList.push_back(peer);
-  fdds::DomainParticipant* p = factory->create_participant(domain, pq);
-  if (p == nullptr) throw std::runtime_error("cannot create reader participant");
-  fdds::TypeSupport ts(new irpos_msgs::msg::FixPubSubType());
-  ts.register_type(p);
-  fdds::Topic* topic = p->create_topic("rt/irpos/fix", ts.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
-  fdds::DataReaderQos q;  // ROS 2 default: reliable, volatile, keep-last 10
-  q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
-  q.history().depth = 10;
-  q.data_sharing().off();
-  LatencyReader listener(120, samples);  // skip ~2 s of start-up at 60 fps
-  p->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT)->create_datareader(topic, q, &listener);
+  // With shm the built-in transports: shared memory, and UDPv4 for discovery.
+  irpos::dds::ParticipantConfig pc;
+  pc.domain_id = domain;
+  pc.name = "irpos_latency_bench";
+  pc.udp_only = !shm;
+  pc.initial_peers = {"127.0.0.1"};
+  LatencyReader listener(120, samples);  // skip ~2 s of start-up at 60 fps; outlives the reader
+  const irpos::dds::ParticipantPtr p = irpos::dds::makeParticipant(pc);
+  fdds::Subscriber* subscriber = p->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (subscriber == nullptr) throw std::runtime_error("cannot create the reader's subscriber");
+  // ROS 2 default: reliable, volatile, keep-last 10.
+  irpos::dds::makeReader<irpos_msgs::msg::FixPubSubType>(
+      *p, *subscriber, irpos::dds::topicNames().fix, irpos::dds::rosDefaultReaderQos(*subscriber),
+      &listener);
 
   std::vector<char*> args;
   for (const auto& a : child_argv) args.push_back(const_cast<char*>(a.c_str()));
@@ -281,14 +267,13 @@ std::vector<Arrival> collect(std::uint32_t domain, bool shm,
   }
   kill(child, SIGKILL);  // no-op if it has stopped; a hung child must not outlive the bench
   waitpid(child, &status, 0);
-  p->delete_contained_entities();
-  factory->delete_participant(p);
   return arrivals;
 }
 
-double quantile(std::vector<double>& v, double q) {
+// The common percentile (p in percent); sorts `v` in place, so v.back() is then the maximum.
+double sortedPercentile(std::vector<double>& v, double p) {
   std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
+  return common::percentileOfSorted(v, p);
 }
 
 nlohmann::ordered_json summary(const std::string& rate, const std::vector<Arrival>& arrivals) {
@@ -296,8 +281,8 @@ nlohmann::ordered_json summary(const std::string& rate, const std::vector<Arriva
   if (arrivals.empty()) return j;
   std::vector<double> us;
   for (const Arrival& a : arrivals) us.push_back(a.latencyUs());
-  j["p50_us"] = std::round(quantile(us, 0.5));
-  j["p99_us"] = std::round(quantile(us, 0.99));
+  j["p50_us"] = std::round(sortedPercentile(us, 50));
+  j["p99_us"] = std::round(sortedPercentile(us, 99));
   j["max_us"] = std::round(us.back());
   if (arrivals.size() > 1) {  // arrival order: the reader's
     const double span_s =
@@ -339,7 +324,7 @@ nlohmann::ordered_json hops(const std::vector<Arrival>& arrivals,
     return v;
   };
   std::vector<double> totals = column(&Row::total, false, 0);
-  const double p99 = quantile(totals, 0.99);
+  const double p99 = sortedPercentile(totals, 99);
   const std::pair<const char*, double Row::*> fields[] = {{"capture_to_vision", &Row::wait},
                                                           {"vision", &Row::vision},
                                                           {"dds_write", &Row::write},
@@ -347,10 +332,10 @@ nlohmann::ordered_json hops(const std::vector<Arrival>& arrivals,
   for (const auto& [name, field] : fields) {
     std::vector<double> all = column(field, false, 0);
     std::vector<double> tail = column(field, true, p99);
-    j[name] = {{"p50_us", std::round(quantile(all, 0.5))},
-               {"p99_us", std::round(quantile(all, 0.99))},
+    j[name] = {{"p50_us", std::round(sortedPercentile(all, 50))},
+               {"p99_us", std::round(sortedPercentile(all, 99))},
                {"max_us", std::round(all.back())},
-               {"median_in_tail_us", std::round(quantile(tail, 0.5))}};
+               {"median_in_tail_us", std::round(sortedPercentile(tail, 50))}};
   }
   return j;
 }
@@ -419,7 +404,7 @@ int main(int argc, char** argv) {
     CPU_SET(pin_cpu, &cpus);
     if (sched_setaffinity(0, sizeof cpus, &cpus) != 0) {
       std::fprintf(stderr, "irpos-latency-bench: --pin %d: %s\n", pin_cpu, std::strerror(errno));
-      return 2;
+      return common::kExitBadConfig;
     }
   }
   const bool shm = transport == "shm";
@@ -427,7 +412,7 @@ int main(int argc, char** argv) {
 
   if (!std::filesystem::is_regular_file(xml)) {
     std::fprintf(stderr, "irpos-latency-bench: XML profiles file '%s' not found\n", xml.c_str());
-    return 2;
+    return common::kExitBadConfig;
   }
   const std::string d = std::to_string(domain);
   const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
@@ -441,7 +426,7 @@ int main(int argc, char** argv) {
     if (series == nullptr) {
       std::fprintf(stderr, "irpos-latency-bench: cannot write --series '%s'\n",
                    series_path.c_str());
-      return 2;
+      return common::kExitBadConfig;
     }
     std::fprintf(series, "rate,kind,recv_s,latency_us\n");
   }
@@ -488,8 +473,8 @@ int main(int argc, char** argv) {
       j["udp_floor"] = {{"when", concurrent_floor ? "concurrent" : "after"},
                         {"period_us", udp_period.count()},
                         {"samples", us.size()},
-                        {"p50_us", std::round(quantile(us, 0.5))},
-                        {"p99_us", std::round(quantile(us, 0.99))},
+                        {"p50_us", std::round(sortedPercentile(us, 50))},
+                        {"p99_us", std::round(sortedPercentile(us, 99))},
                         {"max_us", std::round(us.back())}};
     }
     if (with_hops) {

@@ -82,16 +82,16 @@ int main(int argc, char** argv) {
   }
 
   dds::PublisherConfig pc;
-  pc.domain_id = static_cast<std::uint32_t>(config.dds.domain_id);
+  pc.participant.domain_id = static_cast<std::uint32_t>(config.dds.domain_id);
   pc.ns = config.dds.ns;
   pc.vehicle = config.dds.vehicle;
   pc.frame_id = config.dds.frame_id;
-  pc.udp_only = config.dds.udp_only;
-  pc.xml_profiles_file = config.dds.xml_profiles;
-  pc.participant_name = config.dds.vehicle.empty() ? "irpos" : "irpos_" + config.dds.vehicle;
-  std::unique_ptr<dds::PosePublisher> publisher;
+  pc.participant.udp_only = config.dds.udp_only;
+  pc.participant.xml_profiles_file = config.dds.xml_profiles;
+  pc.participant.name = config.dds.vehicle.empty() ? "irpos" : "irpos_" + config.dds.vehicle;
+  std::unique_ptr<dds::ServicePublisher> publisher;
   try {
-    publisher = std::make_unique<dds::PosePublisher>(pc);
+    publisher = std::make_unique<dds::ServicePublisher>(pc);
   } catch (const std::invalid_argument& e) {
     spdlog::error("dds: {}", e.what());
     return kExitBadConfig;

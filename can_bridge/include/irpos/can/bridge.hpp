@@ -15,6 +15,7 @@
 #include "irpos/can/can_socket.hpp"
 #include "irpos/can/fix_slot.hpp"
 #include "irpos/can/frames.hpp"
+#include "irpos/common/backoff.hpp"
 
 namespace irpos::can {
 
@@ -78,6 +79,7 @@ class Bridge {
 
   void reopen(std::int64_t now);
   void linkLost(std::int64_t now, const std::string& why);
+  common::Backoff reopenBackoff() const;  // options_.reopen_min_ns .. reopen_max_ns
   void takeFix(std::int64_t now);
   void sendStatusIfDue(std::int64_t now);
   void flush();
@@ -91,10 +93,10 @@ class Bridge {
   Clock clock_;
   EncoderState encoder_;
   std::deque<Pending> pending_;
-  bool opened_once_ = false;     // the socket was open at least once (then reopen = reconnect)
-  std::int64_t reopen_at_ = 0;   // next open attempt while closed
-  std::int64_t backoff_ns_ = 0;  // current reopen backoff
-  std::int64_t retry_at_ = -1;   // next write attempt after ENOBUFS, -1: none
+  bool opened_once_ = false;         // the socket was open at least once (then reopen = reconnect)
+  std::int64_t reopen_at_ = 0;       // next open attempt while closed
+  std::uint64_t open_failures_ = 0;  // consecutive failed opens (1 after a lost link)
+  std::int64_t retry_at_ = -1;       // next write attempt after ENOBUFS, -1: none
   std::int64_t next_heartbeat_ = 0;
   std::int64_t last_fix_taken_ = 0;  // for the rate limit
   bool have_fix_ = false;
@@ -112,8 +114,5 @@ class Bridge {
   BridgeCounters published_;
   std::vector<std::int64_t> latencies_;
 };
-
-// Nearest-rank percentile (p in 0..100) of `values`; 0 for none.
-std::int64_t percentile(std::vector<std::int64_t> values, double p);
 
 }  // namespace irpos::can

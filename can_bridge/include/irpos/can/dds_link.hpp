@@ -4,28 +4,30 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "irpos/can/bridge.hpp"
 #include "irpos/can/fix_slot.hpp"
+#include "irpos/dds/participant.hpp"
+#include "irpos/dds/topic.hpp"
 #include "irpos/dds/topics.hpp"
-
-namespace eprosima::fastdds::dds {
-class DomainParticipant;
-class DataWriter;
-}  // namespace eprosima::fastdds::dds
+#include "irpos_msgs/msg/CanStatusPubSubTypes.h"
+#include "irpos_msgs/msg/FixPubSubTypes.h"
 
 namespace irpos::can {
 
 struct DdsLinkConfig {
-  std::uint32_t domain_id = 0;  // DDS domain, 0..232
+  // Domain, XML profiles and transports of the bridge's participant (irpos/dds/participant.hpp).
+  dds::ParticipantConfig participant = [] {
+    dds::ParticipantConfig p;
+    p.name = "irpos_can_bridge";  // shown by discovery tools
+    return p;
+  }();
   std::string ns = "irpos";     // topic namespace
   std::string vehicle;          // vehicle prefix, empty for none
-  bool udp_only = false;        // UDPv4 only, no shared memory
-  std::string xml_profiles;     // Fast DDS XML profiles file, empty for none
   double fix_deadline_s = 0.1;  // requested deadline on irpos/fix (>= the offered 0.1 s)
   double fix_lease_s = 0.1;     // requested automatic liveliness lease (>= the offered 0.1 s)
-  std::string participant_name = "irpos_can_bridge";  // shown by discovery tools
 };
 
 // What the status topic says besides the counters.
@@ -48,17 +50,11 @@ class DdsLink {
 
  private:
   class Listener;
-  struct ParticipantDeleter {
-    void operator()(eprosima::fastdds::dds::DomainParticipant* p) const;
-  };
 
   dds::TopicNames topics_;
   std::unique_ptr<Listener> listener_;  // outlives the reader (deleted after participant_)
-  std::unique_ptr<eprosima::fastdds::dds::DomainParticipant, ParticipantDeleter> participant_;
-  eprosima::fastdds::dds::DataWriter* status_writer_ = nullptr;  // owned by participant_
+  dds::ParticipantPtr participant_;     // owns the reader, the writer and their topics
+  std::optional<dds::TopicWriter<irpos_msgs::msg::CanStatusPubSubType>> status_writer_;
 };
-
-// Steady clock now, nanoseconds (the bridge's clock).
-std::int64_t steadyNowNs();
 
 }  // namespace irpos::can

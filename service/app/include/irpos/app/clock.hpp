@@ -1,16 +1,10 @@
 // The service's monotonic clock: capture stamps of live sources and every rate and age.
 #pragma once
 
-#include <chrono>
-#include <cstdint>
+#include "irpos/common/clock.hpp"
 
 namespace irpos::app {
 
-// Steady clock now, nanoseconds since an arbitrary epoch (never jumps).
-inline std::int64_t steadyNowNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
+using common::steadyNowNs;  // the one definition: irpos/common/clock.hpp
 
 }  // namespace irpos::app

@@ -18,7 +18,7 @@ struct StatsSnapshot {
   std::uint64_t frames_out = 0;
   std::uint64_t dropped = 0;     // frames replaced before processing
   std::size_t samples = 0;       // processing times the percentiles are over
-  double processing_p50_ms = 0;  // processing time percentiles (nearest rank), milliseconds;
+  double processing_p50_ms = 0;  // processing time percentiles (common::percentile), ms;
   double processing_p90_ms = 0;  // 0 without samples
   double processing_p99_ms = 0;
 };

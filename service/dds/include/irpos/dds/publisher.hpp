@@ -1,46 +1,34 @@
-// PosePublisher: one DDS participant publishing the vision core's fixes and the service's
-// health on the ROS 2-compatible topics of topics.hpp.
+// ServicePublisher: irpos-service's DDS participant and its writers: the vision core's fixes
+// (irpos/fix, pose, pose_cov) and the service's health (irpos/status) on the ROS 2-compatible
+// topics of topics.hpp.
 #pragma once
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
+#include "geometry_msgs/msg/PoseWithCovarianceStampedPubSubTypes.h"
 #include "irpos/dds/convert.hpp"
+#include "irpos/dds/participant.hpp"
+#include "irpos/dds/topic.hpp"
 #include "irpos/dds/topics.hpp"
 #include "irpos/vision/fix.hpp"
-
-namespace eprosima::fastdds::dds {
-class DomainParticipant;
-class Publisher;
-class DataWriter;
-}  // namespace eprosima::fastdds::dds
+#include "irpos_msgs/msg/FixPubSubTypes.h"
+#include "irpos_msgs/msg/StatusPubSubTypes.h"
 
 namespace irpos::dds {
 
 struct PublisherConfig {
-  std::uint32_t domain_id = 0;     // DDS domain (ROS_DOMAIN_ID), 0..232
-  std::string ns = "irpos";        // topic namespace (see topicNames)
-  std::string vehicle;             // vehicle name prefixed to the namespace, empty for none
-  std::string frame_id = "world";  // header.frame_id of every pose and fix
-  // Shared-memory transport off, one UDPv4 transport on every interface (loopback included):
-  // for hosts and containers where SHM does not reach the reader, and for loopback tests.
-  bool udp_only = false;
-  // IPv4 addresses of the interfaces UDP may use, empty for all. Fast DDS announces only
-  // non-loopback addresses unless told otherwise, so a reader bound to lo alone (Cyclone with
-  // NetworkInterface 127.0.0.1, ROS_LOCALHOST_ONLY) needs {"127.0.0.1"} here.
-  std::vector<std::string> interface_whitelist;
-  // IPv4 addresses of unicast discovery peers (e.g. "127.0.0.1" where lo has no multicast). When
-  // set they replace the default multicast discovery peer; add "239.255.0.1" to keep it.
-  std::vector<std::string> initial_peers;
-  // Fast DDS XML profiles loaded before the participant is made (empty: none; Fast DDS still
-  // reads FASTRTPS_DEFAULT_PROFILES_FILE). The default profiles are the base QoS; the settings
-  // above and the topic QoS below are applied on top.
-  std::string xml_profiles_file;
-  double fix_deadline_s = 0.1;             // offered deadline on the fix topic, seconds (0: none)
-  double fix_liveliness_lease_s = 0.1;     // automatic liveliness lease on the fix topic, seconds
-  std::string participant_name = "irpos";  // DDS participant name (shown by discovery tools)
+  // Domain, XML profiles, transports and peers of the participant (participant.hpp).
+  ParticipantConfig participant;
+  std::string ns = "irpos";             // topic namespace (see topicNames)
+  std::string vehicle;                  // vehicle name prefixed to the namespace, empty: none
+  std::string frame_id = "world";       // header.frame_id of every pose and fix
+  double fix_deadline_s = 0.1;          // offered deadline on the fix topic, seconds (0: none)
+  double fix_liveliness_lease_s = 0.1;  // automatic liveliness lease on the fix topic, seconds
 };
 
 // QoS: every writer has the ROS 2 default (reliable, volatile, keep-last 10). The fix writer
@@ -48,14 +36,14 @@ struct PublisherConfig {
 // reader requesting them learns within about a lease when irpos stops or dies.
 // publish() and publishStatus() may be called from different threads (DDS writes are
 // thread-safe); the object itself must outlive them.
-class PosePublisher {
+class ServicePublisher {
  public:
   // Creates participant, topics and writers; throws std::runtime_error (what failed) or
   // std::invalid_argument (bad names or values).
-  explicit PosePublisher(const PublisherConfig& config);
-  ~PosePublisher();
-  PosePublisher(const PosePublisher&) = delete;
-  PosePublisher& operator=(const PosePublisher&) = delete;
+  explicit ServicePublisher(const PublisherConfig& config);
+  ~ServicePublisher();
+  ServicePublisher(const ServicePublisher&) = delete;
+  ServicePublisher& operator=(const ServicePublisher&) = delete;
 
   // Writes irpos/fix always, irpos/pose and irpos/pose_cov only for a valid fix. header.stamp is
   // stamp_ns (nanoseconds since the epoch on the ROS clock), or now on the system clock.
@@ -80,22 +68,16 @@ class PosePublisher {
   Subscriptions subscriptions() const;
 
  private:
-  struct ParticipantDeleter {
-    void operator()(eprosima::fastdds::dds::DomainParticipant* p) const;
-  };
-
   PublisherConfig config_;
   TopicNames topics_;
-  // Owns every entity: the deleter deletes the contained publisher, topics and writers first.
-  std::unique_ptr<eprosima::fastdds::dds::DomainParticipant, ParticipantDeleter> participant_;
+  // Owns every entity: deleted with their participant, after the writers below.
+  ParticipantPtr participant_;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;  // owned by participant_
-  eprosima::fastdds::dds::DataWriter* fix_writer_ = nullptr;
-  eprosima::fastdds::dds::DataWriter* pose_writer_ = nullptr;
-  eprosima::fastdds::dds::DataWriter* pose_cov_writer_ = nullptr;
-  eprosima::fastdds::dds::DataWriter* status_writer_ = nullptr;
+  std::optional<TopicWriter<irpos_msgs::msg::FixPubSubType>> fix_writer_;
+  std::optional<TopicWriter<geometry_msgs::msg::PoseStampedPubSubType>> pose_writer_;
+  std::optional<TopicWriter<geometry_msgs::msg::PoseWithCovarianceStampedPubSubType>>
+      pose_cov_writer_;
+  std::optional<TopicWriter<irpos_msgs::msg::StatusPubSubType>> status_writer_;
 };
-
-// Now on the system clock, nanoseconds since the epoch.
-std::int64_t systemNowNs();
 
 }  // namespace irpos::dds

@@ -17,11 +17,11 @@ struct TopicNames {
 };
 
 // Topic names "rt/[<vehicle>/]<ns>/{fix,pose,pose_cov,status,can_status}". `ns` and `vehicle` are
-// ROS name parts: tokens of [A-Za-z0-9_] not starting with a digit, joined by '/', no leading,
-// trailing or double '/'. `vehicle` may be empty (no vehicle prefix). Throws std::invalid_argument.
+// ROS names (irpos/common/ros_name.hpp: tokens of [A-Za-z0-9_] not starting with a digit, joined
+// by '/'). `vehicle` may be empty (no vehicle prefix). Throws std::invalid_argument.
 TopicNames topicNames(std::string_view ns = "irpos", std::string_view vehicle = "");
 
-// True when `name` is a valid (possibly multi-token) ROS name part as described above.
+// common::isValidRosName, here for the topic names' users.
 bool isValidNamePart(std::string_view name);
 
 // DDS type names, as fastddsgen -typeros2 registers them (and as ROS 2 rmws expect).

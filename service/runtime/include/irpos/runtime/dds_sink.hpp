@@ -1,4 +1,4 @@
-// The FixSink of irpos-service: fixes and status onto the DDS topics of dds::PosePublisher.
+// The FixSink of irpos-service: fixes and status onto the DDS topics of dds::ServicePublisher.
 #pragma once
 
 #include <string>
@@ -11,14 +11,14 @@ namespace irpos::runtime {
 class DdsSink final : public FixSink {
  public:
   // Borrows the publisher, which must outlive the sink.
-  DdsSink(dds::PosePublisher& publisher, std::string version)
+  DdsSink(dds::ServicePublisher& publisher, std::string version)
       : publisher_(publisher), version_(std::move(version)) {}
 
   void publish(const ProcessedFrame& frame) override;
   void publishStatus(const StatusReport& report) override;
 
  private:
-  dds::PosePublisher& publisher_;
+  dds::ServicePublisher& publisher_;
   std::string version_;
 };
 

@@ -1,19 +1,19 @@
 // A fresh temporary folder, removed with everything in it when the object goes.
 #pragma once
 
-#include <gtest/gtest.h>
 #include <stdlib.h>  // mkdtemp
 
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <system_error>
 
-namespace irpos::integration {
+namespace irpos::testing {
 
 class TempDir {
  public:
   TempDir() {
-    std::string tmpl = (std::filesystem::temp_directory_path() / "irpos-int-XXXXXX").string();
+    std::string tmpl = (std::filesystem::temp_directory_path() / "irpos-test-XXXXXX").string();
     if (mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp failed: " + tmpl);
     path_ = tmpl;
   }
@@ -25,6 +25,7 @@ class TempDir {
   TempDir& operator=(const TempDir&) = delete;
 
   const std::filesystem::path& path() const { return path_; }
+  // The path of `name` in the folder, as a string.
   std::string operator/(const std::string& name) const { return (path_ / name).string(); }
 
  private:
@@ -41,4 +42,4 @@ inline void copyFolder(const std::filesystem::path& from, const std::filesystem:
   }
 }
 
-}  // namespace irpos::integration
+}  // namespace irpos::testing

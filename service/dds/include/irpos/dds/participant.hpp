@@ -1,0 +1,57 @@
+// The one way irpos makes a DDS participant (the service's publisher, the CAN bridge's link, the
+// echo tool, the latency bench, the tests): XML profiles, then what the caller asks on top of
+// them (UDP only, interface whitelist, unicast peers), in a checked domain.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace eprosima::fastdds::dds {
+class DomainParticipant;
+class DomainParticipantListener;
+}  // namespace eprosima::fastdds::dds
+
+namespace irpos::dds {
+
+// Throws std::invalid_argument "DDS domain id N out of range 0..232" when `domain_id` is not
+// (common::kMaxDdsDomainId).
+void checkDomainId(std::uint32_t domain_id);
+
+struct ParticipantConfig {
+  std::uint32_t domain_id = 0;  // DDS domain (ROS_DOMAIN_ID), 0..common::kMaxDdsDomainId
+  std::string name = "irpos";   // participant name (shown by discovery tools)
+  // Fast DDS XML profiles loaded first (empty: none; Fast DDS still reads
+  // FASTRTPS_DEFAULT_PROFILES_FILE). Its default participant profile is the base; the settings
+  // below are applied on top only where they are set, so a profile's transports are kept
+  // unless udp_only or interface_whitelist ask for others.
+  std::string xml_profiles_file;
+  // Shared-memory transport off, one UDPv4 transport (on the whitelisted interfaces, or every
+  // interface): for hosts and containers where SHM does not reach the reader.
+  bool udp_only = false;
+  // IPv4 addresses of the interfaces UDP may use, empty for all. Non-empty replaces the
+  // profile's transports by UDPv4 on these (plus shared memory unless udp_only), and the
+  // participant announces only these addresses: {"127.0.0.1"} for a reader bound to lo.
+  std::vector<std::string> interface_whitelist;
+  // IPv4 addresses of unicast discovery peers (e.g. "127.0.0.1" where lo has no multicast). When
+  // set they replace the profile's peers and the default multicast discovery peer.
+  std::vector<std::string> initial_peers;
+};
+
+// Deletes the participant's contained entities (publishers, subscribers, topics), then it.
+struct ParticipantDeleter {
+  void operator()(eprosima::fastdds::dds::DomainParticipant* p) const;
+};
+using ParticipantPtr =
+    std::unique_ptr<eprosima::fastdds::dds::DomainParticipant, ParticipantDeleter>;
+
+// Makes the participant; `listener` (may be null, must outlive it) gets its discovery callbacks
+// (on_publisher_discovery...). Throws std::invalid_argument (domain, addresses) or
+// std::runtime_error (XML file that does not load, participant that cannot be made), each naming
+// the value.
+ParticipantPtr makeParticipant(
+    const ParticipantConfig& config,
+    eprosima::fastdds::dds::DomainParticipantListener* listener = nullptr);
+
+}  // namespace irpos::dds

@@ -1,0 +1,102 @@
+#include "irpos/dds/participant.hpp"
+
+#include <arpa/inet.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <stdexcept>
+
+#include "irpos/common/dds_domain.hpp"
+
+namespace irpos::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+namespace rtps = eprosima::fastrtps::rtps;
+
+namespace {
+
+fdds::DomainParticipantFactory& factory() {
+  return *fdds::DomainParticipantFactory::get_instance();
+}
+
+bool isIpv4(const std::string& address) {
+  in_addr parsed{};
+  return inet_pton(AF_INET, address.c_str(), &parsed) == 1;
+}
+
+rtps::Locator_t udpPeer(const std::string& address) {
+  if (!isIpv4(address)) {
+    throw std::invalid_argument("initial peer '" + address + "' is not an IPv4 address");
+  }
+  rtps::Locator_t loc;
+  loc.kind = LOCATOR_KIND_UDPv4;
+  loc.port = 0;  // 0: Fast DDS tries the well-known discovery ports of the domain
+  rtps::IPLocator::setIPv4(loc, address);
+  return loc;
+}
+
+// The caller's transport and peer settings over the profile's participant QoS.
+void applyOverrides(const ParticipantConfig& config, fdds::DomainParticipantQos& qos) {
+  if (config.udp_only || !config.interface_whitelist.empty()) {
+    qos.transport().use_builtin_transports = false;
+    qos.transport().user_transports.clear();
+    // An empty whitelist means every interface, 127.0.0.1 included.
+    auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+    for (const std::string& a : config.interface_whitelist) {
+      if (!isIpv4(a)) throw std::invalid_argument("interface '" + a + "' is not an IPv4 address");
+      udp->interfaceWhiteList.push_back(a);
+    }
+    qos.transport().user_transports.push_back(udp);
+    if (!config.udp_only) {  // keep the builtin shared memory beside the restricted UDP
+      qos.transport().user_transports.push_back(
+          std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+    }
+  }
+  if (!config.initial_peers.empty()) {
+    auto& peers = qos.wire_protocol().builtin.initialPeersList;
+    peers.clear();
+    for (const std::string& a : config.initial_peers) peers.push_back(udpPeer(a));
+  }
+}
+
+}  // namespace
+
+void checkDomainId(std::uint32_t domain_id) {
+  if (domain_id > common::kMaxDdsDomainId) {
+    throw std::invalid_argument("DDS domain id " + std::to_string(domain_id) + " out of range 0.." +
+                                std::to_string(common::kMaxDdsDomainId));
+  }
+}
+
+void ParticipantDeleter::operator()(fdds::DomainParticipant* p) const {
+  p->delete_contained_entities();
+  factory().delete_participant(p);
+}
+
+ParticipantPtr makeParticipant(const ParticipantConfig& config,
+                               fdds::DomainParticipantListener* listener) {
+  checkDomainId(config.domain_id);
+  if (!config.xml_profiles_file.empty() &&
+      factory().load_XML_profiles_file(config.xml_profiles_file) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("cannot load Fast DDS XML profiles '" + config.xml_profiles_file +
+                             "'");
+  }
+  fdds::DomainParticipantQos qos = factory().get_default_participant_qos();
+  qos.name(config.name);
+  applyOverrides(config, qos);
+  // StatusMask::none(): the listener's discovery callbacks only; entity events stay with the
+  // entities' own listeners.
+  ParticipantPtr p(
+      factory().create_participant(config.domain_id, qos, listener, fdds::StatusMask::none()));
+  if (!p) {
+    throw std::runtime_error("cannot create DDS participant in domain " +
+                             std::to_string(config.domain_id));
+  }
+  return p;
+}
+
+}  // namespace irpos::dds
