@@ -10,6 +10,8 @@
 
 #include "irpos/app/config.hpp"
 #include "irpos/app/source.hpp"
+#include "irpos/common/dds_domain.hpp"
+#include "irpos/common/ros_name.hpp"
 #include "irpos/replay/replay.hpp"
 #include "irpos/sim/scenario.hpp"
 
@@ -24,15 +26,6 @@ std::string fmt(double v) {
 
 std::string fmt(const Eigen::Vector3d& v) {
   return "[" + fmt(v.x()) + ", " + fmt(v.y()) + ", " + fmt(v.z()) + "]";
-}
-
-// A ROS 2 name token: letters, digits and '_', not starting with a digit.
-bool isRosToken(const std::string& s) {
-  if (s.empty() || std::isdigit(static_cast<unsigned char>(s[0]))) return false;
-  for (const char ch : s) {
-    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '_') return false;
-  }
-  return true;
 }
 
 void validateDashboard(const DashboardSettings& d, std::vector<std::string>& e) {
@@ -108,14 +101,12 @@ std::vector<std::string> validate(const ServiceConfig& c) {
   }
   range("v4l2.exposure_us", c.v4l2.exposure_us, 1, 1000000);
   range("v4l2.gain", c.v4l2.gain, 0, 1000000);
-  range("dds.domain_id", c.dds.domain_id, 0, 232);
-  if (!isRosToken(c.dds.ns)) {
-    e.push_back("dds.namespace: '" + c.dds.ns +
-                "' is not a ROS name (letters, digits, '_', not starting with a digit)");
+  range("dds.domain_id", c.dds.domain_id, 0, static_cast<int>(common::kMaxDdsDomainId));
+  if (!common::isValidRosName(c.dds.ns)) {
+    e.push_back(common::rosNameError("dds.namespace:", c.dds.ns));
   }
-  if (!c.dds.vehicle.empty() && !isRosToken(c.dds.vehicle)) {
-    e.push_back("dds.vehicle: '" + c.dds.vehicle +
-                "' is not a ROS name (letters, digits, '_', not starting with a digit)");
+  if (!c.dds.vehicle.empty() && !common::isValidRosName(c.dds.vehicle)) {
+    e.push_back(common::rosNameError("dds.vehicle:", c.dds.vehicle));
   }
   if (c.dds.frame_id.empty() || c.dds.frame_id.find_first_of(" \t\r\n") != std::string::npos) {
     e.push_back("dds.frame_id: '" + c.dds.frame_id + "' must be non-empty without spaces");
