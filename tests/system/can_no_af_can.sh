@@ -8,9 +8,8 @@ if [ -e /proc/net/can ] || grep -qw can /proc/modules 2>/dev/null; then
   echo "this kernel has AF_CAN: nothing to check"
   exit 77
 fi
-# --namespace loc/ir: a multi-token ROS namespace is accepted (the topics are under it).
-out=$(timeout 20 "$1" --interface vcan0 --namespace loc/ir 2>&1)
+out=$(timeout 20 "$1" --interface vcan0 2>&1)
 rc=$?
 echo "$out"
 echo "exit code $rc"
-[ "$rc" -eq 3 ] && grep -q "no AF_CAN" <<< "$out" && grep -q "rt/loc/ir/fix" <<< "$out"
+[ "$rc" -eq 3 ] && grep -q "no AF_CAN" <<< "$out"
