@@ -17,7 +17,7 @@ gtest_discover_tests(irpos_system_tests PROPERTIES LABELS system TIMEOUT 60 RUN_
 # who may read and write the fix, and a capture of the UDP payloads. Each test process runs in a
 # network namespace of its own (loopback only, nothing of other processes on its wire).
 add_executable(irpos_dds_security_system_tests dds_security_test.cpp)
-target_link_libraries(irpos_dds_security_system_tests PRIVATE irpos_dds irpos_dds_security
+target_link_libraries(irpos_dds_security_system_tests PRIVATE irpos_test_dds irpos_dds_security
   irpos_dds_msgs fastrtps fastcdr GTest::gtest irpos_warnings)
 target_compile_definitions(irpos_dds_security_system_tests PRIVATE
   IRPOS_KEYSTORE_TOOL="${PROJECT_SOURCE_DIR}/scripts/irpos-keystore")

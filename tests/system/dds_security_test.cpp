@@ -32,14 +32,16 @@
 #include <filesystem>
 #include <thread>
 
-#include "dds_reader.hpp"
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
 #include "irpos/dds/security.hpp"
 #include "irpos/dds/topics.hpp"
+#include "irpos/testing/dds_reader.hpp"
 #include "irpos_msgs/msg/FixPubSubTypes.h"
 
 namespace irpos::systest {
 namespace {
+
+using namespace irpos::testing;
 
 namespace fs = std::filesystem;
 namespace sec = dds::security;
