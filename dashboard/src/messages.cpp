@@ -63,17 +63,26 @@ std::string helloJson(const SceneInfo& s) {
   return j.dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
+std::optional<Eigen::Quaterniond> unitQuaternion(const Eigen::Quaterniond& q) {
+  const Eigen::Vector4d c = q.coeffs();
+  if (!c.allFinite()) return std::nullopt;
+  const double largest = c.cwiseAbs().maxCoeff();
+  if (!(largest > 0)) return std::nullopt;
+  const Eigen::Vector4d scaled = c / largest;  // largest component ±1: the norm is in [1, 2]
+  return Eigen::Quaterniond(Eigen::Vector4d(scaled / scaled.norm()));
+}
+
 std::string fixJson(const FixRecord& f) {
   json points = json::array();
   for (const auto& p : f.image_points_px) points.push_back({p.x(), p.y()});
-  const auto& q = f.orientation;
+  const auto q = unitQuaternion(f.orientation);
   const json j{{"type", "fix"},
                {"seq", f.seq},
                {"stamp_ns", f.stamp_ns},
                {"status", statusName(f.status)},
-               {"valid", f.status == vision::FixStatus::Ok},
+               {"valid", f.status == vision::FixStatus::Ok && q.has_value()},
                {"position_m", vec(f.position_m)},
-               {"orientation_q", {q.w(), q.x(), q.y(), q.z()}},
+               {"orientation_q", q ? json{q->w(), q->x(), q->y(), q->z()} : json(nullptr)},
                {"range_m", f.range_m},
                {"sigma_m", vec(f.sigma_m)},
                {"residual_px", f.residual_px},

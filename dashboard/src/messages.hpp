@@ -49,6 +49,11 @@ struct StatusFigures {
 // Seconds since the epoch with 6 decimals, as ustreamer's X-Timestamp: "1700000000.123456".
 std::string timestampText(std::int64_t stamp_ns);
 
+// q / |q| without overflow or underflow (scaled by its largest component first, so
+// (1e300, 1e300, 0, 0) stays a 90° rotation); nullopt when it has no direction (zero, NaN,
+// inf). fixJson sends nullopt as "orientation_q": null and the fix as not valid.
+std::optional<Eigen::Quaterniond> unitQuaternion(const Eigen::Quaterniond& q);
+
 std::string helloJson(const SceneInfo& scene);
 std::string fixJson(const FixRecord& fix);
 std::string statusJson(const StatusFigures& figures);

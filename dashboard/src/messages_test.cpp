@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 namespace irpos::dashboard {
@@ -95,6 +97,32 @@ TEST(Messages, HelloAndStatus) {
 TEST(Messages, TimestampText) {
   EXPECT_EQ(timestampText(1'700'000'000'123'456'789), "1700000000.123456");
   EXPECT_EQ(timestampText(0), "0.000000");
+}
+
+// A quaternion whose squared norm overflows (1e300² = inf) is normalised by its largest
+// component first, so it stays the rotation it is; one that cannot be (NaN, inf, zero) is sent
+// as null and the fix as not valid, never as a silent identity or a non-unit quaternion.
+TEST(Messages, OrientationIsNormalisedWithoutOverflowOrMarkedInvalid) {
+  FixRecord r;
+  r.status = vision::FixStatus::Ok;
+  r.orientation = Eigen::Quaterniond(1e300, 1e300, 0, 0);
+  json j = json::parse(fixJson(r));
+  ASSERT_TRUE(j["orientation_q"].is_array()) << j.dump();
+  EXPECT_NEAR(j["orientation_q"][0].get<double>(), std::sqrt(0.5), 1e-12);
+  EXPECT_NEAR(j["orientation_q"][1].get<double>(), std::sqrt(0.5), 1e-12);
+  EXPECT_EQ(j["orientation_q"][2].get<double>(), 0.0);
+  EXPECT_EQ(j["valid"], true);
+  r.orientation = Eigen::Quaterniond(1e-300, 0, -1e-300, 0);  // squared norm underflows to 0
+  j = json::parse(fixJson(r));
+  ASSERT_TRUE(j["orientation_q"].is_array()) << j.dump();
+  EXPECT_NEAR(j["orientation_q"][2].get<double>(), -std::sqrt(0.5), 1e-12);
+  for (const auto& bad : {Eigen::Quaterniond(0, 0, 0, 0), Eigen::Quaterniond(std::nan(""), 0, 0, 1),
+                          Eigen::Quaterniond(std::numeric_limits<double>::infinity(), 0, 0, 0)}) {
+    r.orientation = bad;
+    j = json::parse(fixJson(r));
+    EXPECT_TRUE(j["orientation_q"].is_null()) << j.dump();
+    EXPECT_EQ(j["valid"], false) << j.dump();
+  }
 }
 
 }  // namespace
