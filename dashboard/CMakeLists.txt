@@ -13,6 +13,8 @@ add_library(irpos_dashboard
   src/ws_session.cpp
   src/mjpeg_session.cpp
   src/responses.cpp
+  src/request_check.cpp
+  src/connection_table.cpp
   src/frame_hub.cpp
   src/annotator.cpp
   src/static_files.cpp
@@ -44,7 +46,11 @@ if(IRPOS_BUILD_TESTS)
     src/metrics_test.cpp
     src/annotator_test.cpp
     src/server_test.cpp
-    src/server_limits_test.cpp)
+    src/server_limits_test.cpp
+    src/server_hostile_test.cpp
+    src/fd_limit_test.cpp
+    src/request_check_test.cpp
+    src/connection_table_test.cpp)
   target_link_libraries(irpos_dashboard_tests PRIVATE
     irpos_dashboard Boost::headers Threads::Threads nlohmann_json::nlohmann_json
     opencv_imgcodecs opencv_imgproc GTest::gtest_main irpos_warnings)

@@ -57,6 +57,7 @@ Dashboard::Dashboard(DashboardOptions options, SceneInfo scene) : impl_(std::mak
   const auto address = asio::ip::make_address(options.address, ec);
   if (ec) throw DashboardError("dashboard.address: '" + options.address + "' is not an IP address");
   const int threads = std::max(1, options.io_threads);
+  raiseDescriptorLimit();  // before the first connection: 1024 is a few hundred clients
   try {
     impl_->state =
         std::make_shared<State>(impl_->ioc.get_executor(), std::move(options), std::move(scene));

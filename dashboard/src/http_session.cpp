@@ -1,27 +1,19 @@
 #include "http_session.hpp"
 
+#include <algorithm>
 #include <array>
-#include <cmath>
 #include <string>
 
 #include "mjpeg_session.hpp"
+#include "request_check.hpp"
 #include "static_files.hpp"
 #include "ws_session.hpp"
 
 namespace irpos::dashboard {
-namespace {
 
-bool isApiPath(std::string_view p) {
-  return p == "/stream.mjpg" || p == "/snapshot.jpg" || p == "/ws" || p == "/api/status" ||
-         p == "/metrics";
-}
-
-}  // namespace
-
-HttpSession::HttpSession(tcp::socket&& socket, ConnectionGuard guard)
+HttpSession::HttpSession(tcp::socket&& socket, std::shared_ptr<State> state)
     : stream_(std::move(socket)),
-      state_(guard.shared()),
-      guard_(std::move(guard)),
+      state_(std::move(state)),
       snapshot_timer_(stream_.get_executor()) {}
 
 HttpSession::~HttpSession() {
@@ -29,15 +21,38 @@ HttpSession::~HttpSession() {
 }
 
 void HttpSession::run() {
+  beast::error_code ec;
+  const auto peer = stream_.socket().remote_endpoint(ec);
+  ConnectionTable::Evictions evict;
+  const auto id = state_->connections.admit(ec ? std::string("?") : peer.address().to_string(),
+                                            weak_from_this(), evict);
+  guard_.emplace(state_, id);
+  evictAll(evict);
   asio::dispatch(stream_.get_executor(),
                  beast::bind_front_handler(&HttpSession::doRead, shared_from_this()));
+}
+
+void HttpSession::evictAll(ConnectionTable::Evictions& evict) {
+  for (const auto& e : evict) e->evict();
+  state_->metrics.clients_evicted.fetch_add(evict.size());
+  evict.clear();
+}
+
+void HttpSession::evict() {
+  asio::post(stream_.get_executor(), [self = shared_from_this()] {
+    if (self->handed_over_) return;
+    self->stream_.close();  // cancels the read; its handler ends the session
+  });
 }
 
 void HttpSession::doRead() {
   parser_.emplace();
   parser_->header_limit(static_cast<std::uint32_t>(state_->options.header_limit));
   parser_->body_limit(state_->options.body_limit);
-  stream_.expires_after(state_->options.idle_timeout);
+  // Before its first authorised request a connection has the short header deadline for the
+  // whole request; a client between keep-alive requests has the idle timeout.
+  const auto& o = state_->options;
+  stream_.expires_after(client_ ? o.idle_timeout : std::min(o.header_timeout, o.idle_timeout));
   http::async_read(
       stream_, buffer_, *parser_,
       [self = shared_from_this()](beast::error_code ec, std::size_t) { self->onRead(ec); });
@@ -45,7 +60,7 @@ void HttpSession::doRead() {
 
 void HttpSession::onRead(beast::error_code ec) {
   if (ec == http::error::end_of_stream || ec == asio::error::connection_reset ||
-      ec == asio::error::operation_aborted) {
+      ec == asio::error::operation_aborted || ec == asio::error::bad_descriptor) {
     return close();
   }
   if (ec == beast::error::timeout) {
@@ -55,81 +70,73 @@ void HttpSession::onRead(beast::error_code ec) {
   if (ec == http::error::header_limit) {
     return refuse(
         11, http::status::request_header_fields_too_large,
-        "request header larger than " + std::to_string(state_->options.header_limit) + " bytes",
-        true);
+        "request header larger than " + std::to_string(state_->options.header_limit) + " bytes");
   }
   if (ec == http::error::body_limit) {
     return refuse(
         11, http::status::payload_too_large,
-        "request body larger than " + std::to_string(state_->options.body_limit) + " bytes", true);
+        "request body larger than " + std::to_string(state_->options.body_limit) + " bytes");
   }
-  if (ec) return refuse(11, http::status::bad_request, "malformed request: " + ec.message(), true);
+  if (ec) return refuse(11, http::status::bad_request, "malformed request: " + ec.message());
   handle(parser_->release());
 }
 
-void HttpSession::refuse(unsigned version, http::status status, std::string_view message,
-                         bool close_after) {
+void HttpSession::refuse(unsigned version, http::status status, std::string_view message) {
   state_->metrics.http_rejected.fetch_add(1);
-  send(errorResponse(version, status, message, close_after));
+  auto res = errorResponse(version, status, message, true);
+  if (status == http::status::unauthorized) {
+    res.set(http::field::www_authenticate, "Bearer realm=\"irpos\"");
+  } else if (status == http::status::method_not_allowed) {
+    res.set(http::field::allow, "GET, HEAD");
+  } else if (status == http::status::service_unavailable) {
+    res.set(http::field::retry_after, "5");
+  }
+  send(std::move(res));
 }
 
 void HttpSession::handle(Request&& req) {
   state_->metrics.http_requests.fetch_add(1);
-  if (req.version() != 10 && req.version() != 11) {
-    return refuse(11, http::status::bad_request, "HTTP/1.0 or HTTP/1.1 only", true);
+  const Decision d = decide(req, {state_->options.token, state_->options.max_fps});
+  if (d.route == Route::kError) return refuse(req.version(), d.status, d.message);
+  ConnectionTable::Evictions evict;
+  const bool slot = state_->connections.claim(guard_->id(), evict);
+  evictAll(evict);
+  if (!slot) {
+    state_->metrics.clients_refused.fetch_add(1);
+    return refuse(req.version(), http::status::service_unavailable, "too many clients");
   }
-  const std::string_view target(req.target().data(), req.target().size());
-  const Target t = splitTarget(target);
-  const Auth auth = checkToken(req, t.query, state_->options.token);
-  if (auth == Auth::kRefused) {
-    auto res = errorResponse(req.version(), http::status::unauthorized,
-                             "access token needed: ?token= or Authorization: Bearer", false);
-    res.set(http::field::www_authenticate, "Bearer realm=\"irpos\"");
-    state_->metrics.http_rejected.fetch_add(1);
-    return send(std::move(res));
-  }
-  const bool get = req.method() == http::verb::get;
-  const bool head = req.method() == http::verb::head;
-  if (!get && !head) {
-    if (isApiPath(t.path) || sanitizePath(t.path)) {
-      auto res = errorResponse(req.version(), http::status::method_not_allowed,
-                               "method not allowed: " + std::string(req.method_string().data(),
-                                                                    req.method_string().size()),
-                               false);
-      res.set(http::field::allow, "GET, HEAD");
-      state_->metrics.http_rejected.fetch_add(1);
-      return send(std::move(res));
-    }
-  }
-  if (t.path == "/ws") {
-    if (get && websocket::is_upgrade(req)) {
+  client_ = true;
+  switch (d.route) {
+    case Route::kWebSocket:
+      handed_over_ = true;
       std::make_shared<WsSession>(stream_.release_socket(), std::move(*guard_))
           ->run(std::move(req));
       return;
-    }
-    return refuse(req.version(), http::status::upgrade_required, "/ws is a WebSocket", false);
+    case Route::kMjpeg:
+      return startMjpeg(std::move(req), d.fps);
+    case Route::kSnapshot:
+      return startSnapshot(req);
+    case Route::kStatus:
+      return send(
+          textResponse(req, http::status::ok, statusJson(state_->figures()), "application/json"));
+    case Route::kMetrics:
+      return send(textResponse(req, http::status::ok,
+                               prometheusText(state_->metrics, state_->figures()),
+                               "text/plain; version=0.0.4; charset=utf-8"));
+    case Route::kStatic:
+    case Route::kError:
+      break;
   }
-  if (t.path == "/stream.mjpg") return startMjpeg(std::move(req), t.query);
-  if (t.path == "/snapshot.jpg") return startSnapshot(req);
-  if (t.path == "/api/status") {
-    return send(
-        textResponse(req, http::status::ok, statusJson(state_->figures()), "application/json"));
-  }
-  if (t.path == "/metrics") {
-    return send(textResponse(req, http::status::ok,
-                             prometheusText(state_->metrics, state_->figures()),
-                             "text/plain; version=0.0.4; charset=utf-8"));
-  }
-  serveStatic(req, t.path, auth == Auth::kQuery);
+  serveStatic(req, d.path, d.auth == Auth::kQuery);
 }
 
 void HttpSession::serveStatic(const Request& req, std::string_view path, bool set_cookie) {
   const auto found = state_->files.find(path);
   if (found.status == StaticFiles::Status::kBadPath) {
-    return refuse(req.version(), http::status::bad_request, "path refused", false);
+    return refuse(req.version(), http::status::bad_request, "path refused");
   }
   if (found.status == StaticFiles::Status::kNotFound) {
-    return refuse(req.version(), http::status::not_found, "not found", false);
+    return refuse(req.version(), http::status::not_found, "not found");
   }
   const auto mime = mimeType(found.file.filename().string());
   const auto prepare = [&](auto& res, std::uint64_t size) {
@@ -144,7 +151,7 @@ void HttpSession::serveStatic(const Request& req, std::string_view path, bool se
   beast::error_code ec;
   http::file_body::value_type body;
   body.open(found.file.c_str(), beast::file_mode::scan, ec);
-  if (ec) return refuse(req.version(), http::status::not_found, "not found", false);
+  if (ec) return refuse(req.version(), http::status::not_found, "not found");
   const std::uint64_t size = body.size();
   if (req.method() == http::verb::head) {
     http::response<http::empty_body> res{http::status::ok, req.version()};
@@ -157,27 +164,12 @@ void HttpSession::serveStatic(const Request& req, std::string_view path, bool se
   send(std::move(res));
 }
 
-void HttpSession::startMjpeg(Request&& req, std::string_view query) {
-  double fps = state_->options.max_fps;
-  if (const auto q = queryParam(query, "fps")) {
-    try {
-      std::size_t used = 0;
-      fps = std::stod(*q, &used);
-      if (used != q->size()) throw std::invalid_argument("trailing text");
-    } catch (const std::exception&) {
-      fps = std::nan("");
-    }
-    if (!(fps > 0) || !std::isfinite(fps)) {
-      return refuse(req.version(), http::status::bad_request,
-                    "fps: '" + *q + "' must be a number > 0", false);
-    }
-  }
+void HttpSession::startMjpeg(Request&& req, double fps) {
   if (req.method() == http::verb::head) {
     return send(textResponse(req, http::status::ok, "", MjpegSession::contentType()));
   }
-  std::make_shared<MjpegSession>(std::move(stream_), std::move(*guard_),
-                                 std::min(fps, state_->options.max_fps))
-      ->run();
+  handed_over_ = true;
+  std::make_shared<MjpegSession>(std::move(stream_), std::move(*guard_), fps)->run();
 }
 
 void HttpSession::startSnapshot(const Request& req) {
@@ -212,8 +204,7 @@ void HttpSession::onSnapshotTimer() {
   state_->hub.remove(this);
   if (!latest) {
     state_->metrics.http_rejected.fetch_add(1);
-    auto res =
-        errorResponse(s.version, http::status::service_unavailable, "no frame yet", !s.keep_alive);
+    auto res = errorResponse(s.version, http::status::service_unavailable, "no frame yet", true);
     res.set(http::field::retry_after, "1");
     return send(std::move(res));
   }
@@ -245,6 +236,7 @@ void HttpSession::onWrite(bool close_after, beast::error_code ec) {
   res_.reset();
   if (ec == beast::error::timeout) state_->metrics.clients_timed_out.fetch_add(1);
   if (ec || close_after) return close();
+  state_->connections.release(guard_->id());  // an idle client until the next request
   doRead();
 }
 

@@ -1,6 +1,9 @@
 // One HTTP/1.1 connection (after Beast's advanced_server): reads requests with header/body
-// limits and an idle timeout, answers the API, the snapshot and static files, and hands the
-// connection over to a WebSocket or MJPEG session. All handlers run on the connection's strand.
+// limits, a header deadline (before the first authorised request) and an idle timeout (between
+// keep-alive requests), decides with decide() (request_check.hpp), answers the API, the
+// snapshot and static files, and hands the connection over to a WebSocket or MJPEG session.
+// Every error answer closes the connection. It is pending in the ConnectionTable until an
+// authorised request claims a client slot. All handlers run on the connection's strand.
 #pragma once
 
 #include <chrono>
@@ -13,12 +16,17 @@
 
 namespace irpos::dashboard {
 
-class HttpSession : public FrameListener, public std::enable_shared_from_this<HttpSession> {
+class HttpSession : public FrameListener,
+                    public Evictable,
+                    public std::enable_shared_from_this<HttpSession> {
  public:
-  HttpSession(tcp::socket&& socket, ConnectionGuard guard);
+  HttpSession(tcp::socket&& socket, std::shared_ptr<State> state);
   ~HttpSession() override;
 
+  // Enters the connection table (evicting older pending connections if over a limit), reads.
   void run();
+  // Closes the connection (any thread: posts to the strand), unless it was handed over.
+  void evict() override;
   // A new JPEG while a snapshot request waits (encoder thread: posts only).
   void onJpeg() override;
 
@@ -29,8 +37,10 @@ class HttpSession : public FrameListener, public std::enable_shared_from_this<Ht
   void serveStatic(const Request& req, std::string_view path, bool set_cookie);
   void startSnapshot(const Request& req);
   void onSnapshotTimer();
-  void startMjpeg(Request&& req, std::string_view query);
-  void refuse(unsigned version, http::status status, std::string_view message, bool close);
+  void startMjpeg(Request&& req, double fps);
+  // An error answer (with WWW-Authenticate, Allow or Retry-After as its status wants), then close.
+  void refuse(unsigned version, http::status status, std::string_view message);
+  void evictAll(ConnectionTable::Evictions& evict);
 
   // Writes `res` (kept alive in res_), then reads the next request or closes.
   template <class Body>
@@ -44,6 +54,8 @@ class HttpSession : public FrameListener, public std::enable_shared_from_this<Ht
   std::optional<http::request_parser<http::string_body>> parser_;
   std::shared_ptr<State> state_;
   std::optional<ConnectionGuard> guard_;  // handed on when the connection is upgraded
+  bool client_ = false;                   // an authorised request was read: holds a client slot
+  bool handed_over_ = false;              // the socket went to a WebSocket or MJPEG session
   std::shared_ptr<void> res_;             // the response being written
 
   // A /snapshot.jpg request waiting for a JPEG newer than `snapshot_before_`.

@@ -93,7 +93,10 @@ std::string prometheusText(const Metrics& m, const StatusFigures& s) {
   sample(out, "irpos_dashboard_http_rejected_total", "counter", "HTTP requests answered 4xx.",
          m.http_rejected.load(r));
   sample(out, "irpos_dashboard_clients_refused_total", "counter",
-         "Connections refused over max_clients.", m.clients_refused.load(r));
+         "Requests refused with 503: every client slot busy.", m.clients_refused.load(r));
+  sample(out, "irpos_dashboard_clients_evicted_total", "counter",
+         "Connections closed to make room: pending over a limit, idle keep-alive clients.",
+         m.clients_evicted.load(r));
   sample(out, "irpos_dashboard_clients_timed_out_total", "counter",
          "Clients closed for idleness or a stalled write.", m.clients_timed_out.load(r));
   return out.str();

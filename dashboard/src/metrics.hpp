@@ -33,7 +33,8 @@ class Metrics {
   std::atomic<std::uint64_t> ws_fixes_decimated{0};  // fix messages replaced before sending
   std::atomic<std::uint64_t> http_requests{0};       // HTTP requests read
   std::atomic<std::uint64_t> http_rejected{0};       // 4xx answers (bad, unknown, refused)
-  std::atomic<std::uint64_t> clients_refused{0};     // connections over max_clients
+  std::atomic<std::uint64_t> clients_refused{0};     // requests answered 503: every slot busy
+  std::atomic<std::uint64_t> clients_evicted{0};     // closed to make room (ConnectionTable)
   std::atomic<std::uint64_t> clients_timed_out{0};   // closed for idleness or a stalled write
   std::atomic<int> connections{0};                   // TCP connections open now
   std::atomic<int> mjpeg_clients{0};                 // MJPEG streams open now

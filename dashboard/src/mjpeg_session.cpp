@@ -3,9 +3,11 @@
 #include <linux/sockios.h>
 #include <sys/ioctl.h>
 
+#include <algorithm>
 #include <array>
 
 #include "messages.hpp"
+#include "request_check.hpp"
 
 namespace irpos::dashboard {
 
@@ -17,8 +19,9 @@ MjpegSession::MjpegSession(beast::tcp_stream&& stream, ConnectionGuard guard, do
     : stream_(std::move(stream)),
       state_(guard.shared()),
       guard_(std::move(guard)),
-      interval_(
-          std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / fps))),
+      // Clamped again here: 1 / fps must fit the clock's duration (decide() clamps ?fps=).
+      interval_(std::chrono::duration_cast<Clock::duration>(
+          std::chrono::duration<double>(1.0 / std::clamp(fps, kMinFps, 1000.0)))),
       pace_timer_(stream_.get_executor()) {
   state_->metrics.mjpeg_clients.fetch_add(1);
 }

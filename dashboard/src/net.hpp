@@ -23,15 +23,19 @@ namespace http = beast::http;
 namespace websocket = beast::websocket;
 using tcp = asio::ip::tcp;
 
-// One open connection in Metrics::connections, from accept to the last session holding it
-// (moved from the HTTP session into a WebSocket or MJPEG session on upgrade).
+// One open connection: counted in Metrics::connections and entered in State::connections (the
+// ConnectionTable) from accept to the last session holding it (moved from the HTTP session
+// into a WebSocket or MJPEG session on upgrade).
 class ConnectionGuard {
  public:
-  explicit ConnectionGuard(std::shared_ptr<State> state) : state_(std::move(state)) {
+  ConnectionGuard(std::shared_ptr<State> state, ConnectionTable::Id id)
+      : state_(std::move(state)), id_(id) {
     state_->metrics.connections.fetch_add(1);
   }
   ~ConnectionGuard() {
-    if (state_) state_->metrics.connections.fetch_sub(1);
+    if (!state_) return;
+    state_->connections.remove(id_);
+    state_->metrics.connections.fetch_sub(1);
   }
   ConnectionGuard(ConnectionGuard&&) noexcept = default;
   ConnectionGuard& operator=(ConnectionGuard&&) = delete;
@@ -40,9 +44,11 @@ class ConnectionGuard {
 
   State& state() const { return *state_; }
   const std::shared_ptr<State>& shared() const { return state_; }
+  ConnectionTable::Id id() const { return id_; }
 
  private:
   std::shared_ptr<State> state_;
+  ConnectionTable::Id id_;
 };
 
 }  // namespace irpos::dashboard

@@ -1,6 +1,7 @@
 // Bad requests, path traversal, limits, and clients that misbehave.
 #include <gtest/gtest.h>
 
+#include "hostile_client.hpp"
 #include "test_server.hpp"
 
 namespace irpos::dashboard::test {
@@ -69,32 +70,35 @@ TEST(DashboardLimits, PathTraversalIsRefused) {
   EXPECT_EQ(body.find("SECRET-OUTSIDE-ROOT"), std::string::npos);
 }
 
+// max_clients bounds the busy clients (streams here): one more request gets 503; a client slot
+// held by an idle keep-alive connection is given to a new request instead (oldest first).
 TEST(DashboardLimits, MaxClientsIsEnforcedAndSlotsComeBack) {
   DashboardOptions o;
   o.max_clients = 3;
   Server server(o);
-  std::vector<std::unique_ptr<Connection>> held;
+  std::vector<std::unique_ptr<MjpegReader>> streams;
   for (int i = 0; i < 3; ++i) {
-    held.push_back(std::make_unique<Connection>(server.port()));
-    // A request answered proves the connection is counted before the next one comes.
-    ASSERT_FALSE(held.back()->write(request("GET", "/")));
-    Response res;
-    ASSERT_FALSE(held.back()->read(res));
-    EXPECT_EQ(res.result_int(), 200);
+    streams.push_back(std::make_unique<MjpegReader>(server.port(), "/stream.mjpg"));
+    ASSERT_TRUE(streams.back()->header());  // answered: it holds its slot now
   }
   EXPECT_EQ(rawStatus(server.port(), request("GET", "/")), 503);
-  held.pop_back();  // one leaves; the server notices the close
+  streams.pop_back();  // one leaves; the server notices the close
   int status = 0;
   for (int attempt = 0; attempt < 50 && status != 200; ++attempt) {
     std::this_thread::sleep_for(20ms);
     status = rawStatus(server.port(), request("GET", "/"));
   }
   EXPECT_EQ(status, 200);
-  // Read on a held connection (keep-alive): a new one could race the last close.
-  ASSERT_FALSE(held.front()->write(request("GET", "/metrics")));
+  // The free slot taken by an idle keep-alive client, which a new request then evicts.
+  Connection idle(server.port());
+  ASSERT_FALSE(idle.write(request("GET", "/")));
   Response res;
-  ASSERT_FALSE(held.front()->read(res));
-  EXPECT_GE(metric(res.body(), "irpos_dashboard_clients_refused_total"), 1);
+  ASSERT_FALSE(idle.read(res));
+  EXPECT_EQ(res.result_int(), 200);
+  const auto metrics = get(server.port(), "/metrics").body();
+  EXPECT_TRUE(idle.closedWithin(1s)) << "the idle keep-alive client kept its slot";
+  EXPECT_GE(metric(metrics, "irpos_dashboard_clients_refused_total"), 1);
+  EXPECT_GE(metric(metrics, "irpos_dashboard_clients_evicted_total"), 1);
 }
 
 TEST(DashboardLimits, IdleConnectionsAreClosed) {
@@ -188,6 +192,54 @@ TEST(DashboardLimits, SlowViewerGetsTheLatestFrameNotABacklog) {
   std::printf("slow viewer: part ages");
   for (double a : ages) std::printf(" %.2f", a);
   std::printf(" s\n");
+}
+
+// A WebSocket client on a slow link (a 4 kB receive window, reading 800 bytes every 100 ms:
+// 8 kB/s, against ~45 kB/s of fixes) while the server's send buffer is as large as loopback
+// autotuning makes it (1 MB): what it reads is recent (the fix latest when the link had room),
+// not the next of a backlog in the kernel's send queue, and the fixes skipped are counted.
+// Without the drain gate the age grows by ~0.8 s every second (~8 s by the end).
+TEST(DashboardLimits, SlowWebSocketReaderGetsRecentFixesNotABacklog) {
+  DashboardOptions o;
+  o.socket_send_buffer = 1 << 20;
+  Server server(o, 10ms);  // 100 fixes/s
+  server.startPublishing();
+  Connection slow(server.port(), 4096);
+  ASSERT_FALSE(slow.write(wsUpgrade()));
+  const auto head = slow.readUntil("\r\n\r\n");
+  ASSERT_TRUE(head);
+  ASSERT_EQ(head->rfind("HTTP/1.1 101", 0), 0u) << *head;
+  std::string raw;
+  std::vector<std::pair<double, double>> ages;  // (test time s, fix age s)
+  const auto start = std::chrono::steady_clock::now();
+  const auto seconds = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  while (seconds() < 12) {
+    std::this_thread::sleep_for(100ms);
+    const auto got = slow.readSome(800, 2s);
+    ASSERT_TRUE(got) << "the connection closed or stalled at " << seconds() << " s";
+    raw += *got;
+    while (const auto text = nextTextFrame(raw)) {
+      const auto m = nlohmann::json::parse(*text);
+      if (m["type"] != "fix") continue;
+      const double now_ns =
+          static_cast<double>(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                  std::chrono::system_clock::now().time_since_epoch())
+                                  .count());
+      ages.emplace_back(seconds(), (now_ns - m["stamp_ns"].get<double>()) * 1e-9);
+    }
+  }
+  ASSERT_GT(ages.size(), 20u);
+  double worst_late = 0;
+  for (const auto& [t, age] : ages) {
+    if (t > 6) worst_late = std::max(worst_late, age);
+  }
+  EXPECT_LT(worst_late, 2.5) << "fixes read after 6 s were up to " << worst_late << " s old";
+  const auto metrics = get(server.port(), "/metrics").body();
+  EXPECT_GT(metric(metrics, "irpos_dashboard_ws_fixes_dropped_total"), 100);
+  std::printf("slow WebSocket reader: %zu fixes, last age %.2f s, worst after 6 s %.2f s\n",
+              ages.size(), ages.back().second, worst_late);
 }
 
 }  // namespace

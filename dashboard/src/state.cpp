@@ -11,6 +11,7 @@ State::State(boost::asio::io_context::executor_type executor, DashboardOptions o
     : options(std::move(opts)),
       scene(std::move(s)),
       hello_json(helloJson(scene)),
+      connections({options.max_clients, options.max_pending, options.max_pending_per_address}),
       hub(metrics, options.max_fps, options.jpeg_quality),
       files(options.web_root),
       executor_(std::move(executor)) {}

@@ -17,6 +17,7 @@
 #include <optional>
 #include <string>
 
+#include "connection_table.hpp"
 #include "frame_hub.hpp"
 #include "irpos/dashboard/dashboard.hpp"
 #include "messages.hpp"
@@ -40,6 +41,7 @@ class State {
   const SceneInfo scene;
   const std::string hello_json;  // helloJson(scene), made once
   Metrics metrics;
+  ConnectionTable connections;  // pending connections and client slots
   FrameHub hub;
   const StaticFiles files;
 

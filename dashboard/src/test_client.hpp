@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <array>
 #include <atomic>
 #include <boost/asio.hpp>
 #include <boost/beast/core.hpp>
@@ -64,11 +65,14 @@ using Response = http::response<http::string_body>;
 // One TCP connection to the server.
 class Connection {
  public:
-  // `receive_buffer` > 0 sets SO_RCVBUF before connecting (a slow client's small window).
-  explicit Connection(std::uint16_t port, int receive_buffer = 0) : socket_(ioc_) {
+  // `receive_buffer` > 0 sets SO_RCVBUF before connecting (a slow client's small window);
+  // `from` is the local address to connect from (any of 127.0.0.0/8: another "client address").
+  explicit Connection(std::uint16_t port, int receive_buffer = 0, const char* from = nullptr)
+      : socket_(ioc_) {
     socket_.open(tcp::v4());
     if (receive_buffer > 0)
       socket_.set_option(asio::socket_base::receive_buffer_size(receive_buffer));
+    if (from != nullptr) socket_.bind({asio::ip::make_address(from), 0});
     socket_.connect({asio::ip::make_address("127.0.0.1"), port});
   }
   tcp::socket& socket() { return socket_; }
@@ -110,6 +114,49 @@ class Connection {
     std::string out = raw_.substr(0, n);
     raw_.erase(0, n);
     return out;
+  }
+  // Up to `max` raw bytes, whatever has come (at least one); nullopt on EOF, error or timeout.
+  std::optional<std::string> readSome(std::size_t max, std::chrono::milliseconds timeout = 5s) {
+    if (!raw_.empty()) {
+      std::string out = raw_.substr(0, max);
+      raw_.erase(0, out.size());
+      return out;
+    }
+    std::string got(max, '\0');
+    std::size_t n = 0;
+    const auto ec = runFor(
+        ioc_, timeout,
+        [&](auto done) {
+          socket_.async_read_some(asio::buffer(got),
+                                  [done, &n](beast::error_code e, std::size_t k) {
+                                    n = k;
+                                    done(e);
+                                  });
+        },
+        socket_);
+    if (ec) return std::nullopt;
+    got.resize(n);
+    return got;
+  }
+  // True when the server closes the connection (EOF or reset) within `timeout`; bytes that
+  // come first (the rest of a response) are read and dropped.
+  bool closedWithin(std::chrono::milliseconds timeout) {
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    for (;;) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+          until - std::chrono::steady_clock::now());
+      if (left <= 0ms) return false;
+      std::array<char, 4096> junk;
+      const auto ec = runFor(
+          ioc_, left,
+          [&](auto done) {
+            socket_.async_read_some(asio::buffer(junk),
+                                    [done](beast::error_code e, std::size_t) { done(e); });
+          },
+          socket_);
+      if (ec == asio::error::eof || ec == asio::error::connection_reset) return true;
+      if (ec) return false;  // timed out (or another error)
+    }
   }
   std::optional<std::string> readExactly(std::size_t count,
                                          std::chrono::milliseconds timeout = 5s) {

@@ -1,9 +1,19 @@
 #include "ws_session.hpp"
 
+#include <linux/sockios.h>
+#include <sys/ioctl.h>
+
 namespace irpos::dashboard {
+namespace {
+// How often a socket without room is looked at again: small against a fix interval.
+constexpr std::chrono::milliseconds kDrainPoll{10};
+}  // namespace
 
 WsSession::WsSession(tcp::socket&& socket, ConnectionGuard guard)
-    : ws_(std::move(socket)), state_(guard.shared()), guard_(std::move(guard)) {}
+    : ws_(std::move(socket)),
+      state_(guard.shared()),
+      guard_(std::move(guard)),
+      poll_timer_(ws_.get_executor()) {}
 
 WsSession::~WsSession() {
   state_->removeWs(this);
@@ -30,7 +40,8 @@ void WsSession::onAccept(beast::error_code ec) {
   counted_ = true;
   state_->metrics.ws_clients.fetch_add(1);
   state_->addWs(this, weak_from_this());
-  queue(std::make_shared<const std::string>(state_->hello_json), false);
+  current_ = std::make_shared<const std::string>(state_->hello_json);
+  writeNext();
   queue(std::make_shared<const std::string>(statusJson(state_->figures())), false);
   doRead();
 }
@@ -40,6 +51,7 @@ void WsSession::doRead() {
   ws_.async_read(read_buffer_, [self = shared_from_this()](beast::error_code ec, std::size_t) {
     if (ec) {
       self->open_ = false;
+      self->poll_timer_.cancel();
       return;
     }
     self->read_buffer_.clear();
@@ -55,16 +67,42 @@ void WsSession::send(std::shared_ptr<const std::string> message, bool is_fix) {
 
 void WsSession::queue(std::shared_ptr<const std::string> message, bool is_fix) {
   if (!open_) return;
-  if (!writing_) {
-    current_ = std::move(message);
-    return writeNext();
-  }
   if (is_fix) {
     if (pending_fix_) state_->metrics.ws_fixes_decimated.fetch_add(1);
     pending_fix_ = std::move(message);
   } else {
     pending_status_ = std::move(message);  // a newer status replaces an older one
   }
+  maybeWrite();
+}
+
+bool WsSession::socketHasRoom() {
+  int unacknowledged = 0;
+  const int fd = beast::get_lowest_layer(ws_).socket().native_handle();
+  if (::ioctl(fd, SIOCOUTQ, &unacknowledged) != 0) return true;
+  return unacknowledged <= state_->options.ws_unacked_limit;
+}
+
+void WsSession::maybeWrite() {
+  if (!open_ || writing_ || polling_ || (!pending_status_ && !pending_fix_)) return;
+  const auto now = Clock::now();
+  if (!socketHasRoom()) {
+    if (full_since_ == Clock::time_point{}) full_since_ = now;
+    if (now - full_since_ > state_->options.write_timeout) {
+      state_->metrics.clients_timed_out.fetch_add(1);
+      return fail();
+    }
+    polling_ = true;
+    poll_timer_.expires_after(kDrainPoll);
+    poll_timer_.async_wait([self = shared_from_this()](beast::error_code) {
+      self->polling_ = false;
+      self->maybeWrite();
+    });
+    return;
+  }
+  full_since_ = {};
+  current_ = pending_status_ ? std::move(pending_status_) : std::move(pending_fix_);
+  writeNext();
 }
 
 void WsSession::writeNext() {
@@ -82,14 +120,13 @@ void WsSession::onWrite(beast::error_code ec) {
     return;
   }
   state_->metrics.ws_messages_sent.fetch_add(1);
-  if (pending_status_) {
-    current_ = std::move(pending_status_);
-  } else if (pending_fix_) {
-    current_ = std::move(pending_fix_);
-  } else {
-    return;
-  }
-  writeNext();
+  maybeWrite();
+}
+
+void WsSession::fail() {
+  open_ = false;
+  poll_timer_.cancel();
+  beast::get_lowest_layer(ws_).close();
 }
 
 }  // namespace irpos::dashboard

@@ -1,9 +1,14 @@
 // GET /ws: hello on connect, then status (every status period) and fixes. One message is being
 // written at a time; behind it wait at most one status and one fix, each replaced by a newer one
-// (a fix replaced unsent counts as decimated): a slow client gets fewer fixes, never a queue.
+// (a fix replaced unsent counts as dropped): a slow client gets fewer fixes, never a queue.
+// As /stream.mjpg does, the next message is written only while the socket's unacknowledged
+// bytes (SIOCOUTQ) are at most ws_unacked_limit, so the kernel's send buffer (autotuned to
+// megabytes) cannot hold a backlog either: what a slow link receives is the latest fix when it
+// had room, at a bounded age. A socket that does not drain within the write timeout is closed.
 // Idle timeout with pings (Beast's), so a client that stops answering is closed.
 #pragma once
 
+#include <chrono>
 #include <memory>
 #include <string>
 
@@ -13,6 +18,8 @@
 namespace irpos::dashboard {
 
 class WsSession : public WsClient, public std::enable_shared_from_this<WsSession> {
+  using Clock = std::chrono::steady_clock;
+
  public:
   WsSession(tcp::socket&& socket, ConnectionGuard guard);
   ~WsSession() override;
@@ -26,16 +33,22 @@ class WsSession : public WsClient, public std::enable_shared_from_this<WsSession
   void onAccept(beast::error_code ec);
   void doRead();
   void queue(std::shared_ptr<const std::string> message, bool is_fix);
+  void maybeWrite();     // the next pending message if the socket has room, else a poll
+  bool socketHasRoom();  // SIOCOUTQ <= ws_unacked_limit (true if it cannot tell)
   void writeNext();
   void onWrite(beast::error_code ec);
+  void fail();  // closes the socket; every handler ends
 
   websocket::stream<beast::tcp_stream> ws_;
   beast::flat_buffer read_buffer_;
   std::shared_ptr<State> state_;
   ConnectionGuard guard_;
-  bool open_ = false;     // accepted and not failed
-  bool counted_ = false;  // in Metrics::ws_clients
+  asio::steady_timer poll_timer_;  // armed while waiting for the socket to drain
+  bool open_ = false;              // accepted and not failed
+  bool counted_ = false;           // in Metrics::ws_clients
   bool writing_ = false;
+  bool polling_ = false;                               // poll_timer_ armed
+  Clock::time_point full_since_{};                     // first poll finding no room; 0: none
   std::shared_ptr<const std::string> current_;         // being written
   std::shared_ptr<const std::string> pending_status_;  // next status, if any
   std::shared_ptr<const std::string> pending_fix_;     // next fix, if any

@@ -33,20 +33,28 @@ struct DashboardOptions {
   std::string address = "127.0.0.1";  // IP address to bind; beyond loopback is an explicit choice
   std::uint16_t port = 8080;          // TCP port; 0: an ephemeral port (see Dashboard::port())
   std::string token;                  // access token; empty: none (every request allowed)
-  int max_clients = 16;               // TCP connections at once; one more gets 503 and is closed
-  std::string web_root;               // folder of the page; empty: defaultWebRoot()
-  double max_fps = 15;                // MJPEG rate cap per client (and the encoder's), frames/s
-  int jpeg_quality = 80;              // cv::IMWRITE_JPEG_QUALITY, 1..100
-  int io_threads = 1;                 // threads running the sessions (each session on a strand)
-  std::chrono::milliseconds idle_timeout{30000};   // HTTP: a request must arrive within this
+  int max_clients = 16;  // client slots: connections with an authorised request (streams, keep-
+                         // alive); a request finding all busy gets 503 (idle ones are evicted)
+  int max_pending = 32;  // connections without an authorised request yet; over it the oldest
+                         // is closed (they hold no client slot)
+  int max_pending_per_address = 8;  // the same, per remote IP address
+  std::string web_root;             // folder of the page; empty: defaultWebRoot()
+  double max_fps = 15;              // MJPEG rate cap per client (and the encoder's), frames/s
+  int jpeg_quality = 80;            // cv::IMWRITE_JPEG_QUALITY, 1..100
+  int io_threads = 1;               // threads running the sessions (each session on a strand)
+  std::chrono::milliseconds header_timeout{5000};  // a connection's first request must be
+                                                   // read whole within this (slow clients)
+  std::chrono::milliseconds idle_timeout{30000};   // keep-alive: the next request within this
   std::chrono::milliseconds write_timeout{10000};  // any write not done by then closes the client
   std::chrono::milliseconds snapshot_wait{2000};   // /snapshot.jpg waits this long for a frame
   std::chrono::milliseconds status_period{1000};   // WebSocket status message period
   std::size_t header_limit = 8192;                 // request header bytes; more gets 431
   std::size_t body_limit = 4096;                   // request body bytes; more gets 413
   std::size_t ws_message_limit = 4096;             // bytes of a message from a WebSocket client
-  int socket_send_buffer = 0;  // SO_SNDBUF of client sockets, bytes; 0: the kernel's autotuning
-                               // (a stuck client holds at most this much kernel memory then)
+  int ws_unacked_limit = 4096;  // WebSocket: a message is written only while the socket holds
+                                // at most this many unacknowledged bytes (SIOCOUTQ), bytes
+  int socket_send_buffer = 0;   // SO_SNDBUF of client sockets, bytes; 0: the kernel's autotuning
+                                // (a stuck client holds at most this much kernel memory then)
 };
 
 // What the page needs to draw the scene; sent once per WebSocket client ("hello").
