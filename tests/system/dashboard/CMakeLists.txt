@@ -25,3 +25,16 @@ add_test(NAME dashboard_browser COMMAND ${IRPOS_NODE} --test browser.test.mjs
 set_tests_properties(dashboard_browser PROPERTIES LABELS system FIXTURES_REQUIRED dashboard_npm
   TIMEOUT 180 RUN_SERIAL TRUE
   ENVIRONMENT "IRPOS_SERVICE=$<TARGET_FILE:irpos-service>;IRPOS_XML_PROFILES=${PROJECT_SOURCE_DIR}/service/dds/profiles/loopback.xml;IRPOS_ARTIFACTS=${CMAKE_CURRENT_BINARY_DIR}/artifacts;IRPOS_WEB_VENDOR=${PROJECT_SOURCE_DIR}/dashboard/web/vendor")
+
+# A few minutes of the dashboard soak (dashboard/bench/soak.mjs; the hour-long run is not in CI):
+# irpos-service on sim: with 16 viewers joining and leaving and a WebSocket reader at 8 kB/s,
+# sampled every 10 s; fails when RSS, descriptors or threads grow beyond the bounds after the
+# first minute, the fix rate falls or the slow reader gets an old fix (bounds and why:
+# docs/benchmarks.md "Dashboard soak"). RUN_SERIAL: the fix rate is part of the check.
+add_test(NAME dashboard_soak_short
+  COMMAND ${IRPOS_NODE} ${PROJECT_SOURCE_DIR}/dashboard/bench/soak.mjs
+    --service $<TARGET_FILE:irpos-service>
+    --xml-profiles ${PROJECT_SOURCE_DIR}/service/dds/profiles/loopback.xml
+    --duration-s 180 --warmup-s 60 --stay-s 8 --check
+    --csv ${CMAKE_CURRENT_BINARY_DIR}/soak_short.csv)
+set_tests_properties(dashboard_soak_short PROPERTIES LABELS system TIMEOUT 300 RUN_SERIAL TRUE)
