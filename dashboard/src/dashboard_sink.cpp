@@ -19,7 +19,8 @@ SceneInfo sceneInfo(const app::ServiceConfig& config, const vision::CameraModel&
   SceneInfo s;
   s.version = version;
   s.source = config.source;
-  s.simulator = config.source.rfind("sim", 0) == 0;
+  // Where every frame carries its truth (the simulator), the page shows it.
+  s.simulator = app::parseSourceUri(config.source).kind->truth;
   s.width_px = camera.width_px;
   s.height_px = camera.height_px;
   const vision::Pose world_from_tripod = app::worldFromTripod(config.vision);

@@ -7,7 +7,11 @@ find_package(spdlog REQUIRED)
 add_library(irpos_service_core
   src/config.cpp
   src/validate.cpp
-  src/source.cpp
+  src/source_registry.cpp
+  src/sim_source.cpp
+  src/dir_source.cpp
+  src/file_source.cpp
+  src/v4l2_source.cpp
   src/capture_source.cpp
   src/reconnecting_source.cpp
   src/frame_slot.cpp
@@ -31,6 +35,7 @@ if(IRPOS_BUILD_TESTS)
     GTest::gtest_main irpos_warnings)
   target_compile_definitions(irpos_app_tests PRIVATE
     IRPOS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
-    IRPOS_APP_EXAMPLE_YAML="${CMAKE_CURRENT_SOURCE_DIR}/irpos.yaml")
+    IRPOS_APP_EXAMPLE_YAML="${CMAKE_CURRENT_SOURCE_DIR}/irpos.yaml"
+    IRPOS_README="${PROJECT_SOURCE_DIR}/README.md")
   gtest_discover_tests(irpos_app_tests PROPERTIES LABELS unit)
 endif()

@@ -3,13 +3,20 @@
 # Frames: world = lab frame, tripod = origin at the tripod centre at LED height, x along the front
 # arm into the flight area, y left seen from the tripod, z up (irpos/vision/geometry.hpp).
 
-# Frame source:
+# Frame source (irpos-service --help lists the same):
 #   sim:<scenario>   built-in simulator at its frame rate (distance_sweep, figure_eight,
 #                    distractors, roll, occlusion)
-#   dir:<folder>     replay folder (docs/replay-format.md); unreadable frames are skipped
-#   file:<video>     video file, converted to mono
-#   v4l2:/dev/videoN camera; reopened with backoff (0.1 .. 5 s) if it disappears
+#   dir:<folder>     replay folder (docs/replay-format.md) at its recorded pace; unreadable
+#                    frames are skipped
+#   file:<video>     video file, converted to mono, at its frame rate
+#   v4l2:/dev/videoN camera, manual exposure and gain; reopened with backoff (0.1 .. 5 s) if it
+#                    disappears
 source: sim:figure_eight
+
+# What a source that is not live (sim:, dir:, file:) does when the vision thread is late:
+# false: it waits, every frame is processed (a replay gives the recorded fixes); true: it runs at
+# its own pace and late frames are dropped, as for a camera (v4l2: always drops: latest wins).
+drop_late_frames: false
 
 # Camera calibration (OpenCV FileStorage YAML or ROS camera_info YAML). Empty: a dir: source's
 # calibration.yaml, else the reference camera (752x480, fx = fy = 345 px).

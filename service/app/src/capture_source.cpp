@@ -1,10 +1,6 @@
-// file: and v4l2: sources through cv::VideoCapture, converted to 8-bit mono.
-#include <spdlog/spdlog.h>
-
-#include <filesystem>
+// The cv::VideoCapture reader that file: and v4l2: share, converted to 8-bit mono.
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 
 #include "irpos/app/clock.hpp"
 #include "sources_detail.hpp"
@@ -12,7 +8,6 @@
 namespace irpos::app::detail {
 namespace {
 
-namespace fs = std::filesystem;
 using std::chrono::nanoseconds;
 
 // Mono 8-bit from whatever the capture gives; a copy, as VideoCapture reuses its buffer.
@@ -34,7 +29,6 @@ std::optional<cv::Mat> toGray(const cv::Mat& in) {
   return out;
 }
 
-// file: and v4l2:. A file ends at its last frame; a camera that stops delivering is lost.
 class CaptureSource final : public FrameSource {
  public:
   CaptureSource(const std::string& uri, cv::VideoCapture capture, bool live, bool realtime)
@@ -87,39 +81,9 @@ class CaptureSource final : public FrameSource {
 
 }  // namespace
 
-std::unique_ptr<FrameSource> openFile(const std::string& uri, const std::string& path,
-                                      const SourceOptions& o) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) throw SourceError(uri + ": no such file '" + path + "'");
-  // FFmpeg first: the catch-all also tries GStreamer and image sequences, which log noisily.
-  cv::VideoCapture cap(path, cv::CAP_FFMPEG);
-  if (!cap.isOpened()) cap.open(path, cv::CAP_ANY);
-  if (!cap.isOpened()) {
-    throw SourceError(uri + ": '" + path + "' cannot be opened as a video (format or codec)");
-  }
-  return std::make_unique<CaptureSource>(uri, std::move(cap), false, o.realtime);
-}
-
-std::unique_ptr<FrameSource> openV4l2(const std::string& uri, const std::string& device,
-                                      const SourceOptions& o) {
-  std::error_code ec;
-  if (!fs::exists(device, ec)) throw SourceError(uri + ": no such device '" + device + "'");
-  cv::VideoCapture cap(device, cv::CAP_V4L2);
-  if (!cap.isOpened()) {
-    throw SourceError(uri + ": '" + device +
-                      "' cannot be opened (busy, no permission, or not a capture device)");
-  }
-  // Raw frames (GREY or YUYV), converted to mono here, instead of a round trip through BGR.
-  cap.set(cv::CAP_PROP_CONVERT_RGB, 0);
-  // The V4L2 backend passes these through: auto exposure 1 = V4L2_EXPOSURE_MANUAL, exposure in
-  // the UVC unit of 100 us.
-  const auto set = [&](int prop, double value, const char* what) {
-    if (!cap.set(prop, value)) spdlog::warn("{}: the camera refused {} = {}", uri, what, value);
-  };
-  set(cv::CAP_PROP_AUTO_EXPOSURE, 1, "manual exposure");
-  set(cv::CAP_PROP_EXPOSURE, o.exposure_us / 100.0, "exposure (100 us units)");
-  set(cv::CAP_PROP_GAIN, o.gain, "gain");
-  return std::make_unique<CaptureSource>(uri, std::move(cap), true, o.realtime);
+std::unique_ptr<FrameSource> captureSource(const std::string& uri, cv::VideoCapture capture,
+                                           bool live, bool realtime) {
+  return std::make_unique<CaptureSource>(uri, std::move(capture), live, realtime);
 }
 
 }  // namespace irpos::app::detail

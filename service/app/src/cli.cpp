@@ -6,10 +6,15 @@ namespace irpos::app {
 
 void addConfigOptions(CLI::App& app, std::string& config_path, Overrides& o) {
   app.add_option("-c,--config", config_path, "YAML config file (see service/app/irpos.yaml)");
-  app.add_option("-s,--source", o.source, "frame source: sim:NAME, dir:DIR, file:VIDEO, v4l2:DEV");
+  app.add_option("-s,--source", o.source, "frame source, one of:\n" + sourceHelp());
   app.add_option("--calibration", o.calibration, "camera calibration file");
   app.add_flag_callback(
       "--no-loop", [&o] { o.sim_loop = false; }, "sim: stop at the end");
+  app.add_flag_callback(
+      "--drop-late-frames", [&o] { o.drop_late_frames = true; },
+      "a source that is not live (a replay, a video, the simulator) runs at its own pace and "
+      "drops the frames the vision thread is late for, like a camera (default: it waits, "
+      "every frame is processed)");
   app.add_option("--exposure-us", o.exposure_us, "v4l2 manual exposure, microseconds");
   app.add_option("--gain", o.gain, "v4l2 manual gain, device units");
   app.add_option("--domain-id", o.domain_id, "DDS domain, 0..232");

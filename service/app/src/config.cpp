@@ -67,6 +67,7 @@ ServiceConfig parseConfig(const std::string& yaml, const std::string& name) {
   const Table top{{"source", scalar(c.source, errors)},
                   {"calibration", scalar(c.calibration, errors)},
                   {"sim", section(sim, errors)},
+                  {"drop_late_frames", scalar(c.drop_late_frames, errors)},
                   {"v4l2", section(v4l2, errors)},
                   {"dds", section(dds, errors)},
                   {"status_period_s", scalar(c.status_period_s, errors)},
@@ -89,6 +90,7 @@ void applyOverrides(ServiceConfig& c, const Overrides& o) {
   set(c.source, o.source);
   set(c.calibration, o.calibration);
   set(c.sim_loop, o.sim_loop);
+  set(c.drop_late_frames, o.drop_late_frames);
   set(c.v4l2.exposure_us, o.exposure_us);
   set(c.v4l2.gain, o.gain);
   set(c.dds.domain_id, o.domain_id);
@@ -115,6 +117,21 @@ vision::Pose worldFromTripod(const VisionSettings& v) {
                Eigen::AngleAxisd(v.tripod_roll_deg * kDegToRad, Eigen::Vector3d::UnitX());
   p.translation = v.tripod_translation_m;
   return p;
+}
+
+SourceOptions sourceOptions(const ServiceConfig& config, const vision::CameraModel& camera) {
+  SourceOptions o;
+  o.loop = config.sim_loop;
+  o.exposure_us = config.v4l2.exposure_us;
+  o.gain = config.v4l2.gain;
+  o.camera = camera;
+  o.leds = config.vision.leds;
+  o.world_from_tripod = worldFromTripod(config.vision);
+  return o;
+}
+
+bool dropsLateFrames(const ServiceConfig& config) {
+  return config.drop_late_frames || parseSourceUri(config.source).kind->live;
 }
 
 vision::VisionConfig toVisionConfig(const ServiceConfig& c, const vision::CameraModel& camera) {

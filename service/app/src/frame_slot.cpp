@@ -14,11 +14,27 @@ bool FrameSlot::put(Frame&& frame) {
   return true;
 }
 
+bool FrameSlot::putWhenFree(Frame&& frame) {
+  {
+    std::unique_lock lock(mutex_);
+    free_.wait(lock, [this] { return !frame_.has_value() || closed_; });
+    if (closed_) return false;
+    frame_ = std::move(frame);
+    ++accepted_;
+  }
+  ready_.notify_one();
+  return true;
+}
+
 std::optional<Frame> FrameSlot::take(std::chrono::nanoseconds timeout) {
-  std::unique_lock lock(mutex_);
-  ready_.wait_for(lock, timeout, [this] { return frame_.has_value() || closed_; });
-  std::optional<Frame> f = std::move(frame_);
-  frame_.reset();  // a moved-from optional still holds a value
+  std::optional<Frame> f;
+  {
+    std::unique_lock lock(mutex_);
+    ready_.wait_for(lock, timeout, [this] { return frame_.has_value() || closed_; });
+    f = std::move(frame_);
+    frame_.reset();  // a moved-from optional still holds a value
+  }
+  if (f) free_.notify_one();
   return f;
 }
 
@@ -28,6 +44,7 @@ void FrameSlot::close() {
     closed_ = true;
   }
   ready_.notify_all();
+  free_.notify_all();
 }
 
 bool FrameSlot::closed() const {

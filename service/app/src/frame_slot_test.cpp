@@ -72,5 +72,35 @@ TEST(FrameSlot, TwoThreadsLoseFramesOnlyByReplacement) {
   for (std::size_t i = 1; i < received.size(); ++i) EXPECT_LT(received[i - 1], received[i]);
 }
 
+TEST(FrameSlot, PutWhenFreeWaitsAndNeverDrops) {
+  constexpr std::uint64_t kFrames = 2000;
+  FrameSlot slot;
+  std::vector<std::uint64_t> received;
+  std::thread consumer([&] {
+    while (auto f = slot.take(std::chrono::seconds(10))) {
+      received.push_back(f->sequence);
+      if (received.size() % 64 == 0) std::this_thread::sleep_for(milliseconds(1));  // slow
+    }
+  });
+  for (std::uint64_t i = 0; i < kFrames; ++i) ASSERT_TRUE(slot.putWhenFree(frame(i)));
+  slot.close();
+  consumer.join();
+  EXPECT_EQ(slot.dropped(), 0u);
+  ASSERT_EQ(received.size(), kFrames);
+  for (std::uint64_t i = 0; i < kFrames; ++i) EXPECT_EQ(received[i], i);
+}
+
+TEST(FrameSlot, CloseUnblocksAWaitingProducer) {
+  FrameSlot slot;
+  ASSERT_TRUE(slot.putWhenFree(frame(1)));
+  std::thread producer([&] { EXPECT_FALSE(slot.putWhenFree(frame(2))); });
+  std::this_thread::sleep_for(milliseconds(20));
+  slot.close();
+  producer.join();  // would wait for ever without the wake-up
+  auto f = slot.take(milliseconds(0));
+  ASSERT_TRUE(f);
+  EXPECT_EQ(f->sequence, 1u);  // the frame put before close() is still handed out
+}
+
 }  // namespace
 }  // namespace irpos::app

@@ -1,10 +1,10 @@
 // ReconnectingSource: a failed camera is dropped and reopened after a growing delay; a reopen
 // that throws counts as a failure like a lost stream. Nothing here ends the process.
+#include "irpos/app/reconnecting_source.hpp"
+
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-
-#include "irpos/app/source.hpp"
 
 namespace irpos::app {
 
@@ -24,7 +24,7 @@ ReconnectingSource::ReconnectingSource(std::string uri, Opener open, Backoff bac
   setState(inner_ ? SourceState::kStreaming : SourceState::kOpening);
 }
 
-void ReconnectingSource::stop() {
+void ReconnectingSource::interrupt() {
   {
     std::lock_guard lock(stop_mutex_);
     stopped_ = true;
@@ -83,14 +83,6 @@ std::optional<Frame> ReconnectingSource::next() {
   spdlog::warn("{}: {}; reopening in {} ms", uri(), why, backoff_.delay(failures_).count());
   setState(SourceState::kLost, why);
   return std::nullopt;
-}
-
-std::unique_ptr<FrameSource> openServiceSource(const std::string& uri,
-                                               const SourceOptions& options) {
-  std::unique_ptr<FrameSource> first = openSource(uri, options);
-  if (parseSourceUri(uri).scheme != "v4l2") return first;
-  return std::make_unique<ReconnectingSource>(
-      uri, [uri, options] { return openSource(uri, options); }, Backoff{}, std::move(first));
 }
 
 }  // namespace irpos::app

@@ -162,6 +162,52 @@ TEST(Sources, ServiceSourceFromConfig) {
   EXPECT_THROW(openServiceSource("v4l2:/dev/video_irpos_missing", o), SourceError);
 }
 
+std::string fileText(const std::string& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Every place that lists the sources asks the table, or is checked against it here.
+TEST(Sources, TableIsInTheReadmeAndHelp) {
+  const std::string readme = fileText(IRPOS_README);
+  const auto section = readme.find("## irpos-service");
+  ASSERT_NE(section, std::string::npos);
+  const std::string service = readme.substr(section, readme.find("\n## ", section + 1) - section);
+  const std::string example = fileText(IRPOS_APP_EXAMPLE_YAML);
+  const std::string help = sourceHelp();
+  ASSERT_GE(sourceSchemes().size(), 4u);
+  for (const SourceScheme& s : sourceSchemes()) {
+    const std::string uri = std::string(s.name) + ":" + std::string(s.target);
+    EXPECT_NE(service.find("`" + uri + "`"), std::string::npos) << uri << " not in README.md";
+    EXPECT_NE(example.find("#   " + uri + " "), std::string::npos) << uri << " not in irpos.yaml";
+    EXPECT_NE(help.find(uri), std::string::npos) << uri << " not in --help";
+    EXPECT_NE(help.find(std::string(s.help)), std::string::npos) << s.help;
+    EXPECT_EQ(findSourceScheme(s.name), &s);
+    EXPECT_NE(s.open, nullptr) << s.name;
+    EXPECT_NE(sourceSchemeList().find(std::string(s.name)), std::string::npos);
+  }
+  EXPECT_EQ(sourceSchemeList(), "sim, dir, file, v4l2");
+  EXPECT_EQ(sourceSchemeList(true), "sim:, dir:, file: or v4l2:");
+  EXPECT_EQ(findSourceScheme("rtsp"), nullptr);
+  // What the table says about each kind, as the service uses it.
+  EXPECT_TRUE(findSourceScheme("v4l2")->live);
+  EXPECT_FALSE(findSourceScheme("dir")->live);
+  EXPECT_NE(findSourceScheme("dir")->calibration, nullptr);
+  EXPECT_TRUE(findSourceScheme("sim")->truth);
+  EXPECT_FALSE(ServiceConfig{}.drop_late_frames);
+  EXPECT_FALSE(loadConfig(IRPOS_APP_EXAMPLE_YAML).drop_late_frames);
+}
+
+// Only a live source is wrapped for reconnecting; the others are what the opener made.
+TEST(Sources, OnlyLiveSourcesReconnect) {
+  SourceOptions o;
+  o.realtime = false;
+  auto sim = openServiceSource("sim:roll", o);
+  EXPECT_EQ(dynamic_cast<ReconnectingSource*>(sim.get()), nullptr);
+  sim->interrupt();  // a source with nothing to wake: harmless
+  EXPECT_TRUE(sim->next());
+}
+
 TEST(FileSource, VideoIsReadAsMono) {
   TempDir tmp("video");
   const auto path = (tmp.path() / "clip.avi").string();
@@ -277,7 +323,7 @@ TEST(ReconnectingSource, EndsWithTheSource) {
   EXPECT_FALSE(src.next());
 }
 
-TEST(ReconnectingSource, StopWakesABackoffWait) {
+TEST(ReconnectingSource, InterruptWakesABackoffWait) {
   ReconnectingSource src(
       "fake:", []() -> std::unique_ptr<FrameSource> { throw SourceError("fake: gone"); },
       Backoff{std::chrono::hours(1), std::chrono::hours(1)});
@@ -286,7 +332,7 @@ TEST(ReconnectingSource, StopWakesABackoffWait) {
   EXPECT_EQ(src.lastError(), "fake: gone");
   std::thread t([&] { EXPECT_FALSE(src.next()); });
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  src.stop();
+  src.interrupt();
   t.join();  // returns, instead of waiting out the hour
 }
 

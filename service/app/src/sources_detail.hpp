@@ -1,9 +1,11 @@
-// Internal to the sources: frame pacing, and the capture-based openers (capture_source.cpp).
+// Internal to the sources: frame pacing, the VideoCapture reader that file: and v4l2: share
+// (capture_source.cpp), and the rows of the scheme table, one per source file.
 #pragma once
 
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <opencv2/videoio.hpp>
 #include <string>
 #include <thread>
 
@@ -36,9 +38,16 @@ inline std::chrono::nanoseconds framePeriod(double fps) {
   return std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / fps));
 }
 
-std::unique_ptr<FrameSource> openFile(const std::string& uri, const std::string& path,
-                                      const SourceOptions& o);
-std::unique_ptr<FrameSource> openV4l2(const std::string& uri, const std::string& device,
-                                      const SourceOptions& o);
+// A cv::VideoCapture as a FrameSource, converted to 8-bit mono. A file (`live` false) ends at its
+// last frame and is paced at its frame rate when `realtime`; a camera that stops delivering is
+// lost.
+std::unique_ptr<FrameSource> captureSource(const std::string& uri, cv::VideoCapture capture,
+                                           bool live, bool realtime);
+
+// The table's rows, each defined in its own file (<name>_source.cpp).
+SourceScheme simScheme();
+SourceScheme dirScheme();
+SourceScheme fileScheme();
+SourceScheme v4l2Scheme();
 
 }  // namespace irpos::app::detail

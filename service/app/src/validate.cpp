@@ -10,8 +10,6 @@
 
 #include "irpos/app/config.hpp"
 #include "irpos/app/source.hpp"
-#include "irpos/replay/replay.hpp"
-#include "irpos/sim/scenario.hpp"
 
 namespace irpos::app {
 namespace {
@@ -35,7 +33,8 @@ bool isRosToken(const std::string& s) {
   return true;
 }
 
-void validateDashboard(const DashboardSettings& d, std::vector<std::string>& e) {
+std::vector<std::string> validateDashboard(const DashboardSettings& d) {
+  std::vector<std::string> e;
   in6_addr ip{};
   if (inet_pton(AF_INET, d.address.c_str(), &ip) != 1 &&
       inet_pton(AF_INET6, d.address.c_str(), &ip) != 1) {
@@ -45,8 +44,8 @@ void validateDashboard(const DashboardSettings& d, std::vector<std::string>& e) 
     e.push_back("dashboard.port: " + std::to_string(d.port) + " is out of range 0..65535");
   }
   for (const char ch : d.token) {
-    if (!std::isalnum(static_cast<unsigned char>(ch)) && std::string_view("._~-").find(ch) ==
-                                                             std::string_view::npos) {
+    if (!std::isalnum(static_cast<unsigned char>(ch)) &&
+        std::string_view("._~-").find(ch) == std::string_view::npos) {
       e.push_back("dashboard.token: has '" + std::string(1, ch) +
                   "'; use letters, digits and . _ ~ - only");
       break;
@@ -67,6 +66,7 @@ void validateDashboard(const DashboardSettings& d, std::vector<std::string>& e) 
     e.push_back("dashboard.jpeg_quality: " + std::to_string(d.jpeg_quality) +
                 " is out of range 1..100");
   }
+  return e;
 }
 
 }  // namespace
@@ -87,13 +87,9 @@ std::vector<std::string> validate(const ServiceConfig& c) {
 
   try {
     const SourceUri uri = parseSourceUri(c.source);
-    if (uri.scheme == "sim") {
-      const auto names = sim::scenarioNames();
-      if (std::find(names.begin(), names.end(), uri.target) == names.end()) {
-        std::string known;
-        for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
-        e.push_back("source: '" + c.source + "' names unknown scenario '" + uri.target +
-                    "' (known: " + known + ")");
+    if (uri.kind->check != nullptr) {
+      for (const std::string& p : uri.kind->check(uri.target)) {
+        e.push_back("source: '" + c.source + "' " + p);
       }
     }
   } catch (const SourceError& ex) {
@@ -126,7 +122,7 @@ std::vector<std::string> validate(const ServiceConfig& c) {
   }
   range("status_period_s", c.status_period_s, 0.1, 60);
   range("record.queue_frames", c.record.queue_frames, 1, 10000);
-  validateDashboard(c.dashboard, e);
+  for (std::string& p : validateDashboard(c.dashboard)) e.push_back(std::move(p));
   // record.dir is not checked here: a folder that cannot be written is reported by the recorder
   // (path and reason) while the service goes on publishing.
 
@@ -170,8 +166,8 @@ std::vector<std::string> validate(const ServiceConfig& c) {
 vision::CameraModel resolveCamera(const ServiceConfig& c) {
   if (!c.calibration.empty()) return vision::loadCameraModel(c.calibration);
   const SourceUri uri = parseSourceUri(c.source);
-  if (uri.scheme == "dir") {
-    if (auto cam = replay::ReplayReader::open(uri.target).calibration()) return *cam;
+  if (uri.kind->calibration != nullptr) {
+    if (auto cam = uri.kind->calibration(uri.target)) return *cam;
   }
   return vision::CameraModel::reference();
 }

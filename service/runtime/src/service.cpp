@@ -18,6 +18,14 @@ std::int64_t toSystemClock(std::int64_t steady_ns) {
 
 }  // namespace
 
+ServiceOptions serviceOptions(const app::ServiceConfig& config) {
+  ServiceOptions o;
+  o.status_period = std::chrono::duration_cast<std::chrono::nanoseconds>(
+      std::chrono::duration<double>(config.status_period_s));
+  o.drop_late_frames = app::dropsLateFrames(config);
+  return o;
+}
+
 Service::Service(const vision::VisionConfig& vision, std::unique_ptr<app::FrameSource> source,
                  FixSink& sink, ServiceOptions options)
     : pipeline_(vision),
@@ -26,18 +34,20 @@ Service::Service(const vision::VisionConfig& vision, std::unique_ptr<app::FrameS
       options_(options),
       stats_(app::steadyNowNs()) {}
 
-Service::~Service() { stop(); }
+Service::~Service() {
+  stop();
+}
 
 void Service::stop() {
   stopping_ = true;
   slot_.close();
-  if (auto* reconnecting = dynamic_cast<app::ReconnectingSource*>(source_.get())) {
-    reconnecting->stop();
-  }
+  source_->interrupt();
 }
 
 StatusReport Service::status() const {
-  return {stats_.snapshot(app::steadyNowNs()), source_->status()};
+  StatusReport report{stats_.snapshot(app::steadyNowNs()), source_->status()};
+  sink_.addStatus(report);
+  return report;
 }
 
 void Service::capture() {
@@ -48,7 +58,9 @@ void Service::capture() {
       continue;  // lost: a ReconnectingSource has waited its backoff already
     }
     const std::uint64_t dropped_before = slot_.dropped();
-    if (!slot_.put(std::move(*frame))) break;  // stopping: the frame was never taken in
+    const bool taken = options_.drop_late_frames ? slot_.put(std::move(*frame))
+                                                 : slot_.putWhenFree(std::move(*frame));
+    if (!taken) break;  // stopping: the frame was never taken in
     stats_.frameIn(app::steadyNowNs());
     if (slot_.dropped() != dropped_before) stats_.dropped(slot_.dropped() - dropped_before);
   }
@@ -60,8 +72,8 @@ void Service::statusTick() {
   while (!stopping_) {
     // Short sleeps, so that stop() is seen within 50 ms.
     const auto now = std::chrono::steady_clock::now();
-    std::this_thread::sleep_for(std::min<std::chrono::nanoseconds>(
-        next - now, std::chrono::milliseconds(50)));
+    std::this_thread::sleep_for(
+        std::min<std::chrono::nanoseconds>(next - now, std::chrono::milliseconds(50)));
     if (std::chrono::steady_clock::now() >= next) {
       sink_.publishStatus(status());
       next += options_.status_period;

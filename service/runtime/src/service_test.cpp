@@ -6,6 +6,9 @@
 #include <mutex>
 #include <set>
 #include <thread>
+#include <vector>
+
+#include "irpos/app/config.hpp"
 
 namespace irpos::runtime {
 namespace {
@@ -88,6 +91,61 @@ TEST(Service, StopEndsAnEndlessSourceQuickly) {
                        .count();
   EXPECT_GT(sink.last_stamp_ns, now - 5'000'000'000LL);
   EXPECT_LE(sink.last_stamp_ns, now);
+}
+
+// Keeps every fix; `delay` per frame stands for a loaded host (the vision thread falls behind).
+class SlowSink final : public FixSink {
+ public:
+  explicit SlowSink(std::chrono::milliseconds delay) : delay_(delay) {}
+  void publish(const ProcessedFrame& frame) override {
+    fixes.push_back(frame.fix);
+    std::this_thread::sleep_for(delay_);
+  }
+  void publishStatus(const StatusReport&) override {}
+  std::vector<vision::Fix> fixes;  // vision thread only
+
+ private:
+  std::chrono::milliseconds delay_;
+};
+
+// Issue 17, finding 13: a replay under load drops nothing and gives the fixes of an unloaded run.
+// The golden recording is 60 fps; a sink taking 40 ms per frame is far behind its pace.
+TEST(Service, ReplayUnderLoadDropsNothingAndGivesTheSameFixes) {
+  app::ServiceConfig config;
+  config.source = std::string("dir:") + IRPOS_TEST_DATA_DIR + "/golden";
+  const vision::CameraModel camera = app::resolveCamera(config);
+  const auto run = [&](std::chrono::milliseconds delay) {
+    SlowSink sink(delay);
+    Service service{app::toVisionConfig(config, camera),
+                    app::openServiceSource(config.source, app::sourceOptions(config, camera)), sink,
+                    serviceOptions(config)};
+    service.run();
+    EXPECT_EQ(service.status().stats.dropped, 0u) << "delay " << delay.count() << " ms";
+    return sink.fixes;
+  };
+  const std::vector<vision::Fix> unloaded = run(std::chrono::milliseconds(0));
+  const std::vector<vision::Fix> loaded = run(std::chrono::milliseconds(40));
+  const auto frames = replay::ReplayReader::open(config.source.substr(4)).size();
+  ASSERT_EQ(unloaded.size(), frames);
+  ASSERT_EQ(loaded.size(), frames);
+  for (std::size_t i = 0; i < frames; ++i) {
+    EXPECT_EQ(loaded[i].sequence, unloaded[i].sequence) << i;
+    EXPECT_EQ(loaded[i].status, unloaded[i].status) << i;
+    EXPECT_EQ(loaded[i].position_m, unloaded[i].position_m) << i;  // bit for bit
+  }
+}
+
+// A camera keeps latest-wins; so does a replay when drop_late_frames asks for real-time pacing.
+TEST(Service, LiveSourcesAndDropLateFramesKeepLatestWins) {
+  app::ServiceConfig config;
+  config.source = std::string("dir:") + IRPOS_TEST_DATA_DIR + "/golden";
+  EXPECT_FALSE(serviceOptions(config).drop_late_frames);
+  config.source = "v4l2:/dev/video0";
+  EXPECT_TRUE(serviceOptions(config).drop_late_frames);
+  config.source = "sim:roll";
+  EXPECT_FALSE(serviceOptions(config).drop_late_frames);
+  config.drop_late_frames = true;
+  EXPECT_TRUE(serviceOptions(config).drop_late_frames);
 }
 
 TEST(FanoutSink, HandsEveryCallToEverySinkInOrder) {

@@ -144,10 +144,8 @@ int main(int argc, char** argv) {
         ro);
     sink.add(*recorder);
   }
-  runtime::ServiceOptions options;
-  options.status_period = std::chrono::duration_cast<std::chrono::nanoseconds>(
-      std::chrono::duration<double>(config.status_period_s));
-  runtime::Service service{app::toVisionConfig(config, camera), std::move(source), sink, options};
+  runtime::Service service{app::toVisionConfig(config, camera), std::move(source), sink,
+                           runtime::serviceOptions(config)};
 
   std::atomic<bool> finished{false};
   std::thread signal_thread([&] {

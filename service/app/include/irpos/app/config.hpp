@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "irpos/app/source.hpp"
 #include "irpos/vision/pipeline.hpp"
 
 namespace irpos::app {
@@ -22,26 +23,32 @@ struct DdsSettings {
   std::string xml_profiles;               // Fast DDS XML profiles file; empty: built-in QoS
 };
 
+// Defaults: a setting that a library also has takes the library's default (from its option
+// struct or constant), so a default lives in one place; DEVELOPERS.md, "Configuration".
+
 // Manual camera controls for v4l2: sources. The paper relies on a very short manual exposure, so
 // the LEDs are the only bright things in the image; auto exposure would wash them out.
 struct V4l2Settings {
-  int exposure_us = 100;  // exposure time, microseconds (1..1000000)
-  int gain = 0;           // analogue gain, device units (>= 0; the driver clamps to its range)
+  int exposure_us = kDefaultExposureUs;  // exposure time, microseconds (1..1000000)
+  int gain = kDefaultGain;  // analogue gain, device units (>= 0; the driver clamps to its range)
 };
 
-// The vision parameters that matter in the field, mapped onto vision::VisionConfig.
+// The vision parameters that matter in the field, mapped onto vision::VisionConfig (defaults:
+// vision::PlausibilityParams, vision::TrackingParams, vision::VisionConfig).
 struct VisionSettings {
   Eigen::Vector3d tripod_translation_m = Eigen::Vector3d::Zero();  // tripod origin, world frame
   // Tripod orientation in the world frame, degrees, applied as R = Rz(yaw) Ry(pitch) Rx(roll).
   double tripod_yaw_deg = 0;
   double tripod_pitch_deg = 0;
   double tripod_roll_deg = 0;
-  vision::LedLayout leds;                          // LED positions, tripod frame, metres
-  Eigen::Vector3d volume_min_m{0.2, -20.0, -1.2};  // flight volume lower corner, world frame
-  Eigen::Vector3d volume_max_m{20.0, 20.0, 1.8};   // flight volume upper corner, world frame
-  double max_speed_mps = 8.0;                      // faster than this is implausible, m/s
-  bool tracking = true;                            // search near the last fix first
-  double led_height_above_floor_m = 1.2;           // LED plane above a reflecting floor, m
+  vision::LedLayout leds;  // LED positions, tripod frame, metres
+  // Flight volume lower and upper corner, world frame, metres.
+  Eigen::Vector3d volume_min_m = vision::PlausibilityParams{}.volume_min_m;
+  Eigen::Vector3d volume_max_m = vision::PlausibilityParams{}.volume_max_m;
+  double max_speed_mps = vision::PlausibilityParams{}.max_speed_mps;  // faster: implausible, m/s
+  bool tracking = vision::TrackingParams{}.enabled;  // search near the last fix first
+  // LED plane above a reflecting floor, metres (0: no floor).
+  double led_height_above_floor_m = vision::VisionConfig{}.led_height_above_floor_m;
 };
 
 // Recording of the processed frames into a replay folder (runtime::RecorderSink).
@@ -52,14 +59,14 @@ struct RecordSettings {
 
 // The embedded dashboard server (dashboard/README.md).
 struct DashboardSettings {
-  bool enabled = true;              // serve the dashboard at all
+  bool enabled = true;                // serve the dashboard at all
   std::string address = "127.0.0.1";  // IP address to bind; beyond loopback is an explicit choice
-  int port = 8080;                  // TCP port, 0..65535 (0: ephemeral, logged)
-  std::string token;                // access token ([A-Za-z0-9._~-]); empty: none
-  int max_clients = 16;             // TCP connections at once (1..1000)
-  std::string web_root;             // folder of the page; empty: installed or source dashboard/web
-  double max_fps = 15;              // MJPEG rate cap per client and for the encoder (0.1..120)
-  int jpeg_quality = 80;            // JPEG quality of the stream (1..100)
+  int port = 8080;                    // TCP port, 0..65535 (0: ephemeral, logged)
+  std::string token;                  // access token ([A-Za-z0-9._~-]); empty: none
+  int max_clients = 16;               // TCP connections at once (1..1000)
+  std::string web_root;   // folder of the page; empty: installed or source dashboard/web
+  double max_fps = 15;    // MJPEG rate cap per client and for the encoder (0.1..120)
+  int jpeg_quality = 80;  // JPEG quality of the stream (1..100)
 };
 
 struct ServiceConfig {
@@ -69,8 +76,13 @@ struct ServiceConfig {
   // else the reference camera.
   std::string calibration;
   bool sim_loop = true;  // YAML sim.loop: restart a sim: scenario at its end (run until stopped)
-  V4l2Settings v4l2;     // manual exposure and gain for v4l2: sources
-  DdsSettings dds;       // DDS domain, topic names, transport
+  // A source that is not live (sim:, dir:, file:; source.hpp's table) waits for the vision thread,
+  // so every frame is processed (a replay gives the recorded fixes). true: it runs at its own
+  // pace like a camera, and frames the vision thread has not taken are dropped (latest wins).
+  // Live sources always drop.
+  bool drop_late_frames = false;
+  V4l2Settings v4l2;             // manual exposure and gain for v4l2: sources
+  DdsSettings dds;               // DDS domain, topic names, transport
   double status_period_s = 1.0;  // period of the status topic, seconds (0.1..60)
   VisionSettings vision;         // tripod pose, LEDs, flight volume, speed, tracking, floor
   RecordSettings record;         // --record: frames, fixes and stamps into a replay folder
@@ -95,6 +107,7 @@ struct Overrides {
   std::optional<std::string> source;
   std::optional<std::string> calibration;
   std::optional<bool> sim_loop;
+  std::optional<bool> drop_late_frames;
   std::optional<int> exposure_us;
   std::optional<int> gain;
   std::optional<int> domain_id;
@@ -125,6 +138,12 @@ vision::Pose worldFromTripod(const VisionSettings& vision);
 // The camera of the frames: the calibration file if set, else a dir: source's calibration.yaml,
 // else the reference camera. Throws vision::CalibrationError (or replay::ReplayError).
 vision::CameraModel resolveCamera(const ServiceConfig& config);
+// The options for the service's source: loop, exposure and gain from the config; the camera and
+// tripod of the pipeline (resolveCamera), so simulated frames match what the pipeline expects.
+SourceOptions sourceOptions(const ServiceConfig& config, const vision::CameraModel& camera);
+// Whether frames the vision thread has not taken yet are dropped (latest wins): for a live source,
+// or when drop_late_frames asks for it. Otherwise the source waits (back-pressure).
+bool dropsLateFrames(const ServiceConfig& config);
 // vision::VisionConfig for the pipeline: defaults, with the settings above and the camera.
 vision::VisionConfig toVisionConfig(const ServiceConfig& config, const vision::CameraModel& camera);
 

@@ -10,6 +10,16 @@
 
 namespace irpos::app {
 
+// The recording's counters (--record), filled in by the recorder sink (runtime::RecorderSink);
+// all 0 without a recording.
+struct RecorderCounters {
+  bool active = false;           // a recording was asked for
+  std::uint64_t written = 0;     // frames recorded
+  std::uint64_t dropped = 0;     // frames not recorded because its queue was full (disk too slow)
+  std::uint64_t unrecorded = 0;  // frames not recorded after a write error stopped the recording
+  bool failed = false;           // a write error stopped the recording (the log says why)
+};
+
 struct StatsSnapshot {
   double uptime_s = 0;          // since construction
   double fps_in = 0;            // frames from the source per second, over the window
@@ -21,6 +31,7 @@ struct StatsSnapshot {
   double processing_p50_ms = 0;  // processing time percentiles (nearest rank), milliseconds;
   double processing_p90_ms = 0;  // 0 without samples
   double processing_p99_ms = 0;
+  RecorderCounters recorder;  // not from Stats: the recorder adds them (FixSink::addStatus)
 };
 
 // Thread-safe: the capture, vision and status threads each call their part. Times are steady

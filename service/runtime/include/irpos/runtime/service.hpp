@@ -1,6 +1,7 @@
-// The service's threads: capture -> latest-frame slot -> vision -> sink, plus a status tick.
-//   capture thread: source.next() -> FrameSlot::put (latest wins; a frame not taken yet is
-//                   dropped and counted, never queued)
+// The service's threads: capture -> one-frame slot -> vision -> sink, plus a status tick.
+//   capture thread: source.next() -> FrameSlot::put (live sources: latest wins; a frame not
+//                   taken yet is dropped and counted, never queued) or FrameSlot::putWhenFree
+//                   (sources that can wait, e.g. a replay: back-pressure, nothing dropped)
 //   vision thread (run()): FrameSlot::take -> Pipeline::process -> sink.publish
 //   status thread:  every status period -> sink.publishStatus
 // The sink is an interface so that the threads are tested without DDS; irpos-service plugs in
@@ -14,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "irpos/app/config.hpp"
 #include "irpos/app/frame_slot.hpp"
 #include "irpos/app/source.hpp"
 #include "irpos/app/stats.hpp"
@@ -23,12 +25,13 @@ namespace irpos::runtime {
 
 // What the status topic carries.
 struct StatusReport {
-  app::StatsSnapshot stats;   // rates, drops, processing percentiles, uptime
-  app::SourceStatus source;   // camera state, last error, frames, skipped, reconnects
+  app::StatsSnapshot stats;  // rates, drops, processing percentiles, uptime
+  app::SourceStatus source;  // camera state, last error, frames, skipped, reconnects
 };
 
 // One processed frame as the vision thread hands it to the sinks. Everything is borrowed for the
-// call only: a sink that keeps the image (dashboard, recorder) clones it, and only when it needs it.
+// call only: a sink that keeps the image (dashboard, recorder) clones it, and only when it needs
+// it.
 struct ProcessedFrame {
   const cv::Mat& image;                     // the frame as captured (8-bit mono, or colour)
   const vision::Fix& fix;                   // its fix, valid or not
@@ -47,6 +50,9 @@ class FixSink {
   virtual void publish(const ProcessedFrame& frame) = 0;
   // Called from the status thread only.
   virtual void publishStatus(const StatusReport& report) = 0;
+  // Adds the sink's own figures to a report before any sink publishes it (the recorder's
+  // counters); from the status thread or after run(). Default: none.
+  virtual void addStatus(StatusReport& /*report*/) const {}
 };
 
 // Hands every call to several sinks in order (the DDS sink first: it carries the latency budget).
@@ -60,6 +66,9 @@ class FanoutSink final : public FixSink {
   void publishStatus(const StatusReport& report) override {
     for (FixSink* s : sinks_) s->publishStatus(report);
   }
+  void addStatus(StatusReport& report) const override {
+    for (const FixSink* s : sinks_) s->addStatus(report);
+  }
 
  private:
   std::vector<FixSink*> sinks_;
@@ -67,7 +76,13 @@ class FanoutSink final : public FixSink {
 
 struct ServiceOptions {
   std::chrono::nanoseconds status_period{std::chrono::seconds(1)};  // status tick
+  // true: the latest frame wins (a frame the vision thread has not taken is dropped and counted),
+  // for live sources. false: the source waits for the vision thread (nothing is dropped).
+  bool drop_late_frames = true;
 };
+// The options irpos-service runs with: the status period, and drops only for a live source or
+// when drop_late_frames asks (app::dropsLateFrames).
+ServiceOptions serviceOptions(const app::ServiceConfig& config);
 
 class Service {
  public:
@@ -80,7 +95,8 @@ class Service {
 
   // Runs until stop() or until a finite source has ended and its last frame is published.
   void run();
-  // From any thread (e.g. the signal thread): run() returns after the frame in hand is published.
+  // From any thread (e.g. the signal thread): run() returns after the frame in hand is published;
+  // interrupts a source waiting to reopen.
   void stop();
 
   StatusReport status() const;
