@@ -49,6 +49,11 @@ std::string prometheusText(const Metrics& m, const StatusFigures& s) {
          s.stats.frames_out);
   sample(out, "irpos_frames_dropped_total", "counter",
          "Frames replaced in the latest-frame slot before processing.", s.stats.dropped);
+  sample(out, "irpos_recorder_frames_written_total", "counter",
+         "Frames recorded (--record; 0 without a recording).", s.stats.recorder.written);
+  sample(out, "irpos_recorder_frames_dropped_total", "counter",
+         "Frames not recorded because the recorder's queue was full (disk too slow).",
+         s.stats.recorder.dropped);
   sample(out, "irpos_fps_in", "gauge", "Source frame rate, frames per second.", s.stats.fps_in);
   sample(out, "irpos_fps_out", "gauge", "Processed frame rate, frames per second.",
          s.stats.fps_out);

@@ -42,5 +42,13 @@ TEST(Metrics, CountsAndHistogramInPrometheusText) {
   EXPECT_NE(text.find("# TYPE irpos_processing_seconds histogram"), std::string::npos);
 }
 
+TEST(Metrics, RecorderCountersAreExported) {
+  StatusFigures s;
+  s.stats.recorder = {true, 120, 5, 0, false};
+  const std::string text = prometheusText(Metrics{}, s);
+  EXPECT_EQ(value(text, "irpos_recorder_frames_written_total"), 120);
+  EXPECT_EQ(value(text, "irpos_recorder_frames_dropped_total"), 5);
+}
+
 }  // namespace
 }  // namespace irpos::dashboard

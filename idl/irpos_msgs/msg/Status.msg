@@ -11,3 +11,6 @@ float32 processing_p90_us      # 90th percentile, microseconds
 float32 processing_p99_us      # 99th percentile, microseconds
 float64 uptime_s               # time since the service started, seconds
 string version                 # irpos version string
+# Recording (--record); both 0 when not recording.
+uint64 recorder_frames_written # frames recorded since start
+uint64 recorder_frames_dropped # frames not recorded: the recorder's queue was full

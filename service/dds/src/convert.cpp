@@ -177,6 +177,8 @@ irpos_msgs::msg::Status toStatusMsg(const ServiceStatus& status, std::string_vie
   m.processing_p99_us(status.processing_p99_us);
   m.uptime_s(status.uptime_s);
   m.version(status.version);
+  m.recorder_frames_written(status.recorder_frames_written);
+  m.recorder_frames_dropped(status.recorder_frames_dropped);
   return m;
 }
 

@@ -190,6 +190,8 @@ TEST(Convert, StatusMessage) {
   s.processing_p99_us = 99;
   s.uptime_s = 12.5;
   s.version = "0.1.0";
+  s.recorder_frames_written = 1200;
+  s.recorder_frames_dropped = 7;
   const irpos_msgs::msg::Status m = toStatusMsg(s, "", toTime(3'000'000'000));
   EXPECT_EQ(m.header().stamp().sec(), 3);
   EXPECT_EQ(m.frames_in_hz(), 60.0f);
@@ -202,6 +204,8 @@ TEST(Convert, StatusMessage) {
   EXPECT_EQ(m.processing_p99_us(), 99.0f);
   EXPECT_EQ(m.uptime_s(), 12.5);
   EXPECT_EQ(m.version(), "0.1.0");
+  EXPECT_EQ(m.recorder_frames_written(), 1200u);
+  EXPECT_EQ(m.recorder_frames_dropped(), 7u);
 }
 
 }  // namespace

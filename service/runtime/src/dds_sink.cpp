@@ -14,6 +14,8 @@ dds::ServiceStatus toServiceStatus(const StatusReport& r, const std::string& ver
   s.processing_p99_us = static_cast<float>(r.stats.processing_p99_ms * 1e3);
   s.uptime_s = r.stats.uptime_s;
   s.version = version;
+  s.recorder_frames_written = r.stats.recorder.written;
+  s.recorder_frames_dropped = r.stats.recorder.dropped;
   return s;
 }
 

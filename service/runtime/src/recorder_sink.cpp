@@ -86,6 +86,11 @@ void RecorderSink::publishStatus(const StatusReport&) {
   }
 }
 
+void RecorderSink::addStatus(StatusReport& report) const {
+  const RecorderStats s = stats();
+  report.stats.recorder = {true, s.recorded, s.dropped, s.unrecorded, s.failed};
+}
+
 void RecorderSink::run() {
   std::unique_ptr<RecordingWriter> writer;
   std::unique_lock lock(mutex_);

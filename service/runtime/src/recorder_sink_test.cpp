@@ -11,6 +11,7 @@
 
 #include "irpos/replay/fixes.hpp"
 #include "irpos/replay/replay.hpp"
+#include "irpos/runtime/dds_sink.hpp"
 
 namespace irpos::runtime {
 namespace {
@@ -212,6 +213,37 @@ TEST(RecorderSink, SlowDiskDropsFramesInsteadOfWaiting) {
   EXPECT_GT(s.dropped, 0U);
   EXPECT_GE(s.recorded, 4U);
   EXPECT_EQ(s.recorded + s.dropped, 50U);
+}
+
+// Issue 17, finding 13: the recorder's drops reach the status report, so irpos/status (and the
+// dashboard's /metrics, which reads the same report) carry them, not only the log.
+TEST(RecorderSink, DropsShowInTheStatusReportAndTheStatusTopic) {
+  RecorderOptions o;
+  o.queue_frames = 4;
+  RecorderSink recorder(
+      "/slow", [] { return std::make_unique<FakeWriter>(1000, std::chrono::milliseconds(20)); }, o);
+  FixCollector other;
+  FanoutSink sink;
+  sink.add(other);
+  sink.add(recorder);
+  Service service{
+      vision::VisionConfig{},
+      std::make_unique<LockstepFrames>(app::openSource("sim:roll", unpaced()), 30, other), sink};
+  service.run();
+  recorder.waitIdle();
+  const RecorderStats rs = recorder.stats();
+  ASSERT_GT(rs.dropped, 0U);
+  const StatusReport report = service.status();
+  EXPECT_TRUE(report.stats.recorder.active);
+  EXPECT_EQ(report.stats.recorder.dropped, rs.dropped);
+  EXPECT_EQ(report.stats.recorder.written, rs.recorded);
+  const dds::ServiceStatus status = toServiceStatus(report, "test");
+  EXPECT_EQ(status.recorder_frames_dropped, rs.dropped);
+  EXPECT_EQ(status.recorder_frames_written, rs.recorded);
+  // Without a recorder, nothing is reported as recorded.
+  FixCollector alone;
+  Service plain{vision::VisionConfig{}, app::openSource("sim:roll", unpaced()), alone};
+  EXPECT_FALSE(plain.status().stats.recorder.active);
 }
 
 TEST(RecorderSink, UnwritableFolderIsReportedAndFramesGoOn) {

@@ -69,6 +69,8 @@ struct ServiceStatus {
   float processing_p99_us = 0;       // 99th percentile, microseconds
   double uptime_s = 0;               // time since start, seconds
   std::string version;               // irpos version string
+  std::uint64_t recorder_frames_written = 0;  // frames recorded (--record); 0: not recording
+  std::uint64_t recorder_frames_dropped = 0;  // frames the recorder dropped (its queue was full)
 };
 
 irpos_msgs::msg::Status toStatusMsg(const ServiceStatus& status, std::string_view frame_id,

@@ -74,6 +74,8 @@ class RecorderSink final : public FixSink {
   void publish(const ProcessedFrame& frame) override;
   // Logs newly dropped frames (at most once per status period).
   void publishStatus(const StatusReport& report) override;
+  // The recording's counters into report.stats.recorder (irpos/status, /metrics).
+  void addStatus(StatusReport& report) const override;
 
   // Writes what is queued, stops the thread and logs a summary; later frames are ignored.
   // Idempotent.
