@@ -12,8 +12,6 @@
 #include "irpos/app/source.hpp"
 #include "irpos/common/dds_domain.hpp"
 #include "irpos/common/ros_name.hpp"
-#include "irpos/replay/replay.hpp"
-#include "irpos/sim/scenario.hpp"
 
 namespace irpos::app {
 namespace {
@@ -28,7 +26,8 @@ std::string fmt(const Eigen::Vector3d& v) {
   return "[" + fmt(v.x()) + ", " + fmt(v.y()) + ", " + fmt(v.z()) + "]";
 }
 
-void validateDashboard(const DashboardSettings& d, std::vector<std::string>& e) {
+std::vector<std::string> validateDashboard(const DashboardSettings& d) {
+  std::vector<std::string> e;
   in6_addr ip{};
   if (inet_pton(AF_INET, d.address.c_str(), &ip) != 1 &&
       inet_pton(AF_INET6, d.address.c_str(), &ip) != 1) {
@@ -60,6 +59,7 @@ void validateDashboard(const DashboardSettings& d, std::vector<std::string>& e) 
     e.push_back("dashboard.jpeg_quality: " + std::to_string(d.jpeg_quality) +
                 " is out of range 1..100");
   }
+  return e;
 }
 
 }  // namespace
@@ -80,13 +80,9 @@ std::vector<std::string> validate(const ServiceConfig& c) {
 
   try {
     const SourceUri uri = parseSourceUri(c.source);
-    if (uri.scheme == "sim") {
-      const auto names = sim::scenarioNames();
-      if (std::find(names.begin(), names.end(), uri.target) == names.end()) {
-        std::string known;
-        for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
-        e.push_back("source: '" + c.source + "' names unknown scenario '" + uri.target +
-                    "' (known: " + known + ")");
+    if (uri.kind->check != nullptr) {
+      for (const std::string& p : uri.kind->check(uri.target)) {
+        e.push_back("source: '" + c.source + "' " + p);
       }
     }
   } catch (const SourceError& ex) {
@@ -117,7 +113,7 @@ std::vector<std::string> validate(const ServiceConfig& c) {
   }
   range("status_period_s", c.status_period_s, 0.1, 60);
   range("record.queue_frames", c.record.queue_frames, 1, 10000);
-  validateDashboard(c.dashboard, e);
+  for (std::string& p : validateDashboard(c.dashboard)) e.push_back(std::move(p));
   // record.dir is not checked here: a folder that cannot be written is reported by the recorder
   // (path and reason) while the service goes on publishing.
 
@@ -161,8 +157,8 @@ std::vector<std::string> validate(const ServiceConfig& c) {
 vision::CameraModel resolveCamera(const ServiceConfig& c) {
   if (!c.calibration.empty()) return vision::loadCameraModel(c.calibration);
   const SourceUri uri = parseSourceUri(c.source);
-  if (uri.scheme == "dir") {
-    if (auto cam = replay::ReplayReader::open(uri.target).calibration()) return *cam;
+  if (uri.kind->calibration != nullptr) {
+    if (auto cam = uri.kind->calibration(uri.target)) return *cam;
   }
   return vision::CameraModel::reference();
 }
