@@ -1,0 +1,22 @@
+# irpos_common: what every reader of outside input shares, with no dependency beyond the C++
+# library: files read as regular files of bounded size (input_file.hpp), the pre-scan that keeps
+# hostile calibration text away from OpenCV's recursive parsers (storage_scan.hpp), long values
+# cut for messages (excerpt.hpp) and the signals that stop a binary cleanly (stop_signals.hpp).
+add_library(irpos_common
+  src/input_file.cpp
+  src/storage_scan.cpp
+  src/excerpt.cpp
+  src/stop_signals.cpp)
+add_library(irpos::common ALIAS irpos_common)
+target_include_directories(irpos_common PUBLIC include)
+target_link_libraries(irpos_common PRIVATE irpos_warnings)
+
+if(IRPOS_BUILD_TESTS)
+  add_executable(irpos_common_tests
+    src/input_file_test.cpp
+    src/storage_scan_test.cpp
+    src/excerpt_test.cpp
+    src/stop_signals_test.cpp)
+  target_link_libraries(irpos_common_tests PRIVATE irpos_common GTest::gtest_main irpos_warnings)
+  gtest_discover_tests(irpos_common_tests PROPERTIES LABELS unit)
+endif()
