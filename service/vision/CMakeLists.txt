@@ -12,7 +12,7 @@ add_library(irpos::vision ALIAS irpos_vision)
 target_include_directories(irpos_vision PUBLIC include)
 target_link_libraries(irpos_vision
   PUBLIC opencv_core opencv_imgproc opencv_calib3d Eigen3::Eigen
-  PRIVATE irpos_warnings)
+  PRIVATE irpos_common irpos_warnings)
 
 if(IRPOS_BUILD_TESTS)
   add_executable(irpos_vision_tests

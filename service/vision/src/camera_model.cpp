@@ -1,9 +1,13 @@
 #include "irpos/vision/camera_model.hpp"
 
 #include <cmath>
-#include <fstream>
+#include <limits>
 #include <opencv2/core/persistence.hpp>
 #include <sstream>
+
+#include "irpos/common/excerpt.hpp"
+#include "irpos/common/input_file.hpp"
+#include "irpos/common/storage_scan.hpp"
 
 namespace irpos::vision {
 
@@ -64,19 +68,31 @@ namespace {
   throw CalibrationError("calibration '" + path + "': field '" + field + "' " + what);
 }
 
+// Values a calibration matrix may have at most (the largest is ROS's 3x4 projection matrix).
+constexpr long long kMaxMatrixValues = 64;
+
 // A matrix stored either as an opencv-matrix (OpenCV FileStorage) or as ROS's {rows, cols, data}.
 cv::Mat readMatrix(const cv::FileNode& node, const std::string& path, const std::string& field) {
   if (node.empty() || node.isNone()) fail(path, field, "is missing");
   cv::Mat m;
   try {
     if (!node["dt"].empty()) {
+      // OpenCV allocates rows x cols before it reads the data: bound them first.
+      const long long rows = static_cast<int>(node["rows"]);
+      const long long cols = static_cast<int>(node["cols"]);
+      if (rows <= 0 || cols <= 0 || rows * cols > kMaxMatrixValues) {
+        fail(path, field,
+             "has rows=" + std::to_string(rows) + ", cols=" + std::to_string(cols) +
+                 "; a calibration matrix has 1.." + std::to_string(kMaxMatrixValues) + " values");
+      }
       node >> m;
     } else if (node.isMap()) {
       const int rows = static_cast<int>(node["rows"]);
       const int cols = static_cast<int>(node["cols"]);
       std::vector<double> data;
       node["data"] >> data;
-      if (rows <= 0 || cols <= 0 || data.size() != static_cast<std::size_t>(rows * cols)) {
+      if (rows <= 0 || cols <= 0 ||
+          data.size() != static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols)) {
         fail(path, field,
              "has rows=" + std::to_string(rows) + ", cols=" + std::to_string(cols) + " but " +
                  std::to_string(data.size()) + " data values");
@@ -106,11 +122,20 @@ int readPositiveInt(const cv::FileNode& node, const std::string& path, const std
 }  // namespace
 
 CameraModel loadCameraModel(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw CalibrationError("calibration '" + path + "': cannot open the file");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  std::string text = buffer.str();
+  std::string text;
+  try {
+    text = common::readInputFile(path, common::kMaxCalibrationBytes);
+  } catch (const common::InputFileError& e) {
+    throw CalibrationError("calibration '" + path + "': " + e.reason());
+  }
+  return parseCameraModel(std::move(text), path);
+}
+
+CameraModel parseCameraModel(std::string text, const std::string& path) {
+  // OpenCV's parsers recurse per nesting level and truncate big integers: refuse such text first.
+  if (const auto why = common::storageTextProblem(text)) {
+    throw CalibrationError("calibration '" + path + "': " + *why);
+  }
   // ROS camera_info files are plain YAML; OpenCV's parser wants its "%YAML:1.0" directive.
   const bool xml = text.starts_with("<?xml") || text.starts_with("<opencv_storage");
   const bool json = !text.empty() && text.front() == '{' && text.find("\"") != std::string::npos;
@@ -148,7 +173,7 @@ CameraModel loadCameraModel(const std::string& path) {
     const std::string name = static_cast<std::string>(model);
     if (name != "plumb_bob" && name != "rational_polynomial") {
       fail(path, "distortion_model",
-           "'" + name + "' is not supported (plumb_bob, rational_polynomial)");
+           common::quoteValue(name) + " is not supported (plumb_bob, rational_polynomial)");
     }
   }
   const cv::Mat d = readMatrix(fs["distortion_coefficients"], path, "distortion_coefficients");

@@ -150,6 +150,63 @@ distortion_coefficients: {rows: 1, cols: 4, data: [0, 0, 0, 0]}
   EXPECT_NE(loadError(model).find("'distortion_model'"), std::string::npos);
 }
 
+// Hostile files: before OpenCV parses them (it recursed until SIGSEGV, read /dev/zero until
+// memory ran out, truncated 2^40 to 0) they are refused with a message naming what is wrong.
+TEST(CameraModel, DeepNestingInEveryFormIsRefusedNotACrash) {
+  const std::size_t n = 50000;
+  std::string xml = "<?xml version=\"1.0\"?>\n<opencv_storage>";
+  for (std::size_t i = 0; i < n; ++i) xml += "<a>";
+  const std::string forms[] = {
+      "%YAML:1.0\nimage_width: " + std::string(n, '[') + std::string(n, ']') + "\n",
+      "image_width: 752\ncamera_matrix: " + std::string(n, '{'),  // ROS form: plain YAML
+      "{\"image_width\": " + std::string(n, '[') + std::string(n, ']') + "}", xml};
+  for (const std::string& text : forms) {
+    const auto path = writeTemp("deep.yaml", text);
+    const std::string e = loadError(path);
+    EXPECT_NE(e.find("calibration '" + path + "': nests too deep for OpenCV's parser"),
+              std::string::npos)
+        << e;
+  }
+}
+
+TEST(CameraModel, SpecialFilesAreNamed) {
+  EXPECT_EQ(loadError("/dev/zero"),
+            "calibration '/dev/zero': is a character device, not a regular file");
+  const auto dir = std::filesystem::temp_directory_path();
+  EXPECT_EQ(loadError(dir.string()), "calibration '" + dir.string() + "': is a folder, not a file");
+  const auto big = writeTemp("big.yaml", std::string((1 << 20) + 1, ' '));
+  EXPECT_EQ(loadError(big),
+            "calibration '" + big + "': is 1.0 MiB, more than the limit of 1.0 MiB");
+}
+
+TEST(CameraModel, IntegersOpenCvWouldTruncateAreRefused) {
+  // OpenCV reads 1099511627776 as 0 ("must be positive, got 0") and 4294967297 as 1.
+  for (const char* width : {"1099511627776", "4294967297"}) {
+    const auto path =
+        writeTemp("wide.yaml", std::string("image_width: ") + width + "\nimage_height: 480\n");
+    const std::string e = loadError(path);
+    EXPECT_NE(e.find("line 1: the integer '" + std::string(width) + "' does not fit 32 bits"),
+              std::string::npos)
+        << e;
+  }
+}
+
+TEST(CameraModel, HugeMatrixDimensionsAreRefusedBeforeAllocating) {
+  const auto path = writeTemp("huge_matrix.yaml", R"(%YAML:1.0
+image_width: 752
+image_height: 480
+camera_matrix: !!opencv-matrix
+   rows: 2000000000
+   cols: 2000000000
+   dt: d
+   data: [ 1. ]
+)");
+  EXPECT_NE(loadError(path).find("'camera_matrix' has rows=2000000000, cols=2000000000; a "
+                                 "calibration matrix has 1..64 values"),
+            std::string::npos)
+      << loadError(path);
+}
+
 TEST(CameraModel, ValidateRejectsNonsense) {
   CameraModel c = CameraModel::reference();
   c.cx_px = 2000;

@@ -46,7 +46,13 @@ class CalibrationError : public std::runtime_error {
 // distortion_coefficients as opencv-matrix, image_width, image_height) or a ROS camera_info YAML
 // (camera_matrix/distortion_coefficients as {rows, cols, data}, distortion_model plumb_bob or
 // rational_polynomial). Throws CalibrationError naming the file and the missing or invalid field.
+// The file must be a regular file of at most 1 MiB (common::kMaxCalibrationBytes).
 CameraModel loadCameraModel(const std::string& path);
+
+// The same for the file's text (pure: no I/O; `path` names it in messages). Text nested deeper
+// than OpenCV's parsers can take or with integers they would truncate is refused before they
+// see it (common::storageTextProblem).
+CameraModel parseCameraModel(std::string text, const std::string& path);
 
 // Writes OpenCV FileStorage YAML that loadCameraModel reads back unchanged.
 void saveCameraModel(const CameraModel& camera, const std::string& path);
