@@ -6,6 +6,7 @@
 #include <string_view>
 #include <vector>
 
+#include "irpos/common/excerpt.hpp"
 #include "irpos/replay/replay.hpp"
 
 namespace irpos::replay {
@@ -51,8 +52,8 @@ class RowParser {
   bool empty(std::size_t col) const { return fields_[col].empty(); }
 
   [[noreturn]] void fail(std::size_t col, const std::string& what) const {
-    throw ReplayError(where_ + ", column '" + kColumns[col] + "': " + what + ", got '" +
-                      fields_[col] + "'");
+    throw ReplayError(where_ + ", column '" + kColumns[col] + "': " + what + ", got " +
+                      common::quoteValue(fields_[col]));
   }
 
   template <typename T>
@@ -118,6 +119,13 @@ FrameEntry parseFramesRow(const std::string& line, const std::string& where, boo
   if (e.file.empty() || e.file == "." || e.file == ".." ||
       e.file.find_first_of("/\\") != std::string::npos) {
     row.fail(2, "expected a file name inside the folder");
+  }
+  // A NUL would cut the name where the system reads it ("a.png\0b" opens "a.png"): refuse it,
+  // and every other control character with it.
+  for (const char ch : e.file) {
+    if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7F) {
+      row.fail(2, "expected a file name without control characters (NUL, tab, ...)");
+    }
   }
   std::size_t set = 0;
   for (std::size_t c = 3; c <= 9; ++c) set += !row.empty(c);

@@ -6,8 +6,10 @@
 #include <charconv>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
+
+#include "irpos/common/excerpt.hpp"
+#include "irpos/common/input_file.hpp"
 
 namespace irpos::replay {
 namespace {
@@ -98,7 +100,7 @@ class Cells {
 
   [[noreturn]] void fail(std::size_t col, const std::string& expected) const {
     throw ReplayError(where_ + ", column " + std::to_string(col + 1) + ": expected " + expected +
-                      ", got '" + cells_[col] + "'");
+                      ", got " + common::quoteValue(cells_[col]));
   }
 
  private:
@@ -153,30 +155,42 @@ RecordedFix parseFixRow(const std::string& line, const std::string& where) {
   return r;
 }
 
-std::optional<std::vector<RecordedFix>> readFixes(const std::string& dir) {
-  const fs::path path = fs::path(dir) / kFixesCsv;
-  std::error_code ec;
-  if (!fs::exists(path, ec)) return std::nullopt;
-  std::ifstream in(path);
-  if (!in) throw ReplayError("cannot read '" + path.string() + "'");
+std::vector<RecordedFix> parseFixesCsv(const std::string& text, const std::string& name) {
   std::vector<RecordedFix> fixes;
-  std::string line;
   std::size_t number = 0;
-  while (std::getline(in, line)) {
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    std::string line = text.substr(pos, end - pos);
+    pos = end + 1;
     ++number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    const std::string where = path.string() + " line " + std::to_string(number);
+    const std::string where = name + " line " + std::to_string(number);
     if (number == 1) {
       if (line != kFixesHeader) {
-        throw ReplayError(where + ": header must be '" + kFixesHeader + "', got '" + line + "'");
+        throw ReplayError(where + ": header must be '" + kFixesHeader + "', got " +
+                          common::quoteValue(line));
       }
       continue;
     }
     if (line.empty()) continue;
     fixes.push_back(parseFixRow(line, where));
   }
-  if (number == 0) throw ReplayError(path.string() + ": empty file, expected the header line");
+  if (number == 0) throw ReplayError(name + ": empty file, expected the header line");
   return fixes;
+}
+
+std::optional<std::vector<RecordedFix>> readFixes(const std::string& dir) {
+  const fs::path path = fs::path(dir) / kFixesCsv;
+  std::error_code ec;
+  if (!fs::exists(fs::symlink_status(path, ec))) return std::nullopt;
+  try {
+    return parseFixesCsv(common::readInputFile(path.string(), common::kMaxIndexBytes),
+                         path.string());
+  } catch (const common::InputFileError& e) {
+    throw ReplayError(std::string(e.what()));
+  }
 }
 
 std::optional<std::string> fixDifference(const vision::Fix& a, const vision::Fix& b) {

@@ -1,26 +1,36 @@
 #include <filesystem>
-#include <fstream>
 #include <opencv2/imgcodecs.hpp>
 
+#include "irpos/common/excerpt.hpp"
+#include "irpos/common/input_file.hpp"
+#include "irpos/replay/png_header.hpp"
 #include "irpos/replay/replay.hpp"
 
 namespace irpos::replay {
 
 namespace fs = std::filesystem;
 
-ReplayReader ReplayReader::open(const std::string& dir) {
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) throw ReplayError("replay folder '" + dir + "' does not exist");
-  const fs::path csv = fs::path(dir) / kFramesCsv;
-  std::ifstream in(csv);
-  if (!in) throw ReplayError("replay folder '" + dir + "' has no readable " + kFramesCsv);
-  ReplayReader r;
-  r.dir_ = dir;
-  std::string line;
+namespace {
+
+// Frames looked at for the replay's frame size (the first with a readable PNG header wins).
+constexpr std::size_t kSizeProbeFrames = 16;
+
+std::string sizeText(std::uint32_t w, std::uint32_t h) {
+  return std::to_string(w) + "x" + std::to_string(h) + " px";
+}
+
+}  // namespace
+
+std::vector<FrameEntry> parseFramesCsv(const std::string& text, const std::string& name) {
+  std::vector<FrameEntry> entries;
   std::size_t number = 0;
   bool v1 = false;  // the old 12-column header
-  const std::string name = csv.string();
-  while (std::getline(in, line)) {
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    std::string line = text.substr(pos, end - pos);
+    pos = end + 1;
     ++number;
     if (!line.empty() && line.back() == '\r') line.pop_back();  // CRLF files
     const std::string where = name + " line " + std::to_string(number);
@@ -29,15 +39,66 @@ ReplayReader ReplayReader::open(const std::string& dir) {
       v1 = line == kFramesHeaderV1;
       if (line != kFramesHeader && !v1) {
         throw ReplayError(where + ": header must be '" + kFramesHeader + "' (or, in older " +
-                          "recordings, '" + kFramesHeaderV1 + "'), got '" + line + "'");
+                          "recordings, '" + kFramesHeaderV1 + "'), got " +
+                          common::quoteValue(line));
       }
       continue;
     }
     if (line.find_first_not_of(" \t") == std::string::npos) continue;  // blank line
-    r.entries_.push_back(parseFramesRow(line, where, v1));
+    entries.push_back(parseFramesRow(line, where, v1));
   }
   if (number == 0) throw ReplayError(name + ": empty file, expected the header line");
+  return entries;
+}
+
+ReplayReader ReplayReader::open(const std::string& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    throw ReplayError("replay folder '" + dir + "' " +
+                      (fs::exists(dir, ec) ? "is not a folder" : "does not exist"));
+  }
+  const std::string csv = (fs::path(dir) / kFramesCsv).string();
+  std::string text;
+  try {
+    text = common::readInputFile(csv, common::kMaxIndexBytes);
+  } catch (const common::InputFileError& e) {
+    throw ReplayError("replay folder '" + dir + "': " + kFramesCsv + " " + e.reason());
+  }
+  ReplayReader r;
+  r.dir_ = dir;
+  r.entries_ = parseFramesCsv(text, csv);
+  // The replay's frame size, from the first readable header: later frames of another size are
+  // refused before decoding. Larger than kMaxFrameSidePx is no size for the replay.
+  for (std::size_t i = 0; i < std::min(r.entries_.size(), kSizeProbeFrames); ++i) {
+    const auto size = r.frameSize(i);
+    if (size && size->width <= kMaxFrameSidePx && size->height <= kMaxFrameSidePx) {
+      r.expected_size_ = size;
+      r.expected_size_what_ = "the replay's first frame '" + r.entries_[i].file + "' is";
+      break;
+    }
+  }
   return r;
+}
+
+std::optional<cv::Size> ReplayReader::frameSize(std::size_t i) const {
+  const std::string path = (fs::path(dir_) / entries_.at(i).file).string();
+  std::string head;
+  try {
+    head = common::readInputFileHead(path, common::kMaxFrameBytes, kPngHeaderBytes);
+  } catch (const common::InputFileError&) {
+    return std::nullopt;
+  }
+  const auto h = readPngHeader(head);
+  if (!h || h->width_px == 0 || h->height_px == 0 || h->width_px > INT32_MAX ||
+      h->height_px > INT32_MAX) {
+    return std::nullopt;
+  }
+  return cv::Size(static_cast<int>(h->width_px), static_cast<int>(h->height_px));
+}
+
+void ReplayReader::expectFrameSize(cv::Size size, const std::string& what) {
+  expected_size_ = size;
+  expected_size_what_ = what;
 }
 
 ReplayFrame ReplayReader::read(std::size_t i) const {
@@ -48,36 +109,65 @@ ReplayFrame ReplayReader::read(std::size_t i) const {
   f.truth = e.truth;
   f.discontinuity = e.discontinuity;
   const std::string path = (fs::path(dir_) / e.file).string();
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) {
-    f.error = "frame " + std::to_string(e.sequence) + ": image file '" + path + "' is missing";
+  const auto fail = [&](const std::string& what) {
+    f.error = "frame " + std::to_string(e.sequence) + ": image file '" + path + "' " + what;
     return f;
+  };
+  std::string bytes;
+  try {
+    bytes = common::readInputFile(path, common::kMaxFrameBytes);
+  } catch (const common::InputFileError& ex) {
+    return fail(ex.reason() == "does not exist" ? "is missing" : ex.reason());
+  }
+  // The size in the header, checked before decoding: a small file can hold a huge image.
+  const auto header = readPngHeader(bytes);
+  if (!header) return fail("is corrupt or not a PNG image");
+  const std::uint32_t w = header->width_px, h = header->height_px;
+  if (w == 0 || h == 0 || w > kMaxFrameSidePx || h > kMaxFrameSidePx) {
+    return fail("is " + sizeText(w, h) + " in its header, outside 1.." +
+                std::to_string(kMaxFrameSidePx) + " px per side: not decoded");
+  }
+  if (expected_size_ && (static_cast<int>(w) != expected_size_->width ||
+                         static_cast<int>(h) != expected_size_->height)) {
+    return fail("is " + sizeText(w, h) + " in its header, but " + expected_size_what_ + " " +
+                std::to_string(expected_size_->width) + "x" +
+                std::to_string(expected_size_->height) + " px: not decoded");
   }
   cv::Mat img;
   try {
-    img = cv::imread(path, cv::IMREAD_UNCHANGED);
+    const cv::Mat encoded(1, static_cast<int>(bytes.size()), CV_8UC1, bytes.data());
+    img = cv::imdecode(encoded, cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception& ex) {
-    f.error = "frame " + std::to_string(e.sequence) + ": cannot read '" + path + "': " + ex.what();
-    return f;
+    return fail(std::string("cannot be decoded: ") + ex.what());
   }
-  if (img.empty()) {
-    f.error = "frame " + std::to_string(e.sequence) + ": image file '" + path +
-              "' is corrupt or not an image";
-  } else if (img.type() != CV_8UC1) {
-    f.error = "frame " + std::to_string(e.sequence) + ": image file '" + path + "' has " +
-              std::to_string(img.channels()) + " channel(s) of " +
-              std::to_string(8 * img.elemSize1()) + " bit, expected 8-bit mono";
-  } else {
-    f.image = img;
+  if (img.empty()) return fail("is corrupt or not an image");
+  if (img.type() != CV_8UC1) {
+    return fail("has " + std::to_string(img.channels()) + " channel(s) of " +
+                std::to_string(8 * img.elemSize1()) + " bit, expected 8-bit mono");
   }
+  f.image = img;
   return f;
 }
 
 std::optional<vision::CameraModel> ReplayReader::calibration() const {
   const fs::path p = fs::path(dir_) / kCalibrationYaml;
   std::error_code ec;
-  if (!fs::exists(p, ec)) return std::nullopt;
+  // A dangling link or a device there is an error (loadCameraModel names it), not "none".
+  if (!fs::exists(fs::symlink_status(p, ec))) return std::nullopt;
   return vision::loadCameraModel(p.string());
+}
+
+std::optional<std::string> frameSizeMismatch(const ReplayReader& reader,
+                                             const vision::CameraModel& camera,
+                                             const std::string& camera_name) {
+  const auto size = reader.expectedFrameSize();
+  if (!size || (size->width == camera.width_px && size->height == camera.height_px)) {
+    return std::nullopt;
+  }
+  return "the frames of replay folder '" + reader.directory() + "' are " +
+         std::to_string(size->width) + "x" + std::to_string(size->height) + " px but " +
+         camera_name + " is for " + std::to_string(camera.width_px) + "x" +
+         std::to_string(camera.height_px) + " px: every frame would be BAD_INPUT";
 }
 
 }  // namespace irpos::replay

@@ -150,8 +150,10 @@ TEST_F(ReplayTest, BadImagesReportedPerFrameReaderGoesOn) {
   }
   fs::remove(dir_ / "frame_000001.png");                           // missing
   std::ofstream(dir_ / "frame_000002.png") << "not a png at all";  // corrupt
-  cv::imwrite((dir_ / "frame_000003.png").string(), cv::Mat(8, 8, CV_8UC3, cv::Scalar(1, 2, 3)));
-  cv::imwrite((dir_ / "frame_000004.png").string(), cv::Mat(8, 8, CV_16UC1, cv::Scalar(300)));
+  // The replay's size (frames of another one are refused before decoding: hostile_input_test).
+  cv::imwrite((dir_ / "frame_000003.png").string(),
+              cv::Mat(480, 752, CV_8UC3, cv::Scalar(1, 2, 3)));
+  cv::imwrite((dir_ / "frame_000004.png").string(), cv::Mat(480, 752, CV_16UC1, cv::Scalar(300)));
   const ReplayReader r = ReplayReader::open(dir());
   ASSERT_EQ(r.size(), 5U);
   EXPECT_TRUE(r.read(0).ok());

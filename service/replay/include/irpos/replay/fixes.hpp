@@ -45,7 +45,11 @@ struct RecordedFix {
 std::string formatFixRow(const vision::Fix& fix);
 // Parses a row; throws ReplayError naming `where` (e.g. "fixes.csv line 4") and the column.
 RecordedFix parseFixRow(const std::string& line, const std::string& where);
-// Reads `dir`/fixes.csv; nullopt if the folder has none. Throws ReplayError for a bad file.
+// The rows of a fixes.csv file's `text` (pure: no I/O; `name` stands for the file in messages).
+// Throws ReplayError naming the line and column.
+std::vector<RecordedFix> parseFixesCsv(const std::string& text, const std::string& name);
+// Reads `dir`/fixes.csv (a regular file of at most common::kMaxIndexBytes); nullopt if the
+// folder has none. Throws ReplayError for a bad file.
 std::optional<std::vector<RecordedFix>> readFixes(const std::string& dir);
 
 // The first field in which two fixes differ, compared bit for bit (doubles by their bits, so

@@ -27,6 +27,9 @@ inline constexpr const char* kFramesHeader =
 inline constexpr const char* kFramesHeaderV1 =
     "sequence,stamp_ns,file,x_m,y_m,z_m,qw,qx,qy,qz,group_distance_m,fix_expected";
 
+// Largest width or height of a replay frame, pixels: a header saying more is refused unread.
+inline constexpr int kMaxFrameSidePx = 8192;
+
 // A folder or frames.csv that cannot be used at all (missing, garbled): the message names the
 // folder or file, and for CSV errors the line number and column.
 class ReplayError : public std::runtime_error {
@@ -67,22 +70,46 @@ struct ReplayFrame {
 
 class ReplayReader {
  public:
-  // Reads and checks frames.csv of `dir`. Throws ReplayError if the folder or frames.csv is
-  // missing, or a row is malformed (message: file, line number, column name, offending text).
+  // Reads and checks frames.csv of `dir` (a regular file of at most common::kMaxIndexBytes) and
+  // takes the replay's frame size from the first frame with a readable PNG header. Throws
+  // ReplayError if the folder or frames.csv is missing or unusable, or a row is malformed
+  // (message: file, line number, column name, offending text).
   static ReplayReader open(const std::string& dir);
 
   const std::string& directory() const { return dir_; }
   std::size_t size() const { return entries_.size(); }
   const FrameEntry& entry(std::size_t i) const { return entries_.at(i); }
   // Loads frame i (std::out_of_range if i >= size()); image problems are reported in the frame.
+  // The PNG header is checked before decoding: a frame larger than kMaxFrameSidePx or of
+  // another size than expectedFrameSize() is refused unread.
   ReplayFrame read(std::size_t i) const;
   // calibration.yaml if the folder has one; throws vision::CalibrationError if it is invalid.
   std::optional<vision::CameraModel> calibration() const;
 
+  // The size in frame i's PNG header, without decoding; nullopt if it has no readable header.
+  std::optional<cv::Size> frameSize(std::size_t i) const;
+  // The size every frame must have: the first frame's (see open()) or expectFrameSize()'s.
+  std::optional<cv::Size> expectedFrameSize() const { return expected_size_; }
+  // Frames must be `size`; `what` names it in messages, e.g. "the camera is".
+  void expectFrameSize(cv::Size size, const std::string& what);
+
  private:
-  std::string dir_;                  // the replay folder
-  std::vector<FrameEntry> entries_;  // rows of frames.csv, in file order
+  std::string dir_;                        // the replay folder
+  std::vector<FrameEntry> entries_;        // rows of frames.csv, in file order
+  std::optional<cv::Size> expected_size_;  // size every frame must have; nullopt: any
+  std::string expected_size_what_;         // where it comes from, for messages
 };
+
+// The rows of a frames.csv file's `text` (pure: no I/O; `name` stands for the file in messages).
+// Throws ReplayError like ReplayReader::open.
+std::vector<FrameEntry> parseFramesCsv(const std::string& text, const std::string& name);
+
+// Why `camera` cannot be the camera of `reader`'s frames (another image size: every frame would
+// be BAD_INPUT), naming both sizes and `camera_name` (e.g. "calibration 'cal.yaml'"); nullopt if
+// the sizes agree or the replay has no readable frame.
+std::optional<std::string> frameSizeMismatch(const ReplayReader& reader,
+                                             const vision::CameraModel& camera,
+                                             const std::string& camera_name);
 
 // A text file written line by line, each line flushed to the kernel at once, so an interrupted
 // recording keeps every line written. Errors throw ReplayError naming the path and strerror.
