@@ -17,11 +17,11 @@ add_library(irpos_can_bridge
 add_library(irpos::can_bridge ALIAS irpos_can_bridge)
 target_link_libraries(irpos_can_bridge
   PUBLIC irpos_can_frames irpos_dds
-  PRIVATE CLI11::CLI11 irpos_yaml spdlog::spdlog irpos_warnings)
+  PRIVATE CLI11::CLI11 irpos_yaml irpos_common spdlog::spdlog irpos_warnings)
 
 add_executable(irpos-can-bridge tools/bridge_main.cpp)
 target_compile_definitions(irpos-can-bridge PRIVATE IRPOS_VERSION="${PROJECT_VERSION}")
-target_link_libraries(irpos-can-bridge PRIVATE irpos_can_bridge CLI11::CLI11 spdlog::spdlog
+target_link_libraries(irpos-can-bridge PRIVATE irpos_can_bridge irpos_common CLI11::CLI11 spdlog::spdlog
   nlohmann_json::nlohmann_json irpos_warnings)
 install(TARGETS irpos-can-bridge)  # cmake --install: <prefix>/bin (the Docker image, docker/)
 

@@ -6,10 +6,11 @@
 
 #include <CLI/CLI.hpp>
 #include <cmath>
-#include <filesystem>
 #include <set>
 #include <sstream>
 
+#include "irpos/common/excerpt.hpp"
+#include "irpos/common/input_file.hpp"
 #include "irpos/dds/topics.hpp"
 #include "irpos/yaml/table.hpp"
 
@@ -112,7 +113,10 @@ void addBridgeOptions(CLI::App& app, std::string& config_path, BridgeOverrides& 
       "--base-id",
       [&o](const std::string& s) {
         const std::optional<long long> v = parseCanId(s);
-        if (!v) throw CLI::ValidationError("--base-id", "'" + s + "' is not decimal or 0x hex");
+        if (!v) {
+          throw CLI::ValidationError("--base-id",
+                                     common::quoteValue(s) + " is not decimal or 0x hex");
+        }
         o.base_id = *v;
       },
       "identifier of the position frame, decimal or 0x hex (can.base_id)");
@@ -144,7 +148,7 @@ std::vector<std::string> validate(const BridgeConfig& c) {
   const std::string& ifname = c.can.interface_name;
   if (ifname.empty() || ifname.size() >= IFNAMSIZ ||
       ifname.find_first_of("/ \t\r\n:") != std::string::npos) {
-    e.push_back("can.interface: '" + ifname + "' is not an interface name (1.." +
+    e.push_back("can.interface: " + common::quoteValue(ifname) + " is not an interface name (1.." +
                 std::to_string(IFNAMSIZ - 1) + " characters, no '/', ':' or spaces)");
   }
   const long long max_base = c.can.extended_ids ? 0x1FFFFFFF - 3 : 0x7FF - 3;
@@ -166,21 +170,24 @@ std::vector<std::string> validate(const BridgeConfig& c) {
   range("bridge.heartbeat_hz", c.bridge.heartbeat_hz, 1, 100);
   range("dds.domain_id", c.dds.domain_id, 0, 232);
   if (!dds::isValidNamePart(c.dds.ns)) {
-    e.push_back("dds.namespace: '" + c.dds.ns +
-                "' is not a ROS name (tokens of [A-Za-z0-9_] joined by '/')");
+    e.push_back("dds.namespace: " + common::quoteValue(c.dds.ns) +
+                " is not a ROS name (tokens of [A-Za-z0-9_] joined by '/')");
   }
   if (!c.dds.vehicle.empty() && !dds::isValidNamePart(c.dds.vehicle)) {
-    e.push_back("dds.vehicle: '" + c.dds.vehicle +
-                "' is not a ROS name (tokens of [A-Za-z0-9_] joined by '/')");
+    e.push_back("dds.vehicle: " + common::quoteValue(c.dds.vehicle) +
+                " is not a ROS name (tokens of [A-Za-z0-9_] joined by '/')");
   }
-  std::error_code ec;
-  if (!c.dds.xml_profiles.empty() && !std::filesystem::is_regular_file(c.dds.xml_profiles, ec)) {
-    e.push_back("dds.xml_profiles: '" + c.dds.xml_profiles + "' is not a readable file");
+  // Fast DDS reads the file itself: check here that it is a regular file of sane size.
+  if (!c.dds.xml_profiles.empty()) {
+    if (const auto why = common::inputFileProblem(c.dds.xml_profiles, common::kMaxConfigBytes)) {
+      e.push_back("dds.xml_profiles: " + common::quoteValue(c.dds.xml_profiles) + " " + *why);
+    }
   }
   if (!kLogLevels.count(c.log_level)) {
-    e.push_back("log_level: '" + c.log_level + "' is not one of trace, debug, info, warn, error");
+    e.push_back("log_level: " + common::quoteValue(c.log_level) +
+                " is not one of trace, debug, info, warn, error");
   }
-  return e;
+  return common::capProblems(std::move(e));
 }
 
 BridgeOptions toBridgeOptions(const BridgeConfig& c) {

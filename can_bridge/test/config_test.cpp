@@ -186,3 +186,40 @@ TEST(BridgeConfig, CanIdsDecimalOrHex) {
 
 }  // namespace
 }  // namespace irpos::can
+
+namespace irpos::can {
+namespace {
+
+// Hostile configs (issue #17): a folder or a device as the file, two documents, megabyte values.
+TEST(BridgeConfig, HostileFilesAndValuesAreNamedShortly) {
+  const auto loadMessage = [](const std::string& path) {
+    try {
+      (void)loadBridgeConfig(path);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(loadMessage("/tmp"), "/tmp: cannot read the config file: is a folder, not a file");
+  EXPECT_EQ(loadMessage("/dev/zero"),
+            "/dev/zero: cannot read the config file: is a character device, not a regular file");
+  try {
+    (void)parseBridgeConfig("can: {interface: vcan0}\n---\ncan: {interface: can9}\n", "b.yaml");
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "b.yaml: has 2 YAML documents (separated by '---'); a config is one document");
+  }
+  BridgeConfig c;
+  c.dds.vehicle = "1" + std::string(10 << 20, 'v');
+  c.dds.xml_profiles = "/dev/zero";
+  const auto problems = validate(c);
+  ASSERT_EQ(problems.size(), 2u);
+  EXPECT_LT(problems[0].size(), 300u);
+  EXPECT_NE(problems[0].find("...' (10485761 bytes) is not a ROS name"), std::string::npos)
+      << problems[0].substr(0, 300);
+  EXPECT_EQ(problems[1], "dds.xml_profiles: '/dev/zero' is a character device, not a regular file");
+}
+
+}  // namespace
+}  // namespace irpos::can

@@ -10,6 +10,8 @@
 
 #include "irpos/app/config.hpp"
 #include "irpos/app/source.hpp"
+#include "irpos/common/excerpt.hpp"
+#include "irpos/common/input_file.hpp"
 #include "irpos/replay/replay.hpp"
 #include "irpos/sim/scenario.hpp"
 
@@ -21,6 +23,14 @@ std::string fmt(double v) {
   s << v;
   return s.str();
 }
+
+// An outside value in a message: quoted, control characters shown, cut when long.
+std::string q(const std::string& v) {
+  return common::quoteValue(v);
+}
+
+// A problem line stays readable whatever value it echoes (e.g. a 10 MB source URI).
+constexpr std::size_t kMaxProblemChars = 400;
 
 std::string fmt(const Eigen::Vector3d& v) {
   return "[" + fmt(v.x()) + ", " + fmt(v.y()) + ", " + fmt(v.z()) + "]";
@@ -39,16 +49,16 @@ void validateDashboard(const DashboardSettings& d, std::vector<std::string>& e) 
   in6_addr ip{};
   if (inet_pton(AF_INET, d.address.c_str(), &ip) != 1 &&
       inet_pton(AF_INET6, d.address.c_str(), &ip) != 1) {
-    e.push_back("dashboard.address: '" + d.address + "' is not an IPv4 or IPv6 address");
+    e.push_back("dashboard.address: " + q(d.address) + " is not an IPv4 or IPv6 address");
   }
   if (d.port < 0 || d.port > 65535) {
     e.push_back("dashboard.port: " + std::to_string(d.port) + " is out of range 0..65535");
   }
   for (const char ch : d.token) {
-    if (!std::isalnum(static_cast<unsigned char>(ch)) && std::string_view("._~-").find(ch) ==
-                                                             std::string_view::npos) {
-      e.push_back("dashboard.token: has '" + std::string(1, ch) +
-                  "'; use letters, digits and . _ ~ - only");
+    if (!std::isalnum(static_cast<unsigned char>(ch)) &&
+        std::string_view("._~-").find(ch) == std::string_view::npos) {
+      e.push_back("dashboard.token: has " + q(std::string(1, ch)) +
+                  "; use letters, digits and . _ ~ - only");
       break;
     }
   }
@@ -58,7 +68,7 @@ void validateDashboard(const DashboardSettings& d, std::vector<std::string>& e) 
   }
   std::error_code ec;
   if (!d.web_root.empty() && !std::filesystem::is_directory(d.web_root, ec)) {
-    e.push_back("dashboard.web_root: '" + d.web_root + "' is not a folder");
+    e.push_back("dashboard.web_root: " + q(d.web_root) + " is not a folder");
   }
   if (!(d.max_fps >= 0.1 && d.max_fps <= 120)) {
     e.push_back("dashboard.max_fps: " + fmt(d.max_fps) + " is out of range 0.1..120");
@@ -92,8 +102,8 @@ std::vector<std::string> validate(const ServiceConfig& c) {
       if (std::find(names.begin(), names.end(), uri.target) == names.end()) {
         std::string known;
         for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
-        e.push_back("source: '" + c.source + "' names unknown scenario '" + uri.target +
-                    "' (known: " + known + ")");
+        e.push_back("source: " + q(c.source) + " names unknown scenario " + q(uri.target) +
+                    " (known: " + known + ")");
       }
     }
   } catch (const SourceError& ex) {
@@ -103,26 +113,28 @@ std::vector<std::string> validate(const ServiceConfig& c) {
     try {
       vision::loadCameraModel(c.calibration);
     } catch (const std::exception& ex) {
-      e.push_back("calibration: '" + c.calibration + "': " + ex.what());
+      e.push_back("calibration: " + q(c.calibration) + ": " + ex.what());
     }
   }
   range("v4l2.exposure_us", c.v4l2.exposure_us, 1, 1000000);
   range("v4l2.gain", c.v4l2.gain, 0, 1000000);
   range("dds.domain_id", c.dds.domain_id, 0, 232);
   if (!isRosToken(c.dds.ns)) {
-    e.push_back("dds.namespace: '" + c.dds.ns +
-                "' is not a ROS name (letters, digits, '_', not starting with a digit)");
+    e.push_back("dds.namespace: " + q(c.dds.ns) +
+                " is not a ROS name (letters, digits, '_', not starting with a digit)");
   }
   if (!c.dds.vehicle.empty() && !isRosToken(c.dds.vehicle)) {
-    e.push_back("dds.vehicle: '" + c.dds.vehicle +
-                "' is not a ROS name (letters, digits, '_', not starting with a digit)");
+    e.push_back("dds.vehicle: " + q(c.dds.vehicle) +
+                " is not a ROS name (letters, digits, '_', not starting with a digit)");
   }
   if (c.dds.frame_id.empty() || c.dds.frame_id.find_first_of(" \t\r\n") != std::string::npos) {
-    e.push_back("dds.frame_id: '" + c.dds.frame_id + "' must be non-empty without spaces");
+    e.push_back("dds.frame_id: " + q(c.dds.frame_id) + " must be non-empty without spaces");
   }
-  std::error_code ec;
-  if (!c.dds.xml_profiles.empty() && !std::filesystem::is_regular_file(c.dds.xml_profiles, ec)) {
-    e.push_back("dds.xml_profiles: '" + c.dds.xml_profiles + "' is not a readable file");
+  // Fast DDS reads the file itself: check here that it is a regular file of sane size.
+  if (!c.dds.xml_profiles.empty()) {
+    if (const auto why = common::inputFileProblem(c.dds.xml_profiles, common::kMaxConfigBytes)) {
+      e.push_back("dds.xml_profiles: " + q(c.dds.xml_profiles) + " " + *why);
+    }
   }
   range("status_period_s", c.status_period_s, 0.1, 60);
   range("record.queue_frames", c.record.queue_frames, 1, 10000);
@@ -164,16 +176,36 @@ std::vector<std::string> validate(const ServiceConfig& c) {
       if (!line.empty()) e.push_back("vision: " + line);
     }
   }
-  return e;
+  for (std::string& line : e) {
+    if (line.size() > kMaxProblemChars) {
+      line = line.substr(0, kMaxProblemChars) + "... (" + std::to_string(line.size()) + " bytes)";
+    }
+  }
+  return common::capProblems(std::move(e));
 }
 
 vision::CameraModel resolveCamera(const ServiceConfig& c) {
-  if (!c.calibration.empty()) return vision::loadCameraModel(c.calibration);
   const SourceUri uri = parseSourceUri(c.source);
-  if (uri.scheme == "dir") {
-    if (auto cam = replay::ReplayReader::open(uri.target).calibration()) return *cam;
+  if (uri.scheme != "dir") {
+    return c.calibration.empty() ? vision::CameraModel::reference()
+                                 : vision::loadCameraModel(c.calibration);
   }
-  return vision::CameraModel::reference();
+  const auto reader = replay::ReplayReader::open(uri.target);
+  std::string name = "calibration '" + c.calibration + "'";
+  std::optional<vision::CameraModel> camera;
+  if (!c.calibration.empty()) {
+    camera = vision::loadCameraModel(c.calibration);
+  } else if ((camera = reader.calibration())) {
+    name = "its calibration.yaml";
+  } else {
+    camera = vision::CameraModel::reference();
+    name = "the reference camera (no calibration given, none in the folder)";
+  }
+  // Said once here, at start, rather than as BAD_INPUT on every frame without a log line.
+  if (const auto why = replay::frameSizeMismatch(reader, *camera, name)) {
+    throw vision::CalibrationError(*why);
+  }
+  return *camera;
 }
 
 }  // namespace irpos::app

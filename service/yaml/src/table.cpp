@@ -1,13 +1,14 @@
 #include "irpos/yaml/table.hpp"
 
-#include <fstream>
 #include <set>
-#include <sstream>
+
+#include "irpos/common/excerpt.hpp"
+#include "irpos/common/input_file.hpp"
 
 namespace irpos::yaml {
 
 std::string describe(const YAML::Node& n) {
-  if (n.IsScalar()) return "'" + n.Scalar() + "'";
+  if (n.IsScalar()) return common::quoteValue(n.Scalar());
   if (n.IsSequence()) return "a sequence";
   if (n.IsMap()) return "a mapping";
   return "nothing";
@@ -28,8 +29,10 @@ void readMap(const YAML::Node& node, const std::string& path, const Table& table
   }
   std::set<std::string> seen;
   for (const auto& kv : node) {
-    const std::string name = kv.first.Scalar();
-    const std::string key = path.empty() ? name : path + "." + name;
+    const std::string name = kv.first.IsScalar() ? kv.first.Scalar() : describe(kv.first);
+    // A key of 10 MB is named by its start and length, not echoed whole.
+    const std::string shown = name.size() > common::kExcerptChars ? common::quoteValue(name) : name;
+    const std::string key = path.empty() ? shown : path + "." + shown;
     if (!seen.insert(name).second) {  // yaml-cpp would let the last one win silently
       errors.push_back(key + ": duplicate key");
       continue;
@@ -47,24 +50,30 @@ void readMap(const YAML::Node& node, const std::string& path, const Table& table
 
 std::string readDocument(const std::string& text, const std::string& name, const Table& top,
                          Errors& errors) {
-  YAML::Node root;
+  std::vector<YAML::Node> documents;
   try {
-    root = YAML::Load(text);
+    documents = YAML::LoadAll(text);
   } catch (const YAML::Exception& e) {
     return name + ": " + e.what();
   }
-  readMap(root, "", top, errors);
+  if (documents.size() > 1) {
+    return name + ": has " + std::to_string(documents.size()) +
+           " YAML documents (separated by '---'); a config is one document";
+  }
+  readMap(documents.empty() ? YAML::Node() : documents.front(), "", top, errors);
   std::string msg;
-  for (const auto& e : errors) msg += (msg.empty() ? "" : "\n") + name + ": " + e;
+  for (const auto& e : common::capProblems(errors))
+    msg += (msg.empty() ? "" : "\n") + name + ": " + e;
   return msg;
 }
 
-std::optional<std::string> readFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return std::nullopt;
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+std::optional<std::string> readFile(const std::string& path, std::string& why) {
+  try {
+    return common::readInputFile(path, common::kMaxConfigBytes);
+  } catch (const common::InputFileError& e) {
+    why = e.reason();
+    return std::nullopt;
+  }
 }
 
 }  // namespace irpos::yaml

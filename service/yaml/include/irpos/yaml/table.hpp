@@ -20,7 +20,8 @@ using Errors = std::vector<std::string>;  // one line each: "dotted.key: what is
 using Handler = std::function<void(const YAML::Node& node, const std::string& key)>;
 using Table = std::map<std::string, Handler>;  // key -> its reader
 
-// "'text'" for a scalar, else "a sequence", "a mapping" or "nothing".
+// "'text'" for a scalar (cut to 80 characters and its length when longer: common::quoteValue), else
+// "a sequence", "a mapping" or "nothing".
 std::string describe(const YAML::Node& node);
 
 // Reads a bool, int, double or string into `out`; an empty value is an empty string.
@@ -53,20 +54,24 @@ Handler section(Table table, Errors& errors);
 // node keeps every default.
 void readMap(const YAML::Node& node, const std::string& path, const Table& table, Errors& errors);
 
-// Parses `text` and reads its top level with `top`. Returns "" if all is well, else every
-// problem as one message, a line each: "name: key: what" ("name: what" for a YAML syntax
-// error).
+// Parses `text`, which must hold one YAML document (a second one after `---` is an error, not
+// silently ignored), and reads its top level with `top`. Returns "" if all is well, else the
+// problems as one message, a line each: "name: key: what" ("name: what" for a YAML syntax
+// error); past the first 20, one line counts the rest.
 std::string readDocument(const std::string& text, const std::string& name, const Table& top,
                          Errors& errors);
 
-// The whole file, or nullopt if it cannot be opened.
-std::optional<std::string> readFile(const std::string& path);
+// The whole config file, a regular file of at most 1 MiB (common::kMaxConfigBytes); nullopt
+// with `why` ("is a folder, not a file", "is a character device, not a regular file", ...) if
+// it is not one.
+std::optional<std::string> readFile(const std::string& path, std::string& why);
 
-// The whole file; throws Error("path: cannot open the config file") if it cannot be opened.
+// The whole config file; throws Error("path: cannot read the config file: why") otherwise.
 template <class Error>
 std::string readConfigFile(const std::string& path) {
-  std::optional<std::string> text = readFile(path);
-  if (!text) throw Error(path + ": cannot open the config file");
+  std::string why;
+  std::optional<std::string> text = readFile(path, why);
+  if (!text) throw Error(path + ": cannot read the config file: " + why);
   return std::move(*text);
 }
 
