@@ -107,8 +107,15 @@ int main(int argc, char** argv) {
     for (const auto& dir : dirs) {
       const auto reader = replay::ReplayReader::open(dir);
       vision::VisionConfig dir_config = config;
+      std::string camera_name = "calibration '" + calibration + "'";
       if (calibration.empty()) {
-        if (const auto cam = reader.calibration()) dir_config.camera = *cam;
+        const auto cam = reader.calibration();
+        if (cam) dir_config.camera = *cam;
+        camera_name = cam ? "its calibration.yaml" : "the reference camera (no --calibration)";
+      }
+      // Once, here, instead of BAD_INPUT on every frame without a word.
+      if (const auto why = replay::frameSizeMismatch(reader, dir_config.camera, camera_name)) {
+        throw vision::CalibrationError(*why);
       }
       run(*eval::replaySource(reader, dir, !independent), dir_config);
     }
