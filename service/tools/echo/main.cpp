@@ -74,7 +74,11 @@ class FixPrinter : public fdds::DataReaderListener {
     while (reader->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       std::lock_guard lock(mutex_);
-      std::printf("%s\n", toJson(msg).dump().c_str());
+      // Any participant on the domain may send any bytes: invalid UTF-8 (in `detail`, or the
+      // frame_id) is printed as U+FFFD, never a json::type_error that aborts the monitor.
+      std::printf(
+          "%s\n",
+          toJson(msg).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
       std::fflush(stdout);
       ++received_;
       cv_.notify_all();

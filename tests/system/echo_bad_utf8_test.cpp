@@ -1,0 +1,49 @@
+// irpos-dds-echo must survive any sample on the domain: a Fix whose `detail` (or frame_id) is
+// not valid UTF-8 made nlohmann's dump() throw type_error.316 and the monitor abort (issue #17,
+// finding 2). A test participant writes such fixes; echo must print them (U+FFFD for the bad
+// bytes) and exit 0 after --count.
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "child_process.hpp"
+#include "dds_reader.hpp"
+#include "irpos_msgs/msg/FixPubSubTypes.h"
+#include "logged_service.hpp"
+
+namespace irpos::systest {
+namespace {
+
+TEST(EchoHostile, InvalidUtf8DetailIsPrintedNotFatal) {
+  TempDir dir;
+  const std::uint32_t domain = testDomain();
+  Reader writer_side(domain);
+  fdds::DataWriter* writer =
+      writer_side.advertise(new irpos_msgs::msg::FixPubSubType(), "rt/irpos/fix");
+  const auto log = dir.path() / "echo.log";
+  ChildProcess echo = startLogged(log, IRPOS_ECHO_EXE,
+                                  {"--domain-id", std::to_string(domain), "--udp-only", "--peer",
+                                   "127.0.0.1", "--count", "3", "--timeout", "30"});
+  irpos_msgs::msg::Fix bad;
+  bad.detail(std::string("\xff\xfe not UTF-8 \xc3", 15));
+  bad.header().frame_id(std::string("w\x80", 2));
+  // Volatile QoS: write until echo has what it needs (or gave up).
+  const auto until = Clock::now() + std::chrono::seconds(30);
+  std::uint64_t sequence = 0;
+  while (echo.running() && Clock::now() < until) {
+    bad.frame_sequence(sequence++);
+    writer->write(&bad);
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  const auto status = echo.waitExit(std::chrono::seconds(5));
+  ASSERT_TRUE(status.has_value()) << readLog(log);
+  EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 0) << "wait status " << *status << "\n"
+                                                               << readLog(log);
+  const std::string out = readLog(log);
+  EXPECT_NE(out.find("\"detail\":\"\xEF\xBF\xBD\xEF\xBF\xBD not UTF-8 \xEF\xBF\xBD\""),
+            std::string::npos)
+      << out;
+}
+
+}  // namespace
+}  // namespace irpos::systest
