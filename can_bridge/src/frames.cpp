@@ -86,7 +86,14 @@ std::uint8_t e2eCrc(std::uint16_t data_id, const std::array<std::uint8_t, 8>& da
 }
 
 YawPitchRoll toYawPitchRoll(const Eigen::Quaterniond& q) {
-  const Eigen::Matrix3d r = q.normalized().toRotationMatrix();
+  // (1e300, 1e300, 0, 0): its squared norm overflows to inf and normalized() makes it 0/0/0/0,
+  // i.e. yaw/pitch/roll 0/0/0 with no flag. stableNormalized scales by the largest component
+  // first and cannot overflow; ordinary quaternions keep the plain (bit-identical) path.
+  const double n2 = q.squaredNorm();
+  const Eigen::Quaterniond unit = std::isfinite(n2) && n2 > 0
+                                      ? q.normalized()
+                                      : Eigen::Quaterniond(q.coeffs().stableNormalized());
+  const Eigen::Matrix3d r = unit.toRotationMatrix();
   YawPitchRoll e;
   e.yaw_deg = std::atan2(r(1, 0), r(0, 0)) * kRadToDeg;
   e.pitch_deg = std::asin(std::clamp(-r(2, 0), -1.0, 1.0)) * kRadToDeg;
@@ -110,7 +117,7 @@ std::array<CanFrame, 3> encodeFix(const vision::Fix& fix, EncoderState& state,
   std::array<std::uint8_t, 8> ori{};
   const auto& c = fix.orientation.coeffs();
   YawPitchRoll e{kNaN, kNaN, kNaN};
-  if (c.allFinite() && c.norm() > 1e-9) e = toYawPitchRoll(fix.orientation);
+  if (c.allFinite() && c.stableNorm() > 1e-9) e = toYawPitchRoll(fix.orientation);
   putS16(ori, 2, quantise(e.yaw_deg, 0.01, -18000, 18000, kSignedNa, ori_clamped, invalid));
   putS16(ori, 4, quantise(e.pitch_deg, 0.01, -9000, 9000, kSignedNa, ori_clamped, invalid));
   putS16(ori, 6, quantise(e.roll_deg, 0.01, -18000, 18000, kSignedNa, ori_clamped, invalid));

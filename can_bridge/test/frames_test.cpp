@@ -11,6 +11,28 @@
 namespace irpos::can {
 namespace {
 
+// (1e300, 1e300, 0, 0) is a 90 degree roll: its plain norm overflows to inf, and normalising by
+// it gave 0/0/0/0, sent as yaw/pitch/roll 0/0/0, no flag, BridgeState OK.
+TEST(Encoder, HugeQuaternionIsNormalisedNotZeroed) {
+  vision::Fix fix;
+  fix.status = vision::FixStatus::Ok;
+  fix.orientation = Eigen::Quaterniond(1e300, 1e300, 0, 0);
+  const YawPitchRoll e = toYawPitchRoll(fix.orientation);
+  EXPECT_NEAR(e.roll_deg, 90, 1e-9);
+  EXPECT_NEAR(e.pitch_deg, 0, 1e-9);
+  EXPECT_NEAR(e.yaw_deg, 0, 1e-9);
+  EncoderState state;
+  const EncoderConfig config;
+  const auto frames = encodeFix(fix, state, config);
+  const auto& ori = frames[1].data;
+  EXPECT_EQ(static_cast<std::int16_t>(ori[6] | ori[7] << 8), 9000);  // roll, 0.01 deg
+  EXPECT_EQ(state.last_flags & kInvalidInput, 0);
+  // Not a rotation at all: flagged, whatever its size.
+  fix.orientation = Eigen::Quaterniond(0, 0, 0, 0);
+  (void)encodeFix(fix, state, config);
+  EXPECT_NE(state.last_flags & kInvalidInput, 0);
+}
+
 TEST(Crc8, J1850CheckValue) {
   constexpr std::string_view kCheck = "123456789";
   std::array<std::uint8_t, 9> bytes{};

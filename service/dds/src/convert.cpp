@@ -1,5 +1,6 @@
 #include "irpos/dds/convert.hpp"
 
+#include <cmath>
 #include <limits>
 
 namespace irpos::dds {
@@ -36,12 +37,19 @@ geometry_msgs::msg::Point point(const Eigen::Vector3d& p) {
   return out;
 }
 
+// A unit quaternion on the wire: a reader normalising (1e300, 1e300, 0, 0) itself overflows to
+// inf and gets 0/0/0/0. Scaled by the largest component first (stableNormalized), so it cannot
+// overflow; one that is no rotation at all (zero, NaN, inf) goes as it is, for readers to see.
 geometry_msgs::msg::Quaternion quaternion(const Eigen::Quaterniond& q) {
+  Eigen::Vector4d c = q.coeffs();  // x, y, z, w; a unit one goes bit for bit as it is
+  if (c.allFinite() && !(std::abs(c.squaredNorm() - 1.0) < 1e-12) && c.stableNorm() > 0) {
+    c = c.stableNormalized();
+  }
   geometry_msgs::msg::Quaternion out;
-  out.x(q.x());
-  out.y(q.y());
-  out.z(q.z());
-  out.w(q.w());
+  out.x(c.x());
+  out.y(c.y());
+  out.z(c.z());
+  out.w(c.w());
   return out;
 }
 

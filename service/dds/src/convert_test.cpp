@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
 #include <limits>
 
@@ -28,6 +29,19 @@ Fix sampleFix() {
   f.tracking = true;
   f.timings = {1, 2, 3, 4, 5, 6, 7, 28.5};
   return f;
+}
+
+// A reader normalising (1e300, 1e300, 0, 0) itself overflows to inf and gets 0/0/0/0: the
+// wire carries the unit quaternion.
+TEST(Convert, HugeQuaternionGoesOutNormalised) {
+  vision::Fix f;
+  f.orientation = Eigen::Quaterniond(1e300, 1e300, 0, 0);
+  const auto m = toFixMsg(f, "w", toTime(0));
+  EXPECT_NEAR(m.orientation().w(), std::sqrt(0.5), 1e-15);
+  EXPECT_NEAR(m.orientation().x(), std::sqrt(0.5), 1e-15);
+  EXPECT_EQ(m.orientation().y(), 0.0);
+  const auto p = toPoseStamped(f, "w", toTime(0));
+  EXPECT_NEAR(p.pose().orientation().w(), std::sqrt(0.5), 1e-15);
 }
 
 TEST(Convert, TimeFromNanoseconds) {
