@@ -7,6 +7,8 @@
 
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <cstring>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -14,6 +16,7 @@
 #include "irpos/can/config.hpp"
 #include "irpos/can/dds_link.hpp"
 #include "irpos/can/socketcan.hpp"
+#include "irpos/common/stop_signals.hpp"
 
 #ifndef IRPOS_VERSION
 #define IRPOS_VERSION "unknown"
@@ -48,6 +51,9 @@ bool writeLatencyReport(const std::string& path, const std::vector<std::int64_t>
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Before any thread: SIGPIPE ignored (a closed log pipe must not stop the CAN frames), and
+  // every stop signal (INT TERM HUP QUIT USR1 USR2) left to the sigtimedwait loop below.
+  const sigset_t signals = common::blockStopSignals();
   CLI::App cli{
       "irpos-can-bridge: rt/irpos/fix (DDS) -> CAN frames of can_bridge/irpos.dbc on "
       "SocketCAN, status frames with the failsafe state, rt/irpos/can_status at 1 Hz"};
@@ -79,6 +85,17 @@ int main(int argc, char** argv) {
     return kExitBadConfig;
   }
   spdlog::set_level(spdlog::level::from_str(config.log_level));
+  // A profiles file Fast DDS cannot parse is bad configuration (exit 2, which systemd does not
+  // restart), not a DDS failure. Loaded here once; the DDS link's load finds it parsed.
+  if (!config.dds.xml_profiles.empty() &&
+      eprosima::fastdds::dds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(
+          config.dds.xml_profiles) != ReturnCode_t::RETCODE_OK) {
+    spdlog::error(
+        "config: dds.xml_profiles: '{}' is not a Fast DDS XML profiles file Fast DDS "
+        "can load (its own log line above says why)",
+        config.dds.xml_profiles);
+    return kExitBadConfig;
+  }
 
   // No AF_CAN at all is a kernel without SocketCAN: no retry can help, say so and stop. A
   // missing or down interface is retried with backoff by the bridge instead.
@@ -87,12 +104,6 @@ int main(int argc, char** argv) {
     spdlog::error("{}", af_can_error);
     return kExitNoAfCan;
   }
-
-  sigset_t signals;
-  sigemptyset(&signals);
-  sigaddset(&signals, SIGINT);
-  sigaddset(&signals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);  // before any thread starts
 
   can::BridgeOptions options = can::toBridgeOptions(config);
   options.record_latency = !latency_report.empty();
@@ -149,7 +160,7 @@ int main(int argc, char** argv) {
       break;
     }
     if (sig > 0) {
-      spdlog::info("signal {}: stopping", sig);
+      spdlog::info("signal {} ({}): stopping", sig, strsignal(sig));
       break;
     }
   }

@@ -5,12 +5,14 @@
 add_executable(irpos_system_tests
   cross_process_test.cpp
   qos_test.cpp
-  discovery_server_test.cpp)
+  discovery_server_test.cpp
+  echo_bad_utf8_test.cpp)
 target_link_libraries(irpos_system_tests PRIVATE
   irpos_dds irpos_dds_msgs irpos_sim irpos_vision fastrtps fastcdr GTest::gtest_main irpos_warnings)
 target_compile_definitions(irpos_system_tests PRIVATE
-  IRPOS_SERVICE_EXE="$<TARGET_FILE:irpos-service>")
-add_dependencies(irpos_system_tests irpos-service)
+  IRPOS_SERVICE_EXE="$<TARGET_FILE:irpos-service>"
+  IRPOS_ECHO_EXE="$<TARGET_FILE:irpos-dds-echo>")
+add_dependencies(irpos_system_tests irpos-service irpos-dds-echo)
 gtest_discover_tests(irpos_system_tests PROPERTIES LABELS system TIMEOUT 60 RUN_SERIAL TRUE)
 
 # irpos-service's dashboard over HTTP/WebSocket (--dashboard-port 0, port read from the log);
@@ -52,7 +54,29 @@ set(run_cli ${CMAKE_CURRENT_SOURCE_DIR}/run_service_cli.cmake)
 set(service_exe $<TARGET_FILE:irpos-service>)
 set(unknown_key_yaml ${CMAKE_CURRENT_BINARY_DIR}/unknown_key.yaml)
 file(WRITE ${unknown_key_yaml} "source: sim:roll\ndds:\n  domian_id: 3\n")
+# Hostile files (issue #17): a folder or /dev/zero as the config, two YAML documents, a profiles
+# file Fast DDS cannot parse (exit 2: systemd must not restart), a calibration nested 50 000 deep
+# (OpenCV recursed until SIGSEGV), one of 2^40 px width.
+set(hostile_dir ${CMAKE_CURRENT_BINARY_DIR}/hostile)
+file(MAKE_DIRECTORY ${hostile_dir}/a_folder)
+set(two_docs_yaml ${hostile_dir}/two_docs.yaml)
+file(WRITE ${two_docs_yaml} "source: sim:roll\n---\nsource: sim:roll\n")
+set(malformed_xml ${hostile_dir}/malformed.xml)
+file(WRITE ${malformed_xml} "<?xml version=\"1.0\"?>\n<dds><profiles><participant>\n")
+set(deep_calibration ${hostile_dir}/deep_calibration.yaml)
+string(REPEAT "[" 50000 deep_open)
+file(WRITE ${deep_calibration} "%YAML:1.0\nimage_width: ${deep_open}\n")
+set(wide_calibration ${hostile_dir}/wide_calibration.yaml)
+file(WRITE ${wide_calibration} "image_width: 1099511627776\nimage_height: 480\n")
 set(cli_cases
+  "config_folder|--config|${hostile_dir}/a_folder|2|cannot read the config file: is a folder, not a file"
+  "config_dev_zero|--config|/dev/zero|2|/dev/zero: cannot read the config file: is a character device"
+  "config_two_documents|--config|${two_docs_yaml}|2|has 2 YAML documents"
+  "xml_profiles_malformed|--xml-profiles|${malformed_xml}|2|dds.xml_profiles: '${malformed_xml}' is not a Fast DDS XML profiles file"
+  "xml_profiles_dev_zero|--xml-profiles|/dev/zero|2|dds.xml_profiles: '/dev/zero' is a character device"
+  "calibration_deep|--calibration|${deep_calibration}|2|nests too deep for OpenCV's parser"
+  "calibration_wide|--calibration|${wide_calibration}|2|the integer '1099511627776' does not fit 32 bits"
+  "calibration_dev_zero|--calibration|/dev/zero|2|calibration '/dev/zero': is a character device"
   "unknown_scheme|--source|foo:bar|2|unknown scheme 'foo'"
   "missing_v4l2_device|--source|v4l2:/dev/video99|2|no such device '/dev/video99'"
   "missing_dir|--source|dir:/nonexistent|2|/nonexistent"
@@ -73,6 +97,12 @@ add_test(NAME irpos_service_cli_dir_with_garbage_png
     -DEXPECT_RC=0 "-DEXPECT_OUTPUT=skipping.*frame_000003.*stopped: 5 frames in, 5 out"
     -P ${run_cli})
 set_tests_properties(irpos_service_cli_dir_with_garbage_png PROPERTIES LABELS system TIMEOUT 30)
+
+# Signals: SIGHUP, SIGQUIT, SIGUSR1/2 stop cleanly; a closed log pipe kills neither binary.
+add_test(NAME irpos_stop_signals
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stop_signals.sh ${service_exe}
+    $<TARGET_FILE:irpos-dds-echo> $<TARGET_FILE:irpos-can-bridge> ${lo_xml})
+set_tests_properties(irpos_stop_signals PROPERTIES LABELS system TIMEOUT 120 RUN_SERIAL TRUE)
 
 # --record: a replay of a recording, recorded again, is bit-identical to it; an unwritable
 # folder is reported (path, reason) and the service goes on. Domain 231, loopback only.
@@ -121,7 +151,12 @@ set(bridge_cli_cases
   "stale_too_short|--stale-timeout-ms|20|2|bridge.stale_timeout_ms: 20 is out of range"
   "bad_interface|--interface|can/0|2|can.interface: 'can/0'"
   "domain_out_of_range|--domain-id|999|2|dds.domain_id: 999"
-  "unknown_yaml_key|--config|${bad_bridge_yaml}|2|can.interfase: unknown key")
+  "unknown_yaml_key|--config|${bad_bridge_yaml}|2|can.interfase: unknown key"
+  "config_folder|--config|${hostile_dir}/a_folder|2|cannot read the config file: is a folder, not a file"
+  "config_dev_zero|--config|/dev/zero|2|/dev/zero: cannot read the config file: is a character device"
+  "config_two_documents|--config|${two_docs_yaml}|2|has 2 YAML documents"
+  "xml_profiles_malformed|--xml-profiles|${malformed_xml}|2|dds.xml_profiles: '${malformed_xml}' is not a Fast DDS XML profiles file"
+  "xml_profiles_dev_zero|--xml-profiles|/dev/zero|2|dds.xml_profiles: '/dev/zero' is a character device")
 add_cli_cases(irpos_can_bridge_cli ${bridge_exe} ${bridge_cli_cases})
 add_test(NAME irpos_can_bridge_cli_no_af_can
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/can_no_af_can.sh ${bridge_exe})

@@ -6,6 +6,8 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <csignal>
+#include <cstring>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <iostream>
 #include <optional>
 #include <thread>
@@ -13,6 +15,7 @@
 #include "irpos/app/cli.hpp"
 #include "irpos/app/config.hpp"
 #include "irpos/app/source.hpp"
+#include "irpos/common/stop_signals.hpp"
 #include "irpos/dashboard/dashboard_sink.hpp"
 #include "irpos/dds/can_status_reader.hpp"
 #include "irpos/dds/publisher.hpp"
@@ -33,6 +36,9 @@ constexpr int kExitBadConfig = 2;
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Before any thread: SIGPIPE ignored (a closed log pipe must not kill positioning), and every
+  // stop signal (INT TERM HUP QUIT USR1 USR2) left to the signal thread below.
+  const sigset_t signals = common::blockStopSignals();
   CLI::App cli{
       "irpos-service: infrared LED positioning; publishes the camera pose on DDS "
       "(rt/irpos/fix, rt/irpos/pose, rt/irpos/pose_cov, rt/irpos/status)"};
@@ -65,13 +71,17 @@ int main(int argc, char** argv) {
     spdlog::error("{}", e.what());
     return kExitBadConfig;
   }
-
-  // Signals are taken by one thread with sigwait, so no handler runs inside DDS or OpenCV code.
-  sigset_t signals;
-  sigemptyset(&signals);
-  sigaddset(&signals, SIGINT);
-  sigaddset(&signals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  // A profiles file Fast DDS cannot parse is bad configuration (exit 2, which systemd does not
+  // restart), not a DDS failure. Loaded here once; the publisher's load finds it parsed.
+  if (!config.dds.xml_profiles.empty() &&
+      eprosima::fastdds::dds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(
+          config.dds.xml_profiles) != ReturnCode_t::RETCODE_OK) {
+    spdlog::error(
+        "config: dds.xml_profiles: '{}' is not a Fast DDS XML profiles file Fast DDS "
+        "can load (its own log line above says why)",
+        config.dds.xml_profiles);
+    return kExitBadConfig;
+  }
 
   std::unique_ptr<app::FrameSource> source;
   try {
@@ -153,7 +163,7 @@ int main(int argc, char** argv) {
   std::thread signal_thread([&] {
     int sig = 0;
     sigwait(&signals, &sig);
-    if (!finished) spdlog::info("signal {}: stopping", sig);
+    if (!finished) spdlog::info("signal {} ({}): stopping", sig, strsignal(sig));
     service.stop();
   });
   spdlog::info("irpos-service {}: source {}, topics {} {} {} {}, domain {}", IRPOS_VERSION,
