@@ -118,7 +118,7 @@ TEST(BridgeConfig, ValidationNamesKeyAndValue) {
   EXPECT_TRUE(hasProblem(c, "dds.vehicle: 'v 1'"));
   c = {};
   c.dds.xml_profiles = "/nonexistent.xml";
-  EXPECT_TRUE(hasProblem(c, "dds.xml_profiles: '/nonexistent.xml' is not a readable file"));
+  EXPECT_TRUE(hasProblem(c, "dds.xml_profiles: '/nonexistent.xml' does not exist"));
   c = {};
   c.log_level = "loud";
   EXPECT_TRUE(hasProblem(c, "log_level: 'loud'"));
