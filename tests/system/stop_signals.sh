@@ -13,8 +13,9 @@ pid=
 cleanup() { [ -n "$pid" ] && kill -9 "$pid" 2>/dev/null; rm -rf "$work"; }
 trap cleanup EXIT
 fail() { echo "FAIL: $*"; [ -f "$work/log" ] && cat "$work/log"; exit 1; }
+# Called as `run_service ... &`: exec, so $! is the service itself, not a subshell.
 run_service() {
-  "$service" --source sim:roll --domain-id "$domain" --xml-profiles "$xml" --no-dashboard "$@"
+  exec "$service" --source sim:roll --domain-id "$domain" --xml-profiles "$xml" --no-dashboard "$@"
 }
 
 for sig in HUP QUIT USR1 USR2 TERM; do
