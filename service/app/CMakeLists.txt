@@ -27,6 +27,7 @@ target_link_libraries(irpos_service_core
 if(IRPOS_BUILD_TESTS)
   add_executable(irpos_app_tests
     src/config_test.cpp
+    src/config_hostile_test.cpp
     src/source_test.cpp
     src/frame_slot_test.cpp
     src/stats_test.cpp)

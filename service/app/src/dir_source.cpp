@@ -74,6 +74,12 @@ std::optional<vision::CameraModel> recordedCamera(const std::string& dir) {
   return replay::ReplayReader::open(dir).calibration();
 }
 
+std::optional<std::string> recordedFrameSizeProblem(const std::string& dir,
+                                                    const vision::CameraModel& camera,
+                                                    const std::string& camera_name) {
+  return replay::frameSizeMismatch(replay::ReplayReader::open(dir), camera, camera_name);
+}
+
 }  // namespace
 
 SourceScheme dirScheme() {
@@ -87,7 +93,8 @@ SourceScheme dirScheme() {
           .truth = false,
           .open = openDir,
           .check = nullptr,
-          .calibration = recordedCamera};
+          .calibration = recordedCamera,
+          .frame_size_problem = recordedFrameSizeProblem};
 }
 
 }  // namespace irpos::app::detail

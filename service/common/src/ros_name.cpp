@@ -1,5 +1,7 @@
 #include "irpos/common/ros_name.hpp"
 
+#include "irpos/common/excerpt.hpp"
+
 namespace irpos::common {
 
 namespace {
@@ -27,7 +29,7 @@ bool isValidRosName(std::string_view name) {
 }
 
 std::string rosNameError(std::string_view what, std::string_view name) {
-  return std::string(what) + " '" + std::string(name) + "' is not a ROS name (" +
+  return std::string(what) + " " + quoteValue(name) + " is not a ROS name (" +
          std::string(kRosNameRule) + ")";
 }
 

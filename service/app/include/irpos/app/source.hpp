@@ -57,6 +57,12 @@ struct SourceScheme {
   // The camera calibration the target carries (a replay folder's calibration.yaml), or nullopt;
   // throws what the reading throws. nullptr: this kind carries none.
   std::optional<vision::CameraModel> (*calibration)(const std::string& target) = nullptr;
+  // Why `camera` (described as `camera_name` in the message) cannot be the camera of the
+  // target's frames — another image size, so every frame would be BAD_INPUT — naming both
+  // sizes; nullopt if they agree. nullptr: the frame size is known only once frames come.
+  std::optional<std::string> (*frame_size_problem)(const std::string& target,
+                                                   const vision::CameraModel& camera,
+                                                   const std::string& camera_name) = nullptr;
 };
 
 // Every kind of source, in the order help texts list them.
