@@ -109,6 +109,11 @@ std::size_t storageNestingBound(std::string_view text) {
 }
 
 std::optional<std::string> storageTextProblem(std::string_view text) {
+  // No calibration format has a NUL byte, and OpenCV's XML parser reads past one into a null
+  // pointer (SIGSEGV on "<?xml version=" followed by NUL: tests/fuzz corpus).
+  if (const auto nul = text.find('\0'); nul != std::string_view::npos) {
+    return "has a NUL byte at offset " + std::to_string(nul) + ": not a text file";
+  }
   const std::size_t bound = storageNestingBound(text);
   if (bound > kMaxStorageNesting) {
     return "nests too deep for OpenCV's parser: up to " + std::to_string(bound) +

@@ -110,5 +110,15 @@ TEST(StorageScan, IntegersOpenCvWouldTruncate) {
   EXPECT_FALSE(storageTextProblem("name: cam_12345678901234\nserial: \"12345678901234\"\n"));
 }
 
+// OpenCV's XML parser dereferences a null pointer on "<?xml version=" followed by a NUL byte
+// (found by tests/fuzz/fuzz_calibration; the corpus keeps the 15-byte file).
+TEST(StorageScan, NulBytesAreRefused) {
+  const std::string xml("<?xml version=\0", 15);
+  const auto why = storageTextProblem(xml);
+  ASSERT_TRUE(why);
+  EXPECT_EQ(*why, "has a NUL byte at offset 14: not a text file");
+  EXPECT_FALSE(storageTextProblem(kOpenCvYaml));
+}
+
 }  // namespace
 }  // namespace irpos::common

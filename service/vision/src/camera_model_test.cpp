@@ -160,6 +160,7 @@ distortion_coefficients: {rows: 1, cols: 5, data: [0, 0, 0, 0, 0]}
 )");
   EXPECT_NE(loadError(huge).find("'camera_matrix' has rows=4, cols=1073741825 but 4 data values"),
             std::string::npos);
+}
 
 // Hostile files: before OpenCV parses them (it recursed until SIGSEGV, read /dev/zero until
 // memory ran out, truncated 2^40 to 0) they are refused with a message naming what is wrong.

@@ -21,8 +21,8 @@ inline constexpr std::size_t kMaxStorageNesting = 1000;
 // the limit (all real calibrations) is never refused by it.
 std::size_t storageNestingBound(std::string_view text);
 
-// Why `text` must not be given to OpenCV's FileStorage, or nullopt: a nesting bound above
-// kMaxStorageNesting, or an integer literal outside -2^31..2^31-1 (naming its line and the
+// Why `text` must not be given to OpenCV's FileStorage, or nullopt: a NUL byte, a nesting bound
+// above kMaxStorageNesting, or an integer literal outside -2^31..2^31-1 (naming its line and the
 // number). Pure: no I/O, any bytes.
 std::optional<std::string> storageTextProblem(std::string_view text);
 
