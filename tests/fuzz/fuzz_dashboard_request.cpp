@@ -34,6 +34,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (ec && ec != http::error::need_more) return 0;
   }
   if (!parser.is_done()) {
+    if (!parser.got_some()) return 0;  // put_eof() asserts that something was parsed
     parser.put_eof(ec);
     if (ec || !parser.is_done()) return 0;
   }
