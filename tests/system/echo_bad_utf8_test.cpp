@@ -6,12 +6,13 @@
 
 #include <thread>
 
-#include "child_process.hpp"
-#include "dds_reader.hpp"
+#include "irpos/testing/child_process.hpp"
+#include "irpos/testing/dds_reader.hpp"
+#include "irpos/testing/temp_dir.hpp"
 #include "irpos_msgs/msg/FixPubSubTypes.h"
 #include "logged_service.hpp"
 
-namespace irpos::systest {
+namespace irpos::testing {
 namespace {
 
 TEST(EchoHostile, InvalidUtf8DetailIsPrintedNotFatal) {
@@ -46,4 +47,4 @@ TEST(EchoHostile, InvalidUtf8DetailIsPrintedNotFatal) {
 }
 
 }  // namespace
-}  // namespace irpos::systest
+}  // namespace irpos::testing
