@@ -9,7 +9,6 @@
 #include <algorithm>
 #include <atomic>
 #include <cstring>
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -21,6 +20,7 @@
 #include "irpos/common/exit_codes.hpp"
 #include "irpos/common/percentile.hpp"
 #include "irpos/common/stop_signals.hpp"
+#include "irpos/dds/participant.hpp"
 
 #ifndef IRPOS_VERSION
 #define IRPOS_VERSION "unknown"
@@ -92,16 +92,11 @@ int main(int argc, char** argv) {
     return kExitBadConfig;
   }
   spdlog::set_level(spdlog::level::from_str(config.log_level));
-  // A profiles file Fast DDS cannot parse is bad configuration (exit 2, which systemd does not
-  // restart), not a DDS failure. Loaded here once; the DDS link's load finds it parsed.
-  if (!config.dds.xml_profiles.empty() &&
-      eprosima::fastdds::dds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(
-          config.dds.xml_profiles) != ReturnCode_t::RETCODE_OK) {
-    spdlog::error(
-        "config: dds.xml_profiles: '{}' is not a Fast DDS XML profiles file Fast DDS "
-        "can load (its own log line above says why)",
-        config.dds.xml_profiles);
-    return kExitBadConfig;
+  if (!config.dds.xml_profiles.empty()) {
+    if (const auto why = dds::loadXmlProfiles(config.dds.xml_profiles)) {
+      spdlog::error("config: {}", *why);
+      return kExitBadConfig;
+    }
   }
 
   // No AF_CAN at all is a kernel without SocketCAN: no retry can help, say so and stop. A

@@ -65,6 +65,13 @@ void applyOverrides(const ParticipantConfig& config, fdds::DomainParticipantQos&
 
 }  // namespace
 
+std::optional<std::string> loadXmlProfiles(const std::string& path) {
+  if (factory().load_XML_profiles_file(path) == ReturnCode_t::RETCODE_OK) return std::nullopt;
+  return "dds.xml_profiles: '" + path +
+         "' is not a Fast DDS XML profiles file Fast DDS can load (its own log line above says "
+         "why)";
+}
+
 void checkDomainId(std::uint32_t domain_id) {
   if (domain_id > common::kMaxDdsDomainId) {
     throw std::invalid_argument("DDS domain id " + std::to_string(domain_id) + " out of range 0.." +

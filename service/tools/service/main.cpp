@@ -7,7 +7,6 @@
 #include <atomic>
 #include <csignal>
 #include <cstring>
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <iostream>
 #include <optional>
 #include <thread>
@@ -15,9 +14,11 @@
 #include "irpos/app/cli.hpp"
 #include "irpos/app/config.hpp"
 #include "irpos/app/source.hpp"
+#include "irpos/common/exit_codes.hpp"
 #include "irpos/common/stop_signals.hpp"
 #include "irpos/dashboard/dashboard_sink.hpp"
 #include "irpos/dds/can_status_reader.hpp"
+#include "irpos/dds/participant.hpp"
 #include "irpos/dds/publisher.hpp"
 #include "irpos/runtime/dds_sink.hpp"
 #include "irpos/runtime/recorder_sink.hpp"
@@ -31,7 +32,7 @@ namespace {
 
 using namespace irpos;
 
-constexpr int kExitBadConfig = 2;
+using common::kExitBadConfig;
 
 }  // namespace
 
@@ -71,16 +72,11 @@ int main(int argc, char** argv) {
     spdlog::error("{}", e.what());
     return kExitBadConfig;
   }
-  // A profiles file Fast DDS cannot parse is bad configuration (exit 2, which systemd does not
-  // restart), not a DDS failure. Loaded here once; the publisher's load finds it parsed.
-  if (!config.dds.xml_profiles.empty() &&
-      eprosima::fastdds::dds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(
-          config.dds.xml_profiles) != ReturnCode_t::RETCODE_OK) {
-    spdlog::error(
-        "config: dds.xml_profiles: '{}' is not a Fast DDS XML profiles file Fast DDS "
-        "can load (its own log line above says why)",
-        config.dds.xml_profiles);
-    return kExitBadConfig;
+  if (!config.dds.xml_profiles.empty()) {
+    if (const auto why = dds::loadXmlProfiles(config.dds.xml_profiles)) {
+      spdlog::error("config: {}", *why);
+      return kExitBadConfig;
+    }
   }
 
   std::unique_ptr<app::FrameSource> source;

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,12 @@ namespace irpos::dds {
 // Throws std::invalid_argument "DDS domain id N out of range 0..232" when `domain_id` is not
 // (common::kMaxDdsDomainId).
 void checkDomainId(std::uint32_t domain_id);
+
+// Loads a Fast DDS XML profiles file into the participant factory (later loads of the same file
+// find it parsed). Why it cannot be used, naming the path, or nullopt. The binaries call it
+// before anything opens: a file Fast DDS cannot parse is bad configuration (exit 2, which
+// systemd does not restart), not a DDS failure.
+std::optional<std::string> loadXmlProfiles(const std::string& path);
 
 struct ParticipantConfig {
   std::uint32_t domain_id = 0;  // DDS domain (ROS_DOMAIN_ID), 0..common::kMaxDdsDomainId
