@@ -10,6 +10,7 @@
 
 #include "irpos/common/excerpt.hpp"
 #include "irpos/common/input_file.hpp"
+#include "lines.hpp"
 
 namespace irpos::replay {
 namespace {
@@ -157,27 +158,18 @@ RecordedFix parseFixRow(const std::string& line, const std::string& where) {
 
 std::vector<RecordedFix> parseFixesCsv(const std::string& text, const std::string& name) {
   std::vector<RecordedFix> fixes;
-  std::size_t number = 0;
-  std::size_t pos = 0;
-  while (pos < text.size()) {
-    std::size_t end = text.find('\n', pos);
-    if (end == std::string::npos) end = text.size();
-    std::string line = text.substr(pos, end - pos);
-    pos = end + 1;
-    ++number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+  const std::size_t lines = detail::forEachLine(text, [&](std::string& line, std::size_t number) {
     const std::string where = name + " line " + std::to_string(number);
     if (number == 1) {
       if (line != kFixesHeader) {
         throw ReplayError(where + ": header must be '" + kFixesHeader + "', got " +
                           common::quoteValue(line));
       }
-      continue;
+      return;
     }
-    if (line.empty()) continue;
-    fixes.push_back(parseFixRow(line, where));
-  }
-  if (number == 0) throw ReplayError(name + ": empty file, expected the header line");
+    if (!line.empty()) fixes.push_back(parseFixRow(line, where));
+  });
+  if (lines == 0) throw ReplayError(name + ": empty file, expected the header line");
   return fixes;
 }
 

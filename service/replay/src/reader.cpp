@@ -5,6 +5,7 @@
 #include "irpos/common/input_file.hpp"
 #include "irpos/replay/png_header.hpp"
 #include "irpos/replay/replay.hpp"
+#include "lines.hpp"
 
 namespace irpos::replay {
 
@@ -23,16 +24,8 @@ std::string sizeText(std::uint32_t w, std::uint32_t h) {
 
 std::vector<FrameEntry> parseFramesCsv(const std::string& text, const std::string& name) {
   std::vector<FrameEntry> entries;
-  std::size_t number = 0;
   bool v1 = false;  // the old 12-column header
-  std::size_t pos = 0;
-  while (pos < text.size()) {
-    std::size_t end = text.find('\n', pos);
-    if (end == std::string::npos) end = text.size();
-    std::string line = text.substr(pos, end - pos);
-    pos = end + 1;
-    ++number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();  // CRLF files
+  const std::size_t lines = detail::forEachLine(text, [&](std::string& line, std::size_t number) {
     const std::string where = name + " line " + std::to_string(number);
     if (number == 1) {
       if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // UTF-8 byte order mark
@@ -42,12 +35,12 @@ std::vector<FrameEntry> parseFramesCsv(const std::string& text, const std::strin
                           "recordings, '" + kFramesHeaderV1 + "'), got " +
                           common::quoteValue(line));
       }
-      continue;
+      return;
     }
-    if (line.find_first_not_of(" \t") == std::string::npos) continue;  // blank line
+    if (line.find_first_not_of(" \t") == std::string::npos) return;  // blank line
     entries.push_back(parseFramesRow(line, where, v1));
-  }
-  if (number == 0) throw ReplayError(name + ": empty file, expected the header line");
+  });
+  if (lines == 0) throw ReplayError(name + ": empty file, expected the header line");
   return entries;
 }
 
