@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Sanitizer runs (CI: scripts/test.sh runs both). Each has a build folder of its own and builds
+# Sanitizer runs (scripts/test.sh runs both with IRPOS_SANITIZE=1). Each has a build folder of its own and builds
 # only what its tests need. Usage: scripts/sanitize.sh [asan|tsan]... (default both)
 #   asan  build-asan/: ASan + UBSan (GCC), every unit and integration test (ctest -L
 #         'unit|integration'; the system tests are not built).
