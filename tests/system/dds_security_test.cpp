@@ -11,6 +11,8 @@
 // participants of one process without any transport). The same capture with security off finds the
 // fix's bytes, so the test can tell "encrypted" from "capture saw nothing".
 #include <arpa/inet.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <gtest/gtest.h>
 #include <linux/if_packet.h>
