@@ -7,6 +7,9 @@ set -euo pipefail
 packages=(
   # toolchain
   build-essential cmake ninja-build pkg-config git ca-certificates clang-format
+  # libFuzzer targets (scripts/fuzz.sh): clang and its runtimes (libclang_rt.fuzzer, asan, ubsan
+  # are in libclang-rt-dev, only a Recommends of clang)
+  clang libclang-rt-dev
   # vision core
   libopencv-dev libeigen3-dev
   # tools: CLI, config, JSON output, logging
@@ -15,6 +18,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev python3
   # DDS: Fast DDS (service/dds, code generated with fastddsgen), Cyclone DDS (interop test)
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools cyclonedds-dev cyclonedds-tools
+  # DDS Security: scripts/irpos-keystore (openssl), enclave checks (libssl-dev: OpenSSL::Crypto)
+  openssl libssl-dev
   # CAN bridge system test: a real kernel with SocketCAN/vcan as a process (user-mode-linux),
   # insmod of its modules (kmod), candump/cansend (can-utils); see DEVELOPERS.md
   user-mode-linux kmod can-utils

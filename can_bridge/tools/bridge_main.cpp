@@ -6,7 +6,9 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <atomic>
+#include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -14,6 +16,11 @@
 #include "irpos/can/config.hpp"
 #include "irpos/can/dds_link.hpp"
 #include "irpos/can/socketcan.hpp"
+#include "irpos/common/clock.hpp"
+#include "irpos/common/exit_codes.hpp"
+#include "irpos/common/percentile.hpp"
+#include "irpos/common/stop_signals.hpp"
+#include "irpos/dds/participant.hpp"
 
 #ifndef IRPOS_VERSION
 #define IRPOS_VERSION "unknown"
@@ -23,12 +30,15 @@ namespace {
 
 using namespace irpos;
 
-constexpr int kExitBadConfig = 2;
-constexpr int kExitNoAfCan = 3;
+using common::kExitBadConfig;
+constexpr int kExitNoAfCan = common::kExitCannotRun;
 
 // --latency-report: the receive -> write latencies as JSON (microseconds).
 bool writeLatencyReport(const std::string& path, const std::vector<std::int64_t>& ns) {
-  const auto us = [&](double p) { return static_cast<double>(can::percentile(ns, p)) / 1e3; };
+  std::vector<double> us_values;
+  for (const std::int64_t v : ns) us_values.push_back(static_cast<double>(v) / 1e3);
+  std::sort(us_values.begin(), us_values.end());
+  const auto us = [&](double p) { return common::percentileOfSorted(us_values, p); };
   const nlohmann::json j = {
       {"what", "DDS sample taken in the listener -> write() of the fix's last CAN frame returned"},
       {"samples", ns.size()},
@@ -48,6 +58,9 @@ bool writeLatencyReport(const std::string& path, const std::vector<std::int64_t>
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Before any thread: SIGPIPE ignored (a closed log pipe must not stop the CAN frames), and
+  // every stop signal (INT TERM HUP QUIT USR1 USR2) left to the sigtimedwait loop below.
+  const sigset_t signals = common::blockStopSignals();
   CLI::App cli{
       "irpos-can-bridge: rt/irpos/fix (DDS) -> CAN frames of can_bridge/irpos.dbc on "
       "SocketCAN, status frames with the failsafe state, rt/irpos/can_status at 1 Hz"};
@@ -79,6 +92,12 @@ int main(int argc, char** argv) {
     return kExitBadConfig;
   }
   spdlog::set_level(spdlog::level::from_str(config.log_level));
+  if (!config.dds.xml_profiles.empty()) {
+    if (const auto why = dds::loadXmlProfiles(config.dds.xml_profiles)) {
+      spdlog::error("config: {}", *why);
+      return kExitBadConfig;
+    }
+  }
 
   // No AF_CAN at all is a kernel without SocketCAN: no retry can help, say so and stop. A
   // missing or down interface is retried with backoff by the bridge instead.
@@ -88,27 +107,21 @@ int main(int argc, char** argv) {
     return kExitNoAfCan;
   }
 
-  sigset_t signals;
-  sigemptyset(&signals);
-  sigaddset(&signals, SIGINT);
-  sigaddset(&signals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);  // before any thread starts
-
   can::BridgeOptions options = can::toBridgeOptions(config);
   options.record_latency = !latency_report.empty();
   can::FixSlot slot;
   can::Bridge bridge(options, std::make_unique<can::SocketCan>(config.can.interface_name), slot,
-                     can::steadyNowNs);
+                     common::steadyNowNs);
 
   can::DdsLinkConfig dc;
-  dc.domain_id = static_cast<std::uint32_t>(config.dds.domain_id);
+  dc.participant.domain_id = static_cast<std::uint32_t>(config.dds.domain_id);
   dc.ns = config.dds.ns;
   dc.vehicle = config.dds.vehicle;
-  dc.udp_only = config.dds.udp_only;
-  dc.xml_profiles = config.dds.xml_profiles;
+  dc.participant.udp_only = config.dds.udp_only;
+  dc.participant.xml_profiles_file = config.dds.xml_profiles;
   dc.fix_deadline_s = config.bridge.stale_timeout_ms * 1e-3;
   dc.fix_lease_s = config.bridge.stale_timeout_ms * 1e-3;
-  if (!config.dds.vehicle.empty()) dc.participant_name += "_" + config.dds.vehicle;
+  if (!config.dds.vehicle.empty()) dc.participant.name += "_" + config.dds.vehicle;
   std::unique_ptr<can::DdsLink> link;
   try {
     link = std::make_unique<can::DdsLink>(dc, slot);
@@ -134,13 +147,13 @@ int main(int argc, char** argv) {
                config.dds.domain_id);
 
   // This thread: signals, and the status topic once a second.
-  const std::int64_t started = can::steadyNowNs();
+  const std::int64_t started = common::steadyNowNs();
   int exit_code = 0;
   for (;;) {
     const timespec period{1, 0};
     const int sig = sigtimedwait(&signals, nullptr, &period);
     const can::BridgeCounters c = bridge.counters();
-    const std::int64_t now = can::steadyNowNs();
+    const std::int64_t now = common::steadyNowNs();
     link->publishStatus(
         c, {config.can.interface_name, static_cast<double>(now - started) * 1e-9, now});
     if (c.fatal) {
@@ -149,7 +162,7 @@ int main(int argc, char** argv) {
       break;
     }
     if (sig > 0) {
-      spdlog::info("signal {}: stopping", sig);
+      spdlog::info("signal {} ({}): stopping", sig, strsignal(sig));
       break;
     }
   }

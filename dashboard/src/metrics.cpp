@@ -49,6 +49,11 @@ std::string prometheusText(const Metrics& m, const StatusFigures& s) {
          s.stats.frames_out);
   sample(out, "irpos_frames_dropped_total", "counter",
          "Frames replaced in the latest-frame slot before processing.", s.stats.dropped);
+  sample(out, "irpos_recorder_frames_written_total", "counter",
+         "Frames recorded (--record; 0 without a recording).", s.stats.recorder.written);
+  sample(out, "irpos_recorder_frames_dropped_total", "counter",
+         "Frames not recorded because the recorder's queue was full (disk too slow).",
+         s.stats.recorder.dropped);
   sample(out, "irpos_fps_in", "gauge", "Source frame rate, frames per second.", s.stats.fps_in);
   sample(out, "irpos_fps_out", "gauge", "Processed frame rate, frames per second.",
          s.stats.fps_out);
@@ -93,7 +98,10 @@ std::string prometheusText(const Metrics& m, const StatusFigures& s) {
   sample(out, "irpos_dashboard_http_rejected_total", "counter", "HTTP requests answered 4xx.",
          m.http_rejected.load(r));
   sample(out, "irpos_dashboard_clients_refused_total", "counter",
-         "Connections refused over max_clients.", m.clients_refused.load(r));
+         "Requests refused with 503: every client slot busy.", m.clients_refused.load(r));
+  sample(out, "irpos_dashboard_clients_evicted_total", "counter",
+         "Connections closed to make room: pending over a limit, idle keep-alive clients.",
+         m.clients_evicted.load(r));
   sample(out, "irpos_dashboard_clients_timed_out_total", "counter",
          "Clients closed for idleness or a stalled write.", m.clients_timed_out.load(r));
   return out.str();

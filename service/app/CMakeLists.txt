@@ -7,7 +7,11 @@ find_package(spdlog REQUIRED)
 add_library(irpos_service_core
   src/config.cpp
   src/validate.cpp
-  src/source.cpp
+  src/source_registry.cpp
+  src/sim_source.cpp
+  src/dir_source.cpp
+  src/file_source.cpp
+  src/v4l2_source.cpp
   src/capture_source.cpp
   src/reconnecting_source.cpp
   src/frame_slot.cpp
@@ -16,13 +20,14 @@ add_library(irpos_service_core
 add_library(irpos::service_core ALIAS irpos_service_core)
 target_include_directories(irpos_service_core PUBLIC include)
 target_link_libraries(irpos_service_core
-  PUBLIC irpos_vision irpos_replay opencv_core Eigen3::Eigen
+  PUBLIC irpos_vision irpos_replay irpos_common opencv_core Eigen3::Eigen
   PRIVATE irpos_sim irpos_yaml opencv_imgproc opencv_imgcodecs opencv_videoio spdlog::spdlog
   CLI11::CLI11 irpos_warnings)
 
 if(IRPOS_BUILD_TESTS)
   add_executable(irpos_app_tests
     src/config_test.cpp
+    src/config_hostile_test.cpp
     src/source_test.cpp
     src/frame_slot_test.cpp
     src/stats_test.cpp)
@@ -31,6 +36,7 @@ if(IRPOS_BUILD_TESTS)
     GTest::gtest_main irpos_warnings)
   target_compile_definitions(irpos_app_tests PRIVATE
     IRPOS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
-    IRPOS_APP_EXAMPLE_YAML="${CMAKE_CURRENT_SOURCE_DIR}/irpos.yaml")
+    IRPOS_APP_EXAMPLE_YAML="${CMAKE_CURRENT_SOURCE_DIR}/irpos.yaml"
+    IRPOS_README="${PROJECT_SOURCE_DIR}/README.md")
   gtest_discover_tests(irpos_app_tests PROPERTIES LABELS unit)
 endif()

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
 #include <limits>
 
@@ -28,6 +29,19 @@ Fix sampleFix() {
   f.tracking = true;
   f.timings = {1, 2, 3, 4, 5, 6, 7, 28.5};
   return f;
+}
+
+// A reader normalising (1e300, 1e300, 0, 0) itself overflows to inf and gets 0/0/0/0: the
+// wire carries the unit quaternion.
+TEST(Convert, HugeQuaternionGoesOutNormalised) {
+  vision::Fix f;
+  f.orientation = Eigen::Quaterniond(1e300, 1e300, 0, 0);
+  const auto m = toFixMsg(f, "w", toTime(0));
+  EXPECT_NEAR(m.orientation().w(), std::sqrt(0.5), 1e-15);
+  EXPECT_NEAR(m.orientation().x(), std::sqrt(0.5), 1e-15);
+  EXPECT_EQ(m.orientation().y(), 0.0);
+  const auto p = toPoseStamped(f, "w", toTime(0));
+  EXPECT_NEAR(p.pose().orientation().w(), std::sqrt(0.5), 1e-15);
 }
 
 TEST(Convert, TimeFromNanoseconds) {
@@ -190,6 +204,8 @@ TEST(Convert, StatusMessage) {
   s.processing_p99_us = 99;
   s.uptime_s = 12.5;
   s.version = "0.1.0";
+  s.recorder_frames_written = 1200;
+  s.recorder_frames_dropped = 7;
   const irpos_msgs::msg::Status m = toStatusMsg(s, "", toTime(3'000'000'000));
   EXPECT_EQ(m.header().stamp().sec(), 3);
   EXPECT_EQ(m.frames_in_hz(), 60.0f);
@@ -202,6 +218,8 @@ TEST(Convert, StatusMessage) {
   EXPECT_EQ(m.processing_p99_us(), 99.0f);
   EXPECT_EQ(m.uptime_s(), 12.5);
   EXPECT_EQ(m.version(), "0.1.0");
+  EXPECT_EQ(m.recorder_frames_written(), 1200u);
+  EXPECT_EQ(m.recorder_frames_dropped(), 7u);
 }
 
 }  // namespace

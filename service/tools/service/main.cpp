@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <csignal>
+#include <cstring>
 #include <iostream>
 #include <optional>
 #include <thread>
@@ -13,8 +14,11 @@
 #include "irpos/app/cli.hpp"
 #include "irpos/app/config.hpp"
 #include "irpos/app/source.hpp"
+#include "irpos/common/exit_codes.hpp"
+#include "irpos/common/stop_signals.hpp"
 #include "irpos/dashboard/dashboard_sink.hpp"
 #include "irpos/dds/can_status_reader.hpp"
+#include "irpos/dds/participant.hpp"
 #include "irpos/dds/publisher.hpp"
 #include "irpos/runtime/dds_sink.hpp"
 #include "irpos/runtime/recorder_sink.hpp"
@@ -28,11 +32,14 @@ namespace {
 
 using namespace irpos;
 
-constexpr int kExitBadConfig = 2;
+using common::kExitBadConfig;
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Before any thread: SIGPIPE ignored (a closed log pipe must not kill positioning), and every
+  // stop signal (INT TERM HUP QUIT USR1 USR2) left to the signal thread below.
+  const sigset_t signals = common::blockStopSignals();
   CLI::App cli{
       "irpos-service: infrared LED positioning; publishes the camera pose on DDS "
       "(rt/irpos/fix, rt/irpos/pose, rt/irpos/pose_cov, rt/irpos/status)"};
@@ -65,13 +72,12 @@ int main(int argc, char** argv) {
     spdlog::error("{}", e.what());
     return kExitBadConfig;
   }
-
-  // Signals are taken by one thread with sigwait, so no handler runs inside DDS or OpenCV code.
-  sigset_t signals;
-  sigemptyset(&signals);
-  sigaddset(&signals, SIGINT);
-  sigaddset(&signals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  if (!config.dds.xml_profiles.empty()) {
+    if (const auto why = dds::loadXmlProfiles(config.dds.xml_profiles)) {
+      spdlog::error("config: {}", *why);
+      return kExitBadConfig;
+    }
+  }
 
   std::unique_ptr<app::FrameSource> source;
   try {
@@ -82,16 +88,16 @@ int main(int argc, char** argv) {
   }
 
   dds::PublisherConfig pc;
-  pc.domain_id = static_cast<std::uint32_t>(config.dds.domain_id);
+  pc.participant.domain_id = static_cast<std::uint32_t>(config.dds.domain_id);
   pc.ns = config.dds.ns;
   pc.vehicle = config.dds.vehicle;
   pc.frame_id = config.dds.frame_id;
-  pc.udp_only = config.dds.udp_only;
-  pc.xml_profiles_file = config.dds.xml_profiles;
-  pc.participant_name = config.dds.vehicle.empty() ? "irpos" : "irpos_" + config.dds.vehicle;
-  std::unique_ptr<dds::PosePublisher> publisher;
+  pc.participant.udp_only = config.dds.udp_only;
+  pc.participant.xml_profiles_file = config.dds.xml_profiles;
+  pc.participant.name = config.dds.vehicle.empty() ? "irpos" : "irpos_" + config.dds.vehicle;
+  std::unique_ptr<dds::ServicePublisher> publisher;
   try {
-    publisher = std::make_unique<dds::PosePublisher>(pc);
+    publisher = std::make_unique<dds::ServicePublisher>(pc);
   } catch (const std::invalid_argument& e) {
     spdlog::error("dds: {}", e.what());
     return kExitBadConfig;
@@ -144,16 +150,14 @@ int main(int argc, char** argv) {
         ro);
     sink.add(*recorder);
   }
-  runtime::ServiceOptions options;
-  options.status_period = std::chrono::duration_cast<std::chrono::nanoseconds>(
-      std::chrono::duration<double>(config.status_period_s));
-  runtime::Service service{app::toVisionConfig(config, camera), std::move(source), sink, options};
+  runtime::Service service{app::toVisionConfig(config, camera), std::move(source), sink,
+                           runtime::serviceOptions(config)};
 
   std::atomic<bool> finished{false};
   std::thread signal_thread([&] {
     int sig = 0;
     sigwait(&signals, &sig);
-    if (!finished) spdlog::info("signal {}: stopping", sig);
+    if (!finished) spdlog::info("signal {} ({}): stopping", sig, strsignal(sig));
     service.stop();
   });
   spdlog::info("irpos-service {}: source {}, topics {} {} {} {}, domain {}", IRPOS_VERSION,

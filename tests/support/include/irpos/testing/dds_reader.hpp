@@ -1,11 +1,9 @@
-// The other side of irpos-service in the system tests: a plain Fast DDS participant, UDPv4 only
-// with unicast discovery to 127.0.0.1 (lo has no multicast here), collecting
-// samples, QoS events and the type names of the writers it discovers; and writing what a CAN
-// bridge would (advertise()).
+// The other side of irpos-service in the DDS and system tests: a plain Fast DDS participant, UDPv4
+// only with unicast discovery to 127.0.0.1 (lo has no multicast here), collecting samples, QoS
+// events and the type names of the writers it discovers; and writing what a CAN bridge would
+// (advertise()).
 #pragma once
 
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastrtps/utils/IPLocator.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -30,9 +28,11 @@
 #include <string>
 #include <vector>
 
+#include "irpos/dds/participant.hpp"
 #include "irpos/dds/qos.hpp"
+#include "irpos/dds/topic.hpp"
 
-namespace irpos::systest {
+namespace irpos::testing {
 
 namespace fdds = eprosima::fastdds::dds;
 using Clock = std::chrono::steady_clock;
@@ -122,26 +122,16 @@ class Reader {
   // Unicast discovery to 127.0.0.1 by default; with `unicast_peer` false no initial peers
   // (for a discovery-server client: ROS_DISCOVERY_SERVER in the environment makes it one).
   explicit Reader(std::uint32_t domain, bool unicast_peer = true) {
-    fdds::DomainParticipantQos q;
-    q.transport().use_builtin_transports = false;
+    dds::ParticipantConfig c;
+    c.domain_id = domain;
+    c.name = "irpos_system_test_reader";
     // No interface whitelist here: with 127.0.0.1 whitelisted on both sides (reader and the
     // service's XML profile) Fast DDS 2.9 never matched in this setup; one side suffices.
-    q.transport().user_transports.push_back(
-        std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
-    if (unicast_peer) {
-      eprosima::fastrtps::rtps::Locator_t peer;
-      eprosima::fastrtps::rtps::IPLocator::setIPv4(peer, "127.0.0.1");
-      q.wire_protocol().builtin.initialPeersList.push_back(peer);
-    }
-    q.name("irpos_system_test_reader");
-    participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(
-        domain, q, &discovery, fdds::StatusMask::none());
-    if (participant_ == nullptr) throw std::runtime_error("cannot create reader participant");
+    c.udp_only = true;
+    if (unicast_peer) c.initial_peers = {"127.0.0.1"};
+    participant_ = dds::makeParticipant(c, &discovery);
     subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-  }
-  ~Reader() {
-    participant_->delete_contained_entities();
-    fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+    if (subscriber_ == nullptr) throw std::runtime_error("cannot create the reader's subscriber");
   }
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
@@ -150,26 +140,18 @@ class Reader {
   // an entity cannot be made. The type is registered once per name.
   void subscribe(fdds::TopicDataType* type, const std::string& topic,
                  fdds::DataReaderListener* listener, const fdds::DataReaderQos& qos = rosQos()) {
-    fdds::TypeSupport ts(type);
-    const std::string name = ts.get_type_name();
-    if (participant_->find_type(name).empty()) ts.register_type(participant_);
-    fdds::Topic* t = participant_->create_topic(topic, name, fdds::TOPIC_QOS_DEFAULT);
-    if (t == nullptr || subscriber_->create_datareader(t, qos, listener) == nullptr) {
+    if (subscriber_->create_datareader(&dds::topicOf(*participant_, type, topic), qos, listener) ==
+        nullptr) {
       throw std::runtime_error("cannot subscribe to " + topic);
     }
   }
   // A writer on `topic` with the ROS 2 default QoS (reliable, volatile, keep-last 10), owned by
   // this participant until removeWriter(). Throws if it cannot be made.
   fdds::DataWriter* advertise(fdds::TopicDataType* type, const std::string& topic) {
-    fdds::TypeSupport ts(type);
-    const std::string name = ts.get_type_name();
-    if (participant_->find_type(name).empty()) ts.register_type(participant_);
     if (publisher_ == nullptr)
       publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-    fdds::Topic* t = participant_->create_topic(topic, name, fdds::TOPIC_QOS_DEFAULT);
-    fdds::DataWriter* w =
-        t == nullptr ? nullptr
-                     : publisher_->create_datawriter(t, dds::rosDefaultWriterQos(*publisher_));
+    fdds::DataWriter* w = publisher_->create_datawriter(&dds::topicOf(*participant_, type, topic),
+                                                        dds::rosDefaultWriterQos(*publisher_));
     if (w == nullptr) throw std::runtime_error("cannot advertise " + topic);
     return w;
   }
@@ -185,10 +167,10 @@ class Reader {
     return q;
   }
 
-  DiscoveryLog discovery;
+  DiscoveryLog discovery;  // declared before participant_: outlives it
 
  private:
-  fdds::DomainParticipant* participant_ = nullptr;
+  dds::ParticipantPtr participant_;
   fdds::Subscriber* subscriber_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;  // made by the first advertise()
 };
@@ -199,4 +181,4 @@ std::int64_t stampNs(const Time& t) {
   return static_cast<std::int64_t>(t.sec()) * 1'000'000'000 + t.nanosec();
 }
 
-}  // namespace irpos::systest
+}  // namespace irpos::testing

@@ -1,4 +1,4 @@
-// A child process for the system tests, killed with SIGKILL (its whole process group) and reaped
+// A child process of a test, killed with SIGKILL (its whole process group) and reaped
 // in the destructor, so a failing assertion never leaves a service running.
 #pragma once
 
@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -19,7 +20,7 @@
 
 extern char** environ;
 
-namespace irpos::systest {
+namespace irpos::testing {
 
 class ChildProcess {
  public:
@@ -84,58 +85,23 @@ class ChildProcess {
   std::optional<int> exit_status_;
 };
 
-// A scratch directory removed at the end of the test.
-class TempDir {
- public:
-  TempDir() {
-    std::string tmpl = (std::filesystem::temp_directory_path() / "irpos_sys_XXXXXX").string();
-    if (mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp");
-    path_ = tmpl;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
-
-// Fast DDS XML with a default participant profile: UDPv4 bound to lo only (so 127.0.0.1 is
-// announced), no shared memory; unicast discovery to 127.0.0.1 unless `initial_peers` is false
-// (discovery-server clients need no peers). irpos-service loads it with --xml-profiles.
+// The repo's service/dds/profiles/loopback.xml (a default participant profile: UDPv4 bound to lo
+// only, no shared memory, unicast discovery to 127.0.0.1), read from the file so the tests use
+// what users get. With `initial_peers` false its <initialPeersList> is cut out (discovery-server
+// clients need no peers). irpos-service loads it with --xml-profiles.
 inline std::string loopbackProfileXml(bool initial_peers = true) {
-  std::string xml = R"(<?xml version="1.0" encoding="UTF-8"?>
-<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
-  <profiles>
-    <transport_descriptors>
-      <transport_descriptor>
-        <transport_id>udp_lo</transport_id>
-        <type>UDPv4</type>
-        <interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>
-      </transport_descriptor>
-    </transport_descriptors>
-    <participant profile_name="irpos_loopback" is_default_profile="true">
-      <rtps>
-        <userTransports><transport_id>udp_lo</transport_id></userTransports>
-        <useBuiltinTransports>false</useBuiltinTransports>
-)";
-  if (initial_peers) {
-    xml += R"(        <builtin>
-          <initialPeersList>
-            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
-          </initialPeersList>
-        </builtin>
-)";
+  std::ifstream in(IRPOS_LOOPBACK_PROFILE);
+  std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (xml.empty()) throw std::runtime_error("cannot read " + std::string(IRPOS_LOOPBACK_PROFILE));
+  if (!initial_peers) {
+    const std::size_t from = xml.find("<builtin><initialPeersList>");
+    const std::string end_tag = "</initialPeersList></builtin>";
+    const std::size_t to = xml.find(end_tag);
+    if (from == std::string::npos || to == std::string::npos) {
+      throw std::runtime_error(std::string(IRPOS_LOOPBACK_PROFILE) + " has no initialPeersList");
+    }
+    xml.erase(from, to + end_tag.size() - from);
   }
-  xml += R"(      </rtps>
-    </participant>
-  </profiles>
-</dds>
-)";
   return xml;
 }
 
@@ -144,4 +110,4 @@ inline std::string writeFile(const std::filesystem::path& path, const std::strin
   return path.string();
 }
 
-}  // namespace irpos::systest
+}  // namespace irpos::testing
