@@ -6,6 +6,7 @@ add_library(irpos_vision
   src/resection.cpp
   src/plausibility.cpp
   src/evidence.cpp
+  src/photometry.cpp
   src/pipeline.cpp
   src/pipeline_solve.cpp
   src/vision_config.cpp)
@@ -24,6 +25,7 @@ if(IRPOS_BUILD_TESTS)
     src/resection_test.cpp
     src/plausibility_test.cpp
     src/evidence_test.cpp
+    src/photometry_test.cpp
     src/pipeline_test.cpp)
   target_link_libraries(irpos_vision_tests PRIVATE irpos_vision GTest::gtest_main irpos_warnings)
   target_compile_definitions(irpos_vision_tests PRIVATE

@@ -1,6 +1,7 @@
 // irpos-eval: accuracy and reliability of the vision pipeline on simulator scenarios or replay
 // folders with ground truth. Prints a table (or --json) per scenario and distance.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -19,6 +20,7 @@ using namespace irpos;
 
 // `irpos`: the pipeline is also kept in *keep (for --dump-wrong's blob details).
 eval::Processor makeProcessor(const std::string& pipeline, const vision::VisionConfig& config,
+                              const vision::PhotometricModel& photometry,
                               std::shared_ptr<vision::Pipeline>* keep) {
   if (pipeline == "paper") {
     auto chain = std::make_shared<baseline::PaperChain>(config);
@@ -33,6 +35,7 @@ eval::Processor makeProcessor(const std::string& pipeline, const vision::VisionC
     };
   }
   auto p = std::make_shared<vision::Pipeline>(config);
+  p->setPhotometry(photometry);
   *keep = p;
   return [p](const cv::Mat& m, const vision::FrameInfo& i, bool restart) {
     if (restart) p->reset();
@@ -81,6 +84,31 @@ void writeWrongFix(std::FILE* out, const std::string& scenario, std::size_t inde
   std::fprintf(out, "\n");
 }
 
+// The installation's calibration flight: `from` is a scenario name or a replay folder. The
+// pipeline tracks through it and learns the LEDs' photometry from its confirmed fixes.
+vision::PhotometricModel learnPhotometry(const std::string& from, vision::VisionConfig config,
+                                         std::uint64_t seed) {
+  config.tracking.enabled = true;
+  vision::Pipeline pipeline(config);
+  eval::Options options;
+  const auto process = [&pipeline](const cv::Mat& m, const vision::FrameInfo& i, bool restart) {
+    if (restart) pipeline.reset();
+    return pipeline.process(m, i);
+  };
+  const auto names = sim::scenarioNames();
+  if (std::find(names.begin(), names.end(), from) != names.end()) {
+    sim::SimConfig sc;
+    sc.camera = config.camera;
+    sc.seed = seed + 1000;  // the calibration flight is another flight than the evaluated ones
+    const auto scenario = sim::makeScenario(from, sc);
+    eval::evaluate(*eval::simSource(*scenario), process, options);
+  } else {
+    const auto reader = replay::ReplayReader::open(from);
+    eval::evaluate(*eval::replaySource(reader, from, true), process, options);
+  }
+  return pipeline.photometry();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -93,6 +121,7 @@ int main(int argc, char** argv) {
   std::string pipeline = "irpos";
   std::string camera = "reference";
   std::string dump_wrong;
+  std::string photometry_from = "figure_eight";
   std::size_t frames = 0;
   std::uint64_t seed = 1;
   bool json = false, progress = false, quiet = false, list = false, no_tracking = false,
@@ -118,6 +147,11 @@ int main(int argc, char** argv) {
   app.add_option("--dump-wrong", dump_wrong,
                  "write one line per wrong fix to FILE: the chosen blobs, the resected and the "
                  "true pose, and which true LED each blob is");
+  app.add_option("--photometry-from", photometry_from,
+                 "the installation's calibration flight: a scenario or replay folder processed "
+                 "(tracking on) before the evaluation; the LED photometry learned on it "
+                 "(vision::PhotometricModel) starts every evaluated pipeline. 'none': start "
+                 "unlearned (the pipelines still learn on their own flights)");
   app.add_flag("--json", json, "print JSON instead of a table");
   app.add_flag("--progress", progress,
                "progress lines on stderr even when it is not a terminal (on a terminal: always)");
@@ -143,6 +177,7 @@ int main(int argc, char** argv) {
     }
   }
   std::vector<eval::Row> rows;
+  vision::PhotometricModel photometry;
   eval::Options options;
   options.max_frames = frames;
   // Frames, percent, frames/s and time left on stderr, once a second; stdout keeps the report.
@@ -155,7 +190,7 @@ int main(int argc, char** argv) {
     }
     options.world_from_tripod = config.world_from_tripod;
     std::shared_ptr<vision::Pipeline> kept;
-    const eval::Processor processor = makeProcessor(pipeline, config, &kept);
+    const eval::Processor processor = makeProcessor(pipeline, config, photometry, &kept);
     if (dump) {
       options.on_wrong = [&, name = source.name()](std::size_t i, const eval::FrameSample& s,
                                                    const vision::Fix& fix) {
@@ -170,6 +205,13 @@ int main(int argc, char** argv) {
     config.tracking.enabled = !no_tracking;
     if (camera == "second") config.camera = sim::secondCamera();
     if (!calibration.empty()) config.camera = vision::loadCameraModel(calibration);
+    if (photometry_from != "none" && pipeline == "irpos") {
+      photometry = learnPhotometry(photometry_from, config, seed);
+      std::cerr << "irpos-eval: photometry learned on " << photometry_from << ": "
+                << photometry.fixes() << " fixes, " << photometry.minRangeM() << "-"
+                << photometry.maxRangeM() << " m"
+                << (photometry.ready(config.photometry) ? "" : " (not enough: unused)") << "\n";
+    }
     for (const auto& name : scenarios) {
       sim::SimConfig sc;
       sc.camera = config.camera;

@@ -122,8 +122,11 @@ void Pipeline::admitToTrack(Fix& fix) {
     }
   }
   if (fix.valid()) {
-    last_ = Last{fix, tripod_from_world_ * fix.position_m, 0};
+    // new_track_ is false for a pose that continues the last fix (and for the first fix).
+    const int track_frames = last_ && !new_track_ ? last_->track_frames + 1 : 1;
+    last_ = Last{fix, tripod_from_world_ * fix.position_m, 0, track_frames};
     candidate_.reset();
+    learnPhotometry(*last_);
   } else if (last_) {
     ++last_->frames_since;
   }
@@ -192,15 +195,13 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
     const RankedTriple& cand = tr.ranked[r];
     if (n_plausible > 0 && cand.score - evidence[0].cost >= cfg.triplet.rival_margin) break;
     Fix c = f;
+    for (int i = 0; i < 3; ++i) c.blob_radius_px[i] = blobs_[cand.abc[i]].radius_px;
     for (int i = 0; i < 3; ++i) {
       c.image_points_px[i] = cfg.centroid_halo_fraction > 0
                                  ? refineCentroid(gray, blobs_, cand.abc[i], halo_level, kHaloPadPx)
                                  : blobs_[cand.abc[i]].centroid_px;
     }
-    solveTriple(c,
-                {blobs_[cand.abc[0]].radius_px, blobs_[cand.abc[1]].radius_px,
-                 blobs_[cand.abc[2]].radius_px},
-                recent, attitude);
+    solveTriple(c, recent, attitude);
     spent.undistort_us += c.timings.undistort_us;
     spent.resection_us += c.timings.resection_us;
     spent.pose_us += c.timings.pose_us;
@@ -261,6 +262,15 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
     new_track_ = relation == TrackRelation::NewTrack;
   }
   return chosen;
+}
+
+void Pipeline::learnPhotometry(const Last& last) {
+  const PhotometricParams& p = config_.photometry;
+  if (!p.learn || last.track_frames < p.learn_after_frames) return;
+  for (const LedSighting& s : sightingsOf(last.tripod_position_m, config_.leds.imageOrder(),
+                                          last.fix.blob_radius_px, p.led_axis_tripod)) {
+    photometry_.add(s);
+  }
 }
 
 bool Pipeline::lastFixRecent(std::int64_t stamp_ns) const {

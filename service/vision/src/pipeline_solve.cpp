@@ -147,7 +147,7 @@ std::optional<double> reprojectionResidualPx(const CameraModel& camera,
 
 }  // namespace detail
 
-void Pipeline::solveTriple(Fix& f, const std::array<double, 3>& radii, bool recent,
+void Pipeline::solveTriple(Fix& f, bool recent,
                            const std::optional<AttitudeObservation>& attitude) const {
   const auto& cfg = config_;
   auto t = Clock::now();
@@ -207,10 +207,15 @@ void Pipeline::solveTriple(Fix& f, const std::array<double, 3>& radii, bool rece
 
   t = Clock::now();
   // Without the motion check: that one is for the chosen pose only (see locate()).
-  PlausibilityInput input{f.position_m, f.stamp_ns, f.residual_px, max_sigma, {}, radii};
+  PlausibilityInput input{f.position_m, f.stamp_ns, f.residual_px, max_sigma, {}, f.blob_radius_px};
   for (int i = 0; i < 3; ++i) input.led_distance_m[i] = (leds[i] - r.newton.position_m).norm();
   auto why = checkPlausibility(input, std::nullopt, cfg.plausibility);
   if (!why) why = checkOrientation(f.orientation, f.stamp_ns, attitude, cfg.orientation);
+  if (!why) {
+    why = checkPhotometry(
+        sightingsOf(r.newton.position_m, leds, f.blob_radius_px, cfg.photometry.led_axis_tripod),
+        photometry_, cfg.photometry);
+  }
   f.timings.plausibility_us = microsSince(t);
   if (why) {
     f = rejected(f, FixStatus::Implausible, *why);

@@ -40,6 +40,7 @@ std::string validate(const VisionConfig& c) {
   add("plausibility", validate(c.plausibility));
   add("orientation", validate(c.orientation));
   add("rivals", validate(c.rivals));
+  add("photometry", validate(c.photometry));
   const auto leds = c.leds.imageOrder();
   for (const auto& p : leds) {
     if (!p.allFinite()) add("leds", "positions must be finite");

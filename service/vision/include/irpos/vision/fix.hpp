@@ -53,6 +53,7 @@ struct Fix {
 
   // Detector output (valid from NoTriplet on):
   std::array<cv::Point2d, 3> image_points_px{};  // centroids of A, B, C, distorted pixels
+  std::array<double, 3> blob_radius_px{};        // radii of the blobs taken for A, B, C, pixels
   int threshold_dn = 0;                          // binarisation threshold used
   int background_dn = 0;                         // background level found
   int blob_count = 0;                            // bright regions found

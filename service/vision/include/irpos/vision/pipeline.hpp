@@ -12,6 +12,7 @@
 #include "irpos/vision/evidence.hpp"
 #include "irpos/vision/fix.hpp"
 #include "irpos/vision/geometry.hpp"
+#include "irpos/vision/photometry.hpp"
 #include "irpos/vision/plausibility.hpp"
 #include "irpos/vision/resection.hpp"
 #include "irpos/vision/threshold.hpp"
@@ -41,6 +42,7 @@ struct VisionConfig {
   PlausibilityParams plausibility;  // flight volume in the world frame
   OrientationPrior orientation;     // camera roll/pitch bounds, use of the vehicle's attitude
   RivalParams rivals;               // when two plausible triples are one pose, when ambiguous
+  PhotometricParams photometry;     // blob sizes against the learned LED photometry
   TrackingParams tracking;
   // Solve AP3P as a cross-check on every frame. Off: only where Newton has no recent fix to start
   // from (cold start, after a loss) or fails; from the last fix Newton converges to the nearest
@@ -85,8 +87,14 @@ class Pipeline {
   // other than the calibration's, gives status BadInput.
   Fix process(const cv::Mat& frame, const FrameInfo& info);
 
-  // Forget the last fix (a new flight, or a jump in the source).
+  // Forget the last fix (a new flight, or a jump in the source). The learned photometry stays:
+  // it belongs to the installation, not to the track.
   void reset();
+
+  // The LEDs' photometry learned so far (or given), e.g. to save it as the installation's
+  // calibration; setPhotometry starts from a saved one.
+  const PhotometricModel& photometry() const { return photometry_; }
+  void setPhotometry(const PhotometricModel& model) { photometry_ = model; }
 
   // The latest attitude from the flight controller, for frames whose FrameInfo has none (used
   // while it is within OrientationPrior::max_attitude_age_s of the frame). Not fed from DDS or
@@ -100,10 +108,9 @@ class Pipeline {
  private:
   // Threshold, blobs and triple selection in roi, then solveTriple for the best triple(s).
   Fix locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking, const FrameInfo& info);
-  // Undistortion, resection, full pose and plausibility for f.image_points_px (blobs of `radii`);
-  // sets f.status.
-  void solveTriple(Fix& f, const std::array<double, 3>& radii, bool recent,
-                   const std::optional<AttitudeObservation>& attitude) const;
+  // Undistortion, resection, full pose, plausibility and photometry for f.image_points_px (blobs
+  // of f.blob_radius_px); sets f.status.
+  void solveTriple(Fix& f, bool recent, const std::optional<AttitudeObservation>& attitude) const;
   // Publishes a valid fix that starts a new track only once confirmed (else Implausible), and
   // keeps the last fix.
   void admitToTrack(Fix& fix);
@@ -118,6 +125,9 @@ class Pipeline {
   // Whether blobs (other than the triple abc) sit where the LEDs' floor reflections would appear
   // if `fix` were right, for every reflection in view.
   bool mirrorConfirmed(const Fix& fix, const std::array<int, 3>& abc) const;
+  struct Last;
+  // Adds a fix of a long enough track to the learned photometry.
+  void learnPhotometry(const Last& last);
 
   VisionConfig config_;
   Pose tripod_from_world_;
@@ -129,6 +139,7 @@ class Pipeline {
     Fix fix;                            // the last valid fix
     Eigen::Vector3d tripod_position_m;  // its position in the tripod frame
     std::uint64_t frames_since = 0;     // frames processed since it
+    int track_frames = 1;               // consecutive fixes of its track, itself included
   };
   std::optional<Last> last_;
   int tracked_since_audit_ = 0;  // tracked fixes since the last full-frame audit
@@ -139,6 +150,7 @@ class Pipeline {
   // The frame's attitude agreed with the chosen pose.
   bool attitude_confirmed_ = false;
   std::optional<AttitudeObservation> attitude_;  // from setAttitude
+  PhotometricModel photometry_;                  // learned from confirmed fixes
 };
 
 }  // namespace irpos::vision

@@ -1,0 +1,110 @@
+// Evidence that a triple of blobs is the LEDs (issue #11): each blob must have the size an LED
+// has at the distance and emission angle the triple's own pose gives it. Any three points resect
+// with zero residual, so geometry alone never rejects three window panes or a stray LED that
+// completes two real ones; their blobs, though, are as large as LEDs at 2-4 m while the pose puts
+// them at 7-18 m. How large an LED looks depends on the installation (LED power and beam, lens,
+// exposure), so the relation is learned from confirmed fixes: a per-installation photometric
+// calibration that persists across tracks (Pipeline::reset keeps it) and can be saved and loaded.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace irpos::vision {
+
+struct PhotometricParams {
+  bool enabled = true;  // check triples against the learned model once it is ready
+  bool learn = true;    // learn from confirmed fixes (else only a model given to the pipeline)
+  // A fix teaches the model only after its track has continued for this many frames: by then the
+  // full-frame audit (TrackingParams::audit_every_frames) has confirmed it at least three times.
+  int learn_after_frames = 10;
+  int min_fixes = 100;  // fixes learned before the model is used
+  // The learned ranges must span at least this ratio (max / min) before the model is used: a fit
+  // over one distance says nothing about how the size falls with range.
+  double min_range_span = 1.5;
+  // A blob farther than this many learned standard deviations from the model's radius rejects
+  // the triple (the spread of ln radius is measured on the learned fixes, floored by
+  // min_sigma_ln).
+  double gate_sigmas = 5.0;
+  // Floor of the model's spread in ln radius: a blob of 2 px radius gains or loses a pixel of
+  // its ~13 px area with the noise at the threshold, 4 % of its area, 2 % of its radius; 3 %.
+  double min_sigma_ln = 0.03;
+  // Direction of the LEDs' beam axis in the tripod frame (all three point into the flight area).
+  Eigen::Vector3d led_axis_tripod = Eigen::Vector3d::UnitX();
+};
+
+std::string validate(const PhotometricParams& params);
+
+// One LED as a fix saw it: where the camera was relative to the LED and how large its blob was.
+struct LedSighting {
+  double range_m = 0;       // camera - LED distance, metres
+  double cos_emission = 1;  // cosine of the angle between the LED's beam axis and the camera
+  double radius_px = 0;     // radius of the LED's blob (Blob::radius_px), pixels
+};
+
+// The sightings of A, B, C that a pose implies: camera position in the tripod frame.
+std::array<LedSighting, 3> sightingsOf(const Eigen::Vector3d& camera_tripod_m,
+                                       const std::array<Eigen::Vector3d, 3>& leds_tripod_m,
+                                       const std::array<double, 3>& radius_px,
+                                       const Eigen::Vector3d& led_axis_tripod);
+
+// The learned relation ln(blob radius) = f(ln range) + (a + b ln range) ln cos_emission: f is
+// piecewise linear in ln range (knots every factor 1.5 from 0.5 m to 29 m), fitted by linear
+// least squares. A saturated core's radius grows with the log of its brightness, which falls
+// with 1/d^2 and the beam pattern, while the lens blur changes with range too; no closed law
+// holds for every lens, so the shape over range is free. In ln radius the spread is about the
+// same fraction of the size at every range (2-4 % on the simulator). O(1) memory: the normal
+// equations are accumulated.
+class PhotometricModel {
+ public:
+  static constexpr int kKnots = 11;
+  static constexpr int kTerms = kKnots + 2;
+
+  void add(const LedSighting& s);
+  // Fixes (triples) added so far, sightings / 3.
+  int fixes() const { return acc_.sightings / 3; }
+  bool ready(const PhotometricParams& params) const;
+  // The model's radius at (range, cos), with range and cos clamped to what was learned, pixels.
+  double predictRadiusPx(double range_m, double cos_emission) const;
+  // RMS of ln(radius) of the learned sightings about the model, floored by
+  // params.min_sigma_ln (a fraction of the radius).
+  double sigmaLn(const PhotometricParams& params) const;
+  double minRangeM() const { return acc_.min_range_m; }
+  double maxRangeM() const { return acc_.max_range_m; }
+  double minCosEmission() const { return acc_.min_cos; }
+
+  // The accumulated state, for saving and loading a calibration (plain numbers, no format).
+  struct State {
+    Eigen::Matrix<double, kTerms, kTerms> xtx = Eigen::Matrix<double, kTerms, kTerms>::Zero();
+    Eigen::Matrix<double, kTerms, 1> xty = Eigen::Matrix<double, kTerms, 1>::Zero();
+    double yy = 0;           // sum of ln(radius)^2
+    int sightings = 0;       // LEDs added
+    double min_range_m = 0;  // learned range span, metres
+    double max_range_m = 0;
+    double min_cos = 1;  // most oblique view learned
+  };
+  const State& state() const { return acc_; }
+  // nullopt and the model unchanged if the state is not usable (negative counts, NaN, bad span).
+  static std::optional<PhotometricModel> fromState(const State& state);
+
+ private:
+  void refit() const;
+
+  State acc_;
+  mutable bool fitted_ = false;
+  mutable Eigen::Matrix<double, kTerms, 1> beta_ = Eigen::Matrix<double, kTerms, 1>::Zero();
+  mutable double rms_ln_ = 0;  // RMS of ln(radius) about the fit
+};
+
+// Whether the three sightings (of a candidate pose) agree with the model. Outside the learned
+// range or angle the check is one-sided: an LED farther (or more oblique) than any learned is
+// at most as large as the model's largest there, a nearer one at least as large. nullopt: they
+// agree (or the model is not ready); otherwise why not.
+std::optional<std::string_view> checkPhotometry(const std::array<LedSighting, 3>& sightings,
+                                                const PhotometricModel& model,
+                                                const PhotometricParams& params);
+
+}  // namespace irpos::vision
