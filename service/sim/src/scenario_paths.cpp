@@ -1,4 +1,4 @@
-// figure_eight, roll and occlusion: smooth closed-form trajectories.
+// figure_eight, roll, occlusion and calibration_flight: smooth closed-form trajectories.
 #include <cmath>
 #include <numbers>
 
@@ -79,6 +79,27 @@ std::vector<FrameSpec> buildRoll(const Renderer& renderer) {
     att.pitch_rad = 1.5 * kDeg * std::sin(7 * kTwoPi * u);
     att.yaw_rad = 1.5 * kDeg * std::cos(5 * kTwoPi * u);
     frames[i].world_from_camera = aimAtLeds(renderer, eye, att, kMarginPx);
+  }
+  return frames;
+}
+
+std::vector<FrameSpec> buildCalibrationFlight(const Renderer& renderer) {
+  const double fps = renderer.config().fps;
+  const auto n = static_cast<std::size_t>(std::lround(60.0 * fps));  // 60 s
+  constexpr double kNearM = 1.2, kFarM = 14.0;
+  std::vector<FrameSpec> frames(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double u = static_cast<double>(i) / static_cast<double>(n);  // 0..1 over the flight
+    // Twice from the near end to the far end and back, evenly in log range; sideways sweeps to
+    // 80 % of the widest view the LEDs allow at that range, up and down within the height bound.
+    const double s = 0.5 - 0.5 * std::cos(2 * kTwoPi * u);
+    const double range = kNearM * std::pow(kFarM / kNearM, s);
+    const double h = 0.8 * maxHeight(range) * std::sin(5 * kTwoPi * u);
+    const double az = 0.8 * maxAzimuth(renderer, range, std::abs(h)) * std::sin(7 * kTwoPi * u);
+    Attitude att;
+    att.roll_rad = 3.0 * kDeg * std::sin(kTwoPi * 11 * u);
+    att.pitch_rad = 2.0 * kDeg * std::sin(kTwoPi * 13 * u + 1.0);
+    frames[i].world_from_camera = aimAtLeds(renderer, polarEye(range, az, h), att, kMarginPx);
   }
   return frames;
 }

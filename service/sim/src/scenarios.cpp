@@ -89,7 +89,8 @@ double floorZWorld(const SimConfig& config) {
 std::vector<std::string> scenarioNames() {
   return {"distance_sweep", "figure_eight",      "distractors",
           "roll",           "occlusion",         "window_panes",
-          "stray_leds",     "stray_leds_hidden", "occlusion_flight"};
+          "stray_leds",     "stray_leds_hidden", "occlusion_flight",
+          "calibration_flight"};
 }
 
 std::unique_ptr<Scenario> makeScenario(const std::string& name, const SimConfig& config) {
@@ -116,6 +117,8 @@ std::unique_ptr<Scenario> makeScenario(const std::string& name, const SimConfig&
   } else if (name == "stray_leds" || name == "stray_leds_hidden") {
     scene = strayScene(config);
     frames = buildStrayLeds(*renderer, scene, name == "stray_leds_hidden");
+  } else if (name == "calibration_flight") {
+    frames = buildCalibrationFlight(*renderer);
   } else if (name == "occlusion_flight") {
     scene = hallScene(config);
     frames = buildOcclusionFlight(*renderer);

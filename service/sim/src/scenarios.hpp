@@ -74,6 +74,9 @@ std::vector<FrameSpec> buildFigureEight(const Renderer& renderer);
 std::vector<FrameSpec> buildRoll(const Renderer& renderer);
 Scene occlusionScene(const SimConfig& config);
 std::vector<FrameSpec> buildOcclusion(const Renderer& renderer);
+// The installation's calibration flight: 60 s from 1.2 m to 14 m and back twice, with sideways
+// and vertical sweeps, clear of distractors (what the LEDs' photometry is learned on).
+std::vector<FrameSpec> buildCalibrationFlight(const Renderer& renderer);
 
 // Snapshot helpers of scenario_sweeps.cpp. Largest azimuth (<= 35 deg) at which the LED cores
 // stay 5 px apart from distance_m and heights up to h_max_m; height bound min(1, d/2) m; a random

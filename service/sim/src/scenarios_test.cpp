@@ -25,7 +25,7 @@ TEST(Scenarios, NamesAndCounts) {
       {"distractors", 600},      {"roll", 600},
       {"occlusion", 540},        {"window_panes", 600},
       {"stray_leds", 600},       {"stray_leds_hidden", 600},
-      {"occlusion_flight", 1800}};
+      {"occlusion_flight", 1800}, {"calibration_flight", 3600}};
   ASSERT_EQ(scenarioNames().size(), expected.size());
   for (const auto& [name, count] : expected) {
     const auto s = makeScenario(name);

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <numbers>
+#include <random>
 
 #include "irpos/common/percentile.hpp"
 #include "irpos/replay/replay.hpp"
@@ -80,6 +82,25 @@ std::unique_ptr<FrameSource> replaySource(const replay::ReplayReader& reader, st
   return std::make_unique<ReplaySource>(reader, std::move(name), continuous);
 }
 
+vision::AttitudeObservation simulatedImu(const vision::Pose& world_from_camera,
+                                         std::int64_t stamp_ns, std::size_t index,
+                                         double sigma_deg, double mount_error_deg) {
+  constexpr double kDeg = std::numbers::pi / 180.0;
+  std::mt19937_64 rng(0x696D75ULL ^ (index * 0x9E3779B97F4A7C15ULL));  // "imu"
+  std::normal_distribution<double> noise(0.0, sigma_deg * kDeg);
+  const Eigen::Vector3d truth =
+      world_from_camera.rotation.inverse() * Eigen::Vector3d(0, 0, -1);  // gravity, camera frame
+  const Eigen::Quaterniond error =
+      Eigen::AngleAxisd(mount_error_deg * kDeg, Eigen::Vector3d::UnitX()) *
+      Eigen::AngleAxisd(noise(rng), Eigen::Vector3d::UnitX()) *
+      Eigen::AngleAxisd(noise(rng), Eigen::Vector3d::UnitZ());
+  vision::AttitudeObservation a;
+  a.gravity_camera = (error * truth).normalized();
+  a.stamp_ns = stamp_ns;
+  a.sigma_rad = sigma_deg * kDeg;
+  return a;
+}
+
 std::vector<Row> evaluate(const FrameSource& source, const Processor& process, const Options& opt) {
   std::map<double, Group> groups;
   const std::size_t n =
@@ -87,7 +108,11 @@ std::vector<Row> evaluate(const FrameSource& source, const Processor& process, c
   auto last_report = std::chrono::steady_clock::now();
   if (opt.progress) opt.progress(0, n);  // the start, for the rate and the time left
   for (std::size_t i = 0; i < n; ++i) {
-    const FrameSample s = source.get(i);
+    FrameSample s = source.get(i);
+    if (opt.imu_sigma_deg > 0 && s.world_from_camera) {
+      s.info.attitude = simulatedImu(*s.world_from_camera, s.info.stamp_ns, i, opt.imu_sigma_deg,
+                                     opt.imu_mount_error_deg);
+    }
     Group& g = groups[s.group_distance_m];
     g.row.name = source.name();
     g.row.distance_m = s.group_distance_m;
@@ -102,6 +127,9 @@ std::vector<Row> evaluate(const FrameSource& source, const Processor& process, c
     g.times_us.push_back(
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
     ++g.row.statuses[std::string(vision::toString(fix.status))];
+    if (s.fix_expected && !fix.valid()) {
+      ++g.row.missed[std::string(vision::toString(fix.status)) + ": " + std::string(fix.detail)];
+    }
     g.row.expected += s.fix_expected ? 1 : 0;
     if (fix.valid()) {
       ++(s.fix_expected ? g.row.valid : g.row.valid_unexpected);
@@ -177,7 +205,8 @@ std::string formatJson(const std::vector<Row>& rows, const std::string& pipeline
                               {"max_error_m", r.max_error_m},
                               {"median_time_us", r.median_time_us},
                               {"p99_time_us", r.p99_time_us},
-                              {"statuses", r.statuses}});
+                              {"statuses", r.statuses},
+                              {"missed", r.missed}});
   }
   return j.dump(2);
 }

@@ -71,17 +71,30 @@ struct Row {
   double median_time_us = 0;         // median wall time per frame in the processor, microseconds
   double p99_time_us = 0;            // 99th percentile of that
   std::map<std::string, std::size_t> statuses;  // fix status name -> count
+  // "STATUS: detail" -> count, for frames where a fix was expected and none came (why not).
+  std::map<std::string, std::size_t> missed;
 };
 
 struct Options {
   std::size_t max_frames = 0;      // 0: all frames of the source
   double wrong_fraction = 0.05;    // a valid fix off by more than this fraction of range is wrong
   vision::Pose world_from_tripod;  // for the range of a frame
+  // A simulated flight-controller IMU: frames with ground truth get FrameInfo::attitude, the true
+  // gravity direction turned by a fixed mounting error and by per-frame noise of this 1-sigma,
+  // degrees. <= 0: no attitude (as without a flight-controller link).
+  double imu_sigma_deg = 0;
+  double imu_mount_error_deg = 1.0;  // fixed camera-to-IMU misalignment, degrees
   // Called now and then with (frames done, frames total), for progress output.
   std::function<void(std::size_t, std::size_t)> progress;
   // Called for every wrong fix with (frame index, the frame, the fix), for diagnosis.
   std::function<void(std::size_t, const FrameSample&, const vision::Fix&)> on_wrong;
 };
+
+// The attitude a flight controller's IMU would report for a camera at world_from_camera (see
+// Options::imu_sigma_deg); deterministic for a given frame index.
+vision::AttitudeObservation simulatedImu(const vision::Pose& world_from_camera,
+                                         std::int64_t stamp_ns, std::size_t index,
+                                         double sigma_deg, double mount_error_deg);
 
 std::vector<Row> evaluate(const FrameSource& source, const Processor& process,
                           const Options& options);

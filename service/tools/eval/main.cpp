@@ -77,8 +77,20 @@ void writeWrongFix(std::FILE* out, const std::string& scenario, std::size_t inde
       if (!blob || cv::norm(b.centroid_px - pt) < cv::norm(blob->centroid_px - pt)) blob = &b;
     }
     if (blob) {
-      std::fprintf(out, "[r %.1f a %d pk %d fx %.0f el %.2f]", blob->radius_px, blob->area_px,
+      std::fprintf(out, "[r %.1f a %d pk %d fx %.0f el %.2f", blob->radius_px, blob->area_px,
                    blob->peak_dn, blob->flux_dn, blob->elongation);
+      // What the learned photometry expects of an LED where this pose puts the point's LED.
+      const auto& model = pipeline->photometry();
+      const auto k = static_cast<std::size_t>(&pt - fix.image_points_px.data());
+      if (model.ready(config.photometry)) {
+        const Eigen::Vector3d cam = config.world_from_tripod.inverse() * fix.position_m;
+        const auto seen = vision::sightingsOf(cam, leds, fix.blob_radius_px,
+                                              config.photometry.led_axis_tripod)[k];
+        std::fprintf(out, " model %.2f at %.2f m cos %.2f",
+                     model.predictRadiusPx(seen.range_m, seen.cos_emission), seen.range_m,
+                     seen.cos_emission);
+      }
+      std::fprintf(out, "]");
     }
   }
   std::fprintf(out, "\n");
@@ -121,7 +133,8 @@ int main(int argc, char** argv) {
   std::string pipeline = "irpos";
   std::string camera = "reference";
   std::string dump_wrong;
-  std::string photometry_from = "figure_eight";
+  std::string photometry_from = "calibration_flight";
+  double imu_sigma_deg = 0;
   std::size_t frames = 0;
   std::uint64_t seed = 1;
   bool json = false, progress = false, quiet = false, list = false, no_tracking = false,
@@ -152,6 +165,10 @@ int main(int argc, char** argv) {
                  "(tracking on) before the evaluation; the LED photometry learned on it "
                  "(vision::PhotometricModel) starts every evaluated pipeline. 'none': start "
                  "unlearned (the pipelines still learn on their own flights)");
+  app.add_option("--imu-sigma-deg", imu_sigma_deg,
+                 "give the pipeline a simulated flight-controller attitude from the ground truth "
+                 "(1-sigma noise in degrees, plus a fixed 1 deg mounting error); 0: none")
+      ->check(CLI::Range(0.0, 30.0));
   app.add_flag("--json", json, "print JSON instead of a table");
   app.add_flag("--progress", progress,
                "progress lines on stderr even when it is not a terminal (on a terminal: always)");
@@ -180,6 +197,7 @@ int main(int argc, char** argv) {
   vision::PhotometricModel photometry;
   eval::Options options;
   options.max_frames = frames;
+  options.imu_sigma_deg = imu_sigma_deg;
   // Frames, percent, frames/s and time left on stderr, once a second; stdout keeps the report.
   tools::Progress reporter(tools::progressMode(progress, quiet));
   const auto run = [&](const eval::FrameSource& source, const vision::VisionConfig& config) {
@@ -209,7 +227,10 @@ int main(int argc, char** argv) {
       photometry = learnPhotometry(photometry_from, config, seed);
       std::cerr << "irpos-eval: photometry learned on " << photometry_from << ": "
                 << photometry.fixes() << " fixes, " << photometry.minRangeM() << "-"
-                << photometry.maxRangeM() << " m"
+                << photometry.maxRangeM() << " m, cos >= " << photometry.minCosEmission()
+                << ", sigma(ln r) at 2/5/10 m " << photometry.sigmaLn(2, config.photometry) << "/"
+                << photometry.sigmaLn(5, config.photometry) << "/"
+                << photometry.sigmaLn(10, config.photometry)
                 << (photometry.ready(config.photometry) ? "" : " (not enough: unused)") << "\n";
     }
     for (const auto& name : scenarios) {

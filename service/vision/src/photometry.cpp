@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <sstream>
 
 namespace irpos::vision {
@@ -13,6 +14,8 @@ namespace {
 constexpr double kMinCos = 0.05;
 // Ridge on the normal equations: keeps the fit defined while the data spans few angles.
 constexpr double kRidge = 1e-6;
+// A knot needs this much hat weight (sightings near it) for a spread of its own.
+constexpr double kMinKnotWeight = 30;
 
 // Knot k of the piecewise-linear range term sits at kFirstKnotM * kKnotRatio^k.
 constexpr double kFirstKnotM = 0.5;
@@ -43,6 +46,7 @@ std::string validate(const PhotometricParams& p) {
   if (!(p.min_range_span >= 1)) why << "min_range_span must be >= 1; ";
   if (!(p.gate_sigmas > 0)) why << "gate_sigmas must be > 0; ";
   if (!(p.min_sigma_ln > 0)) why << "min_sigma_ln must be > 0; ";
+  if (!(p.decisive_chi2 >= 0)) why << "decisive_chi2 must be >= 0; ";
   if (!(p.led_axis_tripod.allFinite() && p.led_axis_tripod.norm() > 1e-9)) {
     why << "led_axis_tripod must be a finite non-zero vector; ";
   }
@@ -71,9 +75,16 @@ void PhotometricModel::add(const LedSighting& s) {
   }
   const auto x = features(s.range_m, s.cos_emission);
   const double y = std::log(s.radius_px);
-  acc_.xtx += x * x.transpose();
-  acc_.xty += x * y;
-  acc_.yy += y * y;
+  const auto accumulate = [&](Sums& sums, double w) {
+    sums.xtx += w * x * x.transpose();
+    sums.xty += w * x * y;
+    sums.yy += w * y * y;
+    sums.weight += w;
+  };
+  accumulate(acc_.all, 1.0);
+  for (int k = 0; k < kKnots; ++k) {
+    if (x(k) > 0) accumulate(acc_.knots[k], x(k));
+  }
   if (acc_.sightings == 0) {
     acc_.min_range_m = acc_.max_range_m = s.range_m;
     acc_.min_cos = s.cos_emission;
@@ -93,14 +104,20 @@ bool PhotometricModel::ready(const PhotometricParams& p) const {
 
 void PhotometricModel::refit() const {
   if (fitted_) return;
-  Eigen::Matrix<double, kTerms, kTerms> a = acc_.xtx;
+  Eigen::Matrix<double, kTerms, kTerms> a = acc_.all.xtx;
   a.diagonal().array() += kRidge * std::max(1.0, a.trace());
-  beta_ = a.ldlt().solve(acc_.xty);
-  // Residual sum of squares from the accumulated sums: yy - 2 b'X'y + b'X'Xb.
-  const double sse = acc_.yy - 2.0 * beta_.dot(acc_.xty) + beta_.dot(acc_.xtx * beta_);
-  rms_ln_ = acc_.sightings > kTerms
-                ? std::sqrt(std::max(0.0, sse) / static_cast<double>(acc_.sightings - kTerms))
-                : 0.0;
+  beta_ = a.ldlt().solve(acc_.all.xty);
+  // Residual sums of squares from the accumulated sums: yy - 2 b'X'y + b'X'Xb.
+  const auto sse = [&](const Sums& k) {
+    return std::max(0.0, k.yy - 2.0 * beta_.dot(k.xty) + beta_.dot(k.xtx * beta_));
+  };
+  const double dof = std::max(1.0, acc_.all.weight - kTerms);
+  const double global = std::sqrt(sse(acc_.all) / dof);
+  for (int k = 0; k < kKnots; ++k) {
+    // A knot with few sightings keeps the global spread rather than a noisy one of its own.
+    const Sums& knot = acc_.knots[k];
+    rms_ln_[k] = knot.weight >= kMinKnotWeight ? std::sqrt(sse(knot) / knot.weight) : global;
+  }
   fitted_ = true;
 }
 
@@ -111,15 +128,24 @@ double PhotometricModel::predictRadiusPx(double range_m, double cos_emission) co
   return std::exp(beta_.dot(features(d, c)));
 }
 
-double PhotometricModel::sigmaLn(const PhotometricParams& p) const {
+double PhotometricModel::sigmaLn(double range_m, const PhotometricParams& p) const {
   refit();
-  return std::max(rms_ln_, p.min_sigma_ln);
+  const double d = std::clamp(range_m, acc_.min_range_m, acc_.max_range_m);
+  const auto x = features(d, 1.0);
+  double sigma = 0;
+  for (int k = 0; k < kKnots; ++k) sigma += x(k) * rms_ln_[k];
+  return std::max(sigma, p.min_sigma_ln);
 }
 
 std::optional<PhotometricModel> PhotometricModel::fromState(const State& s) {
-  const bool finite = s.xtx.allFinite() && s.xty.allFinite() && std::isfinite(s.yy) &&
-                      std::isfinite(s.min_range_m) && std::isfinite(s.max_range_m) &&
-                      std::isfinite(s.min_cos);
+  bool finite = std::isfinite(s.min_range_m) && std::isfinite(s.max_range_m) &&
+                std::isfinite(s.min_cos);
+  const auto usable = [](const Sums& k) {
+    return k.xtx.allFinite() && k.xty.allFinite() && std::isfinite(k.yy) && k.weight >= 0 &&
+           std::isfinite(k.weight);
+  };
+  finite = finite && usable(s.all);
+  for (const Sums& k : s.knots) finite = finite && usable(k);
   if (!finite || s.sightings < 0) return std::nullopt;
   if (s.sightings > 0 && !(s.min_range_m > 0 && s.max_range_m >= s.min_range_m &&
                            s.min_cos >= kMinCos && s.min_cos <= 1.0)) {
@@ -130,27 +156,61 @@ std::optional<PhotometricModel> PhotometricModel::fromState(const State& s) {
   return m;
 }
 
+namespace {
+
+// ln(radius / model radius) and the 1-sigma it is judged by (model spread and the blob's own area
+// quantisation in quadrature).
+struct Excess {
+  double ln;
+  double sigma;
+};
+
+Excess excessOf(const LedSighting& s, const PhotometricModel& model,
+                const PhotometricParams& params) {
+  const double area_px = std::numbers::pi * s.radius_px * s.radius_px;
+  const double quantisation = 0.5 / std::max(area_px, 1.0);
+  return {std::log(s.radius_px / model.predictRadiusPx(s.range_m, s.cos_emission)),
+          std::hypot(model.sigmaLn(s.range_m, params), quantisation)};
+}
+
+}  // namespace
+
 std::optional<std::string_view> checkPhotometry(const std::array<LedSighting, 3>& sightings,
                                                 const PhotometricModel& model,
                                                 const PhotometricParams& params) {
   if (!params.enabled || !model.ready(params)) return std::nullopt;
-  const double gate = params.gate_sigmas * model.sigmaLn(params);
   for (const LedSighting& s : sightings) {
     if (!(s.radius_px > 0)) return "a blob has no size";
-    const double excess = std::log(s.radius_px / model.predictRadiusPx(s.range_m, s.cos_emission));
+    const Excess e = excessOf(s, model, params);
+    const double gate = params.gate_sigmas * e.sigma;
     // Outside what was learned the model is clamped to its edge; the LED's true size lies beyond
     // it on one side only: smaller when farther or more oblique, larger when nearer.
     const bool farther = s.range_m > model.maxRangeM() || s.cos_emission < model.minCosEmission();
     const bool nearer = s.range_m < model.minRangeM();
     if (farther && nearer) continue;  // the two effects cancel to an unknown degree: no verdict
-    if (excess > gate && !nearer) {
+    if (e.ln > gate && !nearer) {
       return "a blob is larger than an LED at the pose's distance (learned photometry)";
     }
-    if (excess < -gate && !farther) {
+    if (e.ln < -gate && !farther) {
       return "a blob is smaller than an LED at the pose's distance (learned photometry)";
     }
   }
   return std::nullopt;
+}
+
+std::optional<double> photometricChi2(const std::array<LedSighting, 3>& sightings,
+                                      const PhotometricModel& model,
+                                      const PhotometricParams& params) {
+  if (!params.enabled || !model.ready(params)) return std::nullopt;
+  double chi2 = 0;
+  for (const LedSighting& s : sightings) {
+    const bool inside = s.range_m >= model.minRangeM() && s.range_m <= model.maxRangeM() &&
+                        s.cos_emission >= model.minCosEmission();
+    if (!inside || !(s.radius_px > 0)) continue;
+    const Excess e = excessOf(s, model, params);
+    chi2 += (e.ln / e.sigma) * (e.ln / e.sigma);
+  }
+  return chi2;
 }
 
 }  // namespace irpos::vision

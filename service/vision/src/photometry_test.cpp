@@ -32,7 +32,7 @@ TEST(Photometry, LearnsTheSizeOfAnLedAtEveryRangeAndAngle) {
       EXPECT_NEAR(m.predictRadiusPx(d, c), coreRadius(d, c), 0.15) << d << " m, cos " << c;
     }
   }
-  EXPECT_LE(m.sigmaLn(p), p.min_sigma_ln + 1e-12);  // the law is smooth: only the floor remains
+  EXPECT_LE(m.sigmaLn(5.0, p), p.min_sigma_ln + 1e-12);  // the law is smooth: only the floor
 }
 
 TEST(Photometry, NotReadyBeforeEnoughFixesOrRangeSpan) {
@@ -90,7 +90,7 @@ TEST(Photometry, StateRoundTripsAndBadStateIsRefused) {
   ASSERT_TRUE(copy.has_value());
   EXPECT_DOUBLE_EQ(copy->predictRadiusPx(5.0, 0.9), m.predictRadiusPx(5.0, 0.9));
   auto bad = m.state();
-  bad.yy = std::numeric_limits<double>::quiet_NaN();
+  bad.knots[3].yy = std::numeric_limits<double>::quiet_NaN();
   EXPECT_FALSE(PhotometricModel::fromState(bad).has_value());
   bad = m.state();
   bad.sightings = -3;

@@ -210,6 +210,40 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
       if (!first_failure) first_failure = c;
       continue;
     }
+    if (const auto swapped = swappedLabelling(blobs_, cand.abc, cfg.triplet.swap_middle_t)) {
+      // Seen far off the tripod's axis, B lies next to A or C in the image and the true order
+      // may be A C B (or B A C): the same blobs, labelled the other way, are a rival pose.
+      Fix s = f;
+      for (int i = 0; i < 3; ++i) {
+        s.blob_radius_px[i] = blobs_[(*swapped)[i]].radius_px;
+        s.image_points_px[i] =
+            cfg.centroid_halo_fraction > 0
+                ? refineCentroid(gray, blobs_, (*swapped)[i], halo_level, kHaloPadPx)
+                : blobs_[(*swapped)[i]].centroid_px;
+      }
+      solveTriple(s, recent, attitude);
+      if (s.valid() && !samePose(s.position_m, c.position_m, c.range_m, cfg.rivals)) {
+        // The learned photometry may tell: each labelling predicts other LED distances, so
+        // other blob sizes.
+        const auto chi2 = [&](const Fix& x) {
+          return photometricChi2(sightingsOf(tripod_from_world_ * x.position_m,
+                                             cfg.leds.imageOrder(), x.blob_radius_px,
+                                             cfg.photometry.led_axis_tripod),
+                                 photometry_, cfg.photometry);
+        };
+        const auto kept = chi2(c), other = chi2(s);
+        const double decisive = cfg.photometry.decisive_chi2;
+        if (kept && other && *kept + decisive <= *other) {
+          // c stays.
+        } else if (kept && other && *other + decisive <= *kept) {
+          c = s;
+        } else {
+          c.timings = spent;
+          return rejected(c, FixStatus::Ambiguous,
+                          "B next to A or C: both image orders give plausible poses");
+        }
+      }
+    }
     RivalEvidence& e = evidence[n_plausible];
     e.position_m = c.position_m;
     e.range_m = c.range_m;

@@ -22,12 +22,28 @@ std::string validate(const TripletParams& p) {
     why << "need 0 <= min_middle_t < max_middle_t <= 1; ";
   }
   if (!(p.max_middle_offset > 0)) why << "max_middle_offset must be > 0; ";
+  if (!(p.swap_middle_t >= 0 && p.swap_middle_t < 0.5)) why << "swap_middle_t must be in [0, 0.5); ";
   if (!(p.flux_weight >= 0 && p.tracking_weight >= 0)) why << "weights must be >= 0; ";
   if (!(p.tracking_gate > 0)) why << "tracking_gate must be > 0; ";
   if (!(p.ambiguity_margin >= 0 && p.rival_margin >= p.ambiguity_margin)) {
     why << "need 0 <= ambiguity_margin <= rival_margin; ";
   }
   return why.str();
+}
+
+std::optional<std::array<int, 3>> swappedLabelling(std::span<const Blob> blobs,
+                                                   const std::array<int, 3>& abc,
+                                                   double swap_middle_t) {
+  if (swap_middle_t <= 0) return std::nullopt;
+  const cv::Point2d a = blobs[abc[0]].centroid_px;
+  const cv::Point2d ac = blobs[abc[2]].centroid_px - a;
+  const double span2 = ac.dot(ac);
+  if (span2 <= 0) return std::nullopt;
+  const double t = (blobs[abc[1]].centroid_px - a).dot(ac) / span2;
+  // B near C: the true order may be A C B (C the middle blob); B near A: B A C.
+  if (t > 1.0 - swap_middle_t) return std::array<int, 3>{abc[0], abc[2], abc[1]};
+  if (t < swap_middle_t) return std::array<int, 3>{abc[1], abc[0], abc[2]};
+  return std::nullopt;
 }
 
 bool ledShaped(const Blob& b, const TripletParams& p) {

@@ -114,7 +114,7 @@ class Scenario {
 };
 
 // Known names: distance_sweep, figure_eight, distractors, roll, occlusion, window_panes,
-// stray_leds, stray_leds_hidden, occlusion_flight.
+// stray_leds, stray_leds_hidden, occlusion_flight, calibration_flight.
 std::vector<std::string> scenarioNames();
 // Throws std::invalid_argument naming the unknown scenario and listing the known ones.
 std::unique_ptr<Scenario> makeScenario(const std::string& name, const SimConfig& config = {});

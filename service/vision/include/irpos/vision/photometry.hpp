@@ -29,9 +29,13 @@ struct PhotometricParams {
   // the triple (the spread of ln radius is measured on the learned fixes, floored by
   // min_sigma_ln).
   double gate_sigmas = 5.0;
-  // Floor of the model's spread in ln radius: a blob of 2 px radius gains or loses a pixel of
-  // its ~13 px area with the noise at the threshold, 4 % of its area, 2 % of its radius; 3 %.
-  double min_sigma_ln = 0.03;
+  // Floor of the model's spread in ln radius. Each blob adds its own area quantisation in
+  // quadrature: one pixel more or less of area a moves ln(radius) by 1 / (2a).
+  double min_sigma_ln = 0.04;
+  // Two labellings of the same blobs (triplet.hpp swappedLabelling): the one whose sum of
+  // squared normalised excesses (photometricChi2) is lower by at least this wins; closer, the
+  // frame is Ambiguous. 9: a 3-sigma difference.
+  double decisive_chi2 = 9.0;
   // Direction of the LEDs' beam axis in the tripod frame (all three point into the flight area).
   Eigen::Vector3d led_axis_tripod = Eigen::Vector3d::UnitX();
 };
@@ -69,20 +73,28 @@ class PhotometricModel {
   bool ready(const PhotometricParams& params) const;
   // The model's radius at (range, cos), with range and cos clamped to what was learned, pixels.
   double predictRadiusPx(double range_m, double cos_emission) const;
-  // RMS of ln(radius) of the learned sightings about the model, floored by
-  // params.min_sigma_ln (a fraction of the radius).
-  double sigmaLn(const PhotometricParams& params) const;
+  // RMS of ln(radius) of the learned sightings about the model near this range (interpolated
+  // between the knots' spreads), floored by params.min_sigma_ln.
+  double sigmaLn(double range_m, const PhotometricParams& params) const;
   double minRangeM() const { return acc_.min_range_m; }
   double maxRangeM() const { return acc_.max_range_m; }
   double minCosEmission() const { return acc_.min_cos; }
 
   // The accumulated state, for saving and loading a calibration (plain numbers, no format).
-  struct State {
+  // Least-squares sums over the sightings, weighted by one knot's hat function (knot k's share of
+  // each sighting): its residual spread is the model's spread at that range.
+  struct Sums {
     Eigen::Matrix<double, kTerms, kTerms> xtx = Eigen::Matrix<double, kTerms, kTerms>::Zero();
     Eigen::Matrix<double, kTerms, 1> xty = Eigen::Matrix<double, kTerms, 1>::Zero();
-    double yy = 0;           // sum of ln(radius)^2
-    int sightings = 0;       // LEDs added
-    double min_range_m = 0;  // learned range span, metres
+    double yy = 0;      // sum of ln(radius)^2
+    double weight = 0;  // sum of weights (sightings)
+  };
+  // The accumulated state, for saving and loading a calibration (plain numbers, no format).
+  struct State {
+    Sums all;                        // every sighting, weight 1
+    std::array<Sums, kKnots> knots;  // per knot of the range term
+    int sightings = 0;               // LEDs added
+    double min_range_m = 0;          // learned range span, metres
     double max_range_m = 0;
     double min_cos = 1;  // most oblique view learned
   };
@@ -96,7 +108,7 @@ class PhotometricModel {
   State acc_;
   mutable bool fitted_ = false;
   mutable Eigen::Matrix<double, kTerms, 1> beta_ = Eigen::Matrix<double, kTerms, 1>::Zero();
-  mutable double rms_ln_ = 0;  // RMS of ln(radius) about the fit
+  mutable std::array<double, kKnots> rms_ln_{};  // RMS of ln(radius) about the fit, per knot
 };
 
 // Whether the three sightings (of a candidate pose) agree with the model. Outside the learned
@@ -106,5 +118,12 @@ class PhotometricModel {
 std::optional<std::string_view> checkPhotometry(const std::array<LedSighting, 3>& sightings,
                                                 const PhotometricModel& model,
                                                 const PhotometricParams& params);
+
+// Sum over the three sightings of (ln(radius / model radius) / gate sigma)^2, where gate sigma
+// is the one checkPhotometry uses (without gate_sigmas); sightings outside the learned range
+// count 0. nullopt when the model is not ready or the check is off.
+std::optional<double> photometricChi2(const std::array<LedSighting, 3>& sightings,
+                                      const PhotometricModel& model,
+                                      const PhotometricParams& params);
 
 }  // namespace irpos::vision

@@ -47,6 +47,13 @@ struct TripletParams {
   double min_middle_t = 0.02;          // B's position along A->C, fraction of |AC|
   double max_middle_t = 0.98;
   double max_middle_offset = 0.5;  // B's distance from line AC, fraction of |AC|
+  // B this close to an end of AC (t below swap_middle_t or above 1 - swap_middle_t; level views
+  // more than atan(1 - 2 swap_middle_t) = 39 deg off the tripod's axis): the labelling with B
+  // and that neighbour swapped (B just outside AC, as the paper's geometry does not allow but a
+  // view from beyond 45 deg gives) is resected too, and a plausible other pose makes the frame
+  // Ambiguous unless the photometry decides (swappedLabelling). Every such mix-up on the
+  // simulator had t < 0.07 or > 0.93. 0: never.
+  double swap_middle_t = 0.1;
   double min_span_px = 4.0;        // |AC| at least this, pixels
   double flux_weight = 0.2;        // weight of the brightness term in the score
   double ambiguity_margin = 0.02;  // runner-up score this close to the best: Ambiguous
@@ -56,6 +63,12 @@ struct TripletParams {
 };
 
 std::string validate(const TripletParams& params);
+
+// The other labelling of the triple abc when B lies within swap_middle_t of A or C along AC:
+// {B, A, C} or {A, C, B} (then the new A is left of the new C, B just outside). nullopt otherwise.
+std::optional<std::array<int, 3>> swappedLabelling(std::span<const Blob> blobs,
+                                                   const std::array<int, 3>& abc,
+                                                   double swap_middle_t);
 
 // Whether a blob's size and shape can be an LED's (radius bounds, roundness; see above).
 bool ledShaped(const Blob& blob, const TripletParams& params);
