@@ -16,6 +16,8 @@ set(irpos_idl_types
   geometry_msgs/msg/PoseStamped
   geometry_msgs/msg/PoseWithCovariance
   geometry_msgs/msg/PoseWithCovarianceStamped
+  geometry_msgs/msg/Vector3
+  sensor_msgs/msg/Imu
   irpos_msgs/msg/Fix
   irpos_msgs/msg/Status
   irpos_msgs/msg/CanStatus)
@@ -64,6 +66,7 @@ target_link_libraries(irpos_dds_msgs PUBLIC fastrtps fastcdr)
 add_library(irpos_dds
   src/can_status_reader.cpp
   src/convert.cpp
+  src/imu_reader.cpp
   src/participant.cpp
   src/topic.cpp
   src/topics.cpp
@@ -78,6 +81,7 @@ if(IRPOS_BUILD_TESTS)
   add_executable(irpos_dds_unit_tests
     src/can_status_reader_test.cpp
     src/convert_test.cpp
+    src/imu_reader_test.cpp
     src/topics_test.cpp
     src/wire_test.cpp)
   target_link_libraries(irpos_dds_unit_tests PRIVATE irpos_dds GTest::gtest_main irpos_warnings)

@@ -20,8 +20,16 @@ TopicNames topicNames(std::string_view ns, std::string_view vehicle) {
   std::string prefix = "rt/";
   if (!vehicle.empty()) prefix.append(vehicle).append("/");
   prefix.append(ns).append("/");
-  return {prefix + "fix", prefix + "pose", prefix + "pose_cov", prefix + "status",
-          prefix + "can_status"};
+  return {prefix + "fix",    prefix + "pose",       prefix + "pose_cov",
+          prefix + "status", prefix + "can_status", prefix + "imu"};
+}
+
+std::string ddsTopicOf(std::string_view ros_topic, std::string_view what) {
+  if (ros_topic.empty() || ros_topic.front() != '/' || !isValidNamePart(ros_topic.substr(1))) {
+    throw std::invalid_argument(common::rosNameError(std::string(what), ros_topic) +
+                                " (an absolute ROS 2 topic name, e.g. /mavros/imu/data)");
+  }
+  return "rt" + std::string(ros_topic);
 }
 
 }  // namespace irpos::dds

@@ -9,6 +9,7 @@
 #include "irpos_msgs/msg/CanStatusPubSubTypes.h"
 #include "irpos_msgs/msg/FixPubSubTypes.h"
 #include "irpos_msgs/msg/StatusPubSubTypes.h"
+#include "sensor_msgs/msg/ImuPubSubTypes.h"
 
 namespace irpos::dds {
 namespace {
@@ -20,6 +21,7 @@ TEST(Topics, DefaultsAreRosMangled) {
   EXPECT_EQ(t.pose_cov, "rt/irpos/pose_cov");
   EXPECT_EQ(t.status, "rt/irpos/status");
   EXPECT_EQ(t.can_status, "rt/irpos/can_status");
+  EXPECT_EQ(t.imu, "rt/irpos/imu");
 }
 
 TEST(Topics, VehiclePrefixesTheNamespace) {
@@ -29,6 +31,7 @@ TEST(Topics, VehiclePrefixesTheNamespace) {
   EXPECT_EQ(t.pose_cov, "rt/v1/irpos/pose_cov");
   EXPECT_EQ(t.status, "rt/v1/irpos/status");
   EXPECT_EQ(t.can_status, "rt/v1/irpos/can_status");
+  EXPECT_EQ(t.imu, "rt/v1/irpos/imu");
   EXPECT_EQ(topicNames("loc/ir", "fleet/mav_2").pose, "rt/fleet/mav_2/loc/ir/pose");
 }
 
@@ -42,6 +45,19 @@ TEST(Topics, RejectsNonRosNames) {
   EXPECT_TRUE(isValidNamePart("_a/b2/C_3"));
 }
 
+TEST(Topics, AbsoluteRosTopicsAreMangled) {
+  EXPECT_EQ(ddsTopicOf("/mavros/imu/data"), "rt/mavros/imu/data");
+  EXPECT_EQ(ddsTopicOf("/imu"), "rt/imu");
+  for (const char* bad : {"", "/", "mavros/imu", "/mavros//imu", "/imu/", "/1imu", "/a b"}) {
+    EXPECT_THROW(ddsTopicOf(bad), std::invalid_argument) << bad;
+  }
+  try {
+    ddsTopicOf("imu", "attitude.topic:");
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("attitude.topic: 'imu'"), std::string::npos) << e.what();
+  }
+}
+
 // The constants must be what the generated (-typeros2) code registers.
 TEST(Topics, TypeNamesMatchGeneratedCode) {
   EXPECT_EQ(irpos_msgs::msg::FixPubSubType().getName(), kFixTypeName);
@@ -50,6 +66,8 @@ TEST(Topics, TypeNamesMatchGeneratedCode) {
   EXPECT_EQ(geometry_msgs::msg::PoseStampedPubSubType().getName(), kPoseStampedTypeName);
   EXPECT_EQ(geometry_msgs::msg::PoseWithCovarianceStampedPubSubType().getName(),
             kPoseWithCovarianceStampedTypeName);
+  EXPECT_EQ(sensor_msgs::msg::ImuPubSubType().getName(), kImuTypeName);
+  EXPECT_EQ(kImuTypeName, "sensor_msgs::msg::dds_::Imu_");
   EXPECT_EQ(kPoseStampedTypeName, "geometry_msgs::msg::dds_::PoseStamped_");
   EXPECT_EQ(kFixTypeName, "irpos_msgs::msg::dds_::Fix_");
 }

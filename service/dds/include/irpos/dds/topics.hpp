@@ -7,19 +7,25 @@
 
 namespace irpos::dds {
 
-// The topics of one irpos instance (the service's four and the CAN bridge's health).
+// The topics of one irpos instance (the service's four, the CAN bridge's health and the
+// vehicle's IMU the service may read).
 struct TopicNames {
   std::string fix;         // irpos_msgs/Fix: every frame
   std::string pose;        // geometry_msgs/PoseStamped: valid fixes
   std::string pose_cov;    // geometry_msgs/PoseWithCovarianceStamped: valid fixes
   std::string status;      // irpos_msgs/Status: periodic health
   std::string can_status;  // irpos_msgs/CanStatus: irpos-can-bridge's health, 1 Hz
+  std::string imu;         // sensor_msgs/Imu: the vehicle's attitude, read (attitude.topic "")
 };
 
-// Topic names "rt/[<vehicle>/]<ns>/{fix,pose,pose_cov,status,can_status}". `ns` and `vehicle` are
-// ROS names (irpos/common/ros_name.hpp: tokens of [A-Za-z0-9_] not starting with a digit, joined
-// by '/'). `vehicle` may be empty (no vehicle prefix). Throws std::invalid_argument.
+// Topic names "rt/[<vehicle>/]<ns>/{fix,pose,pose_cov,status,can_status,imu}". `ns` and `vehicle`
+// are ROS names (irpos/common/ros_name.hpp: tokens of [A-Za-z0-9_] not starting with a digit,
+// joined by '/'). `vehicle` may be empty (no vehicle prefix). Throws std::invalid_argument.
 TopicNames topicNames(std::string_view ns = "irpos", std::string_view vehicle = "");
+
+// The DDS topic of an absolute ROS 2 topic name: "/mavros/imu/data" -> "rt/mavros/imu/data".
+// Throws std::invalid_argument naming `what` unless `ros_topic` is '/' + a ROS name.
+std::string ddsTopicOf(std::string_view ros_topic, std::string_view what = "topic");
 
 // common::isValidRosName, here for the topic names' users.
 bool isValidNamePart(std::string_view name);
@@ -31,5 +37,6 @@ inline constexpr std::string_view kCanStatusTypeName = "irpos_msgs::msg::dds_::C
 inline constexpr std::string_view kPoseStampedTypeName = "geometry_msgs::msg::dds_::PoseStamped_";
 inline constexpr std::string_view kPoseWithCovarianceStampedTypeName =
     "geometry_msgs::msg::dds_::PoseWithCovarianceStamped_";
+inline constexpr std::string_view kImuTypeName = "sensor_msgs::msg::dds_::Imu_";
 
 }  // namespace irpos::dds
