@@ -80,3 +80,14 @@ dashboard:                    # browser dashboard embedded in irpos-service (das
                               # else the source tree's dashboard/web
   max_fps: 15                 # MJPEG frames per second per client at most (0.1..120); ?fps= lowers it
   jpeg_quality: 80            # JPEG quality of the stream (1..100)
+
+attitude:                     # the vehicle's attitude from its flight controller's IMU (README
+                              # "Vehicle attitude"): a ROS 2 sensor_msgs/Imu topic, e.g. MAVROS
+  enable: false               # subscribe (off: the roll/pitch bounds above are the only prior)
+  topic: ""                   # absolute ROS 2 topic, e.g. /mavros/imu/data; empty:
+                              # /[<vehicle>/]<namespace>/imu (DDS rt/irpos/imu by default)
+  camera_from_body_rpy_deg: [0, 0, 0]  # camera mounting in the body frame (REP 103: x forward,
+                              # y left, z up), [roll, pitch, yaw] degrees, R = Rz Ry Rx; [0,0,0]:
+                              # looking forward along body x, image rows level; pitch 30: 30 deg down
+  sigma_deg: 2.0              # 1-sigma attitude, degrees (0..45), when a message's
+                              # orientation_covariance is all zero (unknown)

@@ -12,13 +12,14 @@ using yaml::scalar;
 using yaml::section;
 using yaml::Table;
 
-Handler vector3(Eigen::Vector3d& out, Errors& errors) {
-  return [&out, &errors](const YAML::Node& n, const std::string& key) {
+Handler vector3(Eigen::Vector3d& out, Errors& errors,
+                const char* expected = "[x, y, z] in metres") {
+  return [&out, &errors, expected](const YAML::Node& n, const std::string& key) {
     try {
       if (!n.IsSequence() || n.size() != 3) throw YAML::BadConversion(n.Mark());
       for (std::size_t i = 0; i < 3; ++i) out[static_cast<Eigen::Index>(i)] = n[i].as<double>();
     } catch (const YAML::Exception&) {
-      errors.push_back(key + ": expected [x, y, z] in metres, got " + yaml::describe(n));
+      errors.push_back(key + ": expected " + expected + ", got " + yaml::describe(n));
     }
   };
 }
@@ -72,6 +73,12 @@ ServiceConfig parseConfig(const std::string& yaml, const std::string& name) {
                         {"jpeg_quality", scalar(c.dashboard.jpeg_quality, errors)}};
   const Table v4l2{{"exposure_us", scalar(c.v4l2.exposure_us, errors)},
                    {"gain", scalar(c.v4l2.gain, errors)}};
+  const Table attitude{
+      {"enable", scalar(c.attitude.enable, errors)},
+      {"topic", scalar(c.attitude.topic, errors)},
+      {"camera_from_body_rpy_deg",
+       vector3(c.attitude.camera_from_body_rpy_deg, errors, "[roll, pitch, yaw] in degrees")},
+      {"sigma_deg", scalar(c.attitude.sigma_deg, errors)}};
   const Table top{{"source", scalar(c.source, errors)},
                   {"calibration", scalar(c.calibration, errors)},
                   {"sim", section(sim, errors)},
@@ -81,7 +88,8 @@ ServiceConfig parseConfig(const std::string& yaml, const std::string& name) {
                   {"status_period_s", scalar(c.status_period_s, errors)},
                   {"vision", section(vision, errors)},
                   {"record", section(record, errors)},
-                  {"dashboard", section(dashboard, errors)}};
+                  {"dashboard", section(dashboard, errors)},
+                  {"attitude", section(attitude, errors)}};
   const std::string problems = yaml::readDocument(yaml, name, top, errors);
   if (!problems.empty()) throw ConfigError(problems);
   return c;

@@ -74,6 +74,10 @@ TEST(Config, ExampleFileIsTheDefaults) {
   EXPECT_EQ(c.dashboard.web_root, d.dashboard.web_root);
   EXPECT_EQ(c.dashboard.max_fps, d.dashboard.max_fps);
   EXPECT_EQ(c.dashboard.jpeg_quality, d.dashboard.jpeg_quality);
+  EXPECT_EQ(c.attitude.enable, d.attitude.enable);
+  EXPECT_EQ(c.attitude.topic, d.attitude.topic);
+  EXPECT_EQ(c.attitude.camera_from_body_rpy_deg, d.attitude.camera_from_body_rpy_deg);
+  EXPECT_EQ(c.attitude.sigma_deg, d.attitude.sigma_deg);
 }
 
 TEST(Config, DashboardKeysFlagsAndChecks) {
@@ -122,6 +126,50 @@ TEST(Config, DashboardKeysFlagsAndChecks) {
   EXPECT_FALSE(f.dashboard.enabled);
   EXPECT_EQ(f.dashboard.address, "::1");
   EXPECT_EQ(f.dashboard.port, 7);
+}
+
+TEST(Config, AttitudeKeys) {
+  const ServiceConfig d;
+  EXPECT_FALSE(d.attitude.enable) << "no IMU unless asked for";
+  EXPECT_EQ(d.attitude.topic, "");
+  EXPECT_EQ(d.attitude.sigma_deg, 2.0);
+  ServiceConfig c = parseConfig(
+      "attitude: {enable: true, topic: /mavros/imu/data, camera_from_body_rpy_deg: [0, 30, -90], "
+      "sigma_deg: 1.5}\n");
+  EXPECT_TRUE(c.attitude.enable);
+  EXPECT_EQ(c.attitude.topic, "/mavros/imu/data");
+  EXPECT_EQ(c.attitude.camera_from_body_rpy_deg, Eigen::Vector3d(0, 30, -90));
+  EXPECT_EQ(c.attitude.sigma_deg, 1.5);
+  EXPECT_TRUE(validate(c).empty()) << join(validate(c));
+  EXPECT_NE(loadError("attitude: {enabel: true}\n").find("attitude.enabel: unknown key"),
+            std::string::npos);
+  const std::string rpy = loadError("attitude: {camera_from_body_rpy_deg: [0, 30]}\n");
+  EXPECT_NE(rpy.find("attitude.camera_from_body_rpy_deg: expected [roll, pitch, yaw] in degrees"),
+            std::string::npos)
+      << rpy;
+  EXPECT_NE(loadError("attitude: {sigma_deg: small}\n").find("attitude.sigma_deg: expected"),
+            std::string::npos);
+}
+
+TEST(Config, EachBadAttitudeKeyIsNamed) {
+  for (const char* bad : {"mavros/imu/data", "/mavros//imu", "/imu data", "/"}) {
+    ServiceConfig c;
+    c.attitude.topic = bad;
+    EXPECT_TRUE(mentions(validate(c), std::string("attitude.topic: '") + bad + "'"))
+        << bad << ": " << join(validate(c));
+  }
+  ServiceConfig c;
+  c.attitude.camera_from_body_rpy_deg = {0, std::numeric_limits<double>::quiet_NaN(), 0};
+  c.attitude.sigma_deg = -1;
+  auto e = validate(c);
+  EXPECT_TRUE(mentions(e, "attitude.camera_from_body_rpy_deg: [0, nan, 0] must be")) << join(e);
+  EXPECT_TRUE(mentions(e, "attitude.sigma_deg: -1 must be in [0, 45] degrees")) << join(e);
+  EXPECT_EQ(e.size(), 2u) << join(e);
+  c.attitude.camera_from_body_rpy_deg = {0, 0, 270};
+  c.attitude.sigma_deg = 90;
+  e = validate(c);
+  EXPECT_TRUE(mentions(e, "attitude.camera_from_body_rpy_deg: [0, 0, 270] must be")) << join(e);
+  EXPECT_TRUE(mentions(e, "attitude.sigma_deg: 90 must be")) << join(e);
 }
 
 TEST(Config, RecordKeysAndFlag) {

@@ -72,6 +72,27 @@ std::vector<std::string> validateDashboard(const DashboardSettings& d) {
   return e;
 }
 
+// Checked whether or not attitude.enable is set: a file that turns it on later must not then
+// fail on a key nobody looked at.
+std::vector<std::string> validateAttitude(const AttitudeSettings& a) {
+  std::vector<std::string> e;
+  const std::string_view topic = a.topic;
+  if (!topic.empty() && (topic.front() != '/' || !common::isValidRosName(topic.substr(1)))) {
+    e.push_back(common::rosNameError("attitude.topic:", topic) +
+                "; expected an absolute ROS 2 topic name such as /mavros/imu/data, or empty for "
+                "/[<vehicle>/]<namespace>/imu");
+  }
+  const Eigen::Vector3d& rpy = a.camera_from_body_rpy_deg;
+  if (!(rpy.array().abs() <= 180).all()) {  // also NaN
+    e.push_back("attitude.camera_from_body_rpy_deg: " + fmt(rpy) +
+                " must be [roll, pitch, yaw] within [-180, 180] degrees");
+  }
+  if (!(a.sigma_deg >= 0 && a.sigma_deg <= 45)) {
+    e.push_back("attitude.sigma_deg: " + fmt(a.sigma_deg) + " must be in [0, 45] degrees");
+  }
+  return e;
+}
+
 }  // namespace
 
 std::vector<std::string> validate(const ServiceConfig& c) {
@@ -126,6 +147,7 @@ std::vector<std::string> validate(const ServiceConfig& c) {
   range("status_period_s", c.status_period_s, 0.1, 60);
   range("record.queue_frames", c.record.queue_frames, 1, 10000);
   for (std::string& p : validateDashboard(c.dashboard)) e.push_back(std::move(p));
+  for (std::string& p : validateAttitude(c.attitude)) e.push_back(std::move(p));
   // record.dir is not checked here: a folder that cannot be written is reported by the recorder
   // (path and reason) while the service goes on publishing.
 

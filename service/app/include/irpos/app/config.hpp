@@ -83,6 +83,22 @@ struct DashboardSettings {
   int jpeg_quality = 80;  // JPEG quality of the stream (1..100)
 };
 
+// The vehicle's attitude from its flight controller's IMU (ROS 2 sensor_msgs/Imu, e.g. MAVROS
+// /mavros/imu/data), for the vision core's orientation prior (docs/vision.md). Body frame as
+// REP 103: x forward, y left, z up (FLU); world z up (ENU, as MAVROS publishes).
+struct AttitudeSettings {
+  bool enable = false;  // subscribe at all
+  // Absolute ROS 2 topic name, e.g. "/mavros/imu/data"; empty: /[<vehicle>/]<namespace>/imu.
+  std::string topic;
+  // The camera's mounting in the body frame, [roll, pitch, yaw], degrees, applied as
+  // R = Rz(yaw) Ry(pitch) Rx(roll) to a camera that at [0, 0, 0] looks along body x with image x
+  // along body -y and image y along body -z (level, forward). Pitch +30: looks 30 deg down.
+  Eigen::Vector3d camera_from_body_rpy_deg = Eigen::Vector3d::Zero();
+  // 1-sigma of the attitude, degrees, for messages whose orientation_covariance is all zero
+  // ("unknown" in ROS); a message's own roll/pitch variance is used otherwise.
+  double sigma_deg = 2.0;
+};
+
 struct ServiceConfig {
   // Frame source: sim:<scenario>, dir:<replay folder>, file:<video>, v4l2:/dev/videoN.
   std::string source = "sim:figure_eight";
@@ -101,6 +117,7 @@ struct ServiceConfig {
   VisionSettings vision;         // tripod pose, LEDs, flight volume, speed, tracking, floor
   RecordSettings record;         // --record: frames, fixes and stamps into a replay folder
   DashboardSettings dashboard;   // the embedded HTTP/WebSocket dashboard
+  AttitudeSettings attitude;     // the vehicle's IMU attitude in, for the orientation prior
 };
 
 // A config file that cannot be read or has unknown keys or wrongly typed values. The message has
