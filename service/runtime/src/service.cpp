@@ -45,7 +45,11 @@ void Service::stop() {
 }
 
 StatusReport Service::status() const {
-  StatusReport report{stats_.snapshot(app::steadyNowNs()), source_->status()};
+  StatusReport report{stats_.snapshot(app::steadyNowNs()), source_->status(), {}};
+  if (options_.attitude != nullptr) {
+    report.attitude = options_.attitude->counters();
+    report.attitude.frames = attitude_frames_.load();
+  }
   sink_.addStatus(report);
   return report;
 }
@@ -92,6 +96,15 @@ void Service::run() {
     }
     if (frame->discontinuity) pipeline_.reset();
     const std::int64_t t0 = app::steadyNowNs();
+    if (options_.attitude != nullptr) {
+      // Latest wins; the pipeline itself decides whether it is current for this frame.
+      if (const auto a = options_.attitude->latest()) {
+        pipeline_.setAttitude(*a);
+        if (vision::attitudeCurrent(*a, frame->stamp_ns, pipeline_.config().orientation)) {
+          ++attitude_frames_;
+        }
+      }
+    }
     const vision::Fix fix = pipeline_.process(frame->image, {frame->sequence, frame->stamp_ns});
     sink_.publish({frame->image, fix, pipeline_.lastBlobs(), toSystemClock(frame->stamp_ns),
                    frame->truth ? &*frame->truth : nullptr, frame->discontinuity});

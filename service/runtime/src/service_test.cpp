@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
+#include <cmath>
 #include <mutex>
 #include <set>
 #include <thread>
@@ -91,6 +93,46 @@ TEST(Service, StopEndsAnEndlessSourceQuickly) {
                        .count();
   EXPECT_GT(sink.last_stamp_ns, now - 5'000'000'000LL);
   EXPECT_LE(sink.last_stamp_ns, now);
+}
+
+// The attitude reaches the pipeline from another thread (as from DDS): an IMU saying the vehicle
+// is upside down contradicts every pose of figure_eight, so no frame that had a current attitude
+// gets a valid fix; without the feed every frame does (StopEndsAnEndlessSourceQuickly).
+TEST(Service, AttitudeFromAnotherThreadReachesThePipeline) {
+  RecordingSink sink;
+  auto source = app::openSource("sim:figure_eight", app::SourceOptions{});  // real time
+  AttitudeFeed feed(ImuMounting{}, "rt/test/imu");
+  std::atomic<bool> done{false};
+  std::thread imu([&] {
+    dds::ImuSample s;
+    s.world_from_body = Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()));
+    while (!done) {
+      s.stamp_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                       std::chrono::system_clock::now().time_since_epoch())
+                       .count();  // ROS time
+      feed.offer(s);
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  });
+  while (!feed.latest()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  ServiceOptions so;
+  so.attitude = &feed;
+  Service service{vision::VisionConfig{}, std::move(source), sink, so};
+  std::thread runner([&] { service.run(); });
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  service.stop();
+  runner.join();
+  done = true;
+  imu.join();
+  const StatusReport s = service.status();
+  std::printf("%zu fixes, %zu valid; attitude: %llu samples, %llu frames\n", sink.fixes, sink.valid,
+              static_cast<unsigned long long>(s.attitude.samples),
+              static_cast<unsigned long long>(s.attitude.frames));
+  EXPECT_GT(s.attitude.samples, 20u);
+  EXPECT_EQ(s.attitude.rejected, 0u);
+  EXPECT_GT(s.attitude.frames, sink.fixes / 2) << "most frames had a current attitude";
+  EXPECT_LE(sink.valid + s.attitude.frames, sink.fixes)
+      << "a frame with the upside-down attitude got a valid fix";
 }
 
 // Keeps every fix; `delay` per frame stands for a loaded host (the vision thread falls behind).

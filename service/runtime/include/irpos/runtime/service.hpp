@@ -2,8 +2,8 @@
 //   capture thread: source.next() -> FrameSlot::put (live sources: latest wins; a frame not
 //                   taken yet is dropped and counted, never queued) or FrameSlot::putWhenFree
 //                   (sources that can wait, e.g. a replay: back-pressure, nothing dropped)
-//   vision thread (run()): FrameSlot::take -> Pipeline::process -> sink.publish
-//   status thread:  every status period -> sink.publishStatus
+//   vision thread (run()): FrameSlot::take -> (latest attitude ->) Pipeline::process ->
+//   sink.publish status thread:  every status period -> sink.publishStatus
 // The sink is an interface so that the threads are tested without DDS; irpos-service plugs in
 // the DDS publisher.
 #pragma once
@@ -19,14 +19,16 @@
 #include "irpos/app/frame_slot.hpp"
 #include "irpos/app/source.hpp"
 #include "irpos/app/stats.hpp"
+#include "irpos/runtime/attitude_feed.hpp"
 #include "irpos/vision/pipeline.hpp"
 
 namespace irpos::runtime {
 
 // What the status topic carries.
 struct StatusReport {
-  app::StatsSnapshot stats;  // rates, drops, processing percentiles, uptime
-  app::SourceStatus source;  // camera state, last error, frames, skipped, reconnects
+  app::StatsSnapshot stats;   // rates, drops, processing percentiles, uptime
+  app::SourceStatus source;   // camera state, last error, frames, skipped, reconnects
+  AttitudeCounters attitude;  // the vehicle's IMU: samples taken, rejected, frames using one
 };
 
 // One processed frame as the vision thread hands it to the sinks. Everything is borrowed for the
@@ -79,6 +81,9 @@ struct ServiceOptions {
   // true: the latest frame wins (a frame the vision thread has not taken is dropped and counted),
   // for live sources. false: the source waits for the vision thread (nothing is dropped).
   bool drop_late_frames = true;
+  // The vehicle's attitude (borrowed, must outlive the Service; null: none): its latest sample
+  // goes to Pipeline::setAttitude before each frame.
+  const AttitudeFeed* attitude = nullptr;
 };
 // The options irpos-service runs with: the status period, and drops only for a live source or
 // when drop_late_frames asks (app::dropsLateFrames).
@@ -112,6 +117,7 @@ class Service {
   app::FrameSlot slot_;
   app::Stats stats_;
   std::atomic<bool> stopping_{false};
+  std::atomic<std::uint64_t> attitude_frames_{0};  // frames processed with a current attitude
 };
 
 }  // namespace irpos::runtime
