@@ -14,3 +14,7 @@ string version                 # irpos version string
 # Recording (--record); both 0 when not recording.
 uint64 recorder_frames_written # frames recorded since start
 uint64 recorder_frames_dropped # frames not recorded: the recorder's queue was full
+# The vehicle's attitude (attitude.enable); all 0 when off.
+uint64 attitude_samples        # IMU samples taken as the latest attitude since start
+uint64 attitude_rejected       # IMU samples dropped as unusable (NaN, zero quaternion, ...)
+uint64 attitude_frames         # frames processed with a current attitude (within 50 ms)

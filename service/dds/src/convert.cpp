@@ -187,6 +187,9 @@ irpos_msgs::msg::Status toStatusMsg(const ServiceStatus& status, std::string_vie
   m.version(status.version);
   m.recorder_frames_written(status.recorder_frames_written);
   m.recorder_frames_dropped(status.recorder_frames_dropped);
+  m.attitude_samples(status.attitude_samples);
+  m.attitude_rejected(status.attitude_rejected);
+  m.attitude_frames(status.attitude_frames);
   return m;
 }
 

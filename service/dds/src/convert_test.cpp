@@ -206,6 +206,9 @@ TEST(Convert, StatusMessage) {
   s.version = "0.1.0";
   s.recorder_frames_written = 1200;
   s.recorder_frames_dropped = 7;
+  s.attitude_samples = 900;
+  s.attitude_rejected = 3;
+  s.attitude_frames = 550;
   const irpos_msgs::msg::Status m = toStatusMsg(s, "", toTime(3'000'000'000));
   EXPECT_EQ(m.header().stamp().sec(), 3);
   EXPECT_EQ(m.frames_in_hz(), 60.0f);
@@ -220,6 +223,9 @@ TEST(Convert, StatusMessage) {
   EXPECT_EQ(m.version(), "0.1.0");
   EXPECT_EQ(m.recorder_frames_written(), 1200u);
   EXPECT_EQ(m.recorder_frames_dropped(), 7u);
+  EXPECT_EQ(m.attitude_samples(), 900u);
+  EXPECT_EQ(m.attitude_rejected(), 3u);
+  EXPECT_EQ(m.attitude_frames(), 550u);
 }
 
 }  // namespace

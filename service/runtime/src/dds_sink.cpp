@@ -16,6 +16,9 @@ dds::ServiceStatus toServiceStatus(const StatusReport& r, const std::string& ver
   s.version = version;
   s.recorder_frames_written = r.stats.recorder.written;
   s.recorder_frames_dropped = r.stats.recorder.dropped;
+  s.attitude_samples = r.attitude.samples;
+  s.attitude_rejected = r.attitude.rejected;
+  s.attitude_frames = r.attitude.frames;
   return s;
 }
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "irpos/app/config.hpp"
+#include "irpos/runtime/dds_sink.hpp"
 
 namespace irpos::runtime {
 namespace {
@@ -133,6 +134,10 @@ TEST(Service, AttitudeFromAnotherThreadReachesThePipeline) {
   EXPECT_GT(s.attitude.frames, sink.fixes / 2) << "most frames had a current attitude";
   EXPECT_LE(sink.valid + s.attitude.frames, sink.fixes)
       << "a frame with the upside-down attitude got a valid fix";
+  const dds::ServiceStatus status = toServiceStatus(s, "test");  // what the status topic says
+  EXPECT_EQ(status.attitude_samples, s.attitude.samples);
+  EXPECT_EQ(status.attitude_rejected, 0u);
+  EXPECT_EQ(status.attitude_frames, s.attitude.frames);
 }
 
 // Keeps every fix; `delay` per frame stands for a loaded host (the vision thread falls behind).

@@ -71,6 +71,9 @@ struct ServiceStatus {
   std::string version;               // irpos version string
   std::uint64_t recorder_frames_written = 0;  // frames recorded (--record); 0: not recording
   std::uint64_t recorder_frames_dropped = 0;  // frames the recorder dropped (its queue was full)
+  std::uint64_t attitude_samples = 0;         // IMU samples taken as the attitude (0: feed off)
+  std::uint64_t attitude_rejected = 0;        // IMU samples dropped as unusable
+  std::uint64_t attitude_frames = 0;          // frames processed with a current attitude
 };
 
 irpos_msgs::msg::Status toStatusMsg(const ServiceStatus& status, std::string_view frame_id,
