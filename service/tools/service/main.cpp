@@ -18,8 +18,10 @@
 #include "irpos/common/stop_signals.hpp"
 #include "irpos/dashboard/dashboard_sink.hpp"
 #include "irpos/dds/can_status_reader.hpp"
+#include "irpos/dds/imu_reader.hpp"
 #include "irpos/dds/participant.hpp"
 #include "irpos/dds/publisher.hpp"
+#include "irpos/runtime/attitude_feed.hpp"
 #include "irpos/runtime/dds_sink.hpp"
 #include "irpos/runtime/recorder_sink.hpp"
 #include "irpos/runtime/service.hpp"
@@ -150,8 +152,28 @@ int main(int argc, char** argv) {
         ro);
     sink.add(*recorder);
   }
+  // attitude.enable: the vehicle's IMU (sensor_msgs/Imu) on the service's participant. The
+  // reader's thread only fills the feed's slot; the vision thread hands it to the pipeline.
+  runtime::ServiceOptions service_options = runtime::serviceOptions(config);
+  std::unique_ptr<runtime::AttitudeFeed> attitude;
+  std::unique_ptr<dds::ImuReader> imu_reader;
+  if (config.attitude.enable) {
+    const std::string topic = runtime::attitudeDdsTopic(config);  // validated above
+    attitude =
+        std::make_unique<runtime::AttitudeFeed>(runtime::imuMounting(config.attitude), topic);
+    try {
+      imu_reader = std::make_unique<dds::ImuReader>(
+          publisher->participant(), topic,
+          [&feed = *attitude](const dds::ImuSample& s) { feed.offer(s); });
+    } catch (const std::exception& e) {
+      spdlog::error("dds: {}", e.what());
+      return 1;
+    }
+    service_options.attitude = attitude.get();
+    spdlog::info("attitude: reading sensor_msgs/Imu on {}", topic);
+  }
   runtime::Service service{app::toVisionConfig(config, camera), std::move(source), sink,
-                           runtime::serviceOptions(config)};
+                           service_options};
 
   std::atomic<bool> finished{false};
   std::thread signal_thread([&] {
@@ -171,6 +193,10 @@ int main(int argc, char** argv) {
   const auto s = service.status();
   spdlog::info("stopped: {} frames in, {} out, {} dropped", s.stats.frames_in, s.stats.frames_out,
                s.stats.dropped);
+  if (attitude) {
+    spdlog::info("attitude: {} IMU samples, {} rejected, {} frames with a current attitude",
+                 s.attitude.samples, s.attitude.rejected, s.attitude.frames);
+  }
   if (recorder) recorder->close();  // writes what is queued, logs what was recorded and dropped
   return 0;
 }
