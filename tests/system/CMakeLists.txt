@@ -30,6 +30,17 @@ if(TARGET irpos_cyclone_pose_reader)  # Cyclone DDS with its security plugins re
 endif()
 gtest_discover_tests(irpos_dds_security_system_tests PROPERTIES LABELS system TIMEOUT 60)
 
+# The vehicle's attitude from an IMU in another process: this test's own Fast DDS participant
+# publishes sensor_msgs/Imu as MAVROS would, irpos-service (attitude.enable) uses it.
+add_executable(irpos_attitude_system_tests attitude_test.cpp)
+target_link_libraries(irpos_attitude_system_tests PRIVATE irpos_test_dds fastrtps fastcdr
+  GTest::gtest_main irpos_warnings)
+target_compile_definitions(irpos_attitude_system_tests PRIVATE
+  IRPOS_SERVICE_EXE="$<TARGET_FILE:irpos-service>")
+add_dependencies(irpos_attitude_system_tests irpos-service)
+gtest_discover_tests(irpos_attitude_system_tests PROPERTIES LABELS system TIMEOUT 60
+  RUN_SERIAL TRUE)
+
 # irpos-service's dashboard over HTTP/WebSocket (--dashboard-port 0, port read from the log);
 # the Beast client of the dashboard's own tests (dashboard/src/test_client.hpp).
 find_package(Boost 1.74 REQUIRED)
