@@ -1,9 +1,9 @@
 // irpos-service reading the vehicle's attitude (attitude.enable) from an IMU in another process:
 // this test's own Fast DDS participant publishes sensor_msgs/Imu at 100 Hz, stamped with the
 // system clock (ROS time), as MAVROS would. Seen from here through the service's status and fix
-// topics. UDPv4 on loopback only, a domain of its own. (A Cyclone DDS publisher was tried: on
-// this loopback setup no Cyclone participant matched irpos-service's loopback.xml profile, for
-// the pose reader of the interop test either; see the report.)
+// topics. UDPv4 on loopback only, a domain of its own. (Not Cyclone DDS: on a loopback-only
+// host no Cyclone participant matched irpos-service's loopback.xml participant when tried, the
+// interop test's pose reader neither; Fast DDS -> Cyclone is covered by service/dds interop_test.)
 #include <gtest/gtest.h>
 #include <unistd.h>
 
