@@ -80,6 +80,8 @@ set(run_cli ${CMAKE_CURRENT_SOURCE_DIR}/run_service_cli.cmake)
 set(service_exe $<TARGET_FILE:irpos-service>)
 set(unknown_key_yaml ${CMAKE_CURRENT_BINARY_DIR}/unknown_key.yaml)
 file(WRITE ${unknown_key_yaml} "source: sim:roll\ndds:\n  domian_id: 3\n")
+set(bad_attitude_yaml ${CMAKE_CURRENT_BINARY_DIR}/bad_attitude.yaml)
+file(WRITE ${bad_attitude_yaml} "attitude:\n  enable: true\n  topic: mavros/imu/data\n")
 # Hostile files (issue #17): a folder or /dev/zero as the config, two YAML documents, a profiles
 # file Fast DDS cannot parse (exit 2: systemd must not restart), a calibration nested 50 000 deep
 # (OpenCV recursed until SIGSEGV), one of 2^40 px width.
@@ -108,6 +110,7 @@ set(cli_cases
   "missing_dir|--source|dir:/nonexistent|2|/nonexistent"
   "domain_out_of_range|--domain-id|999|2|dds.domain_id: 999"
   "unknown_yaml_key|--config|${unknown_key_yaml}|2|dds.domian_id: unknown key"
+  "attitude_topic_relative|--config|${bad_attitude_yaml}|2|attitude.topic: 'mavros/imu/data' is not a ROS name"
   "namespace_double_slash|--namespace|loc//ir|2|dds.namespace: 'loc//ir' is not a ROS name")
 add_cli_cases(irpos_service_cli ${service_exe} ${cli_cases})
 
