@@ -138,8 +138,8 @@ double PhotometricModel::sigmaLn(double range_m, const PhotometricParams& p) con
 }
 
 std::optional<PhotometricModel> PhotometricModel::fromState(const State& s) {
-  bool finite = std::isfinite(s.min_range_m) && std::isfinite(s.max_range_m) &&
-                std::isfinite(s.min_cos);
+  bool finite =
+      std::isfinite(s.min_range_m) && std::isfinite(s.max_range_m) && std::isfinite(s.min_cos);
   const auto usable = [](const Sums& k) {
     return k.xtx.allFinite() && k.xty.allFinite() && std::isfinite(k.yy) && k.weight >= 0 &&
            std::isfinite(k.weight);

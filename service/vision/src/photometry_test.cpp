@@ -74,6 +74,24 @@ TEST(Photometry, OutsideTheLearnedRangeOnlyTheSafeSideIsChecked) {
   EXPECT_TRUE(checkPhotometry(at(1.0, coreRadius(7.0, 1.0)), m, p).has_value());
 }
 
+TEST(Photometry, Chi2TellsTheLabellingThatFitsTheSizes) {
+  const PhotometricParams p;
+  const PhotometricModel m = learned();
+  const std::array<LedSighting, 3> fits{{{4.0, 0.9, coreRadius(4.0, 0.9)},
+                                         {3.6, 1.0, coreRadius(3.6, 1.0)},
+                                         {4.0, 0.9, coreRadius(4.0, 0.9)}}};
+  // The same blobs put at 6 m by another labelling's pose.
+  std::array<LedSighting, 3> other = fits;
+  for (auto& s : other) s.range_m = 6.0;
+  const auto good = photometricChi2(fits, m, p);
+  const auto bad = photometricChi2(other, m, p);
+  ASSERT_TRUE(good && bad);
+  EXPECT_LT(*good, 1.0);
+  EXPECT_GT(*bad, *good + p.decisive_chi2);
+  // Not ready: no verdict.
+  EXPECT_FALSE(photometricChi2(fits, PhotometricModel{}, p).has_value());
+}
+
 TEST(Photometry, SightingsOfAPose) {
   const std::array<Eigen::Vector3d, 3> leds{Eigen::Vector3d(0, -0.5, 0), Eigen::Vector3d(0.5, 0, 0),
                                             Eigen::Vector3d(0, 0.5, 0)};

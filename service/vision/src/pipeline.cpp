@@ -190,6 +190,9 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
   int n_plausible = 0;
   std::optional<Fix> first_failure;
   std::optional<int> mirrored;
+  // Without the attitude, a pose rejected only for its blob sizes still says that look-alikes of
+  // the LEDs are in view: rejecting it must not leave another look-alike triple alone to win.
+  std::optional<Fix> photometric_rival;
   StageTimings spent = f.timings;
   for (int r = 0; r < tr.ranked_count; ++r) {
     const RankedTriple& cand = tr.ranked[r];
@@ -201,7 +204,8 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
                                  ? refineCentroid(gray, blobs_, cand.abc[i], halo_level, kHaloPadPx)
                                  : blobs_[cand.abc[i]].centroid_px;
     }
-    solveTriple(c, recent, attitude);
+    const bool only_photometry = solveTriple(c, recent, attitude);
+    if (only_photometry && !attitude && !photometric_rival) photometric_rival = c;
     spent.undistort_us += c.timings.undistort_us;
     spent.resection_us += c.timings.resection_us;
     spent.pose_us += c.timings.pose_us;
@@ -210,56 +214,59 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
       if (!first_failure) first_failure = c;
       continue;
     }
-    if (const auto swapped = swappedLabelling(blobs_, cand.abc, cfg.triplet.swap_middle_t)) {
+    // A plausible pose joins the rivals; its floor reflection, where it is in view, confirms a
+    // triple beyond doubt (no need to look at further rivals).
+    const auto admit = [&](const Fix& x, const std::array<int, 3>& abc) {
+      RivalEvidence& e = evidence[n_plausible];
+      e.position_m = x.position_m;
+      e.range_m = x.range_m;
+      e.cost = cand.score;
+      e.agrees_with_attitude = attitude.has_value();  // solveTriple rejected any disagreement
+      e.agrees_with_track =
+          recent && relateToTrack(x.position_m, x.stamp_ns, maxSigma(x.position_cov_m2),
+                                  PreviousFix{last_->fix.position_m, last_->fix.stamp_ns},
+                                  cfg.plausibility) == TrackRelation::Continues;
+      plausible[n_plausible++] = x;
+      if (mirrorConfirmed(x, abc)) mirrored = n_plausible - 1;
+      return mirrored.has_value() || n_plausible == kMax;
+    };
+    const auto swapped = swappedLabelling(blobs_, cand.abc, cfg.triplet.swap_middle_t);
+    std::optional<Fix> rival;  // the same blobs in the other image order, if plausible too
+    if (swapped) {
       // Seen far off the tripod's axis, B lies next to A or C in the image and the true order
       // may be A C B (or B A C): the same blobs, labelled the other way, are a rival pose.
-      Fix s = f;
+      Fix x = f;
       for (int i = 0; i < 3; ++i) {
-        s.blob_radius_px[i] = blobs_[(*swapped)[i]].radius_px;
-        s.image_points_px[i] =
+        x.blob_radius_px[i] = blobs_[(*swapped)[i]].radius_px;
+        x.image_points_px[i] =
             cfg.centroid_halo_fraction > 0
                 ? refineCentroid(gray, blobs_, (*swapped)[i], halo_level, kHaloPadPx)
                 : blobs_[(*swapped)[i]].centroid_px;
       }
-      solveTriple(s, recent, attitude);
-      if (s.valid() && !samePose(s.position_m, c.position_m, c.range_m, cfg.rivals)) {
-        // The learned photometry may tell: each labelling predicts other LED distances, so
-        // other blob sizes.
-        const auto chi2 = [&](const Fix& x) {
-          return photometricChi2(sightingsOf(tripod_from_world_ * x.position_m,
-                                             cfg.leds.imageOrder(), x.blob_radius_px,
-                                             cfg.photometry.led_axis_tripod),
-                                 photometry_, cfg.photometry);
-        };
-        const auto kept = chi2(c), other = chi2(s);
-        const double decisive = cfg.photometry.decisive_chi2;
-        if (kept && other && *kept + decisive <= *other) {
-          // c stays.
-        } else if (kept && other && *other + decisive <= *kept) {
-          c = s;
-        } else {
-          c.timings = spent;
-          return rejected(c, FixStatus::Ambiguous,
-                          "B next to A or C: both image orders give plausible poses");
-        }
+      solveTriple(x, recent, attitude);
+      spent.resection_us += x.timings.resection_us;
+      if (x.valid() && !samePose(x.position_m, c.position_m, c.range_m, cfg.rivals)) rival = x;
+    }
+    if (rival) {
+      // The learned photometry may tell: each labelling predicts other LED distances, so other
+      // blob sizes. Otherwise both stay rivals (AMBIGUOUS unless a reflection confirms one).
+      const auto chi2 = [&](const Fix& x) {
+        return photometricChi2(sightingsOf(tripod_from_world_ * x.position_m, cfg.leds.imageOrder(),
+                                           x.blob_radius_px, cfg.photometry.led_axis_tripod),
+                               photometry_, cfg.photometry);
+      };
+      const auto kept = chi2(c), other = chi2(*rival);
+      const double decisive = cfg.photometry.decisive_chi2;
+      if (kept && other && *other + decisive <= *kept) {
+        c = *rival;
+        rival.reset();
+        if (admit(c, *swapped)) break;
+        continue;
       }
+      if (kept && other && *kept + decisive <= *other) rival.reset();
     }
-    RivalEvidence& e = evidence[n_plausible];
-    e.position_m = c.position_m;
-    e.range_m = c.range_m;
-    e.cost = cand.score;
-    e.agrees_with_attitude = attitude.has_value();  // solveTriple rejected any disagreement
-    e.agrees_with_track =
-        recent && relateToTrack(c.position_m, c.stamp_ns, maxSigma(c.position_cov_m2),
-                                PreviousFix{last_->fix.position_m, last_->fix.stamp_ns},
-                                cfg.plausibility) == TrackRelation::Continues;
-    plausible[n_plausible++] = c;
-    // The LEDs' floor reflection, where it is in view, confirms a triple beyond doubt: no need to
-    // look at further rivals.
-    if (mirrorConfirmed(c, cand.abc)) {
-      mirrored = n_plausible - 1;
-      break;
-    }
+    if (admit(c, cand.abc)) break;
+    if (rival && admit(*rival, *swapped)) break;
   }
   if (n_plausible == 0) {
     first_failure->timings = spent;
@@ -275,6 +282,13 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
                       "two triples of blobs give plausible poses");
     }
     chosen_index = choice.index;
+    const Fix& best = plausible[chosen_index];
+    if (photometric_rival &&
+        !samePose(photometric_rival->position_m, best.position_m, best.range_m, cfg.rivals)) {
+      plausible[chosen_index].timings = spent;
+      return rejected(plausible[chosen_index], FixStatus::Ambiguous,
+                      "a look-alike triple, rejected only for its blob sizes, is a rival");
+    }
   }
   Fix& chosen = plausible[chosen_index];
   chosen.timings = spent;

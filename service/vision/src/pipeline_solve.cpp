@@ -147,7 +147,7 @@ std::optional<double> reprojectionResidualPx(const CameraModel& camera,
 
 }  // namespace detail
 
-void Pipeline::solveTriple(Fix& f, bool recent,
+bool Pipeline::solveTriple(Fix& f, bool recent,
                            const std::optional<AttitudeObservation>& attitude) const {
   const auto& cfg = config_;
   auto t = Clock::now();
@@ -167,11 +167,11 @@ void Pipeline::solveTriple(Fix& f, bool recent,
   f.timings.resection_us = microsSince(t);
   if (!r.newton.converged) {
     f = rejected(f, FixStatus::NoSolution, "resection did not converge");
-    return;
+    return false;
   }
   if (!r.admissible) {
     f = rejected(f, FixStatus::NoSolution, "no admissible resection solution");
-    return;
+    return false;
   }
 
   // Full pose, covariance, residual.
@@ -186,12 +186,12 @@ void Pipeline::solveTriple(Fix& f, bool recent,
   if (!insideVolume(f.position_m, cfg.plausibility)) {
     f.timings.pose_us = microsSince(t);
     f = rejected(f, FixStatus::Implausible, "outside the flight volume");
-    return;
+    return false;
   }
   const auto cov = positionCovariance(u.normalized, u.cov_xy, r.newton.position_m, leds);
   if (!cov) {
     f = rejected(f, FixStatus::NoSolution, "degenerate geometry (singular Jacobian)");
-    return;
+    return false;
   }
   const Eigen::Matrix3d rot = cfg.world_from_tripod.rotation.toRotationMatrix();
   f.position_cov_m2 = rot * *cov * rot.transpose();
@@ -199,7 +199,7 @@ void Pipeline::solveTriple(Fix& f, bool recent,
       detail::reprojectionResidualPx(cfg.camera, tripod_from_camera, leds, f.image_points_px);
   if (!residual) {
     f = rejected(f, FixStatus::NoSolution, "an LED projects behind the camera");
-    return;
+    return false;
   }
   f.residual_px = *residual;
   const double max_sigma = maxSigma(f.position_cov_m2);
@@ -211,18 +211,21 @@ void Pipeline::solveTriple(Fix& f, bool recent,
   for (int i = 0; i < 3; ++i) input.led_distance_m[i] = (leds[i] - r.newton.position_m).norm();
   auto why = checkPlausibility(input, std::nullopt, cfg.plausibility);
   if (!why) why = checkOrientation(f.orientation, f.stamp_ns, attitude, cfg.orientation);
+  bool photometric = false;
   if (!why) {
     why = checkPhotometry(
         sightingsOf(r.newton.position_m, leds, f.blob_radius_px, cfg.photometry.led_axis_tripod),
         photometry_, cfg.photometry);
+    photometric = why.has_value();
   }
   f.timings.plausibility_us = microsSince(t);
   if (why) {
     f = rejected(f, FixStatus::Implausible, *why);
-    return;
+    return photometric;
   }
   f.status = FixStatus::Ok;
   f.detail = {};
+  return false;
 }
 
 }  // namespace irpos::vision

@@ -22,7 +22,8 @@ std::string validate(const TripletParams& p) {
     why << "need 0 <= min_middle_t < max_middle_t <= 1; ";
   }
   if (!(p.max_middle_offset > 0)) why << "max_middle_offset must be > 0; ";
-  if (!(p.swap_middle_t >= 0 && p.swap_middle_t < 0.5)) why << "swap_middle_t must be in [0, 0.5); ";
+  if (!(p.swap_middle_t >= 0 && p.swap_middle_t < 0.5))
+    why << "swap_middle_t must be in [0, 0.5); ";
   if (!(p.flux_weight >= 0 && p.tracking_weight >= 0)) why << "weights must be >= 0; ";
   if (!(p.tracking_gate > 0)) why << "tracking_gate must be > 0; ";
   if (!(p.ambiguity_margin >= 0 && p.rival_margin >= p.ambiguity_margin)) {

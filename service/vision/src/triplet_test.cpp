@@ -100,6 +100,24 @@ TEST(Triplet, ShapeChecks) {
       TripletStatus::NoMatch);
 }
 
+// Far off the tripod's axis B sits next to A or C; the same blobs in the other image order (B just
+// outside AC) are a rival labelling, tried only then.
+TEST(Triplet, SwappedLabellingOnlyWhenBIsNextToAnEnd) {
+  const std::vector<Blob> blobs{blob(100, 200, 3), blob(195, 202, 3), blob(200, 200, 3),
+                                blob(150, 205, 3), blob(104, 201, 3)};
+  // A=0, B=1 (t = 0.95), C=2: B next to C, the other order is A C B.
+  const auto near_c = swappedLabelling(blobs, {0, 1, 2}, 0.1);
+  ASSERT_TRUE(near_c.has_value());
+  EXPECT_EQ(*near_c, (std::array<int, 3>{0, 2, 1}));
+  // B=4 at t = 0.04: next to A, the other order is B A C.
+  const auto near_a = swappedLabelling(blobs, {0, 4, 2}, 0.1);
+  ASSERT_TRUE(near_a.has_value());
+  EXPECT_EQ(*near_a, (std::array<int, 3>{4, 0, 2}));
+  // B in the middle: no other order.
+  EXPECT_FALSE(swappedLabelling(blobs, {0, 3, 2}, 0.1).has_value());
+  EXPECT_FALSE(swappedLabelling(blobs, {0, 1, 2}, 0.0).has_value());
+}
+
 TEST(Triplet, TooFewBlobs) {
   EXPECT_EQ(selectTriplet(std::vector<Blob>{}, {}, kFocal, std::nullopt).status,
             TripletStatus::TooFewBlobs);

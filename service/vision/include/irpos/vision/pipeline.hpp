@@ -109,8 +109,8 @@ class Pipeline {
   // Threshold, blobs and triple selection in roi, then solveTriple for the best triple(s).
   Fix locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking, const FrameInfo& info);
   // Undistortion, resection, full pose, plausibility and photometry for f.image_points_px (blobs
-  // of f.blob_radius_px); sets f.status.
-  void solveTriple(Fix& f, bool recent, const std::optional<AttitudeObservation>& attitude) const;
+  // of f.blob_radius_px); sets f.status. True when the pose passed everything but the photometry.
+  bool solveTriple(Fix& f, bool recent, const std::optional<AttitudeObservation>& attitude) const;
   // Publishes a valid fix that starts a new track only once confirmed (else Implausible), and
   // keeps the last fix.
   void admitToTrack(Fix& fix);
