@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "irpos/can/can_log_socket.hpp"
 #include "irpos/can/config.hpp"
 #include "irpos/can/dds_link.hpp"
 #include "irpos/can/socketcan.hpp"
@@ -21,6 +22,7 @@
 #include "irpos/common/percentile.hpp"
 #include "irpos/common/stop_signals.hpp"
 #include "irpos/dds/participant.hpp"
+#include "irpos/dds/security_config.hpp"
 
 #ifndef IRPOS_VERSION
 #define IRPOS_VERSION "unknown"
@@ -71,6 +73,10 @@ int main(int argc, char** argv) {
   cli.add_option(
       "--latency-report", latency_report,
       "at exit, write receive -> write() latency percentiles as JSON here ('-': stdout)");
+  std::string can_log;
+  cli.add_option("--can-log", can_log,
+                 "write the CAN frames to this file in candump -L format instead of SocketCAN "
+                 "(tests, dry runs on hosts without CAN)");
   cli.set_version_flag("--version", IRPOS_VERSION);
   try {
     cli.parse(argc, argv);
@@ -99,10 +105,20 @@ int main(int argc, char** argv) {
     }
   }
 
+  // DDS Security: every enclave file checked now, so a bad one is a named config error.
+  const dds::security::PlanResult security =
+      dds::security::planSecurity(config.dds.security, dds::security::processEnvironment(),
+                                  dds::security::defaultEnclave(config.dds.vehicle, "bridge"));
+  if (!security.plan) {
+    spdlog::error("config: {}", security.error);
+    return kExitBadConfig;
+  }
+  if (!security.plan->notice.empty()) spdlog::warn("dds security: {}", security.plan->notice);
+
   // No AF_CAN at all is a kernel without SocketCAN: no retry can help, say so and stop. A
   // missing or down interface is retried with backoff by the bridge instead.
   std::string af_can_error;
-  if (!can::kernelHasAfCan(af_can_error)) {
+  if (can_log.empty() && !can::kernelHasAfCan(af_can_error)) {
     spdlog::error("{}", af_can_error);
     return kExitNoAfCan;
   }
@@ -110,8 +126,13 @@ int main(int argc, char** argv) {
   can::BridgeOptions options = can::toBridgeOptions(config);
   options.record_latency = !latency_report.empty();
   can::FixSlot slot;
-  can::Bridge bridge(options, std::make_unique<can::SocketCan>(config.can.interface_name), slot,
-                     common::steadyNowNs);
+  std::unique_ptr<can::CanSocket> socket;
+  if (can_log.empty()) {
+    socket = std::make_unique<can::SocketCan>(config.can.interface_name);
+  } else {
+    socket = std::make_unique<can::CanLogSocket>(can_log, config.can.interface_name);
+  }
+  can::Bridge bridge(options, std::move(socket), slot, common::steadyNowNs);
 
   can::DdsLinkConfig dc;
   dc.participant.domain_id = static_cast<std::uint32_t>(config.dds.domain_id);
@@ -119,6 +140,7 @@ int main(int argc, char** argv) {
   dc.vehicle = config.dds.vehicle;
   dc.participant.udp_only = config.dds.udp_only;
   dc.participant.xml_profiles_file = config.dds.xml_profiles;
+  dc.participant.security = *security.plan;
   dc.fix_deadline_s = config.bridge.stale_timeout_ms * 1e-3;
   dc.fix_lease_s = config.bridge.stale_timeout_ms * 1e-3;
   if (!config.dds.vehicle.empty()) dc.participant.name += "_" + config.dds.vehicle;
@@ -141,10 +163,11 @@ int main(int argc, char** argv) {
       slot.waitUntil(next, seen);
     }
   });
-  spdlog::info("irpos-can-bridge {}: {} -> CAN {} (base 0x{:x}{}), status on {}, domain {}",
-               IRPOS_VERSION, link->topics().fix, config.can.interface_name, config.can.base_id,
-               config.can.extended_ids ? ", 29-bit" : "", link->topics().can_status,
-               config.dds.domain_id);
+  spdlog::info(
+      "irpos-can-bridge {}: {} -> CAN {} (base 0x{:x}{}), status on {}, domain {}, DDS Security {}",
+      IRPOS_VERSION, link->topics().fix, config.can.interface_name, config.can.base_id,
+      config.can.extended_ids ? ", 29-bit" : "", link->topics().can_status, config.dds.domain_id,
+      security.plan->enclave.empty() ? "off" : "on (enclave " + security.plan->enclave + ")");
 
   // This thread: signals, and the status topic once a second.
   const std::int64_t started = common::steadyNowNs();
@@ -168,12 +191,14 @@ int main(int argc, char** argv) {
   }
   slot.stop();
   can_thread.join();
-  link.reset();
   const can::BridgeCounters c = bridge.counters();
+  const can::WriterTrust trust = link->trust();
+  link.reset();
   spdlog::info(
       "stopped: {} fixes received, {} sent, {} dropped, {} frames, {} reconnects, {} "
-      "error frames",
-      c.fixes_received, c.fixes_sent, c.fixes_dropped, c.frames_sent, c.reconnects, c.error_frames);
+      "error frames, {} refused from {} other fix writers",
+      c.fixes_received, c.fixes_sent, c.fixes_dropped, c.frames_sent, c.reconnects, c.error_frames,
+      trust.refused_samples, trust.foreign_seen);
   if (!latency_report.empty() && !writeLatencyReport(latency_report, bridge.latencies())) {
     spdlog::error("cannot write the latency report to '{}'", latency_report);
     return 1;

@@ -36,6 +36,13 @@ dds:
   frame_id: irpos_tripod      # header.frame_id of the published poses
   udp_only: false             # UDPv4 transport only (no shared memory)
   xml_profiles: ""            # Fast DDS XML profiles file; empty: built-in QoS
+  # DDS Security (docs/security.md). A key set here wins over its ROS_SECURITY_* variable;
+  # left out (as here), the variable decides.
+  # security:
+  #   enable: true                   # ROS_SECURITY_ENABLE; default false
+  #   keystore: /srv/irpos/keystore  # ROS_SECURITY_KEYSTORE
+  #   enclave: /irpos/v1/service     # ROS_SECURITY_ENCLAVE; default /irpos/[<vehicle>/]service
+  #   strategy: Enforce              # ROS_SECURITY_STRATEGY: Enforce or Permissive (default)
 
 status_period_s: 1.0          # period of the status topic, seconds (0.1..60)
 
@@ -75,6 +82,8 @@ dashboard:                    # browser dashboard embedded in irpos-service (das
   port: 8080                  # TCP port (0: ephemeral; the log says "dashboard: listening on ...")
   token: ""                   # access token (letters, digits, . _ ~ -); empty: none. Then every
                               # request needs ?token=, Authorization: Bearer or the cookie
+  allowed_hosts: []           # host names for the browser besides localhost, 127.0.0.1, ::1 and
+                              # `address` (bound to 0.0.0.0/::: any IP); other Host or Origin: 403
   max_clients: 16             # TCP connections at once (1..1000); more get 503
   web_root: ""                # folder of the page; empty: installed share/irpos/dashboard/web,
                               # else the source tree's dashboard/web

@@ -18,3 +18,6 @@ uint64 recorder_frames_dropped # frames not recorded: the recorder's queue was f
 uint64 attitude_samples        # IMU samples taken as the latest attitude since start
 uint64 attitude_rejected       # IMU samples dropped as unusable (NaN, zero quaternion, ...)
 uint64 attitude_frames         # frames processed with a current attitude (within 50 ms)
+# Writers of this service's topics in other participants (issue #12)
+uint32 foreign_writers           # such writers now (0: this service is the only one)
+string foreign_writer            # the last one seen: "<topic> <writer GUID>", or empty

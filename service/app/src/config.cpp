@@ -1,6 +1,7 @@
 // Table-driven YAML reading (irpos/yaml/table.hpp): every section lists its keys.
 #include "irpos/app/config.hpp"
 
+#include "irpos/dds/security_config.hpp"
 #include "irpos/yaml/table.hpp"
 
 namespace irpos::app {
@@ -20,6 +21,30 @@ Handler vector3(Eigen::Vector3d& out, Errors& errors,
       for (std::size_t i = 0; i < 3; ++i) out[static_cast<Eigen::Index>(i)] = n[i].as<double>();
     } catch (const YAML::Exception&) {
       errors.push_back(key + ": expected " + expected + ", got " + yaml::describe(n));
+    }
+  };
+}
+
+// A list of strings ([a, b] or a block sequence); a single string is a one-name list.
+Handler stringList(std::vector<std::string>& out, Errors& errors) {
+  return [&out, &errors](const YAML::Node& n, const std::string& key) {
+    out.clear();
+    if (n.IsNull()) return;
+    if (n.IsScalar()) {
+      out.push_back(n.Scalar());
+      return;
+    }
+    if (!n.IsSequence()) {
+      errors.push_back(key + ": expected a list of names, got " + yaml::describe(n));
+      return;
+    }
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      if (!n[i].IsScalar()) {
+        errors.push_back(key + "[" + std::to_string(i) + "]: expected a name, got " +
+                         yaml::describe(n[i]));
+        continue;
+      }
+      out.push_back(n[i].Scalar());
     }
   };
 }
@@ -54,12 +79,14 @@ ServiceConfig parseConfig(const std::string& yaml, const std::string& name) {
                      {"same_pose_m", scalar(v.same_pose_m, errors)},
                      {"same_pose_range_fraction", scalar(v.same_pose_range_fraction, errors)},
                      {"evidence_margin", scalar(v.evidence_margin, errors)}};
-  const Table dds{{"domain_id", scalar(c.dds.domain_id, errors)},
-                  {"namespace", scalar(c.dds.ns, errors)},
-                  {"vehicle", scalar(c.dds.vehicle, errors)},
-                  {"frame_id", scalar(c.dds.frame_id, errors)},
-                  {"udp_only", scalar(c.dds.udp_only, errors)},
-                  {"xml_profiles", scalar(c.dds.xml_profiles, errors)}};
+  const Table dds{
+      {"domain_id", scalar(c.dds.domain_id, errors)},
+      {"namespace", scalar(c.dds.ns, errors)},
+      {"vehicle", scalar(c.dds.vehicle, errors)},
+      {"frame_id", scalar(c.dds.frame_id, errors)},
+      {"udp_only", scalar(c.dds.udp_only, errors)},
+      {"xml_profiles", scalar(c.dds.xml_profiles, errors)},
+      {"security", section(dds::security::settingsTable(c.dds.security, errors), errors)}};
   const Table sim{{"loop", scalar(c.sim_loop, errors)}};
   const Table record{{"dir", scalar(c.record.dir, errors)},
                      {"queue_frames", scalar(c.record.queue_frames, errors)}};
@@ -67,6 +94,7 @@ ServiceConfig parseConfig(const std::string& yaml, const std::string& name) {
                         {"address", scalar(c.dashboard.address, errors)},
                         {"port", scalar(c.dashboard.port, errors)},
                         {"token", scalar(c.dashboard.token, errors)},
+                        {"allowed_hosts", stringList(c.dashboard.allowed_hosts, errors)},
                         {"max_clients", scalar(c.dashboard.max_clients, errors)},
                         {"web_root", scalar(c.dashboard.web_root, errors)},
                         {"max_fps", scalar(c.dashboard.max_fps, errors)},

@@ -22,6 +22,7 @@
 #include "irpos/dds/participant.hpp"
 #include "irpos/dds/publisher.hpp"
 #include "irpos/runtime/attitude_feed.hpp"
+#include "irpos/dds/security_config.hpp"
 #include "irpos/runtime/dds_sink.hpp"
 #include "irpos/runtime/recorder_sink.hpp"
 #include "irpos/runtime/service.hpp"
@@ -81,6 +82,16 @@ int main(int argc, char** argv) {
     }
   }
 
+  // DDS Security: every enclave file checked now, so a bad one is a named config error.
+  const dds::security::PlanResult security =
+      dds::security::planSecurity(config.dds.security, dds::security::processEnvironment(),
+                                  dds::security::defaultEnclave(config.dds.vehicle, "service"));
+  if (!security.plan) {
+    spdlog::error("config: {}", security.error);
+    return kExitBadConfig;
+  }
+  if (!security.plan->notice.empty()) spdlog::warn("dds security: {}", security.plan->notice);
+
   std::unique_ptr<app::FrameSource> source;
   try {
     source = app::openServiceSource(config.source, app::sourceOptions(config, camera));
@@ -96,6 +107,7 @@ int main(int argc, char** argv) {
   pc.frame_id = config.dds.frame_id;
   pc.participant.udp_only = config.dds.udp_only;
   pc.participant.xml_profiles_file = config.dds.xml_profiles;
+  pc.participant.security = *security.plan;
   pc.participant.name = config.dds.vehicle.empty() ? "irpos" : "irpos_" + config.dds.vehicle;
   std::unique_ptr<dds::ServicePublisher> publisher;
   try {
@@ -135,7 +147,8 @@ int main(int argc, char** argv) {
             if (!s) return dash.setCanStatus(std::nullopt);
             dash.setCanStatus(dashboard::CanStatus{s->summary(), s->fixes_sent, s->fixes_dropped,
                                                    s->errors, s->reconnects, s->interface_name,
-                                                   s->last_error});
+                                                   s->last_error, s->fix_writer_state,
+                                                   s->fixes_refused, s->foreign_writers});
           });
     } catch (const std::exception& e) {
       spdlog::warn("dds: {}; the dashboard will show no CAN bridge", e.what());
@@ -182,9 +195,11 @@ int main(int argc, char** argv) {
     if (!finished) spdlog::info("signal {} ({}): stopping", sig, strsignal(sig));
     service.stop();
   });
-  spdlog::info("irpos-service {}: source {}, topics {} {} {} {}, domain {}", IRPOS_VERSION,
-               config.source, publisher->topics().fix, publisher->topics().pose,
-               publisher->topics().pose_cov, publisher->topics().status, config.dds.domain_id);
+  spdlog::info(
+      "irpos-service {}: source {}, topics {} {} {} {}, domain {}, DDS Security {}", IRPOS_VERSION,
+      config.source, publisher->topics().fix, publisher->topics().pose,
+      publisher->topics().pose_cov, publisher->topics().status, config.dds.domain_id,
+      security.plan->enclave.empty() ? "off" : "on (enclave " + security.plan->enclave + ")");
   service.run();
   // run() returned by itself (a finite source ended) or after a signal; wake the signal thread.
   finished = true;

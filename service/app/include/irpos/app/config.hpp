@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "irpos/app/source.hpp"
+#include "irpos/dds/security.hpp"
 #include "irpos/vision/pipeline.hpp"
 
 namespace irpos::app {
@@ -21,6 +22,8 @@ struct DdsSettings {
   std::string frame_id = "irpos_tripod";  // header.frame_id of the published poses
   bool udp_only = false;                  // UDPv4 transport only (no shared memory)
   std::string xml_profiles;               // Fast DDS XML profiles file; empty: built-in QoS
+  // dds.security.*: DDS Security (docs/security.md); unset keys: ROS_SECURITY_* decide.
+  dds::security::Settings security;
 };
 
 // Defaults: a setting that a library also has takes the library's default (from its option
@@ -77,7 +80,10 @@ struct DashboardSettings {
   std::string address = "127.0.0.1";  // IP address to bind; beyond loopback is an explicit choice
   int port = 8080;                    // TCP port, 0..65535 (0: ephemeral, logged)
   std::string token;                  // access token ([A-Za-z0-9._~-]); empty: none
-  int max_clients = 16;               // TCP connections at once (1..1000)
+  // Host names the browser may use besides localhost, 127.0.0.1, ::1 and `address` (the Host
+  // and Origin checks against DNS rebinding and cross-site requests).
+  std::vector<std::string> allowed_hosts;
+  int max_clients = 16;   // TCP connections at once (1..1000)
   std::string web_root;   // folder of the page; empty: installed or source dashboard/web
   double max_fps = 15;    // MJPEG rate cap per client and for the encoder (0.1..120)
   int jpeg_quality = 80;  // JPEG quality of the stream (1..100)
