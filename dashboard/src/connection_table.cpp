@@ -11,11 +11,17 @@ int ConnectionTable::count(Kind kind, const std::string& address) const {
 }
 
 bool ConnectionTable::evictOldest(Kind kind, const std::string& address, Evictions& evict) {
-  for (auto it = entries_.begin(); it != entries_.end(); ++it) {
-    if (it->second.kind != kind || (!address.empty() && it->second.address != address)) continue;
-    if (auto c = it->second.connection.lock()) evict.push_back(std::move(c));
-    entries_.erase(it);
-    return true;
+  // Pending connections with a request on its way in go last (Evictable::hasUnreadBytes).
+  for (const bool spare_unread : {kind == Kind::kPending, false}) {
+    for (auto it = entries_.begin(); it != entries_.end(); ++it) {
+      if (it->second.kind != kind || (!address.empty() && it->second.address != address)) continue;
+      auto c = it->second.connection.lock();
+      if (spare_unread && c && c->hasUnreadBytes()) continue;
+      if (c) evict.push_back(std::move(c));
+      entries_.erase(it);
+      return true;
+    }
+    if (!spare_unread) break;
   }
   return false;
 }

@@ -27,14 +27,21 @@ class Evictable {
  public:
   virtual ~Evictable() = default;
   virtual void evict() = 0;
+  // Bytes have arrived that the connection has not read yet (a client's request on its way in,
+  // behind a busy server): a pending connection that has them is evicted only after those that
+  // have none (idle or trickling ones whose bytes were read), so a flood of idle connections
+  // from a client's own address cannot push its request out.
+  virtual bool hasUnreadBytes() const { return false; }
 };
 
 class ConnectionTable {
  public:
   struct Limits {
-    int max_clients = 16;             // client slots (authorised connections)
-    int max_pending = 32;             // pending connections in all
-    int max_pending_per_address = 8;  // pending connections from one remote address
+    int max_clients = 16;  // client slots (authorised connections)
+    int max_pending = 32;  // pending connections in all
+    // Pending connections from one remote address: as many as there are client slots, so 16
+    // viewers behind one NAT or proxy address can connect at once.
+    int max_pending_per_address = 16;
   };
   using Id = std::uint64_t;
   using Evictions = std::vector<std::shared_ptr<Evictable>>;

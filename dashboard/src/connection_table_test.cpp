@@ -8,7 +8,9 @@ namespace {
 
 struct Fake : Evictable {
   int evicted = 0;
+  bool unread = false;  // a request has arrived, not read yet
   void evict() override { ++evicted; }
+  bool hasUnreadBytes() const override { return unread; }
 };
 
 TEST(ConnectionTable, PendingOverALimitEvictsTheOldestOfThatAddress) {
@@ -34,6 +36,27 @@ TEST(ConnectionTable, PendingOverALimitEvictsTheOldestOfThatAddress) {
   EXPECT_EQ(evict.front(), conns[1]);
   EXPECT_EQ(table.pending(), 4);
   EXPECT_FALSE(table.claim(ids[0], evict)) << "an evicted connection claimed a slot";
+}
+
+// A flood of idle connections from a client's own address must not push out the client's
+// connection whose request is already in the socket behind a busy server.
+TEST(ConnectionTable, PendingWithARequestArrivedIsEvictedLast) {
+  ConnectionTable table({2, 8, 2});
+  ConnectionTable::Evictions evict;
+  auto client = std::make_shared<Fake>();
+  client->unread = true;
+  auto idle = std::make_shared<Fake>();
+  auto flood = std::make_shared<Fake>();
+  table.admit("10.0.0.1", client, evict);
+  table.admit("10.0.0.1", idle, evict);
+  table.admit("10.0.0.1", flood, evict);
+  ASSERT_EQ(evict.size(), 1u);
+  EXPECT_EQ(evict.front(), idle) << "the oldest, but its request has arrived: spared";
+  evict.clear();
+  client->unread = false;  // read: now it is as evictable as any
+  table.admit("10.0.0.1", std::make_shared<Fake>(), evict);
+  ASSERT_EQ(evict.size(), 1u);
+  EXPECT_EQ(evict.front(), client);
 }
 
 TEST(ConnectionTable, ClientsHoldSlotsIdleOnesAreEvictedBusyOnesNever) {

@@ -1,5 +1,7 @@
 #include "http_session.hpp"
 
+#include <sys/ioctl.h>
+
 #include <algorithm>
 #include <array>
 #include <string>
@@ -13,6 +15,7 @@ namespace irpos::dashboard {
 
 HttpSession::HttpSession(tcp::socket&& socket, std::shared_ptr<State> state)
     : stream_(std::move(socket)),
+      fd_(stream_.socket().native_handle()),
       state_(std::move(state)),
       snapshot_timer_(stream_.get_executor()) {}
 
@@ -43,6 +46,11 @@ void HttpSession::evict() {
     if (self->handed_over_) return;
     self->stream_.close();  // cancels the read; its handler ends the session
   });
+}
+
+bool HttpSession::hasUnreadBytes() const {
+  int bytes = 0;
+  return ioctl(fd_, FIONREAD, &bytes) == 0 && bytes > 0;
 }
 
 void HttpSession::doRead() {

@@ -27,6 +27,7 @@ class HttpSession : public FrameListener,
   void run();
   // Closes the connection (any thread: posts to the strand), unless it was handed over.
   void evict() override;
+  bool hasUnreadBytes() const override;
   // A new JPEG while a snapshot request waits (encoder thread: posts only).
   void onJpeg() override;
 
@@ -50,6 +51,9 @@ class HttpSession : public FrameListener,
   void drain();  // reads and drops until EOF or the linger timeout, then closes
 
   beast::tcp_stream stream_;
+  // The socket's descriptor, for hasUnreadBytes() from other threads (the table's lock): once
+  // the session closed it the answer only orders evictions, so a stale number does no harm.
+  const int fd_;
   beast::flat_buffer buffer_;
   std::optional<http::request_parser<http::string_body>> parser_;
   std::shared_ptr<State> state_;

@@ -37,11 +37,11 @@ struct DashboardOptions {
                          // alive); a request finding all busy gets 503 (idle ones are evicted)
   int max_pending = 32;  // connections without an authorised request yet; over it the oldest
                          // is closed (they hold no client slot)
-  int max_pending_per_address = 8;  // the same, per remote IP address
-  std::string web_root;             // folder of the page; empty: defaultWebRoot()
-  double max_fps = 15;              // MJPEG rate cap per client (and the encoder's), frames/s
-  int jpeg_quality = 80;            // cv::IMWRITE_JPEG_QUALITY, 1..100
-  int io_threads = 1;               // threads running the sessions (each session on a strand)
+  int max_pending_per_address = 16;  // the same, per remote IP address (16 viewers behind a NAT)
+  std::string web_root;              // folder of the page; empty: defaultWebRoot()
+  double max_fps = 15;               // MJPEG rate cap per client (and the encoder's), frames/s
+  int jpeg_quality = 80;             // cv::IMWRITE_JPEG_QUALITY, 1..100
+  int io_threads = 1;                // threads running the sessions (each session on a strand)
   std::chrono::milliseconds header_timeout{5000};  // a connection's first request must be
                                                    // read whole within this (slow clients)
   std::chrono::milliseconds idle_timeout{30000};   // keep-alive: the next request within this
