@@ -19,5 +19,12 @@ dds:                     # as irpos-service's dds section
   vehicle:               # vehicle name; empty: none
   udp_only: false        # UDPv4 only, no shared memory
   xml_profiles:          # Fast DDS XML profiles file; empty: built-in QoS
+  # DDS Security (docs/security.md). A key set here wins over its ROS_SECURITY_* variable;
+  # left out (as here), the variable decides.
+  # security:
+  #   enable: true                   # ROS_SECURITY_ENABLE; default false
+  #   keystore: /srv/irpos/keystore  # ROS_SECURITY_KEYSTORE
+  #   enclave: /irpos/v1/bridge      # ROS_SECURITY_ENCLAVE; default /irpos/[<vehicle>/]bridge
+  #   strategy: Enforce              # ROS_SECURITY_STRATEGY: Enforce or Permissive (default)
 
 log_level: info          # trace, debug, info, warn, error

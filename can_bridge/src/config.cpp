@@ -13,6 +13,7 @@
 #include "irpos/common/excerpt.hpp"
 #include "irpos/common/input_file.hpp"
 #include "irpos/common/ros_name.hpp"
+#include "irpos/dds/security_config.hpp"
 #include "irpos/dds/topics.hpp"
 #include "irpos/yaml/table.hpp"
 
@@ -70,11 +71,13 @@ BridgeConfig parseBridgeConfig(const std::string& yaml, const std::string& name)
   const Table bridge{{"max_rate_hz", scalar(c.bridge.max_rate_hz, errors)},
                      {"stale_timeout_ms", scalar(c.bridge.stale_timeout_ms, errors)},
                      {"heartbeat_hz", scalar(c.bridge.heartbeat_hz, errors)}};
-  const Table dds{{"domain_id", scalar(c.dds.domain_id, errors)},
-                  {"namespace", scalar(c.dds.ns, errors)},
-                  {"vehicle", scalar(c.dds.vehicle, errors)},
-                  {"udp_only", scalar(c.dds.udp_only, errors)},
-                  {"xml_profiles", scalar(c.dds.xml_profiles, errors)}};
+  const Table dds{
+      {"domain_id", scalar(c.dds.domain_id, errors)},
+      {"namespace", scalar(c.dds.ns, errors)},
+      {"vehicle", scalar(c.dds.vehicle, errors)},
+      {"udp_only", scalar(c.dds.udp_only, errors)},
+      {"xml_profiles", scalar(c.dds.xml_profiles, errors)},
+      {"security", section(dds::security::settingsTable(c.dds.security, errors), errors)}};
   const Table top{{"can", section(can, errors)},
                   {"bridge", section(bridge, errors)},
                   {"dds", section(dds, errors)},

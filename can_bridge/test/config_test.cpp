@@ -4,6 +4,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "irpos/dds/security_config.hpp"
+
 namespace irpos::can {
 namespace {
 
@@ -29,7 +31,38 @@ TEST(BridgeConfig, ShippedFileIsTheDefaults) {
   EXPECT_EQ(c.dds.vehicle, "");
   EXPECT_EQ(c.dds.xml_profiles, "");
   EXPECT_EQ(c.log_level, "info");
+  // Commented out in the file: a shipped `enable: false` would override ROS_SECURITY_ENABLE.
+  EXPECT_FALSE(c.dds.security.enable);
+  EXPECT_FALSE(c.dds.security.keystore);
+  EXPECT_FALSE(c.dds.security.enclave);
+  EXPECT_FALSE(c.dds.security.strategy);
   EXPECT_TRUE(validate(c).empty());
+}
+
+TEST(BridgeConfig, DdsSecurityKeys) {
+  const BridgeConfig c = parseBridgeConfig(R"(
+dds:
+  vehicle: v1
+  security: {enable: true, keystore: /srv/ks, enclave: /irpos/v1/bridge, strategy: Permissive}
+)");
+  EXPECT_EQ(c.dds.security.enable, true);
+  EXPECT_EQ(c.dds.security.keystore, "/srv/ks");
+  EXPECT_EQ(c.dds.security.enclave, "/irpos/v1/bridge");
+  EXPECT_EQ(c.dds.security.strategy, dds::security::Strategy::Permissive);
+  EXPECT_EQ(dds::security::defaultEnclave(c.dds.vehicle, "bridge"), "/irpos/v1/bridge");
+  EXPECT_EQ(dds::security::defaultEnclave("", "bridge"), "/irpos/bridge");
+  try {
+    parseBridgeConfig("dds:\n  security: {strategy: [Enforce], keystore: [a]}\n", "b.yaml");
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("b.yaml: dds.security.strategy: expected Enforce or Permissive, got a "
+                        "sequence"),
+              std::string::npos)
+        << what;
+    EXPECT_NE(what.find("b.yaml: dds.security.keystore: expected a string"), std::string::npos)
+        << what;
+  }
 }
 
 TEST(BridgeConfig, ReadsEveryKey) {

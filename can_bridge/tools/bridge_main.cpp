@@ -21,6 +21,7 @@
 #include "irpos/common/percentile.hpp"
 #include "irpos/common/stop_signals.hpp"
 #include "irpos/dds/participant.hpp"
+#include "irpos/dds/security_config.hpp"
 
 #ifndef IRPOS_VERSION
 #define IRPOS_VERSION "unknown"
@@ -99,6 +100,16 @@ int main(int argc, char** argv) {
     }
   }
 
+  // DDS Security: every enclave file checked now, so a bad one is a named config error.
+  const dds::security::PlanResult security =
+      dds::security::planSecurity(config.dds.security, dds::security::processEnvironment(),
+                                  dds::security::defaultEnclave(config.dds.vehicle, "bridge"));
+  if (!security.plan) {
+    spdlog::error("config: {}", security.error);
+    return kExitBadConfig;
+  }
+  if (!security.plan->notice.empty()) spdlog::warn("dds security: {}", security.plan->notice);
+
   // No AF_CAN at all is a kernel without SocketCAN: no retry can help, say so and stop. A
   // missing or down interface is retried with backoff by the bridge instead.
   std::string af_can_error;
@@ -119,6 +130,7 @@ int main(int argc, char** argv) {
   dc.vehicle = config.dds.vehicle;
   dc.participant.udp_only = config.dds.udp_only;
   dc.participant.xml_profiles_file = config.dds.xml_profiles;
+  dc.participant.security = *security.plan;
   dc.fix_deadline_s = config.bridge.stale_timeout_ms * 1e-3;
   dc.fix_lease_s = config.bridge.stale_timeout_ms * 1e-3;
   if (!config.dds.vehicle.empty()) dc.participant.name += "_" + config.dds.vehicle;
@@ -141,10 +153,11 @@ int main(int argc, char** argv) {
       slot.waitUntil(next, seen);
     }
   });
-  spdlog::info("irpos-can-bridge {}: {} -> CAN {} (base 0x{:x}{}), status on {}, domain {}",
-               IRPOS_VERSION, link->topics().fix, config.can.interface_name, config.can.base_id,
-               config.can.extended_ids ? ", 29-bit" : "", link->topics().can_status,
-               config.dds.domain_id);
+  spdlog::info(
+      "irpos-can-bridge {}: {} -> CAN {} (base 0x{:x}{}), status on {}, domain {}, DDS Security {}",
+      IRPOS_VERSION, link->topics().fix, config.can.interface_name, config.can.base_id,
+      config.can.extended_ids ? ", 29-bit" : "", link->topics().can_status, config.dds.domain_id,
+      security.plan->enclave.empty() ? "off" : "on (enclave " + security.plan->enclave + ")");
 
   // This thread: signals, and the status topic once a second.
   const std::int64_t started = common::steadyNowNs();

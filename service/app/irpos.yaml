@@ -36,6 +36,13 @@ dds:
   frame_id: irpos_tripod      # header.frame_id of the published poses
   udp_only: false             # UDPv4 transport only (no shared memory)
   xml_profiles: ""            # Fast DDS XML profiles file; empty: built-in QoS
+  # DDS Security (docs/security.md). A key set here wins over its ROS_SECURITY_* variable;
+  # left out (as here), the variable decides.
+  # security:
+  #   enable: true                   # ROS_SECURITY_ENABLE; default false
+  #   keystore: /srv/irpos/keystore  # ROS_SECURITY_KEYSTORE
+  #   enclave: /irpos/v1/service     # ROS_SECURITY_ENCLAVE; default /irpos/[<vehicle>/]service
+  #   strategy: Enforce              # ROS_SECURITY_STRATEGY: Enforce or Permissive (default)
 
 status_period_s: 1.0          # period of the status topic, seconds (0.1..60)
 

@@ -3,6 +3,7 @@
 # names, ServicePublisher).
 find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
+find_package(spdlog REQUIRED)
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
 # The IDL files, relative to idl/ without .idl, in the ROS 2 layout <package>/msg/<Type>.
@@ -71,8 +72,8 @@ add_library(irpos_dds
 add_library(irpos::dds ALIAS irpos_dds)
 target_include_directories(irpos_dds PUBLIC include)
 target_link_libraries(irpos_dds
-  PUBLIC irpos_dds_msgs irpos_vision irpos_common fastrtps fastcdr
-  PRIVATE irpos_warnings)
+  PUBLIC irpos_dds_msgs irpos_vision irpos_common irpos_dds_security fastrtps fastcdr
+  PRIVATE spdlog::spdlog irpos_warnings)
 
 if(IRPOS_BUILD_TESTS)
   add_executable(irpos_dds_unit_tests

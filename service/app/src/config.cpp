@@ -1,6 +1,7 @@
 // Table-driven YAML reading (irpos/yaml/table.hpp): every section lists its keys.
 #include "irpos/app/config.hpp"
 
+#include "irpos/dds/security_config.hpp"
 #include "irpos/yaml/table.hpp"
 
 namespace irpos::app {
@@ -45,12 +46,14 @@ ServiceConfig parseConfig(const std::string& yaml, const std::string& name) {
                      {"max_speed_mps", scalar(v.max_speed_mps, errors)},
                      {"tracking", scalar(v.tracking, errors)},
                      {"led_height_above_floor_m", scalar(v.led_height_above_floor_m, errors)}};
-  const Table dds{{"domain_id", scalar(c.dds.domain_id, errors)},
-                  {"namespace", scalar(c.dds.ns, errors)},
-                  {"vehicle", scalar(c.dds.vehicle, errors)},
-                  {"frame_id", scalar(c.dds.frame_id, errors)},
-                  {"udp_only", scalar(c.dds.udp_only, errors)},
-                  {"xml_profiles", scalar(c.dds.xml_profiles, errors)}};
+  const Table dds{
+      {"domain_id", scalar(c.dds.domain_id, errors)},
+      {"namespace", scalar(c.dds.ns, errors)},
+      {"vehicle", scalar(c.dds.vehicle, errors)},
+      {"frame_id", scalar(c.dds.frame_id, errors)},
+      {"udp_only", scalar(c.dds.udp_only, errors)},
+      {"xml_profiles", scalar(c.dds.xml_profiles, errors)},
+      {"security", section(dds::security::settingsTable(c.dds.security, errors), errors)}};
   const Table sim{{"loop", scalar(c.sim_loop, errors)}};
   const Table record{{"dir", scalar(c.record.dir, errors)},
                      {"queue_frames", scalar(c.record.queue_frames, errors)}};

@@ -54,6 +54,11 @@ TEST(Config, ExampleFileIsTheDefaults) {
   EXPECT_EQ(c.dds.frame_id, d.dds.frame_id);
   EXPECT_EQ(c.dds.udp_only, d.dds.udp_only);
   EXPECT_EQ(c.dds.xml_profiles, d.dds.xml_profiles);
+  // Commented out in the file: a shipped `enable: false` would override ROS_SECURITY_ENABLE.
+  EXPECT_FALSE(c.dds.security.enable);
+  EXPECT_FALSE(c.dds.security.keystore);
+  EXPECT_FALSE(c.dds.security.enclave);
+  EXPECT_FALSE(c.dds.security.strategy);
   EXPECT_EQ(c.status_period_s, d.status_period_s);
   EXPECT_EQ(c.vision.tripod_translation_m, d.vision.tripod_translation_m);
   EXPECT_EQ(c.vision.leds.right_m, d.vision.leds.right_m);
@@ -74,6 +79,56 @@ TEST(Config, ExampleFileIsTheDefaults) {
   EXPECT_EQ(c.dashboard.web_root, d.dashboard.web_root);
   EXPECT_EQ(c.dashboard.max_fps, d.dashboard.max_fps);
   EXPECT_EQ(c.dashboard.jpeg_quality, d.dashboard.jpeg_quality);
+}
+
+TEST(Config, DdsSecurityKeys) {
+  const ServiceConfig c = parseConfig(R"(
+dds:
+  security: {enable: true, keystore: /srv/ks, enclave: /irpos/v1/service, strategy: Enforce}
+)");
+  EXPECT_EQ(c.dds.security.enable, true);
+  EXPECT_EQ(c.dds.security.keystore, "/srv/ks");
+  EXPECT_EQ(c.dds.security.enclave, "/irpos/v1/service");
+  EXPECT_EQ(c.dds.security.strategy, dds::security::Strategy::Enforce);
+  // Left out or empty: unset, so the ROS_SECURITY_* variables decide.
+  const ServiceConfig p = parseConfig("dds:\n  security: {strategy: Permissive, keystore: ''}\n");
+  EXPECT_EQ(p.dds.security.strategy, dds::security::Strategy::Permissive);
+  EXPECT_FALSE(p.dds.security.keystore);
+  EXPECT_FALSE(p.dds.security.enable);
+  EXPECT_FALSE(p.dds.security.enclave);
+
+  const std::string lower = loadError("dds:\n  security: {strategy: enforce}\n");
+  EXPECT_NE(lower.find("test.yaml: dds.security.strategy: expected Enforce or Permissive, got "
+                       "'enforce'"),
+            std::string::npos)
+      << lower;
+  const std::string not_bool = loadError("dds:\n  security: {enable: maybe}\n");
+  EXPECT_NE(not_bool.find("dds.security.enable: expected true or false, got 'maybe'"),
+            std::string::npos)
+      << not_bool;
+  const std::string typo = loadError("dds:\n  security: {enclav: /irpos/service}\n");
+  EXPECT_NE(typo.find("dds.security.enclav: unknown key"), std::string::npos) << typo;
+}
+
+TEST(Config, DdsSecurityKeysWinOverTheEnvironment) {
+  const ServiceConfig c = parseConfig(R"(
+dds:
+  security: {enable: false}
+)");
+  const auto env = [](const char* name) -> std::optional<std::string> {
+    if (std::string(name) == "ROS_SECURITY_ENABLE") return "true";
+    if (std::string(name) == "ROS_SECURITY_STRATEGY") return "Enforce";
+    return std::nullopt;
+  };
+  // dds.security.enable: false wins over ROS_SECURITY_ENABLE=true: no plan, no error.
+  const auto off = dds::security::planSecurity(c.dds.security, env, "/irpos/service");
+  ASSERT_TRUE(off.plan) << off.error;
+  EXPECT_TRUE(off.plan->properties.empty());
+  // Without the key, the variable turns security on, and Enforce refuses the missing keystore.
+  const auto on = dds::security::planSecurity(parseConfig("").dds.security, env, "/irpos/service");
+  EXPECT_FALSE(on.plan);
+  EXPECT_NE(on.error.find("no keystore"), std::string::npos) << on.error;
+  EXPECT_NE(on.error.find("ROS_SECURITY_STRATEGY: Enforce"), std::string::npos) << on.error;
 }
 
 TEST(Config, DashboardKeysFlagsAndChecks) {

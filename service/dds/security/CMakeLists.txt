@@ -4,10 +4,12 @@
 # governance and permissions documents scripts/irpos-keystore fills and signs.
 find_package(OpenSSL REQUIRED)
 
-add_library(irpos_dds_security src/security.cpp)
+add_library(irpos_dds_security src/security.cpp src/security_config.cpp)
 add_library(irpos::dds_security ALIAS irpos_dds_security)
 target_include_directories(irpos_dds_security PUBLIC include)
-target_link_libraries(irpos_dds_security PUBLIC fastrtps PRIVATE OpenSSL::Crypto irpos_warnings)
+# irpos_yaml: the dds.security table both binaries' configs read (security_config.hpp).
+target_link_libraries(irpos_dds_security PUBLIC fastrtps irpos_yaml
+  PRIVATE OpenSSL::Crypto irpos_warnings)
 
 if(IRPOS_BUILD_TESTS)
   add_executable(irpos_dds_security_unit_tests src/security_test.cpp)

@@ -95,13 +95,18 @@ ParticipantPtr makeParticipant(const ParticipantConfig& config,
   fdds::DomainParticipantQos qos = factory().get_default_participant_qos();
   qos.name(config.name);
   applyOverrides(config, qos);
+  security::applyPlan(config.security, qos);
   // StatusMask::none(): the listener's discovery callbacks only; entity events stay with the
   // entities' own listeners.
   ParticipantPtr p(
       factory().create_participant(config.domain_id, qos, listener, fdds::StatusMask::none()));
   if (!p) {
     throw std::runtime_error("cannot create DDS participant in domain " +
-                             std::to_string(config.domain_id));
+                             std::to_string(config.domain_id) +
+                             (config.security.properties.empty()
+                                  ? std::string()
+                                  : " with DDS Security (enclave " + config.security.enclave +
+                                        "; Fast DDS's log line above says why)"));
   }
   return p;
 }

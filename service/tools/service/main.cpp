@@ -20,6 +20,7 @@
 #include "irpos/dds/can_status_reader.hpp"
 #include "irpos/dds/participant.hpp"
 #include "irpos/dds/publisher.hpp"
+#include "irpos/dds/security_config.hpp"
 #include "irpos/runtime/dds_sink.hpp"
 #include "irpos/runtime/recorder_sink.hpp"
 #include "irpos/runtime/service.hpp"
@@ -79,6 +80,16 @@ int main(int argc, char** argv) {
     }
   }
 
+  // DDS Security: every enclave file checked now, so a bad one is a named config error.
+  const dds::security::PlanResult security =
+      dds::security::planSecurity(config.dds.security, dds::security::processEnvironment(),
+                                  dds::security::defaultEnclave(config.dds.vehicle, "service"));
+  if (!security.plan) {
+    spdlog::error("config: {}", security.error);
+    return kExitBadConfig;
+  }
+  if (!security.plan->notice.empty()) spdlog::warn("dds security: {}", security.plan->notice);
+
   std::unique_ptr<app::FrameSource> source;
   try {
     source = app::openServiceSource(config.source, app::sourceOptions(config, camera));
@@ -94,6 +105,7 @@ int main(int argc, char** argv) {
   pc.frame_id = config.dds.frame_id;
   pc.participant.udp_only = config.dds.udp_only;
   pc.participant.xml_profiles_file = config.dds.xml_profiles;
+  pc.participant.security = *security.plan;
   pc.participant.name = config.dds.vehicle.empty() ? "irpos" : "irpos_" + config.dds.vehicle;
   std::unique_ptr<dds::ServicePublisher> publisher;
   try {
@@ -160,9 +172,11 @@ int main(int argc, char** argv) {
     if (!finished) spdlog::info("signal {} ({}): stopping", sig, strsignal(sig));
     service.stop();
   });
-  spdlog::info("irpos-service {}: source {}, topics {} {} {} {}, domain {}", IRPOS_VERSION,
-               config.source, publisher->topics().fix, publisher->topics().pose,
-               publisher->topics().pose_cov, publisher->topics().status, config.dds.domain_id);
+  spdlog::info(
+      "irpos-service {}: source {}, topics {} {} {} {}, domain {}, DDS Security {}", IRPOS_VERSION,
+      config.source, publisher->topics().fix, publisher->topics().pose,
+      publisher->topics().pose_cov, publisher->topics().status, config.dds.domain_id,
+      security.plan->enclave.empty() ? "off" : "on (enclave " + security.plan->enclave + ")");
   service.run();
   // run() returned by itself (a finite source ended) or after a signal; wake the signal thread.
   finished = true;

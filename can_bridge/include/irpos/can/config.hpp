@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "irpos/can/bridge.hpp"
+#include "irpos/dds/security.hpp"
 
 namespace CLI {
 class App;
@@ -35,6 +36,8 @@ struct BridgeDdsSettings {
   std::string vehicle;       // vehicle name prefixed to the namespace; empty: none
   bool udp_only = false;     // UDPv4 transport only (no shared memory)
   std::string xml_profiles;  // Fast DDS XML profiles file; empty: built-in QoS
+  // dds.security.*: DDS Security (docs/security.md); unset keys: ROS_SECURITY_* decide.
+  dds::security::Settings security;
 };
 
 struct BridgeConfig {

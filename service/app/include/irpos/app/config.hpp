@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "irpos/app/source.hpp"
+#include "irpos/dds/security.hpp"
 #include "irpos/vision/pipeline.hpp"
 
 namespace irpos::app {
@@ -21,6 +22,8 @@ struct DdsSettings {
   std::string frame_id = "irpos_tripod";  // header.frame_id of the published poses
   bool udp_only = false;                  // UDPv4 transport only (no shared memory)
   std::string xml_profiles;               // Fast DDS XML profiles file; empty: built-in QoS
+  // dds.security.*: DDS Security (docs/security.md); unset keys: ROS_SECURITY_* decide.
+  dds::security::Settings security;
 };
 
 // Defaults: a setting that a library also has takes the library's default (from its option

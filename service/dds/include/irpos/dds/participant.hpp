@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "irpos/dds/security.hpp"
+
 namespace eprosima::fastdds::dds {
 class DomainParticipant;
 class DomainParticipantListener;
@@ -44,6 +46,9 @@ struct ParticipantConfig {
   // IPv4 addresses of unicast discovery peers (e.g. "127.0.0.1" where lo has no multicast). When
   // set they replace the profile's peers and the default multicast discovery peer.
   std::vector<std::string> initial_peers;
+  // DDS Security (docs/security.md): the plugin properties of a validated enclave, from
+  // security::planSecurity(); empty properties: an unsecured participant.
+  security::Plan security;
 };
 
 // Deletes the participant's contained entities (publishers, subscribers, topics), then it.
