@@ -10,6 +10,7 @@ find_package(spdlog REQUIRED)
 find_package(yaml-cpp REQUIRED)
 add_library(irpos_can_bridge
   src/bridge.cpp
+  src/can_log_socket.cpp
   src/config.cpp
   src/dds_link.cpp
   src/fix_slot.cpp

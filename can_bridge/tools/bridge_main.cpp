@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "irpos/can/can_log_socket.hpp"
 #include "irpos/can/config.hpp"
 #include "irpos/can/dds_link.hpp"
 #include "irpos/can/socketcan.hpp"
@@ -72,6 +73,10 @@ int main(int argc, char** argv) {
   cli.add_option(
       "--latency-report", latency_report,
       "at exit, write receive -> write() latency percentiles as JSON here ('-': stdout)");
+  std::string can_log;
+  cli.add_option("--can-log", can_log,
+                 "write the CAN frames to this file in candump -L format instead of SocketCAN "
+                 "(tests, dry runs on hosts without CAN)");
   cli.set_version_flag("--version", IRPOS_VERSION);
   try {
     cli.parse(argc, argv);
@@ -113,7 +118,7 @@ int main(int argc, char** argv) {
   // No AF_CAN at all is a kernel without SocketCAN: no retry can help, say so and stop. A
   // missing or down interface is retried with backoff by the bridge instead.
   std::string af_can_error;
-  if (!can::kernelHasAfCan(af_can_error)) {
+  if (can_log.empty() && !can::kernelHasAfCan(af_can_error)) {
     spdlog::error("{}", af_can_error);
     return kExitNoAfCan;
   }
@@ -121,8 +126,13 @@ int main(int argc, char** argv) {
   can::BridgeOptions options = can::toBridgeOptions(config);
   options.record_latency = !latency_report.empty();
   can::FixSlot slot;
-  can::Bridge bridge(options, std::make_unique<can::SocketCan>(config.can.interface_name), slot,
-                     common::steadyNowNs);
+  std::unique_ptr<can::CanSocket> socket;
+  if (can_log.empty()) {
+    socket = std::make_unique<can::SocketCan>(config.can.interface_name);
+  } else {
+    socket = std::make_unique<can::CanLogSocket>(can_log, config.can.interface_name);
+  }
+  can::Bridge bridge(options, std::move(socket), slot, common::steadyNowNs);
 
   can::DdsLinkConfig dc;
   dc.participant.domain_id = static_cast<std::uint32_t>(config.dds.domain_id);
