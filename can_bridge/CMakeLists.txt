@@ -14,7 +14,8 @@ add_library(irpos_can_bridge
   src/config.cpp
   src/dds_link.cpp
   src/fix_slot.cpp
-  src/socketcan.cpp)
+  src/socketcan.cpp
+  src/trusted_writer.cpp)
 add_library(irpos::can_bridge ALIAS irpos_can_bridge)
 target_link_libraries(irpos_can_bridge
   PUBLIC irpos_can_frames irpos_dds irpos_common
@@ -38,7 +39,7 @@ if(IRPOS_BUILD_TESTS)
 
   # Bridge logic without a kernel: fake socket, injected clock; config validation.
   add_executable(irpos_can_bridge_tests test/bridge_test.cpp test/config_test.cpp
-    test/socketcan_test.cpp)
+    test/socketcan_test.cpp test/trusted_writer_test.cpp)
   target_link_libraries(irpos_can_bridge_tests PRIVATE irpos_can_bridge GTest::gtest_main
     irpos_warnings)
   target_compile_definitions(irpos_can_bridge_tests PRIVATE

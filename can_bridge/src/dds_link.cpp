@@ -5,6 +5,7 @@
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <sstream>
 #include <stdexcept>
 
 #include "irpos/common/clock.hpp"
@@ -16,17 +17,40 @@ namespace irpos::can {
 
 namespace fdds = eprosima::fastdds::dds;
 
+namespace {
+
+// A writer's GUID as Fast DDS prints it, from a publication handle.
+std::string writerName(const fdds::InstanceHandle_t& handle) {
+  eprosima::fastrtps::rtps::GUID_t guid;
+  eprosima::fastrtps::rtps::iHandle2GUID(guid, handle);
+  std::ostringstream s;
+  s << guid;
+  return s.str();
+}
+
+}  // namespace
+
 // Runs on Fast DDS's threads: decodes and hands over, nothing else (never waits for CAN).
+// Only the trusted writer's samples reach the slot (trusted_writer.hpp).
 class DdsLink::Listener : public dds::SampleListener<irpos_msgs::msg::FixPubSubType> {
  public:
-  explicit Listener(FixSlot& slot) : slot_(slot) {}
+  Listener(FixSlot& slot, std::string topic) : slot_(slot), topic_(std::move(topic)) {}
 
-  void onSample(const irpos_msgs::msg::Fix& msg, const fdds::SampleInfo&) override {
-    slot_.put(dds::fromFixMsg(msg), common::steadyNowNs());
+  void onSample(const irpos_msgs::msg::Fix& msg, const fdds::SampleInfo& info) override {
+    const std::string writer = writerName(info.publication_handle);
+    TrustedWriter::Event event = TrustedWriter::Event::None;
+    const bool accepted = trust_.accept(writer, event);
+    report(writer, event);
+    if (accepted) slot_.put(dds::fromFixMsg(msg), common::steadyNowNs());
   }
   void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& s) override {
-    slot_.setPublisherAlive(s.alive_count > 0);
-    if (s.alive_count == 0 && s.not_alive_count_change > 0) {
+    // Only the trusted writer's liveliness counts: a live intruder must not hide a dead service.
+    const std::string writer = writerName(s.last_publication_handle);
+    if (s.alive_count_change > 0) report(writer, trust_.matched(writer));  // before its match
+    if (writer != trust_.snapshot().trusted) return;
+    const bool alive = s.alive_count_change > 0;
+    slot_.setPublisherAlive(alive);
+    if (!alive && s.not_alive_count_change > 0) {
       spdlog::warn("fix publisher lost its DDS liveliness");
       slot_.publisherLost();
     }
@@ -37,16 +61,42 @@ class DdsLink::Listener : public dds::SampleListener<irpos_msgs::msg::FixPubSubT
   }
   void on_subscription_matched(fdds::DataReader*,
                                const fdds::SubscriptionMatchedStatus& s) override {
+    const std::string writer = writerName(s.last_publication_handle);
+    if (s.current_count_change > 0) {
+      report(writer, trust_.matched(writer));
+    } else if (s.current_count_change < 0 && trust_.unmatched(writer)) {
+      spdlog::warn("trusted {} writer {} is gone; the next writer that matches is trusted", topic_,
+                   writer);
+      slot_.setPublisherAlive(false);
+      slot_.publisherLost();
+    }
     spdlog::info("fix publishers matched: {}", s.current_count);
   }
 
+  WriterTrust trust() const { return trust_.snapshot(); }
+
  private:
+  // One log line per writer: when it is trusted, and when another one is first seen.
+  void report(const std::string& writer, TrustedWriter::Event event) {
+    if (event == TrustedWriter::Event::Locked) {
+      spdlog::info("trusting {} writer {} (the first one matched)", topic_, writer);
+    } else if (event == TrustedWriter::Event::Foreign) {
+      spdlog::error(
+          "REFUSING {} from writer {}: the bridge forwards only writer {} to CAN. Another "
+          "program (or a second irpos-service on this domain) publishes the fix; counted in "
+          "can_status fixes_refused. DDS Security prevents this (docs/security.md)",
+          topic_, writer, trust_.snapshot().trusted);
+    }
+  }
+
   FixSlot& slot_;
+  std::string topic_;
+  TrustedWriter trust_;
 };
 
 DdsLink::DdsLink(const DdsLinkConfig& config, FixSlot& slot)
     : topics_(dds::topicNames(config.ns, config.vehicle)),
-      listener_(std::make_unique<Listener>(slot)),
+      listener_(std::make_unique<Listener>(slot, topics_.fix)),
       participant_(dds::makeParticipant(config.participant)) {
   fdds::Subscriber* sub = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   fdds::Publisher* pub = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
@@ -91,7 +141,16 @@ bool DdsLink::publishStatus(const BridgeCounters& c, const CanStatusInfo& info) 
   m.reconnects(c.reconnects);
   m.last_error(c.last_error);
   m.uptime_s(info.uptime_s);
+  const WriterTrust t = listener_->trust();
+  m.fixes_refused(t.refused_samples);
+  m.foreign_writers(t.foreign_writers);
+  m.fix_writer_state(t.state());
+  m.trusted_writer(t.trusted);
   return status_writer_->write(m);
+}
+
+WriterTrust DdsLink::trust() const {
+  return listener_->trust();
 }
 
 }  // namespace irpos::can

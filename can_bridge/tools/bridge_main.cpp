@@ -191,12 +191,14 @@ int main(int argc, char** argv) {
   }
   slot.stop();
   can_thread.join();
-  link.reset();
   const can::BridgeCounters c = bridge.counters();
+  const can::WriterTrust trust = link->trust();
+  link.reset();
   spdlog::info(
       "stopped: {} fixes received, {} sent, {} dropped, {} frames, {} reconnects, {} "
-      "error frames",
-      c.fixes_received, c.fixes_sent, c.fixes_dropped, c.frames_sent, c.reconnects, c.error_frames);
+      "error frames, {} refused from {} other fix writers",
+      c.fixes_received, c.fixes_sent, c.fixes_dropped, c.frames_sent, c.reconnects, c.error_frames,
+      trust.refused_samples, trust.foreign_seen);
   if (!latency_report.empty() && !writeLatencyReport(latency_report, bridge.latencies())) {
     spdlog::error("cannot write the latency report to '{}'", latency_report);
     return 1;

@@ -103,7 +103,10 @@ std::string statusJson(const StatusFigures& s) {
            {"reconnects", s.can->reconnects},
            {"age_s", s.can_age_s},
            {"interface", s.can->interface_name},
-           {"last_error", s.can->last_error}};
+           {"last_error", s.can->last_error},
+           {"writer_state", s.can->writer_state},
+           {"refused", s.can->refused},
+           {"foreign_writers", s.can->foreign_writers}};
   }
   const json j{{"type", "status"},
                {"fps_in", s.stats.fps_in},

@@ -83,7 +83,7 @@ TEST(Messages, HelloAndStatus) {
   EXPECT_EQ(st["fix_counts"]["ok"], 5);
   EXPECT_EQ(st["clients"]["ws"], 2);
   EXPECT_TRUE(st["can"].is_null());
-  f.can = CanStatus{"ok", 10, 1, 0, 2, "can0", ""};
+  f.can = CanStatus{"ok", 10, 1, 0, 2, "can0", "", "conflict", 12, 1};
   f.can_age_s = 0.5;
   st = json::parse(statusJson(f));
   EXPECT_EQ(st["can"]["state"], "ok");
@@ -92,6 +92,9 @@ TEST(Messages, HelloAndStatus) {
   EXPECT_EQ(st["can"]["interface"], "can0");
   EXPECT_EQ(st["can"]["last_error"], "");
   EXPECT_DOUBLE_EQ(st["can"]["age_s"].get<double>(), 0.5);
+  EXPECT_EQ(st["can"]["writer_state"], "conflict");
+  EXPECT_EQ(st["can"]["refused"], 12);
+  EXPECT_EQ(st["can"]["foreign_writers"], 1);
 }
 
 TEST(Messages, TimestampText) {

@@ -119,6 +119,9 @@ export function showStatus(status) {
       ['errors', String(can.errors ?? 0), can.errors > 0],
       ['reconnects', String(can.reconnects ?? 0)],
       ['last error', can.last_error || 'none', Boolean(can.last_error)],
+      ['fix writers', can.writer_state === 'conflict'
+        ? `CONFLICT: ${can.foreign_writers} other writer(s), ${can.refused} samples refused`
+        : can.writer_state || DASH, can.writer_state === 'conflict' || can.refused > 0],
       ['last report', can.age_s == null ? DASH : `${fmt(can.age_s, 1)} s ago`],
     ]);
   }

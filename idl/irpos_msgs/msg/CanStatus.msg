@@ -24,3 +24,8 @@ uint64 controller_errors   # of those, controller problems (overflow, warning, p
 uint64 reconnects          # successful reopenings of the CAN socket after a failure
 string last_error          # last error message, empty if none
 float64 uptime_s           # time since the bridge started, seconds
+# One trusted fix writer (issue #12): the bridge forwards the first writer it matched, refuses others
+uint64 fixes_refused       # samples of other writers, never sent to CAN
+uint32 foreign_writers     # other writers of the fix matched now
+string fix_writer_state    # "none", "trusted" (one writer), "conflict" (others refused)
+string trusted_writer      # the trusted writer's GUID, empty while none

@@ -50,6 +50,9 @@ class CanStatusReader::Listener final
     s.errors = m.write_errors() + m.error_frames();
     s.reconnects = m.reconnects();
     s.last_error = m.last_error();
+    s.fixes_refused = m.fixes_refused();
+    s.foreign_writers = m.foreign_writers();
+    s.fix_writer_state = m.fix_writer_state();
     handler_(std::move(s));
   }
   void on_subscription_matched(fdds::DataReader*,

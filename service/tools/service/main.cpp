@@ -145,7 +145,8 @@ int main(int argc, char** argv) {
             if (!s) return dash.setCanStatus(std::nullopt);
             dash.setCanStatus(dashboard::CanStatus{s->summary(), s->fixes_sent, s->fixes_dropped,
                                                    s->errors, s->reconnects, s->interface_name,
-                                                   s->last_error});
+                                                   s->last_error, s->fix_writer_state,
+                                                   s->fixes_refused, s->foreign_writers});
           });
     } catch (const std::exception& e) {
       spdlog::warn("dds: {}; the dashboard will show no CAN bridge", e.what());

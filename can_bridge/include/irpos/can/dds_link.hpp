@@ -1,5 +1,6 @@
 // The DDS side of irpos-can-bridge: one participant reading irpos/fix (requesting the stale
-// timeout as deadline and liveliness lease) into a FixSlot, and writing irpos/can_status.
+// timeout as deadline and liveliness lease) into a FixSlot, from one trusted writer only, and
+// writing irpos/can_status.
 #pragma once
 
 #include <cstdint>
@@ -9,6 +10,7 @@
 
 #include "irpos/can/bridge.hpp"
 #include "irpos/can/fix_slot.hpp"
+#include "irpos/can/trusted_writer.hpp"
 #include "irpos/dds/participant.hpp"
 #include "irpos/dds/topic.hpp"
 #include "irpos/dds/topics.hpp"
@@ -46,6 +48,8 @@ class DdsLink {
   DdsLink& operator=(const DdsLink&) = delete;
 
   bool publishStatus(const BridgeCounters& counters, const CanStatusInfo& info);
+  // The fix writers: which one is trusted, what was refused (trusted_writer.hpp).
+  WriterTrust trust() const;
   const dds::TopicNames& topics() const { return topics_; }
 
  private:

@@ -88,6 +88,10 @@ struct CanStatus {
   std::uint64_t reconnects = 0;  // CAN socket reopenings
   std::string interface_name;    // e.g. "can0"
   std::string last_error;        // the bridge's last error, empty if none
+  // Fix writers (one trusted, issue #12): "none", "trusted", "conflict" (others refused).
+  std::string writer_state;
+  std::uint64_t refused = 0;          // samples of other writers refused by the bridge
+  std::uint32_t foreign_writers = 0;  // other writers of the fix matched now
 };
 
 // Cannot bind, bad address, no web root: the message says which.
