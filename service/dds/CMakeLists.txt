@@ -65,6 +65,7 @@ target_link_libraries(irpos_dds_msgs PUBLIC fastrtps fastcdr)
 add_library(irpos_dds
   src/can_status_reader.cpp
   src/convert.cpp
+  src/foreign_writers.cpp
   src/participant.cpp
   src/topic.cpp
   src/topics.cpp

@@ -14,3 +14,6 @@ string version                 # irpos version string
 # Recording (--record); both 0 when not recording.
 uint64 recorder_frames_written # frames recorded since start
 uint64 recorder_frames_dropped # frames not recorded: the recorder's queue was full
+# Writers of this service's topics in other participants (issue #12)
+uint32 foreign_writers           # such writers now (0: this service is the only one)
+string foreign_writer            # the last one seen: "<topic> <writer GUID>", or empty

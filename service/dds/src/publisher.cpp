@@ -13,12 +13,14 @@ namespace irpos::dds {
 namespace fdds = eprosima::fastdds::dds;
 
 ServicePublisher::ServicePublisher(const PublisherConfig& config)
-    : config_(config), topics_(topicNames(config.ns, config.vehicle)) {
+    : config_(config),
+      topics_(topicNames(config.ns, config.vehicle)),
+      foreign_writers_({topics_.fix, topics_.pose, topics_.pose_cov, topics_.status}) {
   checkDomainId(config.participant.domain_id);
   if (config.fix_deadline_s < 0 || !(config.fix_liveliness_lease_s > 0)) {
     throw std::invalid_argument("fix deadline must be >= 0 s and liveliness lease > 0 s");
   }
-  participant_ = makeParticipant(config.participant);
+  participant_ = makeParticipant(config.participant, &foreign_writers_);
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   if (publisher_ == nullptr) throw std::runtime_error("cannot create DDS publisher");
 
@@ -56,7 +58,11 @@ bool ServicePublisher::publish(const vision::Fix& fix) {
 }
 
 bool ServicePublisher::publishStatus(const ServiceStatus& status) {
-  return status_writer_->write(toStatusMsg(status, "", toTime(common::systemNowNs())));
+  irpos_msgs::msg::Status m = toStatusMsg(status, "", toTime(common::systemNowNs()));
+  const ForeignWriters foreign = foreign_writers_.snapshot();
+  m.foreign_writers(foreign.count);
+  m.foreign_writer(foreign.last);
+  return status_writer_->write(m);
 }
 
 ServicePublisher::Subscriptions ServicePublisher::subscriptions() const {

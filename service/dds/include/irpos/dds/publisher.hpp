@@ -12,6 +12,7 @@
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
 #include "geometry_msgs/msg/PoseWithCovarianceStampedPubSubTypes.h"
 #include "irpos/dds/convert.hpp"
+#include "irpos/dds/foreign_writers.hpp"
 #include "irpos/dds/participant.hpp"
 #include "irpos/dds/topic.hpp"
 #include "irpos/dds/topics.hpp"
@@ -66,10 +67,13 @@ class ServicePublisher {
     int status = 0;    // on topics().status
   };
   Subscriptions subscriptions() const;
+  // Writers of these topics in other participants (foreign_writers.hpp); also on irpos/status.
+  ForeignWriters foreignWriters() const { return foreign_writers_.snapshot(); }
 
  private:
   PublisherConfig config_;
   TopicNames topics_;
+  ForeignWriterWatch foreign_writers_;  // the participant's listener: outlives it
   // Owns every entity: deleted with their participant, after the writers below.
   ParticipantPtr participant_;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;  // owned by participant_
