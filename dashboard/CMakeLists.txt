@@ -14,6 +14,7 @@ add_library(irpos_dashboard
   src/mjpeg_session.cpp
   src/responses.cpp
   src/request_check.cpp
+  src/host_check.cpp
   src/connection_table.cpp
   src/frame_hub.cpp
   src/annotator.cpp
@@ -50,6 +51,8 @@ if(IRPOS_BUILD_TESTS)
     src/server_hostile_test.cpp
     src/fd_limit_test.cpp
     src/request_check_test.cpp
+    src/host_check_test.cpp
+    src/server_host_test.cpp
     src/connection_table_test.cpp)
   target_link_libraries(irpos_dashboard_tests PRIVATE
     irpos_dashboard Boost::headers Threads::Threads nlohmann_json::nlohmann_json

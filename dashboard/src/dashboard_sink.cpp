@@ -36,6 +36,7 @@ DashboardOptions dashboardOptions(const app::DashboardSettings& d) {
   o.address = d.address;
   o.port = static_cast<std::uint16_t>(d.port);
   o.token = d.token;
+  o.allowed_hosts = d.allowed_hosts;
   o.max_clients = d.max_clients;
   o.web_root = d.web_root;
   o.max_fps = d.max_fps;

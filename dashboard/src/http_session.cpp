@@ -104,7 +104,8 @@ void HttpSession::refuse(unsigned version, http::status status, std::string_view
 
 void HttpSession::handle(Request&& req) {
   state_->metrics.http_requests.fetch_add(1);
-  const Decision d = decide(req, {state_->options.token, state_->options.max_fps});
+  const Decision d =
+      decide(req, {state_->options.token, state_->options.max_fps, &state_->allowed_hosts});
   if (d.route == Route::kError) return refuse(req.version(), d.status, d.message);
   ConnectionTable::Evictions evict;
   const bool slot = state_->connections.claim(guard_->id(), evict);

@@ -104,6 +104,12 @@ Decision decide(const Request& req, const RequestPolicy& policy) {
     return error(http::status::bad_request, "HTTP/1.0 or HTTP/1.1 only");
   }
   if (auto refused = checkTransferEncoding(req)) return *std::move(refused);
+  // Before the token: a rebinding page or another site learns nothing, token or not.
+  if (policy.hosts != nullptr) {
+    std::string why =
+        hostProblem(*policy.hosts, sv(req[http::field::host]), sv(req[http::field::origin]));
+    if (!why.empty()) return error(http::status::forbidden, std::move(why));
+  }
   const Target t = splitTarget(sv(req.target()));
   const Auth auth = checkToken(req, t.query, policy.token);
   if (auth == Auth::kRefused) {

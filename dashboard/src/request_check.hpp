@@ -7,6 +7,7 @@
 #include <string>
 #include <string_view>
 
+#include "host_check.hpp"
 #include "responses.hpp"
 
 namespace irpos::dashboard {
@@ -26,6 +27,8 @@ enum class Route {
 struct RequestPolicy {
   std::string_view token;  // access token; empty: none needed
   double max_fps = 15;     // MJPEG rate cap, frames/s (> 0)
+  // Names Host and Origin may give (host_check.hpp); null: not checked.
+  const HostAllowList* hosts = nullptr;
 };
 
 struct Decision {

@@ -9,6 +9,7 @@ namespace irpos::dashboard {
 
 State::State(boost::asio::io_context::executor_type executor, DashboardOptions opts, SceneInfo s)
     : options(std::move(opts)),
+      allowed_hosts(hostAllowList(options.address, options.allowed_hosts)),
       scene(std::move(s)),
       hello_json(helloJson(scene)),
       connections({options.max_clients, options.max_pending, options.max_pending_per_address}),

@@ -19,6 +19,7 @@
 
 #include "connection_table.hpp"
 #include "frame_hub.hpp"
+#include "host_check.hpp"
 #include "irpos/dashboard/dashboard.hpp"
 #include "messages.hpp"
 #include "metrics.hpp"
@@ -38,6 +39,7 @@ class State {
   State(boost::asio::io_context::executor_type executor, DashboardOptions options, SceneInfo scene);
 
   const DashboardOptions options;
+  const HostAllowList allowed_hosts;  // from options.address and options.allowed_hosts
   const SceneInfo scene;
   const std::string hello_json;  // helloJson(scene), made once
   Metrics metrics;

@@ -74,6 +74,8 @@ dashboard:                    # browser dashboard embedded in irpos-service (das
   port: 8080                  # TCP port (0: ephemeral; the log says "dashboard: listening on ...")
   token: ""                   # access token (letters, digits, . _ ~ -); empty: none. Then every
                               # request needs ?token=, Authorization: Bearer or the cookie
+  allowed_hosts: []           # host names for the browser besides localhost, 127.0.0.1, ::1 and
+                              # `address` (bound to 0.0.0.0/::: any IP); other Host or Origin: 403
   max_clients: 16             # TCP connections at once (1..1000); more get 503
   web_root: ""                # folder of the page; empty: installed share/irpos/dashboard/web,
                               # else the source tree's dashboard/web

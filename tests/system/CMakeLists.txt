@@ -30,6 +30,21 @@ if(TARGET irpos_cyclone_pose_reader)  # Cyclone DDS with its security plugins re
 endif()
 gtest_discover_tests(irpos_dds_security_system_tests PROPERTIES LABELS system TIMEOUT 60)
 
+# One trusted fix writer (issue #12) with the real binaries: irpos-service, irpos-can-bridge
+# writing its frames to a candump log (--can-log; no SocketCAN here), and an intruder writing
+# the fix with x = 10 m; without DDS Security and with it (ROS_SECURITY_*), and bad enclave
+# files (exit 2). Its own network namespace, so it needs no RUN_SERIAL.
+find_package(OpenSSL REQUIRED)
+add_executable(irpos_fix_writer_trust_tests fix_writer_trust_test.cpp)
+target_link_libraries(irpos_fix_writer_trust_tests PRIVATE irpos_test_dds OpenSSL::Crypto
+  fastrtps fastcdr GTest::gtest irpos_warnings)
+target_compile_definitions(irpos_fix_writer_trust_tests PRIVATE
+  IRPOS_SERVICE_EXE="$<TARGET_FILE:irpos-service>"
+  IRPOS_BRIDGE_EXE="$<TARGET_FILE:irpos-can-bridge>"
+  IRPOS_KEYSTORE_TOOL="${PROJECT_SOURCE_DIR}/scripts/irpos-keystore")
+add_dependencies(irpos_fix_writer_trust_tests irpos-service irpos-can-bridge)
+gtest_discover_tests(irpos_fix_writer_trust_tests PROPERTIES LABELS system TIMEOUT 120)
+
 # irpos-service's dashboard over HTTP/WebSocket (--dashboard-port 0, port read from the log);
 # the Beast client of the dashboard's own tests (dashboard/src/test_client.hpp).
 find_package(Boost 1.74 REQUIRED)

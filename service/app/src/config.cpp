@@ -24,6 +24,30 @@ Handler vector3(Eigen::Vector3d& out, Errors& errors) {
   };
 }
 
+// A list of strings ([a, b] or a block sequence); a single string is a one-name list.
+Handler stringList(std::vector<std::string>& out, Errors& errors) {
+  return [&out, &errors](const YAML::Node& n, const std::string& key) {
+    out.clear();
+    if (n.IsNull()) return;
+    if (n.IsScalar()) {
+      out.push_back(n.Scalar());
+      return;
+    }
+    if (!n.IsSequence()) {
+      errors.push_back(key + ": expected a list of names, got " + yaml::describe(n));
+      return;
+    }
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      if (!n[i].IsScalar()) {
+        errors.push_back(key + "[" + std::to_string(i) + "]: expected a name, got " +
+                         yaml::describe(n[i]));
+        continue;
+      }
+      out.push_back(n[i].Scalar());
+    }
+  };
+}
+
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
 }  // namespace
@@ -61,6 +85,7 @@ ServiceConfig parseConfig(const std::string& yaml, const std::string& name) {
                         {"address", scalar(c.dashboard.address, errors)},
                         {"port", scalar(c.dashboard.port, errors)},
                         {"token", scalar(c.dashboard.token, errors)},
+                        {"allowed_hosts", stringList(c.dashboard.allowed_hosts, errors)},
                         {"max_clients", scalar(c.dashboard.max_clients, errors)},
                         {"web_root", scalar(c.dashboard.web_root, errors)},
                         {"max_fps", scalar(c.dashboard.max_fps, errors)},

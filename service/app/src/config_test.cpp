@@ -75,6 +75,7 @@ TEST(Config, ExampleFileIsTheDefaults) {
   EXPECT_EQ(c.dashboard.address, d.dashboard.address);
   EXPECT_EQ(c.dashboard.port, d.dashboard.port);
   EXPECT_EQ(c.dashboard.token, d.dashboard.token);
+  EXPECT_EQ(c.dashboard.allowed_hosts, d.dashboard.allowed_hosts);
   EXPECT_EQ(c.dashboard.max_clients, d.dashboard.max_clients);
   EXPECT_EQ(c.dashboard.web_root, d.dashboard.web_root);
   EXPECT_EQ(c.dashboard.max_fps, d.dashboard.max_fps);
@@ -177,6 +178,24 @@ TEST(Config, DashboardKeysFlagsAndChecks) {
   EXPECT_FALSE(f.dashboard.enabled);
   EXPECT_EQ(f.dashboard.address, "::1");
   EXPECT_EQ(f.dashboard.port, 7);
+}
+
+TEST(Config, DashboardAllowedHosts) {
+  const ServiceConfig c =
+      parseConfig("dashboard:\n  allowed_hosts: [irpos-lab.local, 10.0.0.5, 'fe80::1']\n");
+  EXPECT_EQ(c.dashboard.allowed_hosts,
+            (std::vector<std::string>{"irpos-lab.local", "10.0.0.5", "fe80::1"}));
+  EXPECT_TRUE(validate(c).empty()) << join(validate(c));
+  EXPECT_TRUE(parseConfig("").dashboard.allowed_hosts.empty());
+  const ServiceConfig bad = parseConfig("dashboard:\n  allowed_hosts: ['lab:8080', '']\n");
+  EXPECT_TRUE(mentions(validate(bad), "dashboard.allowed_hosts: 'lab:8080' is not a host name"))
+      << join(validate(bad));
+  EXPECT_TRUE(mentions(validate(bad), "dashboard.allowed_hosts: '' is not a host name"))
+      << join(validate(bad));
+  const std::string nested = loadError("dashboard:\n  allowed_hosts: [[a]]\n");
+  EXPECT_NE(nested.find("dashboard.allowed_hosts[0]: expected a name, got a sequence"),
+            std::string::npos)
+      << nested;
 }
 
 TEST(Config, RecordKeysAndFlag) {

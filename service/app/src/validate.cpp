@@ -54,6 +54,17 @@ std::vector<std::string> validateDashboard(const DashboardSettings& d) {
       break;
     }
   }
+  for (const std::string& h : d.allowed_hosts) {
+    in6_addr addr{};
+    const bool is_ip = inet_pton(AF_INET6, h.c_str(), &addr) == 1;
+    const bool name = !h.empty() && h.size() <= 253 && std::all_of(h.begin(), h.end(), [](char ch) {
+      return std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '.';
+    });
+    if (!is_ip && !name) {
+      e.push_back("dashboard.allowed_hosts: " + q(h) +
+                  " is not a host name or address (letters, digits, '-', '.'; no port)");
+    }
+  }
   if (d.max_clients < 1 || d.max_clients > 1000) {
     e.push_back("dashboard.max_clients: " + std::to_string(d.max_clients) +
                 " is out of range 1..1000");

@@ -33,6 +33,9 @@ struct DashboardOptions {
   std::string address = "127.0.0.1";  // IP address to bind; beyond loopback is an explicit choice
   std::uint16_t port = 8080;          // TCP port; 0: an ephemeral port (see Dashboard::port())
   std::string token;                  // access token; empty: none (every request allowed)
+  // Host names (besides localhost, 127.0.0.1, ::1 and `address`) the Host and Origin headers
+  // may give; others get 403 (DNS rebinding, cross-site WebSockets). host_check.hpp.
+  std::vector<std::string> allowed_hosts;
   int max_clients = 16;  // client slots: connections with an authorised request (streams, keep-
                          // alive); a request finding all busy gets 503 (idle ones are evicted)
   int max_pending = 32;  // connections without an authorised request yet; over it the oldest

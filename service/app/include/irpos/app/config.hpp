@@ -66,7 +66,10 @@ struct DashboardSettings {
   std::string address = "127.0.0.1";  // IP address to bind; beyond loopback is an explicit choice
   int port = 8080;                    // TCP port, 0..65535 (0: ephemeral, logged)
   std::string token;                  // access token ([A-Za-z0-9._~-]); empty: none
-  int max_clients = 16;               // TCP connections at once (1..1000)
+  // Host names the browser may use besides localhost, 127.0.0.1, ::1 and `address` (the Host
+  // and Origin checks against DNS rebinding and cross-site requests).
+  std::vector<std::string> allowed_hosts;
+  int max_clients = 16;   // TCP connections at once (1..1000)
   std::string web_root;   // folder of the page; empty: installed or source dashboard/web
   double max_fps = 15;    // MJPEG rate cap per client and for the encoder (0.1..120)
   int jpeg_quality = 80;  // JPEG quality of the stream (1..100)
