@@ -60,7 +60,7 @@ TEST(DashboardServer, StatusAndMetricsParse) {
   EXPECT_EQ(j["clients"]["mjpeg"], 0);
   EXPECT_TRUE(j["can"].is_null());
 
-  server.dashboard().setCanStatus(CanStatus{"ok", 7, 1, 2, 3, "vcan0", ""});
+  server.dashboard().setCanStatus(CanStatus{"ok", 7, 1, 2, 3, "vcan0", "", "trusted", 0, 0});
   const auto with_can = nlohmann::json::parse(get(server.port(), "/api/status").body());
   EXPECT_EQ(with_can["can"]["state"], "ok");
   EXPECT_EQ(with_can["can"]["sent"], 7);
