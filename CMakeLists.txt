@@ -37,6 +37,7 @@ add_subdirectory(deploy)  # systemd units, example configs (install rules)
 if(IRPOS_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
-if(IRPOS_FUZZ)
+# The fuzz targets: libFuzzer binaries with IRPOS_FUZZ, else corpus replay tests (tests/fuzz).
+if(IRPOS_FUZZ OR IRPOS_BUILD_TESTS)
   add_subdirectory(tests/fuzz)
 endif()

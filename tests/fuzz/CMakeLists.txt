@@ -1,15 +1,25 @@
-# libFuzzer targets for every parser that reads outside input (docs/fuzzing.md). Built only with
+# libFuzzer targets for every parser that reads outside input (docs/fuzzing.md). With
 # IRPOS_FUZZ=ON (Clang; cmake/Sanitizers.cmake instruments the whole build), in a build folder of
 # their own: scripts/fuzz.sh configures build-fuzz/ and builds just these targets and the
 # libraries they need. Seed corpora: tests/fuzz/corpus/<target>/ (small, in the repo; every crash
 # found is kept there, minimised, as a regression input).
+# In an ordinary test build (IRPOS_BUILD_TESTS, any compiler) the same sources are linked with
+# replay_main.cpp instead of libFuzzer, and the test fuzz_corpus.<target> replays the committed
+# corpus once: every CI run sees the regression inputs, with or without clang.
 find_package(Boost 1.74 REQUIRED)
 enable_language(C)
 
 set(IRPOS_FUZZ_TARGETS "" CACHE INTERNAL "the libFuzzer targets")
 function(irpos_fuzz_target name)
-  add_executable(${name} ${ARGN})
-  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  if(IRPOS_FUZZ)
+    add_executable(${name} ${ARGN})
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  else()
+    add_executable(${name} ${ARGN} replay_main.cpp)
+    add_test(NAME fuzz_corpus.${name}
+      COMMAND ${name} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+    set_tests_properties(fuzz_corpus.${name} PROPERTIES LABELS unit TIMEOUT 120)
+  endif()
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)
   set(IRPOS_FUZZ_TARGETS ${IRPOS_FUZZ_TARGETS} ${name} CACHE INTERNAL "the libFuzzer targets")
