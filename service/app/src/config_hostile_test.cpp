@@ -56,6 +56,13 @@ TEST(ConfigHostile, SecondYamlDocumentIsAnError) {
   EXPECT_EQ(parseError(""), "");                         // none: every default
 }
 
+// yaml-cpp 0.7's LoadAll looped for ever on a stray ',' (fuzz_service_config timeout, issue 17):
+// now a syntax error at its place.
+TEST(ConfigHostile, StrayCommaIsASyntaxErrorNotAHang) {
+  EXPECT_EQ(parseError("source: sim:roll\n---\n,\n"),
+            "test.yaml: yaml-cpp: error at line 3, column 1: unexpected ',' (not valid YAML here)");
+}
+
 TEST(ConfigHostile, ManyUnknownKeysAreCounted) {
   std::string yaml;
   for (int i = 0; i < 100000; ++i) yaml += "k" + std::to_string(i) + ": 1\n";

@@ -4,6 +4,7 @@
 
 #include "irpos/common/excerpt.hpp"
 #include "irpos/common/input_file.hpp"
+#include "irpos/yaml/documents.hpp"
 
 namespace irpos::yaml {
 
@@ -50,17 +51,17 @@ void readMap(const YAML::Node& node, const std::string& path, const Table& table
 
 std::string readDocument(const std::string& text, const std::string& name, const Table& top,
                          Errors& errors) {
-  std::vector<YAML::Node> documents;
+  Documents documents;
   try {
-    documents = YAML::LoadAll(text);
+    documents = loadDocuments(text);  // not YAML::LoadAll: it can loop for ever (documents.hpp)
   } catch (const YAML::Exception& e) {
     return name + ": " + e.what();
   }
-  if (documents.size() > 1) {
-    return name + ": has " + std::to_string(documents.size()) +
+  if (documents.count > 1) {
+    return name + ": has " + std::to_string(documents.count) +
            " YAML documents (separated by '---'); a config is one document";
   }
-  readMap(documents.empty() ? YAML::Node() : documents.front(), "", top, errors);
+  readMap(documents.first, "", top, errors);
   std::string msg;
   for (const auto& e : common::capProblems(errors))
     msg += (msg.empty() ? "" : "\n") + name + ": " + e;
