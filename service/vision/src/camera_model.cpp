@@ -145,6 +145,13 @@ CameraModel parseCameraModel(std::string text, const std::string& path) {
     if (!fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY)) {
       throw CalibrationError("calibration '" + path + "': cannot parse the file");
     }
+    // The fields are looked up by name, which OpenCV asserts (throws) on a top level that is a
+    // sequence or a scalar ("- a", found by fuzz_calibration).
+    if (!fs.root().isMap()) {
+      throw CalibrationError("calibration '" + path +
+                             "': the top level is not a mapping of fields (image_width, "
+                             "image_height, camera_matrix, distortion_coefficients)");
+    }
   } catch (const cv::Exception& e) {
     throw CalibrationError("calibration '" + path + "': cannot parse: " + e.err);
   }

@@ -181,6 +181,18 @@ TEST(CameraModel, DeepNestingInEveryFormIsRefusedNotACrash) {
   }
 }
 
+// OpenCV's fs["image_width"] asserts (an uncaught cv::Exception) when the top level is no
+// mapping: "-Ua." from fuzz_calibration (tests/fuzz/corpus/.../regress-top-level-sequence.yaml).
+TEST(CameraModel, TopLevelThatIsNoMappingIsAnError) {
+  for (const char* text : {"-Ua.", "- image_width: 752\n", "%YAML:1.0\n- 1\n- 2\n", "[1, 2]"}) {
+    const auto path = writeTemp("sequence.yaml", text);
+    EXPECT_EQ(loadError(path), "calibration '" + path +
+                                   "': the top level is not a mapping of fields (image_width, "
+                                   "image_height, camera_matrix, distortion_coefficients)")
+        << text;
+  }
+}
+
 TEST(CameraModel, SpecialFilesAreNamed) {
   EXPECT_EQ(loadError("/dev/zero"),
             "calibration '/dev/zero': is a character device, not a regular file");
