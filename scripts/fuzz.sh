@@ -3,7 +3,8 @@
 # a fixed time from its seed corpus (tests/fuzz/corpus/<target>/). CI: scripts/test.sh runs it.
 # A crash, leak, sanitizer report or timeout fails the run and leaves the input in
 # build-fuzz/findings/<target>/; docs/fuzzing.md says how to minimise it and keep it.
-# Usage: scripts/fuzz.sh [seconds-per-target] [target...]   (default 30 s, every target)
+# Usage: scripts/fuzz.sh [seconds-per-target] [target...]   (default 30 s, every target; 0: build
+# and replay the corpus only)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # ccache when it is installed, unless IRPOS_CCACHE=0 (a CI that keeps its folder rebuilds fast).
@@ -46,6 +47,8 @@ for t in "${targets[@]}"; do
     failed+=("$t")
     continue
   fi
+  # libFuzzer takes -max_total_time=0 as "no limit": 0 s means build and replay only.
+  if [ "$seconds" = 0 ]; then continue; fi
   if ! "$build/fuzz/$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
       -max_len=65536 -artifact_prefix="$findings/" -print_final_stats=1 \
       "${dict[@]}" "$work" "$corpus" >"$findings/run.log" 2>&1; then
