@@ -24,7 +24,8 @@ add_library(irpos::dashboard ALIAS irpos_dashboard)
 target_include_directories(irpos_dashboard PUBLIC include)
 target_link_libraries(irpos_dashboard
   PUBLIC irpos_service_core irpos_vision opencv_core Eigen3::Eigen
-  PRIVATE Boost::headers Threads::Threads spdlog::spdlog nlohmann_json::nlohmann_json
+  Boost::headers  # request_check.hpp: Beast's request type
+  PRIVATE Threads::Threads spdlog::spdlog nlohmann_json::nlohmann_json
   opencv_imgproc opencv_imgcodecs irpos_warnings)
 # The source tree's page, used when there is no installed share folder (see defaultWebRoot()).
 target_compile_definitions(irpos_dashboard PRIVATE

@@ -6,8 +6,8 @@
 #include <array>
 #include <string>
 
+#include "irpos/dashboard/request_check.hpp"
 #include "mjpeg_session.hpp"
-#include "request_check.hpp"
 #include "static_files.hpp"
 #include "ws_session.hpp"
 

@@ -6,8 +6,8 @@
 #include <algorithm>
 #include <array>
 
+#include "irpos/dashboard/request_check.hpp"
 #include "messages.hpp"
-#include "request_check.hpp"
 
 namespace irpos::dashboard {
 

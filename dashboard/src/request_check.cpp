@@ -1,4 +1,4 @@
-#include "request_check.hpp"
+#include "irpos/dashboard/request_check.hpp"
 
 #include <algorithm>
 #include <boost/beast/websocket/rfc6455.hpp>
@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 
+#include "responses.hpp"
 #include "static_files.hpp"
 
 namespace irpos::dashboard {

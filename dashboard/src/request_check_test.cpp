@@ -1,5 +1,5 @@
 // decide() and its parts, on parsed requests (no server): the checks a fuzzer also drives.
-#include "request_check.hpp"
+#include "irpos/dashboard/request_check.hpp"
 
 #include <gtest/gtest.h>
 

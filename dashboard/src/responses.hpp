@@ -5,9 +5,10 @@
 #include <string>
 #include <string_view>
 
+#include "irpos/dashboard/request_check.hpp"  // Request, Auth
+
 namespace irpos::dashboard {
 
-using Request = boost::beast::http::request<boost::beast::http::string_body>;
 using TextResponse = boost::beast::http::response<boost::beast::http::string_body>;
 
 // Beast 1.74's string_view is Boost's, not std's.
@@ -22,8 +23,6 @@ TextResponse textResponse(const Request& req, boost::beast::http::status status,
 TextResponse errorResponse(unsigned version, boost::beast::http::status status,
                            std::string_view message, bool close);
 
-// How a request proved the token.
-enum class Auth { kRefused, kNotNeeded, kQuery, kHeaderOrCookie };
 // `?token=`, `Authorization: Bearer TOKEN` or the cookie irpos_token (set after a ?token= page
 // load, so the page's own requests pass). Constant-time comparison.
 Auth checkToken(const Request& req, std::string_view query, std::string_view token);

@@ -45,11 +45,10 @@ target_include_directories(fuzz_bridge_config PRIVATE ${PROJECT_SOURCE_DIR}/serv
 target_link_libraries(fuzz_bridge_config PRIVATE irpos_can_frames irpos_yaml irpos_common CLI11::CLI11
   irpos_warnings)
 
-# The dashboard: requests without a socket (private headers of dashboard/src), and the server
-# over loopback (HTTP and WebSocket sessions).
+# The dashboard: the request check without a socket (dashboard::decide), and the server over
+# loopback (HTTP and WebSocket sessions).
 irpos_fuzz_target(fuzz_dashboard_request fuzz_dashboard_request.cpp)
-target_include_directories(fuzz_dashboard_request PRIVATE ${PROJECT_SOURCE_DIR}/dashboard/src)
-target_link_libraries(fuzz_dashboard_request PRIVATE irpos_dashboard Boost::headers irpos_warnings)
+target_link_libraries(fuzz_dashboard_request PRIVATE irpos_dashboard irpos_warnings)
 irpos_fuzz_target(fuzz_dashboard_server fuzz_dashboard_server.cpp)
 target_link_libraries(fuzz_dashboard_server PRIVATE irpos_dashboard irpos_warnings)
 

@@ -1,27 +1,45 @@
-// libFuzzer target: the dashboard's request handling without a socket. Beast's request_parser
-// with the session's limits (8 KiB header, 4 KiB body; HttpSession sets them the same way), then
-// what HttpSession::handle does with a parsed request: the target split into path and query,
-// percent-decoding, the query parameters (token, fps), the path sanitised and looked up in the
-// web root, the token check (query, Authorization header, cookie). There is no pure
-// "request -> response" entry point in the dashboard (the handler is a member of the socket
-// session), so the private headers of dashboard/src are used; fuzz_dashboard_server covers the
-// session itself. The input is the raw request bytes.
+// libFuzzer target: the dashboard's request check without a socket. Beast's request_parser with
+// the session's limits (8 KiB header, 4 KiB body; HttpSession sets them the same way), then
+// dashboard::decide() (irpos/dashboard/request_check.hpp), the pure function that HttpSession
+// asks what to do with a request: version, transfer coding, the target split into path and
+// query, percent-decoding, the token (query, Authorization header, cookie), method, WebSocket
+// key, ?fps=, route. Checked here: what it decides is consistent (an error is a 4xx/5xx with a
+// message, an MJPEG rate is within [kMinFps, max_fps], the path lies inside the request's
+// target). The static files and the sessions themselves: fuzz_dashboard_server. The input is
+// the raw request bytes.
 #include <boost/beast/core/error.hpp>
 #include <boost/beast/http.hpp>
-#include <boost/beast/websocket/rfc6455.hpp>
 #include <cstddef>
 #include <cstdint>
-#include <string>
+#include <cstdlib>
+#include <string_view>
 
-#include "irpos/dashboard/dashboard.hpp"
-#include "responses.hpp"
-#include "static_files.hpp"
+#include "irpos/dashboard/request_check.hpp"
 
 namespace http = boost::beast::http;
 using namespace irpos::dashboard;
 
+namespace {
+
+void check(const Request& req, const RequestPolicy& policy) {
+  const Decision d = decide(req, policy);
+  if (d.route == Route::kError) {
+    if (static_cast<unsigned>(d.status) < 400 || d.message.empty()) std::abort();
+    return;
+  }
+  if (d.status != http::status::ok || d.auth == Auth::kRefused) std::abort();
+  if (!policy.token.empty() && d.auth == Auth::kNotNeeded) std::abort();
+  if (d.route == Route::kMjpeg && !(d.fps >= kMinFps && d.fps <= policy.max_fps)) std::abort();
+  const std::string_view target(req.target().data(), req.target().size());
+  if (!d.path.empty() && (d.path.data() < target.data() ||
+                          d.path.data() + d.path.size() > target.data() + target.size())) {
+    std::abort();  // Decision::path points into the request
+  }
+}
+
+}  // namespace
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const StaticFiles web(defaultWebRoot());
   http::request_parser<http::string_body> parser;
   parser.header_limit(8192);
   parser.body_limit(4096);
@@ -39,18 +57,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (ec || !parser.is_done()) return 0;
   }
   const Request req = parser.release();
-  const std::string_view target(req.target().data(), req.target().size());
-  const Target t = splitTarget(target);
-  (void)percentDecode(t.path);
-  (void)percentDecode(t.query, true);
-  (void)queryParam(t.query, "token");
-  (void)queryParam(t.query, "fps");
-  if (const auto rel = sanitizePath(t.path)) (void)mimeType(rel->filename().string());
-  (void)web.find(t.path);
-  (void)checkToken(req, t.query, "");
-  (void)checkToken(req, t.query, "s3cret.token-1~");
-  (void)boost::beast::websocket::is_upgrade(req);
-  (void)textResponse(req, http::status::ok, "body", "text/plain");
-  (void)errorResponse(req.version(), http::status::bad_request, "bad", !req.keep_alive());
+  check(req, {"", 15});
+  check(req, {"s3cret.token-1~", 15});
+  check(req, {"t", 2.5});
   return 0;
 }

@@ -1,15 +1,21 @@
 // What to do with one request, decided from the parsed request alone (no socket, no files, no
 // state): the checks a hostile client meets (version, transfer coding, token, method, WebSocket
-// key, ?fps=) and the route. A pure function, so a fuzzer can feed it any request Beast parses.
+// key, ?fps=) and the route. A pure function, public so that a fuzzer (tests/fuzz) or a test can
+// feed it any request Beast parses; the server's sessions answer what it decides.
 #pragma once
 
+#include <boost/beast/http.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
 
-#include "responses.hpp"
-
 namespace irpos::dashboard {
+
+// A request as the server's sessions parse it.
+using Request = boost::beast::http::request<boost::beast::http::string_body>;
+
+// How a request proved the token.
+enum class Auth { kRefused, kNotNeeded, kQuery, kHeaderOrCookie };
 
 // Where a request goes.
 enum class Route {
