@@ -105,6 +105,12 @@ std::string statusJson(const StatusFigures& s) {
            {"interface", s.can->interface_name},
            {"last_error", s.can->last_error}};
   }
+  const app::RecorderCounters& rec = s.stats.recorder;  // as in irpos/status and /metrics
+  const json recorder{{"active", rec.active},
+                      {"frames_written", rec.written},
+                      {"frames_dropped", rec.dropped},
+                      {"frames_unrecorded", rec.unrecorded},
+                      {"failed", rec.failed}};
   const json j{{"type", "status"},
                {"fps_in", s.stats.fps_in},
                {"fps_out", s.stats.fps_out},
@@ -114,7 +120,8 @@ std::string statusJson(const StatusFigures& s) {
                {"fix_counts", s.fix_counts},
                {"uptime_s", s.stats.uptime_s},
                {"clients", {{"mjpeg", s.mjpeg_clients}, {"ws", s.ws_clients}}},
-               {"can", can}};
+               {"can", can},
+               {"recorder", recorder}};
   return j.dump(-1, ' ', false, json::error_handler_t::replace);
 }
 

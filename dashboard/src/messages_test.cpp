@@ -94,6 +94,21 @@ TEST(Messages, HelloAndStatus) {
   EXPECT_DOUBLE_EQ(st["can"]["age_s"].get<double>(), 0.5);
 }
 
+// The recorder's counters, as irpos/status and /metrics have them (issue 17: its drops must show).
+TEST(Messages, StatusJsonHasTheRecorderCounters) {
+  StatusFigures f;
+  json st = json::parse(statusJson(f));
+  EXPECT_EQ(st["recorder"]["active"], false);
+  EXPECT_EQ(st["recorder"]["frames_written"], 0);
+  f.stats.recorder = {true, 1200, 7, 3, true};
+  st = json::parse(statusJson(f));
+  EXPECT_EQ(st["recorder"]["active"], true);
+  EXPECT_EQ(st["recorder"]["frames_written"], 1200);
+  EXPECT_EQ(st["recorder"]["frames_dropped"], 7);
+  EXPECT_EQ(st["recorder"]["frames_unrecorded"], 3);
+  EXPECT_EQ(st["recorder"]["failed"], true);
+}
+
 TEST(Messages, TimestampText) {
   EXPECT_EQ(timestampText(1'700'000'000'123'456'789), "1700000000.123456");
   EXPECT_EQ(timestampText(0), "0.000000");
