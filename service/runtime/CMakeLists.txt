@@ -10,7 +10,8 @@ target_link_libraries(irpos_service_runtime
 if(IRPOS_BUILD_TESTS)
   add_executable(irpos_runtime_tests src/service_test.cpp src/recorder_sink_test.cpp)
   target_link_libraries(irpos_runtime_tests
-    PRIVATE irpos_service_runtime irpos_replay irpos_sim GTest::gtest_main irpos_warnings)
+    PRIVATE irpos_service_runtime irpos_replay irpos_sim spdlog::spdlog GTest::gtest_main
+    irpos_warnings)
   target_compile_definitions(irpos_runtime_tests PRIVATE
     IRPOS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
   gtest_discover_tests(irpos_runtime_tests PROPERTIES LABELS unit)

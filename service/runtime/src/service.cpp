@@ -1,5 +1,7 @@
 #include "irpos/runtime/service.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <thread>
 
 #include "irpos/app/clock.hpp"
@@ -81,6 +83,21 @@ void Service::statusTick() {
   }
 }
 
+void Service::reportFrameSize(const cv::Mat& image) {
+  const vision::CameraModel& camera = pipeline_.config().camera;
+  if (frame_size_reported_ || image.empty() ||
+      (image.cols == camera.width_px && image.rows == camera.height_px)) {
+    return;
+  }
+  // A replay folder is checked before it starts (app::resolveCamera); a live source only shows
+  // its size with its frames, and the pipeline's BAD_INPUT says no more than "differs".
+  frame_size_reported_ = true;
+  spdlog::error(
+      "the source's frames are {}x{} px, the calibration is for {}x{} px: every such frame is "
+      "BAD_INPUT (give the calibration of this camera mode, or set the camera to {}x{})",
+      image.cols, image.rows, camera.width_px, camera.height_px, camera.width_px, camera.height_px);
+}
+
 void Service::run() {
   std::thread capture_thread([this] { capture(); });
   std::thread status_thread([this] { statusTick(); });
@@ -93,6 +110,7 @@ void Service::run() {
     if (frame->discontinuity) pipeline_.reset();
     const std::int64_t t0 = app::steadyNowNs();
     const vision::Fix fix = pipeline_.process(frame->image, {frame->sequence, frame->stamp_ns});
+    if (fix.status == vision::FixStatus::BadInput) reportFrameSize(frame->image);
     sink_.publish({frame->image, fix, pipeline_.lastBlobs(), toSystemClock(frame->stamp_ns),
                    frame->truth ? &*frame->truth : nullptr, frame->discontinuity});
     const std::int64_t t1 = app::steadyNowNs();

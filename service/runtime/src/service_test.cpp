@@ -1,10 +1,13 @@
 #include "irpos/runtime/service.hpp"
 
 #include <gtest/gtest.h>
+#include <spdlog/sinks/ostream_sink.h>
+#include <spdlog/spdlog.h>
 
 #include <chrono>
 #include <mutex>
 #include <set>
+#include <sstream>
 #include <thread>
 #include <vector>
 
@@ -43,6 +46,30 @@ app::SourceOptions fastOptions(bool loop) {
   o.loop = loop;
   o.realtime = false;
   return o;
+}
+
+// A live source whose frames are not the calibration's size: every fix is BAD_INPUT, and the log
+// says why once, with both sizes (issue 17 finding 12), not never and not on every frame.
+TEST(Service, FramesOfAnotherSizeThanTheCalibrationAreLoggedOnce) {
+  std::ostringstream log;
+  const auto previous = spdlog::default_logger();
+  spdlog::set_default_logger(std::make_shared<spdlog::logger>(
+      "test", std::make_shared<spdlog::sinks::ostream_sink_mt>(log)));
+  RecordingSink sink;
+  vision::VisionConfig vision;
+  vision.camera.width_px = 640;  // the simulator renders 752x480
+  vision.camera.cx_px = 319.5;
+  Service service{vision, app::openSource("sim:roll", fastOptions(false)), sink};
+  service.run();
+  spdlog::set_default_logger(previous);
+  EXPECT_EQ(sink.valid, 0u);
+  const std::string text = log.str();
+  const std::string line =
+      "the source's frames are 752x480 px, the calibration is for 640x480 px: every such frame "
+      "is BAD_INPUT";
+  const auto first = text.find(line);
+  EXPECT_NE(first, std::string::npos) << text;
+  EXPECT_EQ(text.find(line, first + 1), std::string::npos) << "logged more than once";
 }
 
 TEST(Service, EveryFrameIsPublishedOrCountedAsDropped) {

@@ -104,6 +104,8 @@ class Service {
  private:
   void capture();
   void statusTick();
+  // Logs once that the frames are not the calibration's size (each is BAD_INPUT), both sizes.
+  void reportFrameSize(const cv::Mat& image);
 
   vision::Pipeline pipeline_;
   std::unique_ptr<app::FrameSource> source_;
@@ -112,6 +114,7 @@ class Service {
   app::FrameSlot slot_;
   app::Stats stats_;
   std::atomic<bool> stopping_{false};
+  bool frame_size_reported_ = false;  // reportFrameSize() has logged (vision thread only)
 };
 
 }  // namespace irpos::runtime
