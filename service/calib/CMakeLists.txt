@@ -6,7 +6,7 @@ add_library(irpos::calib ALIAS irpos_calib)
 target_include_directories(irpos_calib PUBLIC include)
 target_link_libraries(irpos_calib
   PUBLIC irpos_vision opencv_core
-  PRIVATE opencv_imgproc opencv_imgcodecs opencv_calib3d irpos_warnings)
+  PRIVATE opencv_imgproc opencv_imgcodecs opencv_calib3d irpos_common irpos_warnings)
 
 if(IRPOS_BUILD_TESTS)
   # Chessboard images rendered with a known camera: for the tests here and the CLI test's folder.

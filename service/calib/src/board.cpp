@@ -9,6 +9,7 @@
 #include <set>
 
 #include "irpos/calib/calibration.hpp"
+#include "irpos/common/input_file.hpp"
 
 namespace irpos::calib {
 namespace {
@@ -108,13 +109,20 @@ FolderViews loadFolderViews(const std::string& dir, const BoardSpec& board) {
   for (const auto& f : files) {
     const std::string name = f.filename().string();
     cv::Mat gray;
+    std::string why = "cannot be read or is not an image";
     try {
-      gray = cv::imread(f.string(), cv::IMREAD_GRAYSCALE);
+      // Bounded like every other input (common::kMaxFrameBytes), not read whatever its size.
+      const std::string bytes = common::readInputFile(f.string(), common::kMaxFrameBytes);
+      const cv::Mat encoded(1, static_cast<int>(bytes.size()), CV_8UC1,
+                            const_cast<char*>(bytes.data()));
+      gray = cv::imdecode(encoded, cv::IMREAD_GRAYSCALE);
+    } catch (const common::InputFileError& e) {
+      why = e.reason();
     } catch (const cv::Exception&) {
       gray.release();
     }
     if (gray.empty()) {
-      out.skipped.push_back({name, "cannot be read or is not an image"});
+      out.skipped.push_back({name, why});
       continue;
     }
     ++sizes[{gray.cols, gray.rows}];

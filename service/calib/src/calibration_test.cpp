@@ -179,6 +179,20 @@ TEST(Calibration, FolderSkipsAndNamesUnreadableImages) {
   EXPECT_THROW(loadFolderViews((dir.path() / "nope").string(), board), std::invalid_argument);
 }
 
+// An image file is read only up to common::kMaxFrameBytes (64 MiB), like the replay's frames:
+// a huge file is skipped with its size named, not read whole (issue 17, hostile input).
+TEST(Calibration, FolderSkipsImagesOverTheSizeLimit) {
+  const BoardSpec board;
+  TempDir dir;
+  const fs::path big = dir.path() / "huge.png";
+  std::ofstream(big).close();
+  fs::resize_file(big, (64u << 20) + 1);  // sparse: no 64 MiB written
+  const FolderViews f = loadFolderViews(dir.path().string(), board);
+  ASSERT_EQ(f.skipped.size(), 1U);
+  EXPECT_EQ(f.skipped[0].name, "huge.png");
+  EXPECT_EQ(f.skipped[0].why, "is 64.0 MiB, more than the limit of 64.0 MiB");
+}
+
 TEST(Calibration, BoardSizeText) {
   EXPECT_EQ(parseBoardSize("9x6", 0.03).cols, 9);
   EXPECT_EQ(parseBoardSize("9X6", 0.03).rows, 6);
