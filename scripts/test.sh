@@ -6,7 +6,8 @@
 # each step costs.
 # Environment: IRPOS_SANITIZE=1 adds the sanitizer runs (off by default until a full run has
 # been timed inside CI's budget: DEVELOPERS.md), IRPOS_FUZZ_SECONDS=N fuzzes each target N s
-# (off by default until the open findings of docs/fuzzing.md are fixed).
+# (off by default: the clang build costs ~5.5 min of 2 cores without ccache, docs/fuzzing.md;
+# the committed fuzz corpora are replayed by ctest's fuzz_corpus.* tests in any case).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
