@@ -109,6 +109,8 @@ class Service {
  private:
   void capture();
   void statusTick();
+  // Logs once that the frames are not the calibration's size (each is BAD_INPUT), both sizes.
+  void reportFrameSize(const cv::Mat& image);
 
   vision::Pipeline pipeline_;
   std::unique_ptr<app::FrameSource> source_;
@@ -118,6 +120,7 @@ class Service {
   app::Stats stats_;
   std::atomic<bool> stopping_{false};
   std::atomic<std::uint64_t> attitude_frames_{0};  // frames processed with a current attitude
+  bool frame_size_reported_ = false;  // reportFrameSize() has logged (vision thread only)
 };
 
 }  // namespace irpos::runtime
