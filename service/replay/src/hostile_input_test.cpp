@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
+#include <string>
 
 #include "irpos/replay/fixes.hpp"
 #include "irpos/replay/png_header.hpp"
@@ -179,9 +180,11 @@ TEST_F(HostileReplay, FixesCsvThatIsADevice) {
 }
 
 TEST_F(HostileReplay, NulInAFileNameIsRefusedNotCut) {
-  // "frame_000000.png\0x" would open frame_000000.png where the system reads the name.
+  // "frame_000000.png\0x" would open frame_000000.png where the system reads the name. The ""s
+  // literal keeps the NUL and ends at the newline (a hand-counted length read past it: ASan).
+  using namespace std::string_literals;
   std::ofstream(dir_ / kFramesCsv) << kFramesHeader << "\n"
-                                   << std::string("0,0,frame_000000.png\0x,,,,,,,,,,0\n", 36);
+                                   << "0,0,frame_000000.png\0x,,,,,,,,,,0\n"s;
   const std::string e = openError();
   EXPECT_NE(e.find("line 2, column 'file': expected a file name without control characters"),
             std::string::npos)
