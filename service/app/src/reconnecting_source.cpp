@@ -4,17 +4,18 @@
 
 #include <spdlog/spdlog.h>
 
-#include <algorithm>
-
 namespace irpos::app {
 
-std::chrono::milliseconds Backoff::delay(std::uint64_t failures) const {
-  auto d = initial;
-  for (std::uint64_t i = 1; i < failures && d < max; ++i) d *= 2;
-  return std::min(d, max);
+namespace {
+
+// A backoff delay in whole milliseconds, for the log.
+long long millis(std::chrono::nanoseconds d) {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(d).count();
 }
 
-ReconnectingSource::ReconnectingSource(std::string uri, Opener open, Backoff backoff,
+}  // namespace
+
+ReconnectingSource::ReconnectingSource(std::string uri, Opener open, common::Backoff backoff,
                                        std::unique_ptr<FrameSource> first)
     : FrameSource(std::move(uri)),
       open_(std::move(open)),
@@ -50,7 +51,7 @@ std::optional<Frame> ReconnectingSource::next() {
       ++failures_;
       retry_at_ = std::chrono::steady_clock::now() + backoff_.delay(failures_);
       spdlog::warn("{}: reopen failed ({}), retrying in {} ms", uri(), e.what(),
-                   backoff_.delay(failures_).count());
+                   millis(backoff_.delay(failures_)));
       setState(SourceState::kLost, e.what());
       return std::nullopt;
     }
@@ -80,7 +81,7 @@ std::optional<Frame> ReconnectingSource::next() {
   ++failures_;
   just_reopened_ = true;
   retry_at_ = std::chrono::steady_clock::now() + backoff_.delay(failures_);
-  spdlog::warn("{}: {}; reopening in {} ms", uri(), why, backoff_.delay(failures_).count());
+  spdlog::warn("{}: {}; reopening in {} ms", uri(), why, millis(backoff_.delay(failures_)));
   setState(SourceState::kLost, why);
   return std::nullopt;
 }

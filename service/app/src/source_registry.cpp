@@ -98,7 +98,8 @@ std::unique_ptr<FrameSource> openServiceSource(const std::string& uri,
   std::unique_ptr<FrameSource> first = openSource(uri, options);
   if (!parseSourceUri(uri).kind->live) return first;
   return std::make_unique<ReconnectingSource>(
-      uri, [uri, options] { return openSource(uri, options); }, Backoff{}, std::move(first));
+      uri, [uri, options] { return openSource(uri, options); }, common::Backoff{},
+      std::move(first));
 }
 
 }  // namespace irpos::app

@@ -273,16 +273,6 @@ class FakeSource final : public FrameSource {
   std::uint64_t sequence_ = 0;
 };
 
-TEST(Backoff, DoublesFrom100msTo5s) {
-  const Backoff b;
-  EXPECT_EQ(b.delay(1).count(), 100);
-  EXPECT_EQ(b.delay(2).count(), 200);
-  EXPECT_EQ(b.delay(3).count(), 400);
-  EXPECT_EQ(b.delay(6).count(), 3200);
-  EXPECT_EQ(b.delay(7).count(), 5000);
-  EXPECT_EQ(b.delay(1000).count(), 5000);
-}
-
 TEST(ReconnectingSource, ReopensAfterLossAndFailedOpens) {
   int opens = 0;
   ReconnectingSource src(
@@ -292,7 +282,7 @@ TEST(ReconnectingSource, ReopensAfterLossAndFailedOpens) {
         if (opens == 2) throw SourceError("fake: device busy");
         return std::make_unique<FakeSource>(2, SourceState::kLost);
       },
-      Backoff{std::chrono::milliseconds(1), std::chrono::milliseconds(4)});
+      common::Backoff{std::chrono::milliseconds(1), std::chrono::milliseconds(4)});
   EXPECT_EQ(src.state(), SourceState::kOpening);
   std::vector<Frame> frames;
   std::vector<SourceState> states;
@@ -326,7 +316,7 @@ TEST(ReconnectingSource, EndsWithTheSource) {
 TEST(ReconnectingSource, InterruptWakesABackoffWait) {
   ReconnectingSource src(
       "fake:", []() -> std::unique_ptr<FrameSource> { throw SourceError("fake: gone"); },
-      Backoff{std::chrono::hours(1), std::chrono::hours(1)});
+      common::Backoff{std::chrono::hours(1), std::chrono::hours(1)});
   EXPECT_FALSE(src.next());  // first attempt fails at once, the next waits an hour
   EXPECT_EQ(src.state(), SourceState::kLost);
   EXPECT_EQ(src.lastError(), "fake: gone");

@@ -17,5 +17,14 @@ TEST(Backoff, DoublesFromInitialUpToMax) {
   EXPECT_EQ(b.delay(1'000'000), milliseconds(1000));  // no overflow, no long loop
 }
 
+// The defaults every reopen uses (the camera's ReconnectingSource): 100 ms doubling up to 5 s.
+TEST(Backoff, DefaultsDoubleFrom100msTo5s) {
+  const Backoff b;
+  EXPECT_EQ(b.delay(1), milliseconds(100));
+  EXPECT_EQ(b.delay(3), milliseconds(400));
+  EXPECT_EQ(b.delay(6), milliseconds(3200));
+  EXPECT_EQ(b.delay(7), milliseconds(5000));
+}
+
 }  // namespace
 }  // namespace irpos::common

@@ -9,24 +9,18 @@
 #include <mutex>
 
 #include "irpos/app/frame_source.hpp"
+#include "irpos/common/backoff.hpp"
 
 namespace irpos::app {
 
-// Exponential backoff between reopen attempts.
-struct Backoff {
-  std::chrono::milliseconds initial{100};
-  std::chrono::milliseconds max{5000};
-  // Delay before attempt `failures` + 1 after `failures` consecutive failures (>= 1).
-  std::chrono::milliseconds delay(std::uint64_t failures) const;
-};
-
 // Keeps a live source going: when it fails (or cannot be opened), reopens it through `open` after
-// the backoff delay, without ever throwing out of next(). Ends only when the source ends.
+// the backoff delay (irpos's one reopen backoff, common::Backoff), without ever throwing out of
+// next(). Ends only when the source ends.
 class ReconnectingSource final : public FrameSource {
  public:
   using Opener = std::function<std::unique_ptr<FrameSource>()>;
   // `first`: an already open source to start with (nullptr: open on the first next()).
-  ReconnectingSource(std::string uri, Opener open, Backoff backoff = {},
+  ReconnectingSource(std::string uri, Opener open, common::Backoff backoff = {},
                      std::unique_ptr<FrameSource> first = nullptr);
 
   // A frame, or nullopt while the source is lost (after one wait-and-reopen attempt) or ended.
@@ -36,7 +30,7 @@ class ReconnectingSource final : public FrameSource {
 
  private:
   Opener open_;
-  Backoff backoff_;
+  common::Backoff backoff_;
   std::unique_ptr<FrameSource> inner_;
   std::uint64_t failures_ = 0;  // consecutive failed attempts
   bool opened_once_ = false;
