@@ -36,12 +36,12 @@ class Evictable {
 
 class ConnectionTable {
  public:
+  // DashboardOptions' max_clients, max_pending, max_pending_per_address (their defaults are
+  // there, once).
   struct Limits {
-    int max_clients = 16;  // client slots (authorised connections)
-    int max_pending = 32;  // pending connections in all
-    // Pending connections from one remote address: as many as there are client slots, so 16
-    // viewers behind one NAT or proxy address can connect at once.
-    int max_pending_per_address = 16;
+    int max_clients = 0;              // client slots (authorised connections)
+    int max_pending = 0;              // pending connections in all
+    int max_pending_per_address = 0;  // pending connections from one remote address
   };
   using Id = std::uint64_t;
   using Evictions = std::vector<std::shared_ptr<Evictable>>;

@@ -22,10 +22,10 @@ enum class Route {
   kStatic,     // GET/HEAD a file of the web root at `path` (the lookup may still give 404)
 };
 
-// What the server needs to decide.
+// What the server needs to decide (from DashboardOptions, where the defaults are).
 struct RequestPolicy {
   std::string_view token;  // access token; empty: none needed
-  double max_fps = 15;     // MJPEG rate cap, frames/s (> 0)
+  double max_fps = 0;      // MJPEG rate cap, frames/s (> 0)
 };
 
 struct Decision {

@@ -1,6 +1,7 @@
 #include "irpos/app/cli.hpp"
 
 #include <CLI/CLI.hpp>
+#include <string>
 
 namespace irpos::app {
 
@@ -32,10 +33,12 @@ void addConfigOptions(CLI::App& app, std::string& config_path, Overrides& o) {
                  "there; replay it with --source dir:DIR)");
   app.add_flag_callback(
       "--no-dashboard", [&o] { o.dashboard_enabled = false; }, "no dashboard server");
+  const DashboardSettings defaults;
   app.add_option("--dashboard-address", o.dashboard_address,
-                 "dashboard IP address to bind (default 127.0.0.1)");
-  app.add_option("--dashboard-port", o.dashboard_port,
-                 "dashboard TCP port (default 8080; 0: ephemeral, logged)");
+                 "dashboard IP address to bind (default " + defaults.address + ")");
+  app.add_option(
+      "--dashboard-port", o.dashboard_port,
+      "dashboard TCP port (default " + std::to_string(defaults.port) + "; 0: ephemeral, logged)");
   app.add_option("--dashboard-token", o.dashboard_token,
                  "dashboard access token (?token= or Authorization: Bearer)");
   app.add_option("--dashboard-web-root", o.dashboard_web_root, "folder of the dashboard page");

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "irpos/app/config.hpp"
 #include "irpos/app/source.hpp"
 #include "irpos/app/stats.hpp"
 #include "irpos/vision/blobs.hpp"
@@ -29,19 +30,26 @@
 
 namespace irpos::dashboard {
 
+// The settings the config file also has (app::DashboardSettings: address, port, token, clients,
+// web root, rate, quality) take its defaults: they are written once, there.
 struct DashboardOptions {
-  std::string address = "127.0.0.1";  // IP address to bind; beyond loopback is an explicit choice
-  std::uint16_t port = 8080;          // TCP port; 0: an ephemeral port (see Dashboard::port())
-  std::string token;                  // access token; empty: none (every request allowed)
-  int max_clients = 16;  // client slots: connections with an authorised request (streams, keep-
-                         // alive); a request finding all busy gets 503 (idle ones are evicted)
+  // IP address to bind; beyond loopback is an explicit choice
+  std::string address = app::DashboardSettings{}.address;
+  // TCP port; 0: an ephemeral port (see Dashboard::port())
+  std::uint16_t port = static_cast<std::uint16_t>(app::DashboardSettings{}.port);
+  std::string token;  // access token; empty: none (every request allowed)
+  // Client slots: connections with an authorised request (streams, keep-alive); a request
+  // finding all busy gets 503 (idle ones are evicted).
+  int max_clients = app::DashboardSettings{}.max_clients;
   int max_pending = 32;  // connections without an authorised request yet; over it the oldest
                          // is closed (they hold no client slot)
-  int max_pending_per_address = 16;  // the same, per remote IP address (16 viewers behind a NAT)
-  std::string web_root;              // folder of the page; empty: defaultWebRoot()
-  double max_fps = 15;               // MJPEG rate cap per client (and the encoder's), frames/s
-  int jpeg_quality = 80;             // cv::IMWRITE_JPEG_QUALITY, 1..100
-  int io_threads = 1;                // threads running the sessions (each session on a strand)
+  // The same, per remote IP address: as many as client slots (16 viewers behind a NAT).
+  int max_pending_per_address = app::DashboardSettings{}.max_clients;
+  std::string web_root;  // folder of the page; empty: defaultWebRoot()
+  // MJPEG rate cap per client (and the encoder's), frames/s
+  double max_fps = app::DashboardSettings{}.max_fps;
+  int jpeg_quality = app::DashboardSettings{}.jpeg_quality;  // cv::IMWRITE_JPEG_QUALITY, 1..100
+  int io_threads = 1;  // threads running the sessions (each session on a strand)
   std::chrono::milliseconds header_timeout{5000};  // a connection's first request must be
                                                    // read whole within this (slow clients)
   std::chrono::milliseconds idle_timeout{30000};   // keep-alive: the next request within this

@@ -19,6 +19,7 @@
 #include <string>
 #include <thread>
 
+#include "irpos/app/config.hpp"
 #include "irpos/runtime/service.hpp"
 #include "irpos/vision/camera_model.hpp"
 
@@ -48,7 +49,9 @@ std::unique_ptr<RecordingWriter> openReplayRecording(const std::string& dir,
                                                      const vision::CameraModel& camera);
 
 struct RecorderOptions {
-  std::size_t queue_frames = 64;  // frames waiting for the disk at most (~1 s at 60 fps, 23 MB)
+  // Frames waiting for the disk at most (64: ~1 s at 60 fps, 23 MB); the default is the
+  // config's (app::RecordSettings), written once there.
+  std::size_t queue_frames = static_cast<std::size_t>(app::RecordSettings{}.queue_frames);
 };
 
 // Counters of a recording; consistent with each other when read after close().
