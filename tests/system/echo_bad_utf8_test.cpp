@@ -23,8 +23,8 @@ TEST(EchoHostile, InvalidUtf8DetailIsPrintedNotFatal) {
       writer_side.advertise(new irpos_msgs::msg::FixPubSubType(), "rt/irpos/fix");
   const auto log = dir.path() / "echo.log";
   ChildProcess echo = startLogged(log, IRPOS_ECHO_EXE,
-                                  {"--domain-id", std::to_string(domain), "--udp-only", "--peer",
-                                   "127.0.0.1", "--count", "3", "--timeout", "30"});
+                                  {"--domain-id", std::to_string(domain), "--xml-profiles",
+                                   IRPOS_LOOPBACK_PROFILE, "--count", "3", "--timeout", "30"});
   irpos_msgs::msg::Fix bad;
   bad.detail(std::string("\xff\xfe not UTF-8 \xc3", 15));
   bad.header().frame_id(std::string("w\x80", 2));

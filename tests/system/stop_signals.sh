@@ -39,7 +39,7 @@ pid=$!
 : < "$work/out"
 sleep 2
 kill -0 "$pid" 2>/dev/null || { wait "$pid"; fail "killed with its log pipe closed (exit $?)"; }
-fixes=$("$echo_tool" --domain-id "$domain" --udp-only --peer 127.0.0.1 --count 5 --timeout 20 |
+fixes=$("$echo_tool" --domain-id "$domain" --xml-profiles "$xml" --count 5 --timeout 20 |
         grep -c '"sequence":')
 [ "$fixes" -eq 5 ] || fail "$fixes fixes read after the log pipe closed, expected 5"
 kill -TERM "$pid"

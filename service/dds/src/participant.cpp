@@ -63,6 +63,21 @@ void applyOverrides(const ParticipantConfig& config, fdds::DomainParticipantQos&
   }
 }
 
+// The default participant profile of the XML files loaded so far (the file's, if it has one),
+// `file` loaded first when given. Fast DDS 2.9 copies an XML default profile into the factory's
+// default QoS only when it reads its own default file (once, before the first participant):
+// load_XML_profiles_file parses a file but leaves that copy alone, so a loopback profile would be
+// ignored. Setting the default to PARTICIPANT_QOS_DEFAULT (by address) makes the factory copy
+// the XML default again. Profiles are process-wide in Fast DDS: the last default loaded wins.
+fdds::DomainParticipantQos profileQos(const std::string& file) {
+  factory().load_profiles();  // its own default file first, so that ours is read after it
+  if (!file.empty() && factory().load_XML_profiles_file(file) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("cannot load Fast DDS XML profiles '" + file + "'");
+  }
+  factory().set_default_participant_qos(fdds::PARTICIPANT_QOS_DEFAULT);
+  return factory().get_default_participant_qos();
+}
+
 }  // namespace
 
 std::optional<std::string> loadXmlProfiles(const std::string& path) {
@@ -87,12 +102,7 @@ void ParticipantDeleter::operator()(fdds::DomainParticipant* p) const {
 ParticipantPtr makeParticipant(const ParticipantConfig& config,
                                fdds::DomainParticipantListener* listener) {
   checkDomainId(config.domain_id);
-  if (!config.xml_profiles_file.empty() &&
-      factory().load_XML_profiles_file(config.xml_profiles_file) != ReturnCode_t::RETCODE_OK) {
-    throw std::runtime_error("cannot load Fast DDS XML profiles '" + config.xml_profiles_file +
-                             "'");
-  }
-  fdds::DomainParticipantQos qos = factory().get_default_participant_qos();
+  fdds::DomainParticipantQos qos = profileQos(config.xml_profiles_file);
   qos.name(config.name);
   applyOverrides(config, qos);
   // StatusMask::none(): the listener's discovery callbacks only; entity events stay with the

@@ -10,8 +10,8 @@ domain=$(( $$ % 200 + 1 ))
   --log-level warn &
 pid=$!
 trap 'kill "$pid" 2>/dev/null || true' EXIT
-# The reader like the system tests' one: UDPv4, unicast peer 127.0.0.1, no whitelist (with
-# 127.0.0.1 whitelisted on both sides Fast DDS 2.9 does not match here).
-out=$("$echo_tool" --domain-id "$domain" --udp-only --peer 127.0.0.1 --count 5 --timeout 20)
+# The reader on the same loopback profile: a reader on every interface announces only the LAN
+# address, which the service (on lo only) cannot send to.
+out=$("$echo_tool" --domain-id "$domain" --xml-profiles "$xml" --count 5 --timeout 20)
 echo "$out"
 test "$(echo "$out" | grep -c '"sequence":')" -eq 5

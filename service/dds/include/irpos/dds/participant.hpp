@@ -30,9 +30,10 @@ struct ParticipantConfig {
   std::uint32_t domain_id = 0;  // DDS domain (ROS_DOMAIN_ID), 0..common::kMaxDdsDomainId
   std::string name = "irpos";   // participant name (shown by discovery tools)
   // Fast DDS XML profiles loaded first (empty: none; Fast DDS still reads
-  // FASTRTPS_DEFAULT_PROFILES_FILE). Its default participant profile is the base; the settings
-  // below are applied on top only where they are set, so a profile's transports are kept
-  // unless udp_only or interface_whitelist ask for others.
+  // FASTRTPS_DEFAULT_PROFILES_FILE). Its default participant profile (is_default_profile) is the
+  // base; XML profiles are process-wide in Fast DDS, so it is the last default profile loaded in
+  // the process. The settings below are applied on top only where they are set, so a profile's
+  // transports are kept unless udp_only or interface_whitelist ask for others.
   std::string xml_profiles_file;
   // Shared-memory transport off, one UDPv4 transport (on the whitelisted interfaces, or every
   // interface): for hosts and containers where SHM does not reach the reader.

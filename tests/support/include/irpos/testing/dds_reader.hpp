@@ -1,7 +1,7 @@
 // The other side of irpos-service in the DDS and system tests: a plain Fast DDS participant, UDPv4
-// only with unicast discovery to 127.0.0.1 (lo has no multicast here), collecting samples, QoS
-// events and the type names of the writers it discovers; and writing what a CAN bridge would
-// (advertise()).
+// on 127.0.0.1 only with unicast discovery to 127.0.0.1 (lo has no multicast here), collecting
+// samples, QoS events and the type names of the writers it discovers; and writing what a CAN bridge
+// would (advertise()).
 #pragma once
 
 #include <unistd.h>
@@ -125,9 +125,10 @@ class Reader {
     dds::ParticipantConfig c;
     c.domain_id = domain;
     c.name = "irpos_system_test_reader";
-    // No interface whitelist here: with 127.0.0.1 whitelisted on both sides (reader and the
-    // service's XML profile) Fast DDS 2.9 never matched in this setup; one side suffices.
+    // UDPv4 on 127.0.0.1 only, as the service's loopback profile: a reader on every interface
+    // announces only the LAN address, which a participant restricted to lo cannot send to.
     c.udp_only = true;
+    c.interface_whitelist = {"127.0.0.1"};
     if (unicast_peer) c.initial_peers = {"127.0.0.1"};
     participant_ = dds::makeParticipant(c, &discovery);
     subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
@@ -140,8 +141,15 @@ class Reader {
   // an entity cannot be made. The type is registered once per name.
   void subscribe(fdds::TopicDataType* type, const std::string& topic,
                  fdds::DataReaderListener* listener, const fdds::DataReaderQos& qos = rosQos()) {
-    if (subscriber_->create_datareader(&dds::topicOf(*participant_, type, topic), qos, listener) ==
-        nullptr) {
+    subscribeAs(type, "", topic, listener, qos);
+  }
+  // The same with the type registered under `type_name` as it is (empty: the type's own ROS 2
+  // name): the literal name a third-party ROS 2 program uses, or a wrong one.
+  void subscribeAs(fdds::TopicDataType* type, const std::string& type_name,
+                   const std::string& topic, fdds::DataReaderListener* listener,
+                   const fdds::DataReaderQos& qos = rosQos()) {
+    if (subscriber_->create_datareader(&dds::topicOf(*participant_, type, topic, type_name), qos,
+                                       listener) == nullptr) {
       throw std::runtime_error("cannot subscribe to " + topic);
     }
   }
