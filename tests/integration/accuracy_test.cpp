@@ -126,7 +126,7 @@ TEST(Accuracy, NoScenarioEverGivesAWrongFix) {
 // attitude tells apart still give wrong fixes (docs/accuracy.md); every other one gives none.
 TEST(Accuracy, WithoutTheAttitudeOnlyTheLookAlikeScenariosGiveWrongFixes) {
   const std::map<std::string, std::size_t> known{
-      {"window_panes", 3}, {"stray_leds", 4}, {"stray_leds_hidden", 236}, {"occlusion_flight", 80}};
+      {"stray_leds", 2}, {"stray_leds_hidden", 86}, {"occlusion_flight", 1}};
   for (const std::string& name : sim::scenarioNames()) {
     const Totals t = total(evaluateScenario(name, 1, Attitude::None));
     const auto k = known.find(name);

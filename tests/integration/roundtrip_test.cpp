@@ -100,7 +100,7 @@ std::string oneGroup(double) {
   return "all";
 }
 
-constexpr std::size_t kKnownMissedNear = 12;
+constexpr std::size_t kKnownMissedNear = 3;
 
 TEST(RoundTrip, DistanceSweep) {
   // Pooled as the requirements are stated: up to 10 m (<= 0.5 % RMS), beyond (<= 1.5 %).
