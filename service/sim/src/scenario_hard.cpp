@@ -1,9 +1,9 @@
 // The scenarios of issue #11: look-alikes of the LEDs that a real lab has and our first
 // simulator did not, and occlusions with them in continuous flight.
 //  - window_panes: snapshots at 2-10 m; two windows on the back wall near the tripod, each a grid
-//    of small panes (10 and 8 cm) between 5-6 cm glazing bars, with the sunlit facade of the building
-//    opposite behind them (panes bright or dim where the facade has its own windows). At 6-10 m
-//    a pane is as large as an LED blob; any three panes make a triangle.
+//    of small panes (10 and 8 cm) between 5-6 cm glazing bars, with the sunlit facade of the
+//    building opposite behind them (panes bright or dim where the facade has its own windows). At
+//    6-10 m a pane is as large as an LED blob; any three panes make a triangle.
 //  - stray_leds: snapshots at 2-10 m, all three LEDs visible, one or two stray IR LEDs per frame
 //    near the tripod (another device's LED: same emitter, 0.5-1.5 x the brightness) and a small
 //    lamp. Frames where a stray could stand in for an LED by every measure (lookalike.hpp) have

@@ -87,10 +87,9 @@ double floorZWorld(const SimConfig& config) {
 }
 
 std::vector<std::string> scenarioNames() {
-  return {"distance_sweep", "figure_eight",      "distractors",
-          "roll",           "occlusion",         "window_panes",
-          "stray_leds",     "stray_leds_hidden", "occlusion_flight",
-          "calibration_flight"};
+  return {"distance_sweep",   "figure_eight",      "distractors", "roll",
+          "occlusion",        "window_panes",      "stray_leds",  "stray_leds_hidden",
+          "occlusion_flight", "calibration_flight"};
 }
 
 std::unique_ptr<Scenario> makeScenario(const std::string& name, const SimConfig& config) {

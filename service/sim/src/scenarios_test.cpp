@@ -21,10 +21,10 @@ bool inside(const cv::Point2d& p, double margin) {
 
 TEST(Scenarios, NamesAndCounts) {
   const std::vector<std::pair<std::string, std::size_t>> expected{
-      {"distance_sweep", 1200},  {"figure_eight", 3600},
-      {"distractors", 600},      {"roll", 600},
-      {"occlusion", 540},        {"window_panes", 600},
-      {"stray_leds", 600},       {"stray_leds_hidden", 600},
+      {"distance_sweep", 1200},   {"figure_eight", 3600},
+      {"distractors", 600},       {"roll", 600},
+      {"occlusion", 540},         {"window_panes", 600},
+      {"stray_leds", 600},        {"stray_leds_hidden", 600},
       {"occlusion_flight", 1800}, {"calibration_flight", 3600}};
   ASSERT_EQ(scenarioNames().size(), expected.size());
   for (const auto& [name, count] : expected) {

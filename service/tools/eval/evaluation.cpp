@@ -83,8 +83,8 @@ std::unique_ptr<FrameSource> replaySource(const replay::ReplayReader& reader, st
 }
 
 vision::AttitudeObservation simulatedImu(const vision::Pose& world_from_camera,
-                                         std::int64_t stamp_ns, std::size_t index,
-                                         double sigma_deg, double mount_error_deg) {
+                                         std::int64_t stamp_ns, std::size_t index, double sigma_deg,
+                                         double mount_error_deg) {
   constexpr double kDeg = std::numbers::pi / 180.0;
   std::mt19937_64 rng(0x696D75ULL ^ (index * 0x9E3779B97F4A7C15ULL));  // "imu"
   std::normal_distribution<double> noise(0.0, sigma_deg * kDeg);

@@ -93,8 +93,8 @@ struct Options {
 // The attitude a flight controller's IMU would report for a camera at world_from_camera (see
 // Options::imu_sigma_deg); deterministic for a given frame index.
 vision::AttitudeObservation simulatedImu(const vision::Pose& world_from_camera,
-                                         std::int64_t stamp_ns, std::size_t index,
-                                         double sigma_deg, double mount_error_deg);
+                                         std::int64_t stamp_ns, std::size_t index, double sigma_deg,
+                                         double mount_error_deg);
 
 std::vector<Row> evaluate(const FrameSource& source, const Processor& process,
                           const Options& options);
