@@ -42,7 +42,7 @@ target_link_libraries(fuzz_service_config PRIVATE irpos_service_core irpos_warni
 irpos_fuzz_target(fuzz_bridge_config fuzz_bridge_config.cpp
   ${PROJECT_SOURCE_DIR}/can_bridge/src/config.cpp ${PROJECT_SOURCE_DIR}/service/dds/src/topics.cpp)
 target_include_directories(fuzz_bridge_config PRIVATE ${PROJECT_SOURCE_DIR}/service/dds/include)
-target_link_libraries(fuzz_bridge_config PRIVATE irpos_can_frames irpos_yaml irpos_common CLI11::CLI11
+target_link_libraries(fuzz_bridge_config PRIVATE irpos_can_frames irpos_yaml irpos_common irpos_dds_security CLI11::CLI11
   irpos_warnings)
 
 # The dashboard: the request check without a socket (dashboard::decide), and the server over
