@@ -49,6 +49,7 @@ class DdsLink::Listener : public dds::SampleListener<irpos_msgs::msg::FixPubSubT
     if (s.alive_count_change > 0) report(writer, trust_.matched(writer));  // before its match
     if (writer != trust_.snapshot().trusted) return;
     const bool alive = s.alive_count_change > 0;
+    trust_.livelinessChanged(writer, alive);
     slot_.setPublisherAlive(alive);
     if (!alive && s.not_alive_count_change > 0) {
       spdlog::warn("fix publisher lost its DDS liveliness");

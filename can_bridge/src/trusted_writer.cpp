@@ -9,8 +9,12 @@ std::string WriterTrust::state() const {
 
 TrustedWriter::Event TrustedWriter::see(const std::string& writer) {
   if (writer == trusted_) return Event::None;
-  if (trusted_.empty() && refused_.count(writer) == 0) {
+  // A writer first seen after the trusted one lost its liveliness (a service killed without a
+  // goodbye is matched until its lease ends, 20 s; its restart comes sooner) takes its place:
+  // the same rule as after an unmatch, only earlier. Writers seen while it was alive stay refused.
+  if ((trusted_.empty() || !trusted_alive_) && refused_.count(writer) == 0) {
     trusted_ = writer;
+    trusted_alive_ = true;
     return Event::Locked;
   }
   return refused_.insert(writer).second ? Event::Foreign : Event::None;
@@ -20,6 +24,11 @@ TrustedWriter::Event TrustedWriter::matched(const std::string& writer) {
   std::lock_guard lock(mutex_);
   matched_.insert(writer);
   return see(writer);
+}
+
+void TrustedWriter::livelinessChanged(const std::string& writer, bool alive) {
+  std::lock_guard lock(mutex_);
+  if (writer == trusted_) trusted_alive_ = alive;
 }
 
 bool TrustedWriter::unmatched(const std::string& writer) {

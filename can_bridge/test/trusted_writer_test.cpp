@@ -54,5 +54,20 @@ TEST(TrustedWriter, AGoneTrustedWriterIsReplacedByTheNextNewOneNotByARefusedOne)
   EXPECT_EQ(t.snapshot().state(), "conflict");  // the intruder is still matched
 }
 
+// A service killed without a goodbye stays matched until its lease ends; its restart matches
+// before that. Refused as a second writer, it would never reach CAN again.
+TEST(TrustedWriter, AWriterAfterTheTrustedOneLostItsLivelinessTakesItsPlace) {
+  TrustedWriter t;
+  t.matched("service");
+  t.matched("intruder");  // while the service is alive: refused for good
+  t.livelinessChanged("service", false);
+  Event e = Event::None;
+  EXPECT_FALSE(t.accept("intruder", e));
+  EXPECT_EQ(t.matched("restarted_service"), Event::Locked);
+  EXPECT_TRUE(t.accept("restarted_service", e));
+  EXPECT_FALSE(t.accept("service", e));  // the old one, should it come back, is refused
+  EXPECT_FALSE(t.unmatched("service"));
+}
+
 }  // namespace
 }  // namespace irpos::can

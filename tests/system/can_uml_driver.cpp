@@ -226,10 +226,12 @@ int main(int argc, char** argv) {
   {
     std::lock_guard lock(can_status.mutex);
     const auto& s = can_status.samples.back();
-    last_status = {{"fixes_received", s.fixes_received()}, {"fixes_sent", s.fixes_sent()},
-                   {"fixes_dropped", s.fixes_dropped()},   {"frames_sent", s.frames_sent()},
-                   {"write_errors", s.write_errors()},     {"reconnects", s.reconnects()},
-                   {"link_state", s.link_state()},         {"last_error", s.last_error()}};
+    last_status = {{"fixes_received", s.fixes_received()},  {"fixes_sent", s.fixes_sent()},
+                   {"fixes_dropped", s.fixes_dropped()},    {"frames_sent", s.frames_sent()},
+                   {"write_errors", s.write_errors()},      {"reconnects", s.reconnects()},
+                   {"link_state", s.link_state()},          {"last_error", s.last_error()},
+                   {"bridge_state", s.bridge_state()},      {"fix_age_s", s.fix_age_s()},
+                   {"publisher_alive", s.publisher_alive()}};
   }
   std::printf("can_status at the end: %s\n", last_status.dump().c_str());
   std::ofstream(out + "/fixes.json") << fix_log.dump() << "\n";

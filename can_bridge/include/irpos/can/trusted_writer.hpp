@@ -38,6 +38,9 @@ class TrustedWriter {
   // restarted service) is trusted; writers refused before stay refused.
   // True when it was the trusted writer.
   bool unmatched(const std::string& writer);
+  // The DDS liveliness of `writer` changed. While the trusted one is not alive, a writer never
+  // seen before that matches (or sends) takes its place, as after unmatched().
+  void livelinessChanged(const std::string& writer, bool alive);
   // A sample of `writer`: true to forward it. A sample before its match callback locks as
   // matched() would. `event` tells what changed.
   bool accept(const std::string& writer, Event& event);
@@ -49,6 +52,7 @@ class TrustedWriter {
 
   mutable std::mutex mutex_;
   std::string trusted_;
+  bool trusted_alive_ = true;      // the trusted writer's DDS liveliness
   std::set<std::string> refused_;  // every foreign writer seen (they stay refused)
   std::set<std::string> matched_;  // writers matched now, the trusted one included
   std::uint64_t refused_samples_ = 0;
