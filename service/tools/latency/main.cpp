@@ -235,13 +235,15 @@ class LatencyReader : public irpos::dds::SampleListener<irpos_msgs::msg::FixPubS
 std::vector<Arrival> collect(std::uint32_t domain, bool shm,
                              const std::vector<std::string>& child_argv, std::size_t samples,
                              std::chrono::seconds timeout) {
-  // UDPv4 with a unicast peer on 127.0.0.1, but no interface whitelist: with 127.0.0.1
-  // whitelisted on both sides Fast DDS 2.9 does not match here (the children whitelist it).
+  // UDPv4 on 127.0.0.1 only with a unicast peer there, as the children's loopback profile (which
+  // makeParticipant applies since the default-profile fix: a reader on every interface then
+  // announces LAN locators the children cannot reach, and no sample arrives).
   // With shm the built-in transports: shared memory, and UDPv4 for discovery.
   irpos::dds::ParticipantConfig pc;
   pc.domain_id = domain;
   pc.name = "irpos_latency_bench";
   pc.udp_only = !shm;
+  if (!shm) pc.interface_whitelist = {"127.0.0.1"};
   pc.initial_peers = {"127.0.0.1"};
   LatencyReader listener(120, samples);  // skip ~2 s of start-up at 60 fps; outlives the reader
   const irpos::dds::ParticipantPtr p = irpos::dds::makeParticipant(pc);
