@@ -194,16 +194,21 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
   // the LEDs are in view: rejecting it must not leave another look-alike triple alone to win.
   std::optional<Fix> photometric_rival;
   StageTimings spent = f.timings;
+  // Blobs abc taken as A, B, C: their radii and (refined) centres, not yet resected.
+  const auto candidateFix = [&](const std::array<int, 3>& abc) {
+    Fix x = f;
+    for (int i = 0; i < 3; ++i) {
+      x.blob_radius_px[i] = blobs_[abc[i]].radius_px;
+      x.image_points_px[i] = cfg.centroid_halo_fraction > 0
+                                 ? refineCentroid(gray, blobs_, abc[i], halo_level, kHaloPadPx)
+                                 : blobs_[abc[i]].centroid_px;
+    }
+    return x;
+  };
   for (int r = 0; r < tr.ranked_count; ++r) {
     const RankedTriple& cand = tr.ranked[r];
     if (n_plausible > 0 && cand.score - evidence[0].cost >= cfg.triplet.rival_margin) break;
-    Fix c = f;
-    for (int i = 0; i < 3; ++i) c.blob_radius_px[i] = blobs_[cand.abc[i]].radius_px;
-    for (int i = 0; i < 3; ++i) {
-      c.image_points_px[i] = cfg.centroid_halo_fraction > 0
-                                 ? refineCentroid(gray, blobs_, cand.abc[i], halo_level, kHaloPadPx)
-                                 : blobs_[cand.abc[i]].centroid_px;
-    }
+    Fix c = candidateFix(cand.abc);
     const bool only_photometry = solveTriple(c, recent, attitude);
     if (only_photometry && !attitude && !photometric_rival) photometric_rival = c;
     spent.undistort_us += c.timings.undistort_us;
@@ -235,14 +240,7 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
     if (swapped) {
       // Seen far off the tripod's axis, B lies next to A or C in the image and the true order
       // may be A C B (or B A C): the same blobs, labelled the other way, are a rival pose.
-      Fix x = f;
-      for (int i = 0; i < 3; ++i) {
-        x.blob_radius_px[i] = blobs_[(*swapped)[i]].radius_px;
-        x.image_points_px[i] =
-            cfg.centroid_halo_fraction > 0
-                ? refineCentroid(gray, blobs_, (*swapped)[i], halo_level, kHaloPadPx)
-                : blobs_[(*swapped)[i]].centroid_px;
-      }
+      Fix x = candidateFix(*swapped);
       solveTriple(x, recent, attitude);
       spent.resection_us += x.timings.resection_us;
       if (x.valid() && !samePose(x.position_m, c.position_m, c.range_m, cfg.rivals)) rival = x;
