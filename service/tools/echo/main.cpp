@@ -62,15 +62,19 @@ nlohmann::json toJson(const FixMsg& m) {
           {"total_us", m.total_us()}};
 }
 
-// Prints every fix as it arrives and counts them; the main thread waits on the count.
+// Prints every fix as it arrives and counts them; the main thread waits on the count. Once
+// `count` fixes are printed the rest are taken and dropped: `--count 5` prints exactly 5 lines
+// even while fixes keep arriving until the participant is gone.
 class FixPrinter : public fdds::DataReaderListener {
  public:
+  explicit FixPrinter(std::size_t count) : count_(count) {}
   void on_data_available(fdds::DataReader* reader) override {
     FixMsg msg;
     fdds::SampleInfo info;
     while (reader->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       std::lock_guard lock(mutex_);
+      if (count_ > 0 && received_ >= count_) continue;
       // Any participant on the domain may send any bytes: invalid UTF-8 (in `detail`, or the
       // frame_id) is printed as U+FFFD, never a json::type_error that aborts the monitor.
       std::printf(
@@ -81,10 +85,10 @@ class FixPrinter : public fdds::DataReaderListener {
       cv_.notify_all();
     }
   }
-  // True once `count` fixes arrived (count 0: never), false when `timeout` (0: none) ran out.
-  bool waitFor(std::size_t count, std::chrono::duration<double> timeout) {
+  // True once `count` fixes were printed (count 0: never), false when `timeout` (0: none) ran out.
+  bool waitFor(std::chrono::duration<double> timeout) {
     std::unique_lock lock(mutex_);
-    const auto enough = [&] { return count > 0 && received_ >= count; };
+    const auto enough = [&] { return count_ > 0 && received_ >= count_; };
     if (timeout.count() <= 0) {
       cv_.wait(lock, enough);
       return true;
@@ -93,6 +97,7 @@ class FixPrinter : public fdds::DataReaderListener {
   }
 
  private:
+  const std::size_t count_;  // fixes to print, 0: all
   std::mutex mutex_;
   std::condition_variable cv_;
   std::size_t received_ = 0;
@@ -120,7 +125,7 @@ fdds::DataReaderQos fixReaderQos() {
 
 int run(const EchoOptions& o) {
   const std::string topic_name = irpos::dds::topicNames(o.ns, o.vehicle).fix;  // may throw
-  FixPrinter printer;  // outlives the participant and so its reader
+  FixPrinter printer{o.count};  // outlives the participant and so its reader
   irpos::dds::ParticipantPtr participant;
   try {
     participant = irpos::dds::makeParticipant(participantConfig(o));
@@ -141,7 +146,7 @@ int run(const EchoOptions& o) {
   int rc = kExitBadArgs;
   if (!subscribed) {
     std::fprintf(stderr, "irpos-dds-echo: cannot subscribe to %s\n", topic_name.c_str());
-  } else if (printer.waitFor(o.count, std::chrono::duration<double>(o.timeout_s))) {
+  } else if (printer.waitFor(std::chrono::duration<double>(o.timeout_s))) {
     rc = 0;
   } else {
     std::fprintf(stderr, "irpos-dds-echo: %s: fewer than %zu fixes within %.1f s\n",
