@@ -166,6 +166,17 @@ int main(int argc, char** argv) {
   const std::size_t before = fixes.count();
   check(fixes.waitFor([&] { return fixes.samples.size() >= before + 120; }, 60s),
         "fixes again after the restart");
+  // The bridge discovers the new writer on its own schedule, which under an emulated kernel on a
+  // loaded host can lag the recorder's by seconds: the link goes down only once the bridge has
+  // forwarded fixes of the restarted service (the host check wants >= 60 groups before it).
+  std::uint64_t sent_at_restart = 0;
+  {
+    std::lock_guard lock(can_status.mutex);
+    sent_at_restart = can_status.samples.back().fixes_sent();
+  }
+  check(can_status.waitFor(
+            [&] { return can_status.samples.back().fixes_sent() >= sent_at_restart + 120; }, 30s),
+        "rt/irpos/can_status: > 120 more fixes sent after the restart");
 
   // 3. vcan0 down for 1 s, then up: the bridge reopens by itself.
   // Times are taken after a command returned or before it starts, so the windows checked on
