@@ -18,6 +18,12 @@ set(irpos_idl_types
   geometry_msgs/msg/PoseWithCovariance
   geometry_msgs/msg/PoseWithCovarianceStamped
   geometry_msgs/msg/Vector3
+  geometry_msgs/msg/Twist
+  geometry_msgs/msg/TwistWithCovariance
+  geometry_msgs/msg/Transform
+  geometry_msgs/msg/TransformStamped
+  nav_msgs/msg/Odometry
+  tf2_msgs/msg/TFMessage
   sensor_msgs/msg/Imu
   irpos_msgs/msg/Fix
   irpos_msgs/msg/Status
