@@ -14,6 +14,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   msg/Fix.msg
   msg/Status.msg
   msg/CanStatus.msg
+  msg/BodyState.msg
   DEPENDENCIES builtin_interfaces std_msgs geometry_msgs)
 
 ament_export_dependencies(rosidl_default_runtime)

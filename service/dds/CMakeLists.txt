@@ -27,7 +27,8 @@ set(irpos_idl_types
   sensor_msgs/msg/Imu
   irpos_msgs/msg/Fix
   irpos_msgs/msg/Status
-  irpos_msgs/msg/CanStatus)
+  irpos_msgs/msg/CanStatus
+  irpos_msgs/msg/BodyState)
 set(irpos_idl_files "")
 foreach(type IN LISTS irpos_idl_types)
   list(APPEND irpos_idl_files ${irpos_idl_dir}/${type}.idl)
