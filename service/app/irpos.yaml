@@ -100,3 +100,9 @@ attitude:                     # the vehicle's attitude from its flight controlle
                               # looking forward along body x, image rows level; pitch 30: 30 deg down
   sigma_deg: 2.0              # 1-sigma attitude, degrees (0..45), when a message's
                               # orientation_covariance is all zero (unknown)
+
+photometry:                   # the installation's learned LED photometry (README "Learned
+                              # photometry on disk")
+  state_file: ""              # JSON file kept across restarts, e.g. /var/lib/irpos/photometry.json;
+                              # empty: learned again on every start
+  save_period_s: 60           # at most one write per this many seconds while learning (1..86400)

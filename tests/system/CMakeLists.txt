@@ -110,7 +110,16 @@ string(REPEAT "[" 50000 deep_open)
 file(WRITE ${deep_calibration} "%YAML:1.0\nimage_width: ${deep_open}\n")
 set(wide_calibration ${hostile_dir}/wide_calibration.yaml)
 file(WRITE ${wide_calibration} "image_width: 1099511627776\nimage_height: 480\n")
+# The learned photometry's file (photometry.state_file): damaged, or in a folder that is not one.
+set(damaged_photometry ${hostile_dir}/photometry.json)
+file(WRITE ${damaged_photometry} "{\"format\": \"irpos photometry state\", \"version\": 1}\n")
+set(damaged_photometry_yaml ${hostile_dir}/damaged_photometry.yaml)
+file(WRITE ${damaged_photometry_yaml} "photometry:\n  state_file: ${damaged_photometry}\n")
+set(nowhere_photometry_yaml ${hostile_dir}/nowhere_photometry.yaml)
+file(WRITE ${nowhere_photometry_yaml} "photometry:\n  state_file: /nonexistent/p.json\n")
 set(cli_cases
+  "photometry_damaged|--config|${damaged_photometry_yaml}|2|photometry state ${damaged_photometry}: sightings missing"
+  "photometry_no_folder|--config|${nowhere_photometry_yaml}|2|photometry.state_file: '/nonexistent/p.json' is in '/nonexistent', which is not a folder"
   "config_folder|--config|${hostile_dir}/a_folder|2|cannot read the config file: is a folder, not a file"
   "config_dev_zero|--config|/dev/zero|2|/dev/zero: cannot read the config file: is a character device"
   "config_two_documents|--config|${two_docs_yaml}|2|has 2 YAML documents"

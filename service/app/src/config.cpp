@@ -107,6 +107,8 @@ ServiceConfig parseConfig(const std::string& yaml, const std::string& name) {
       {"camera_from_body_rpy_deg",
        vector3(c.attitude.camera_from_body_rpy_deg, errors, "[roll, pitch, yaw] in degrees")},
       {"sigma_deg", scalar(c.attitude.sigma_deg, errors)}};
+  const Table photometry{{"state_file", scalar(c.photometry.state_file, errors)},
+                         {"save_period_s", scalar(c.photometry.save_period_s, errors)}};
   const Table top{{"source", scalar(c.source, errors)},
                   {"calibration", scalar(c.calibration, errors)},
                   {"sim", section(sim, errors)},
@@ -117,7 +119,8 @@ ServiceConfig parseConfig(const std::string& yaml, const std::string& name) {
                   {"vision", section(vision, errors)},
                   {"record", section(record, errors)},
                   {"dashboard", section(dashboard, errors)},
-                  {"attitude", section(attitude, errors)}};
+                  {"attitude", section(attitude, errors)},
+                  {"photometry", section(photometry, errors)}};
   const std::string problems = yaml::readDocument(yaml, name, top, errors);
   if (!problems.empty()) throw ConfigError(problems);
   return c;

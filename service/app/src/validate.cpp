@@ -159,6 +159,17 @@ std::vector<std::string> validate(const ServiceConfig& c) {
   range("record.queue_frames", c.record.queue_frames, 1, 10000);
   for (std::string& p : validateDashboard(c.dashboard)) e.push_back(std::move(p));
   for (std::string& p : validateAttitude(c.attitude)) e.push_back(std::move(p));
+  range("photometry.save_period_s", c.photometry.save_period_s, 1, 86400);
+  if (!c.photometry.state_file.empty()) {
+    // Its folder must exist: a typo would otherwise only show at the first save, a minute in.
+    const std::filesystem::path folder =
+        std::filesystem::absolute(c.photometry.state_file).parent_path();
+    std::error_code ec;
+    if (!std::filesystem::is_directory(folder, ec)) {
+      e.push_back("photometry.state_file: " + q(c.photometry.state_file) + " is in " +
+                  q(folder.string()) + ", which is not a folder");
+    }
+  }
   // record.dir is not checked here: a folder that cannot be written is reported by the recorder
   // (path and reason) while the service goes on publishing.
 

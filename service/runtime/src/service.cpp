@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "irpos/app/clock.hpp"
+#include "irpos/runtime/photometry_store.hpp"
 
 namespace irpos::runtime {
 namespace {
@@ -25,6 +26,9 @@ ServiceOptions serviceOptions(const app::ServiceConfig& config) {
   o.status_period = std::chrono::duration_cast<std::chrono::nanoseconds>(
       std::chrono::duration<double>(config.status_period_s));
   o.drop_late_frames = app::dropsLateFrames(config);
+  o.photometry_file = config.photometry.state_file;
+  o.photometry_save_period = std::chrono::duration_cast<std::chrono::nanoseconds>(
+      std::chrono::duration<double>(config.photometry.save_period_s));
   return o;
 }
 
@@ -34,7 +38,11 @@ Service::Service(const vision::VisionConfig& vision, std::unique_ptr<app::FrameS
       source_(std::move(source)),
       sink_(sink),
       options_(options),
-      stats_(app::steadyNowNs()) {}
+      stats_(app::steadyNowNs()) {
+  if (options_.photometry != nullptr) pipeline_.setPhotometry(*options_.photometry);
+  photometry_offered_fixes_ = pipeline_.photometry().fixes();
+  photometry_offered_ns_ = app::steadyNowNs();
+}
 
 Service::~Service() {
   stop();
@@ -84,7 +92,36 @@ void Service::statusTick() {
       sink_.publishStatus(status());
       next += options_.status_period;
     }
+    savePendingPhotometry();
   }
+}
+
+void Service::offerPhotometry(std::int64_t now_ns) {
+  const vision::PhotometricModel& model = pipeline_.photometry();
+  if (options_.photometry_file.empty() || model.fixes() == photometry_offered_fixes_ ||
+      now_ns - photometry_offered_ns_ < options_.photometry_save_period.count()) {
+    return;
+  }
+  photometry_offered_fixes_ = model.fixes();
+  photometry_offered_ns_ = now_ns;
+  std::lock_guard lock(photometry_mutex_);
+  photometry_pending_ = model;  // a few kB of sums; the file is written by the status thread
+}
+
+void Service::savePendingPhotometry() {
+  std::optional<vision::PhotometricModel> model;
+  {
+    std::lock_guard lock(photometry_mutex_);
+    model.swap(photometry_pending_);
+  }
+  if (!model) return;
+  const std::string error = savePhotometry(*model, options_.photometry_file);
+  if (!error.empty() && error != photometry_error_) {
+    spdlog::error("{}: the learned LED photometry is not kept across restarts", error);
+  } else if (error.empty() && !photometry_error_.empty()) {
+    spdlog::info("photometry state {} written again", options_.photometry_file.string());
+  }
+  photometry_error_ = error;
 }
 
 void Service::reportFrameSize(const cv::Mat& image) {
@@ -128,10 +165,17 @@ void Service::run() {
                    frame->truth ? &*frame->truth : nullptr, frame->discontinuity});
     const std::int64_t t1 = app::steadyNowNs();
     stats_.frameOut(t1, static_cast<double>(t1 - t0) * 1e-6);
+    offerPhotometry(t1);
   }
   stopping_ = true;
   capture_thread.join();
   status_thread.join();
+  if (!options_.photometry_file.empty() &&
+      pipeline_.photometry().fixes() != photometry_offered_fixes_) {
+    std::lock_guard lock(photometry_mutex_);
+    photometry_pending_ = pipeline_.photometry();  // what was learned since the last save
+  }
+  savePendingPhotometry();
   sink_.publishStatus(status());  // the last word: final counters
 }
 

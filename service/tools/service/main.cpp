@@ -24,6 +24,7 @@
 #include "irpos/dds/security_config.hpp"
 #include "irpos/runtime/attitude_feed.hpp"
 #include "irpos/runtime/dds_sink.hpp"
+#include "irpos/runtime/photometry_store.hpp"
 #include "irpos/runtime/recorder_sink.hpp"
 #include "irpos/runtime/service.hpp"
 
@@ -74,6 +75,24 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return kExitBadConfig;
+  }
+  // The installation's learned photometry: a damaged file stops the start rather than flying
+  // with the look-alike check off until it is learned again.
+  std::optional<vision::PhotometricModel> photometry;
+  if (!config.photometry.state_file.empty()) {
+    runtime::PhotometryLoad load = runtime::loadPhotometry(config.photometry.state_file);
+    if (!load.error.empty()) {
+      spdlog::error("config: {} (move it away to learn afresh)", load.error);
+      return kExitBadConfig;
+    }
+    if (load.missing) {
+      spdlog::info("photometry: no {} yet; learning from the first confirmed fixes",
+                   config.photometry.state_file);
+    } else {
+      photometry = std::move(load.model);
+      spdlog::info("photometry: {} fixes learned, from {}", photometry->fixes(),
+                   config.photometry.state_file);
+    }
   }
   if (!config.dds.xml_profiles.empty()) {
     if (const auto why = dds::loadXmlProfiles(config.dds.xml_profiles)) {
@@ -168,6 +187,7 @@ int main(int argc, char** argv) {
   // attitude.enable: the vehicle's IMU (sensor_msgs/Imu) on the service's participant. The
   // reader's thread only fills the feed's slot; the vision thread hands it to the pipeline.
   runtime::ServiceOptions service_options = runtime::serviceOptions(config);
+  if (photometry) service_options.photometry = &*photometry;
   std::unique_ptr<runtime::AttitudeFeed> attitude;
   std::unique_ptr<dds::ImuReader> imu_reader;
   if (config.attitude.enable) {

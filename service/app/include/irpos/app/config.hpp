@@ -105,6 +105,16 @@ struct AttitudeSettings {
   double sigma_deg = 2.0;
 };
 
+// The installation's learned LED photometry (docs/vision.md "Learned photometry"), kept across
+// restarts: without it the model is unlearned, and its check off, for the first hundred fixes.
+struct PhotometrySettings {
+  // JSON file the learned model is loaded from at start and saved to while it learns and at
+  // stop (written atomically). Empty: learned afresh on every start. A file that exists but
+  // cannot be used stops the start (exit 2); a missing one is a first start.
+  std::string state_file;
+  double save_period_s = 60;  // at most one save per this many seconds while learning (1..86400)
+};
+
 struct ServiceConfig {
   // Frame source: sim:<scenario>, dir:<replay folder>, file:<video>, v4l2:/dev/videoN.
   std::string source = "sim:figure_eight";
@@ -117,13 +127,14 @@ struct ServiceConfig {
   // pace like a camera, and frames the vision thread has not taken are dropped (latest wins).
   // Live sources always drop.
   bool drop_late_frames = false;
-  V4l2Settings v4l2;             // manual exposure and gain for v4l2: sources
-  DdsSettings dds;               // DDS domain, topic names, transport
-  double status_period_s = 1.0;  // period of the status topic, seconds (0.1..60)
-  VisionSettings vision;         // tripod pose, LEDs, flight volume, speed, tracking, floor
-  RecordSettings record;         // --record: frames, fixes and stamps into a replay folder
-  DashboardSettings dashboard;   // the embedded HTTP/WebSocket dashboard
-  AttitudeSettings attitude;     // the vehicle's IMU attitude in, for the orientation prior
+  V4l2Settings v4l2;              // manual exposure and gain for v4l2: sources
+  DdsSettings dds;                // DDS domain, topic names, transport
+  double status_period_s = 1.0;   // period of the status topic, seconds (0.1..60)
+  VisionSettings vision;          // tripod pose, LEDs, flight volume, speed, tracking, floor
+  RecordSettings record;          // --record: frames, fixes and stamps into a replay folder
+  DashboardSettings dashboard;    // the embedded HTTP/WebSocket dashboard
+  AttitudeSettings attitude;      // the vehicle's IMU attitude in, for the orientation prior
+  PhotometrySettings photometry;  // the learned LED photometry's file
 };
 
 // A config file that cannot be read or has unknown keys or wrongly typed values. The message has

@@ -11,7 +11,10 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <filesystem>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -84,6 +87,13 @@ struct ServiceOptions {
   // The vehicle's attitude (borrowed, must outlive the Service; null: none): its latest sample
   // goes to Pipeline::setAttitude before each frame.
   const AttitudeFeed* attitude = nullptr;
+  // The installation's learned LED photometry to start from (copied; null: unlearned), e.g.
+  // loadPhotometry(photometry_file).
+  const vision::PhotometricModel* photometry = nullptr;
+  // Where the learned photometry is kept (empty: not saved): written by the status thread at
+  // most every photometry_save_period while the model learns, and once more when run() ends.
+  std::filesystem::path photometry_file;
+  std::chrono::nanoseconds photometry_save_period{std::chrono::seconds(60)};
 };
 // The options irpos-service runs with: the status period, and drops only for a live source or
 // when drop_late_frames asks (app::dropsLateFrames).
@@ -109,6 +119,11 @@ class Service {
  private:
   void capture();
   void statusTick();
+  // Vision thread: hands a copy of the learned photometry to the status thread when it has
+  // learned since the last hand-over and the save period has passed.
+  void offerPhotometry(std::int64_t now_ns);
+  // Writes a handed-over model (status thread, and run() at its end); logs a failure once.
+  void savePendingPhotometry();
   // Logs once that the frames are not the calibration's size (each is BAD_INPUT), both sizes.
   void reportFrameSize(const cv::Mat& image);
 
@@ -121,6 +136,12 @@ class Service {
   std::atomic<bool> stopping_{false};
   std::atomic<std::uint64_t> attitude_frames_{0};  // frames processed with a current attitude
   bool frame_size_reported_ = false;  // reportFrameSize() has logged (vision thread only)
+  // Learned photometry on its way to photometry_file: latest wins, written off the vision thread.
+  std::mutex photometry_mutex_;
+  std::optional<vision::PhotometricModel> photometry_pending_;  // under photometry_mutex_
+  std::string photometry_error_;      // the last save error logged (status thread, then run's end)
+  int photometry_offered_fixes_ = 0;  // fixes in the last model handed over (vision)
+  std::int64_t photometry_offered_ns_ = 0;  // when (vision thread)
 };
 
 }  // namespace irpos::runtime
