@@ -8,10 +8,11 @@ add_executable(irpos_integration_tests
   bad_input_test.cpp
   continuity_test.cpp)
 target_link_libraries(irpos_integration_tests PRIVATE
-  irpos_vision irpos_sim irpos_replay irpos_eval irpos_test_support opencv_core GTest::gtest_main
-  irpos_warnings)
+  irpos_vision irpos_sim irpos_replay irpos_eval irpos_photometry_store irpos_test_support
+  opencv_core GTest::gtest_main irpos_warnings)
 target_compile_definitions(irpos_integration_tests PRIVATE
-  IRPOS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+  IRPOS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+  IRPOS_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 gtest_discover_tests(irpos_integration_tests PROPERTIES LABELS integration)
 
 # irpos-eval's command line: exit codes and messages (run_cli.cmake checks them strictly).
