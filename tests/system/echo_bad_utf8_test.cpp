@@ -4,6 +4,8 @@
 // bytes) and exit 0 after --count.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -16,32 +18,41 @@
 namespace irpos::testing {
 namespace {
 
-TEST(EchoHostile, InvalidUtf8DetailIsPrintedNotFatal) {
+// irpos-dds-echo --count 3 on a domain of this test, fed by a test writer of rt/irpos/fix.
+struct EchoRun {
+  // Writes `fix` (frame_sequence counting up) every `period` until echo exits (volatile QoS:
+  // what it gets is what arrives while it runs), at most 30 s; the exit status, if it exited.
+  std::optional<int> feed(irpos_msgs::msg::Fix fix, std::chrono::milliseconds period) {
+    ChildProcess echo = startLogged(log, IRPOS_ECHO_EXE,
+                                    {"--domain-id", std::to_string(domain), "--xml-profiles",
+                                     IRPOS_LOOPBACK_PROFILE, "--count", "3", "--timeout", "30"});
+    const auto until = Clock::now() + std::chrono::seconds(30);
+    while (echo.running() && Clock::now() < until) {
+      fix.frame_sequence(written++);
+      writer->write(&fix);
+      std::this_thread::sleep_for(period);
+    }
+    return echo.waitExit(std::chrono::seconds(5));
+  }
   TempDir dir;
-  const std::uint32_t domain = testDomain();
-  Reader writer_side(domain);
+  std::uint32_t domain = testDomain();
+  Reader writer_side{domain};
   fdds::DataWriter* writer =
       writer_side.advertise(new irpos_msgs::msg::FixPubSubType(), "rt/irpos/fix");
-  const auto log = dir.path() / "echo.log";
-  ChildProcess echo = startLogged(log, IRPOS_ECHO_EXE,
-                                  {"--domain-id", std::to_string(domain), "--xml-profiles",
-                                   IRPOS_LOOPBACK_PROFILE, "--count", "3", "--timeout", "30"});
+  std::filesystem::path log = dir.path() / "echo.log";
+  std::uint64_t written = 0;
+};
+
+TEST(EchoHostile, InvalidUtf8DetailIsPrintedNotFatal) {
+  EchoRun run;
   irpos_msgs::msg::Fix bad;
   bad.detail(std::string("\xff\xfe not UTF-8 \xc3", 15));
   bad.header().frame_id(std::string("w\x80", 2));
-  // Volatile QoS: write until echo has what it needs (or gave up).
-  const auto until = Clock::now() + std::chrono::seconds(30);
-  std::uint64_t sequence = 0;
-  while (echo.running() && Clock::now() < until) {
-    bad.frame_sequence(sequence++);
-    writer->write(&bad);
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
-  const auto status = echo.waitExit(std::chrono::seconds(5));
-  ASSERT_TRUE(status.has_value()) << readLog(log);
+  const auto status = run.feed(bad, std::chrono::milliseconds(100));
+  ASSERT_TRUE(status.has_value()) << readLog(run.log);
   EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 0) << "wait status " << *status << "\n"
-                                                               << readLog(log);
-  const std::string out = readLog(log);
+                                                               << readLog(run.log);
+  const std::string out = readLog(run.log);
   EXPECT_NE(out.find("\"detail\":\"\xEF\xBF\xBD\xEF\xBF\xBD not UTF-8 \xEF\xBF\xBD\""),
             std::string::npos)
       << out;
@@ -51,32 +62,16 @@ TEST(EchoHostile, InvalidUtf8DetailIsPrintedNotFatal) {
 // listener went on printing until the participant was gone (9 lines for --count 5, seen in
 // stop_signals.sh under load).
 TEST(EchoCount, PrintsExactlyCountFixesWhileMoreArrive) {
-  TempDir dir;
-  const std::uint32_t domain = testDomain();
-  Reader writer_side(domain);
-  fdds::DataWriter* writer =
-      writer_side.advertise(new irpos_msgs::msg::FixPubSubType(), "rt/irpos/fix");
-  const auto log = dir.path() / "echo.log";
-  ChildProcess echo = startLogged(log, IRPOS_ECHO_EXE,
-                                  {"--domain-id", std::to_string(domain), "--xml-profiles",
-                                   IRPOS_LOOPBACK_PROFILE, "--count", "3", "--timeout", "30"});
-  irpos_msgs::msg::Fix fix;
-  const auto until = Clock::now() + std::chrono::seconds(30);
-  std::uint64_t sequence = 0;
-  while (echo.running() && Clock::now() < until) {
-    fix.frame_sequence(sequence++);
-    writer->write(&fix);
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  const auto status = echo.waitExit(std::chrono::seconds(5));
-  ASSERT_TRUE(status.has_value()) << readLog(log);
-  EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 0) << readLog(log);
-  std::istringstream out(readLog(log));
+  EchoRun run;
+  const auto status = run.feed(irpos_msgs::msg::Fix{}, std::chrono::milliseconds(1));
+  ASSERT_TRUE(status.has_value()) << readLog(run.log);
+  EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 0) << readLog(run.log);
+  std::istringstream out(readLog(run.log));
   int fixes = 0;
   for (std::string line; std::getline(out, line);) fixes += line.rfind("{", 0) == 0 ? 1 : 0;
-  EXPECT_EQ(fixes, 3) << readLog(log);
+  EXPECT_EQ(fixes, 3) << readLog(run.log);
   std::printf("echo --count 3 printed %d fixes; %llu were written\n", fixes,
-              static_cast<unsigned long long>(sequence));
+              static_cast<unsigned long long>(run.written));
 }
 
 }  // namespace
