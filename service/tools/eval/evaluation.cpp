@@ -129,6 +129,7 @@ std::vector<Row> evaluate(const FrameSource& source, const Processor& process, c
     ++g.row.statuses[std::string(vision::toString(fix.status))];
     if (s.fix_expected && !fix.valid()) {
       ++g.row.missed[std::string(vision::toString(fix.status)) + ": " + std::string(fix.detail)];
+      if (opt.on_missed) opt.on_missed(i, s, fix);
     }
     g.row.expected += s.fix_expected ? 1 : 0;
     if (fix.valid()) {

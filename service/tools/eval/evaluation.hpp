@@ -88,6 +88,8 @@ struct Options {
   std::function<void(std::size_t, std::size_t)> progress;
   // Called for every wrong fix with (frame index, the frame, the fix), for diagnosis.
   std::function<void(std::size_t, const FrameSample&, const vision::Fix&)> on_wrong;
+  // Called for each frame where a fix is expected and none is valid (its index, sample, fix).
+  std::function<void(std::size_t, const FrameSample&, const vision::Fix&)> on_missed;
 };
 
 // The attitude a flight controller's IMU would report for a camera at world_from_camera (see

@@ -96,6 +96,49 @@ void writeWrongFix(std::FILE* out, const std::string& scenario, std::size_t inde
   std::fprintf(out, "\n");
 }
 
+// One line per frame where a fix was expected and none came: why, the true range, then each true
+// LED's projection followed by the blob nearest it (within 10 px; '-' none): radius, area,
+// peak, flux, elongation, its distance from the projection. What tells a too-strict gate from a
+// blob that is really not there.
+void writeMissedFix(std::FILE* out, const std::string& scenario, std::size_t index,
+                    const eval::FrameSample& s, const vision::Fix& fix,
+                    const vision::VisionConfig& config, const vision::Pipeline* pipeline) {
+  std::fprintf(out, "%s %zu %s \"%s\" blobs %d", scenario.c_str(), index,
+               std::string(vision::toString(fix.status)).c_str(), std::string(fix.detail).c_str(),
+               fix.blob_count);
+  if (s.world_from_camera) {
+    const vision::Pose& truth = *s.world_from_camera;
+    std::fprintf(out, " range %.2f roll %.1f pitch %.1f |",
+                 (truth.translation - config.world_from_tripod.translation).norm(),
+                 vision::cameraRollDeg(truth.rotation), vision::cameraPitchDeg(truth.rotation));
+    const vision::Pose camera_from_world = truth.inverse();
+    const auto leds = config.leds.imageOrder();
+    for (int k = 0; k < 3; ++k) {
+      const auto px =
+          vision::project(config.camera, camera_from_world * (config.world_from_tripod * leds[k]));
+      if (!px) {
+        std::fprintf(out, " %c:behind", "ABC"[k]);
+        continue;
+      }
+      std::fprintf(out, " %c(%.1f,%.1f)", "ABC"[k], px -> x, px -> y);
+      const vision::Blob* blob = nullptr;
+      if (pipeline) {
+        for (const auto& b : pipeline->lastBlobs()) {
+          if (!blob || cv::norm(b.centroid_px - *px) < cv::norm(blob->centroid_px - *px)) blob = &b;
+        }
+      }
+      if (blob && cv::norm(blob->centroid_px - *px) < 10) {
+        std::fprintf(out, "[r %.1f a %d pk %d fx %.0f el %.2f d %.1f]", blob->radius_px,
+                     blob->area_px, blob->peak_dn, blob->flux_dn, blob->elongation,
+                     cv::norm(blob->centroid_px - *px));
+      } else {
+        std::fprintf(out, "[-]");
+      }
+    }
+  }
+  std::fprintf(out, "\n");
+}
+
 // The installation's calibration flight: `from` is a scenario name or a replay folder. The
 // pipeline tracks through it and learns the LEDs' photometry from its confirmed fixes.
 vision::PhotometricModel learnPhotometry(const std::string& from, vision::VisionConfig config,
@@ -133,6 +176,7 @@ int main(int argc, char** argv) {
   std::string pipeline = "irpos";
   std::string camera = "reference";
   std::string dump_wrong;
+  std::string dump_missed;
   std::string photometry_from = "calibration_flight";
   double imu_sigma_deg = 0;
   std::size_t frames = 0;
@@ -157,6 +201,9 @@ int main(int argc, char** argv) {
   app.add_flag("--independent", independent,
                "replay frames are independent snapshots (e.g. tests/data/golden): the pipeline "
                "restarts on every frame instead of carrying the last fix over");
+  app.add_option("--dump-missed", dump_missed,
+                 "write one line per frame where a fix was expected and none came to FILE: the "
+                 "status, and per true LED its projection and the blob nearest it");
   app.add_option("--dump-wrong", dump_wrong,
                  "write one line per wrong fix to FILE: the chosen blobs, the resected and the "
                  "true pose, and which true LED each blob is");
@@ -193,6 +240,14 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> missed_dump(nullptr, &std::fclose);
+  if (!dump_missed.empty()) {
+    missed_dump.reset(std::fopen(dump_missed.c_str(), "w"));
+    if (!missed_dump) {
+      std::cerr << "irpos-eval: cannot write --dump-missed file " << dump_missed << "\n";
+      return 2;
+    }
+  }
   std::vector<eval::Row> rows;
   vision::PhotometricModel photometry;
   eval::Options options;
@@ -213,6 +268,12 @@ int main(int argc, char** argv) {
       options.on_wrong = [&, name = source.name()](std::size_t i, const eval::FrameSample& s,
                                                    const vision::Fix& fix) {
         writeWrongFix(dump.get(), name, i, s, fix, config, kept.get());
+      };
+    }
+    if (missed_dump) {
+      options.on_missed = [&, name = source.name()](std::size_t i, const eval::FrameSample& s,
+                                                    const vision::Fix& fix) {
+        writeMissedFix(missed_dump.get(), name, i, s, fix, config, kept.get());
       };
     }
     const auto r = eval::evaluate(source, processor, options);
