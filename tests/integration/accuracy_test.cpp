@@ -101,9 +101,9 @@ TEST(Accuracy, DistanceSweepRmsErrorAt10And15m) {
   EXPECT_LE(at10->rms_error_pct, 0.25) << "RMS error at 10 m, % of range";
   EXPECT_LE(at15->rms_error_pct, 1.0) << "RMS error at 15 m, % of range";
   for (const eval::Row& r : rows) {
-    // Not met yet at 1 m (60 %: the blooming cores at 0.5 m fail the radius similarity), 2 m and
-    // 4 m (98.4 %, 98.3 %).
-    const double known = r.distance_m <= 1.0 ? 0.60 : r.distance_m <= 4.0 ? 0.98 : 0.99;
+    // Not met yet at 1 m (96.7 %: TripletParams::outer_close_range_gain took it from 60 %), 2 m
+    // and 4 m (98.4 %, 98.3 %).
+    const double known = r.distance_m <= 1.0 ? 0.96 : r.distance_m <= 4.0 ? 0.98 : 0.99;
     EXPECT_GE(r.valid_rate, known) << r.distance_m << " m";
     EXPECT_EQ(r.wrong, 0U) << r.distance_m << " m";
   }

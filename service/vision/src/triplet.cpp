@@ -18,6 +18,7 @@ std::string validate(const TripletParams& p) {
   if (p.shape_min_area_px < 1) why << "shape_min_area_px must be >= 1; ";
   if (!(p.max_radius_deviation > 0)) why << "max_radius_deviation must be > 0; ";
   if (!(p.close_range_gain >= 0)) why << "close_range_gain must be >= 0; ";
+  if (!(p.outer_close_range_gain >= 0)) why << "outer_close_range_gain must be >= 0; ";
   if (!(p.min_middle_t >= 0 && p.max_middle_t <= 1 && p.min_middle_t < p.max_middle_t)) {
     why << "need 0 <= min_middle_t < max_middle_t <= 1; ";
   }
@@ -90,9 +91,12 @@ bool radiiFit(std::span<const Blob> blobs, const std::array<int, 3>& abc, const 
   const double rb = blobs[abc[1]].radius_px;
   const double rc = blobs[abc[2]].radius_px;
   const double r_ac = 0.5 * (ra + rc);
-  if (std::abs(ra - rc) > p.max_radius_deviation * r_ac) return false;
   const cv::Point2d ac = blobs[abc[2]].centroid_px - blobs[abc[0]].centroid_px;
   const double angular_size = std::sqrt(ac.dot(ac)) / focal_px;
+  if (std::abs(ra - rc) >
+      (p.max_radius_deviation + p.outer_close_range_gain * angular_size) * r_ac) {
+    return false;
+  }
   const double ratio = rb / r_ac;
   return ratio >= 1.0 / (1.0 + p.max_radius_deviation) &&
          ratio <= 1.0 + p.max_radius_deviation + p.close_range_gain * angular_size;

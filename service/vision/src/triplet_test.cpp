@@ -52,9 +52,15 @@ TEST(Triplet, FrontLedMayBeLargerOnlyAtCloseRange) {
   // 6 m: the triangle spans ~58 px; a blob twice the size in B's place is a lamp, not the LED.
   const std::vector<Blob> far{blob(350, 240, 3), blob(380, 243, 6), blob(408, 240, 3)};
   EXPECT_EQ(selectTriplet(far, {}, kFocal, std::nullopt).status, TripletStatus::NoMatch);
-  // ...and A and C always alike.
-  const std::vector<Blob> uneven{blob(286, 225, 4), blob(399, 288, 18.9), blob(607, 202, 8.3)};
+  // ...and A and C alike within what the view allows: from 1 m and 45 deg off the axis one outer
+  // LED is twice as near as the other (a missed distance_sweep frame: 7.5 and 12 px)...
+  const std::vector<Blob> oblique{blob(306, 219, 7.5), blob(367, 286, 14), blob(624, 208, 12)};
+  EXPECT_EQ(selectTriplet(oblique, {}, kFocal, std::nullopt).status, TripletStatus::Ok);
+  // ...but not 2.8x, and at 6 m (a small triangle) not 1.7x.
+  const std::vector<Blob> uneven{blob(286, 225, 3), blob(399, 288, 18.9), blob(607, 202, 8.3)};
   EXPECT_EQ(selectTriplet(uneven, {}, kFocal, std::nullopt).status, TripletStatus::NoMatch);
+  const std::vector<Blob> far_uneven{blob(350, 240, 3), blob(380, 243, 4), blob(408, 240, 5)};
+  EXPECT_EQ(selectTriplet(far_uneven, {}, kFocal, std::nullopt).status, TripletStatus::NoMatch);
 }
 
 TEST(Triplet, BrighterTripleWinsOverDimReflections) {

@@ -44,7 +44,11 @@ struct TripletParams {
   int max_candidates = 16;             // brightest candidates kept (C(16,3) = 560 triples)
   double max_radius_deviation = 0.35;  // max |r_A - r_C| / r_AC (see above)
   double close_range_gain = 2.0;       // how much larger B may be per unit |AC| / focal_px
-  double min_middle_t = 0.02;          // B's position along A->C, fraction of |AC|
+  // How much more A and C may differ per unit |AC| / focal_px: seen from near and off the axis,
+  // one outer LED is much nearer than the other (0.65 vs 1.35 m at 1 m range, 45 deg), and its
+  // blob up to 1.7x larger, while |AC| / focal_px is then 0.7.
+  double outer_close_range_gain = 0.7;
+  double min_middle_t = 0.02;  // B's position along A->C, fraction of |AC|
   double max_middle_t = 0.98;
   double max_middle_offset = 0.5;  // B's distance from line AC, fraction of |AC|
   // B this close to an end of AC (t below swap_middle_t or above 1 - swap_middle_t; level views
