@@ -3,6 +3,7 @@
 find_package(Boost 1.74 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(spdlog REQUIRED)
+find_package(OpenSSL REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 
 add_library(irpos_dashboard
@@ -15,6 +16,7 @@ add_library(irpos_dashboard
   src/responses.cpp
   src/request_check.cpp
   src/host_check.cpp
+  src/tls.cpp
   src/connection_table.cpp
   src/frame_hub.cpp
   src/annotator.cpp
@@ -26,7 +28,7 @@ target_include_directories(irpos_dashboard PUBLIC include)
 target_link_libraries(irpos_dashboard
   PUBLIC irpos_service_core irpos_vision opencv_core Eigen3::Eigen
   Boost::headers  # request_check.hpp: Beast's request type
-  PRIVATE Threads::Threads spdlog::spdlog nlohmann_json::nlohmann_json
+  PRIVATE OpenSSL::SSL OpenSSL::Crypto Threads::Threads spdlog::spdlog nlohmann_json::nlohmann_json
   opencv_imgproc opencv_imgcodecs irpos_warnings)
 # The source tree's page, used when there is no installed share folder (see defaultWebRoot()).
 target_compile_definitions(irpos_dashboard PRIVATE
@@ -54,9 +56,12 @@ if(IRPOS_BUILD_TESTS)
     src/request_check_test.cpp
     src/host_check_test.cpp
     src/server_host_test.cpp
+    src/server_tls_test.cpp
     src/connection_table_test.cpp)
   target_link_libraries(irpos_dashboard_tests PRIVATE
     irpos_dashboard Boost::headers Threads::Threads nlohmann_json::nlohmann_json
-    opencv_imgcodecs opencv_imgproc GTest::gtest_main irpos_warnings)
+    opencv_imgcodecs opencv_imgproc OpenSSL::SSL OpenSSL::Crypto GTest::gtest_main irpos_warnings)
+  target_compile_definitions(irpos_dashboard_tests PRIVATE
+    IRPOS_KEYSTORE_TOOL="${PROJECT_SOURCE_DIR}/scripts/irpos-keystore")
   gtest_discover_tests(irpos_dashboard_tests PROPERTIES LABELS unit TIMEOUT 60)
 endif()

@@ -63,6 +63,13 @@ void ConnectionTable::release(Id id) {
   }
 }
 
+void ConnectionTable::rebind(Id id, std::weak_ptr<Evictable> connection) {
+  std::lock_guard lock(mutex_);
+  if (const auto it = entries_.find(id); it != entries_.end()) {
+    it->second.connection = std::move(connection);
+  }
+}
+
 void ConnectionTable::remove(Id id) {
   std::lock_guard lock(mutex_);
   entries_.erase(id);

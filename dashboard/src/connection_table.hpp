@@ -56,6 +56,8 @@ class ConnectionTable {
   bool claim(Id id, Evictions& evict);
   // The request on `id` is answered: an idle client, evictable for a newer request.
   void release(Id id);
+  // The connection `id` is now served by another object (plain HTTP session -> TLS session).
+  void rebind(Id id, std::weak_ptr<Evictable> connection);
   void remove(Id id);  // closed
   // The oldest pending connection, removed from the table (out of descriptors: free one).
   std::shared_ptr<Evictable> evictOldestPending();

@@ -14,6 +14,7 @@
 #include "messages.hpp"
 #include "net.hpp"
 #include "state.hpp"
+#include "tls.hpp"
 
 #ifndef IRPOS_DASHBOARD_WEB_ROOT
 #define IRPOS_DASHBOARD_WEB_ROOT ""
@@ -57,10 +58,15 @@ Dashboard::Dashboard(DashboardOptions options, SceneInfo scene) : impl_(std::mak
   const auto address = asio::ip::make_address(options.address, ec);
   if (ec) throw DashboardError("dashboard.address: '" + options.address + "' is not an IP address");
   const int threads = std::max(1, options.io_threads);
+  // Before anything binds: a bad certificate or key is a configuration error (exit 2).
+  std::shared_ptr<asio::ssl::context> tls;
+  if (!options.tls_cert.empty() || !options.tls_key.empty()) {
+    tls = makeTlsContext(options.tls_cert, options.tls_key);
+  }
   raiseDescriptorLimit();  // before the first connection: 1024 is a few hundred clients
   try {
-    impl_->state =
-        std::make_shared<State>(impl_->ioc.get_executor(), std::move(options), std::move(scene));
+    impl_->state = std::make_shared<State>(impl_->ioc.get_executor(), std::move(options),
+                                           std::move(scene), std::move(tls));
   } catch (const std::runtime_error& e) {
     throw DashboardError(std::string("dashboard: ") + e.what());
   }
@@ -96,7 +102,8 @@ std::uint16_t Dashboard::port() const {
 std::string Dashboard::url() const {
   const auto a = impl_->bound.address();
   const std::string host = a.is_v6() ? "[" + a.to_string() + "]" : a.to_string();
-  return "http://" + host + ":" + std::to_string(impl_->bound.port()) + "/";
+  return (impl_->state->tls ? "https://" : "http://") + host + ":" +
+         std::to_string(impl_->bound.port()) + "/";
 }
 
 void Dashboard::publish(const FrameView& frame) {

@@ -36,6 +36,9 @@ DashboardOptions dashboardOptions(const app::DashboardSettings& d) {
   o.address = d.address;
   o.port = static_cast<std::uint16_t>(d.port);
   o.token = d.token;
+  o.tls_cert = d.tls_cert;
+  o.tls_key = d.tls_key;
+  o.tls_redirect_http = d.tls_redirect_http;
   o.allowed_hosts = d.allowed_hosts;
   o.max_clients = d.max_clients;
   o.web_root = d.web_root;

@@ -101,7 +101,7 @@ void Listener::onAccept(beast::error_code ec, tcp::socket socket) {
   if (state_->options.socket_send_buffer > 0) {
     socket.set_option(asio::socket_base::send_buffer_size(state_->options.socket_send_buffer), ec);
   }
-  std::make_shared<HttpSession>(std::move(socket), state_)->run();
+  std::make_shared<HttpSession<PlainStream>>(PlainStream(std::move(socket)), state_)->run();
   doAccept();
 }
 

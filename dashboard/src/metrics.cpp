@@ -104,6 +104,8 @@ std::string prometheusText(const Metrics& m, const StatusFigures& s) {
          m.clients_evicted.load(r));
   sample(out, "irpos_dashboard_clients_timed_out_total", "counter",
          "Clients closed for idleness or a stalled write.", m.clients_timed_out.load(r));
+  sample(out, "irpos_dashboard_tls_handshakes_failed_total", "counter",
+         "TLS handshakes refused or broken off (HTTPS only).", m.tls_handshakes_failed.load(r));
   return out.str();
 }
 

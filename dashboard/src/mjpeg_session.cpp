@@ -11,11 +11,12 @@
 
 namespace irpos::dashboard {
 
-std::string MjpegSession::contentType() {
-  return std::string("multipart/x-mixed-replace;boundary=") + kBoundary;
+std::string mjpegContentType() {
+  return std::string("multipart/x-mixed-replace;boundary=") + kMjpegBoundary;
 }
 
-MjpegSession::MjpegSession(beast::tcp_stream&& stream, ConnectionGuard guard, double fps)
+template <class Stream>
+MjpegSession<Stream>::MjpegSession(Stream&& stream, ConnectionGuard guard, double fps)
     : stream_(std::move(stream)),
       state_(guard.shared()),
       guard_(std::move(guard)),
@@ -26,23 +27,26 @@ MjpegSession::MjpegSession(beast::tcp_stream&& stream, ConnectionGuard guard, do
   state_->metrics.mjpeg_clients.fetch_add(1);
 }
 
-MjpegSession::~MjpegSession() {
+template <class Stream>
+MjpegSession<Stream>::~MjpegSession() {
   state_->hub.remove(this);
   state_->metrics.mjpeg_clients.fetch_sub(1);
 }
 
-void MjpegSession::run() {
-  header_ = "HTTP/1.1 200 OK\r\nServer: irpos-dashboard\r\nContent-Type: " + contentType() +
+template <class Stream>
+void MjpegSession<Stream>::run() {
+  header_ = "HTTP/1.1 200 OK\r\nServer: irpos-dashboard\r\nContent-Type: " + mjpegContentType() +
             "\r\nCache-Control: no-store, no-cache, must-revalidate\r\nPragma: no-cache\r\n"
             "Connection: close\r\n\r\n";
-  stream_.expires_after(state_->options.write_timeout);
+  tcp().expires_after(state_->options.write_timeout);
   asio::async_write(stream_, asio::buffer(header_),
                     [self = shared_from_this()](beast::error_code ec, std::size_t) {
                       self->onHeaderWritten(ec);
                     });
 }
 
-void MjpegSession::onHeaderWritten(beast::error_code ec) {
+template <class Stream>
+void MjpegSession<Stream>::onHeaderWritten(beast::error_code ec) {
   if (ec) return close();
   started_ = true;
   const double fps = 1.0 / std::chrono::duration<double>(interval_).count();
@@ -51,21 +55,25 @@ void MjpegSession::onHeaderWritten(beast::error_code ec) {
   maybeSend();  // the latest JPEG right away, if there is one
 }
 
-void MjpegSession::watchPeer() {
+template <class Stream>
+void MjpegSession<Stream>::watchPeer() {
   // wait_read on the raw socket bypasses the stream's write timer. The client sends nothing on
-  // a stream, so readability means it closed (or sent junk, which is read and dropped).
-  stream_.socket().async_wait(
+  // a stream, so readability means it closed (or sent junk, which is read and dropped). Over
+  // TLS the bytes read here are records never decrypted (a close_notify, say): nothing is read
+  // through TLS on a stream, so dropping them does not disturb the writes.
+  tcp().socket().async_wait(
       tcp::socket::wait_read, [self = shared_from_this()](beast::error_code ec) {
         if (ec || self->closed_) return self->close();
         std::array<char, 512> junk;
         beast::error_code read_ec;
-        const std::size_t n = self->stream_.socket().read_some(asio::buffer(junk), read_ec);
+        const std::size_t n = self->tcp().socket().read_some(asio::buffer(junk), read_ec);
         if (read_ec || n == 0) return self->close();
         self->watchPeer();
       });
 }
 
-void MjpegSession::onJpeg() {
+template <class Stream>
+void MjpegSession<Stream>::onJpeg() {
   asio::post(stream_.get_executor(), [self = shared_from_this()] { self->maybeSend(); });
 }
 
@@ -74,7 +82,8 @@ namespace {
 constexpr std::chrono::milliseconds kDrainPoll{10};
 }  // namespace
 
-void MjpegSession::maybeSend() {
+template <class Stream>
+void MjpegSession<Stream>::maybeSend() {
   if (closed_ || !started_ || writing_ || pacing_) return;
   auto jpeg = state_->hub.latest();
   if (!jpeg || jpeg == last_) return;  // nothing new: onJpeg will call again
@@ -93,7 +102,8 @@ void MjpegSession::maybeSend() {
   writePart(std::move(jpeg));
 }
 
-void MjpegSession::retryAt(Clock::time_point when) {
+template <class Stream>
+void MjpegSession<Stream>::retryAt(Clock::time_point when) {
   pacing_ = true;
   pace_timer_.expires_at(when);
   pace_timer_.async_wait([self = shared_from_this()](beast::error_code) {
@@ -102,28 +112,32 @@ void MjpegSession::retryAt(Clock::time_point when) {
   });
 }
 
-bool MjpegSession::socketDrained() {
+template <class Stream>
+bool MjpegSession<Stream>::socketDrained() {
   int unacknowledged = 0;
-  if (::ioctl(stream_.socket().native_handle(), SIOCOUTQ, &unacknowledged) != 0) return true;
+  if (::ioctl(tcp().socket().native_handle(), SIOCOUTQ, &unacknowledged) != 0) return true;
   return unacknowledged == 0;
 }
 
-void MjpegSession::writePart(std::shared_ptr<const Jpeg> jpeg) {
+template <class Stream>
+void MjpegSession<Stream>::writePart(std::shared_ptr<const Jpeg> jpeg) {
   writing_ = true;
   last_ = std::move(jpeg);
-  header_ = std::string("--") + kBoundary + "\r\nContent-Type: image/jpeg\r\nContent-Length: " +
-            std::to_string(last_->bytes.size()) +
-            "\r\nX-Timestamp: " + timestampText(last_->stamp_ns) + "\r\n\r\n";
+  header_ =
+      std::string("--") + kMjpegBoundary +
+      "\r\nContent-Type: image/jpeg\r\nContent-Length: " + std::to_string(last_->bytes.size()) +
+      "\r\nX-Timestamp: " + timestampText(last_->stamp_ns) + "\r\n\r\n";
   static constexpr char kCrlf[] = "\r\n";
   const std::array<asio::const_buffer, 3> buffers{asio::buffer(header_), asio::buffer(last_->bytes),
                                                   asio::buffer(kCrlf, 2)};
-  stream_.expires_after(state_->options.write_timeout);
+  tcp().expires_after(state_->options.write_timeout);
   asio::async_write(
       stream_, buffers,
       [self = shared_from_this()](beast::error_code ec, std::size_t) { self->onPartWritten(ec); });
 }
 
-void MjpegSession::onPartWritten(beast::error_code ec) {
+template <class Stream>
+void MjpegSession<Stream>::onPartWritten(beast::error_code ec) {
   writing_ = false;
   if (ec) {
     if (ec == beast::error::timeout) state_->metrics.clients_timed_out.fetch_add(1);
@@ -133,14 +147,18 @@ void MjpegSession::onPartWritten(beast::error_code ec) {
   maybeSend();
 }
 
-void MjpegSession::close() {
+template <class Stream>
+void MjpegSession<Stream>::close() {
   if (closed_) return;
   closed_ = true;
   state_->hub.remove(this);
   pace_timer_.cancel();
   beast::error_code ec;
-  stream_.socket().shutdown(tcp::socket::shutdown_both, ec);
-  stream_.close();
+  tcp().socket().shutdown(tcp::socket::shutdown_both, ec);
+  tcp().close();
 }
+
+template class MjpegSession<PlainStream>;
+template class MjpegSession<TlsStream>;
 
 }  // namespace irpos::dashboard

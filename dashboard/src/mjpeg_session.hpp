@@ -8,6 +8,7 @@
 // sent the latest frame when it has taken the last one, not a backlog from the kernel's send
 // buffer. A write not finished, or a socket not drained, within the write timeout closes the
 // client (a client that stops reading costs one JPEG reference, never a queue).
+// Over TLS (TlsStream) the same; SIOCOUTQ counts the encrypted bytes.
 #pragma once
 
 #include <chrono>
@@ -19,14 +20,19 @@
 
 namespace irpos::dashboard {
 
-class MjpegSession : public FrameListener, public std::enable_shared_from_this<MjpegSession> {
+inline constexpr const char* kMjpegBoundary = "irposframe";
+// "multipart/x-mixed-replace;boundary=irposframe"
+std::string mjpegContentType();
+
+template <class Stream>
+class MjpegSession : public FrameListener,
+                     public std::enable_shared_from_this<MjpegSession<Stream>> {
   using Clock = std::chrono::steady_clock;
+  using std::enable_shared_from_this<MjpegSession<Stream>>::shared_from_this;
+  using std::enable_shared_from_this<MjpegSession<Stream>>::weak_from_this;
 
  public:
-  static constexpr const char* kBoundary = "irposframe";
-  static std::string contentType();  // "multipart/x-mixed-replace;boundary=irposframe"
-
-  MjpegSession(beast::tcp_stream&& stream, ConnectionGuard guard, double fps);
+  MjpegSession(Stream&& stream, ConnectionGuard guard, double fps);
   ~MjpegSession() override;
 
   // Writes the response header, then parts as JPEGs come.
@@ -43,7 +49,9 @@ class MjpegSession : public FrameListener, public std::enable_shared_from_this<M
   void onPartWritten(beast::error_code ec);
   void close();
 
-  beast::tcp_stream stream_;
+  beast::tcp_stream& tcp() { return beast::get_lowest_layer(stream_); }
+
+  Stream stream_;
   std::shared_ptr<State> state_;
   ConnectionGuard guard_;
   const Clock::duration interval_;

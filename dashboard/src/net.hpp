@@ -10,10 +10,14 @@
 #include <boost/asio.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
+#include <boost/beast/ssl.hpp>
 #include <boost/beast/websocket.hpp>
+#include <boost/beast/websocket/ssl.hpp>
 #include <memory>
+#include <type_traits>
 
 #include "state.hpp"
+#include "tls.hpp"
 
 namespace irpos::dashboard {
 
@@ -22,6 +26,11 @@ namespace beast = boost::beast;
 namespace http = beast::http;
 namespace websocket = beast::websocket;
 using tcp = asio::ip::tcp;
+namespace ssl = asio::ssl;
+
+// The sessions are templates over PlainStream and TlsStream (tls.hpp).
+template <class Stream>
+inline constexpr bool kIsTls = std::is_same_v<Stream, TlsStream>;
 
 // One open connection: counted in Metrics::connections and entered in State::connections (the
 // ConnectionTable) from accept to the last session holding it (moved from the HTTP session

@@ -79,9 +79,9 @@ Auth checkToken(const Request& req, std::string_view query, std::string_view tok
   return Auth::kRefused;
 }
 
-std::string tokenCookie(std::string_view token) {
+std::string tokenCookie(std::string_view token, bool secure) {
   return std::string(kCookieName) + "=" + std::string(token) +
-         "; Path=/; HttpOnly; SameSite=Strict";
+         "; Path=/; HttpOnly; SameSite=Strict" + (secure ? "; Secure" : "");
 }
 
 }  // namespace irpos::dashboard

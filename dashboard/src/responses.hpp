@@ -26,7 +26,8 @@ TextResponse errorResponse(unsigned version, boost::beast::http::status status,
 // `?token=`, `Authorization: Bearer TOKEN` or the cookie irpos_token (set after a ?token= page
 // load, so the page's own requests pass). Constant-time comparison.
 Auth checkToken(const Request& req, std::string_view query, std::string_view token);
-// The Set-Cookie value that remembers the token for the page's further requests.
-std::string tokenCookie(std::string_view token);
+// The Set-Cookie value that remembers the token for the page's further requests; `secure`
+// (HTTPS): the browser never sends it over plain HTTP.
+std::string tokenCookie(std::string_view token, bool secure = false);
 
 }  // namespace irpos::dashboard

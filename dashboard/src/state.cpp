@@ -1,14 +1,17 @@
 #include "state.hpp"
 
 #include <boost/asio/post.hpp>
+#include <boost/asio/ssl/context.hpp>
 #include <vector>
 
 #include "irpos/app/clock.hpp"
 
 namespace irpos::dashboard {
 
-State::State(boost::asio::io_context::executor_type executor, DashboardOptions opts, SceneInfo s)
+State::State(boost::asio::io_context::executor_type executor, DashboardOptions opts, SceneInfo s,
+             std::shared_ptr<boost::asio::ssl::context> tls_context)
     : options(std::move(opts)),
+      tls(std::move(tls_context)),
       allowed_hosts(hostAllowList(options.address, options.allowed_hosts)),
       scene(std::move(s)),
       hello_json(helloJson(scene)),

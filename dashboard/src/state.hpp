@@ -25,6 +25,10 @@
 #include "metrics.hpp"
 #include "static_files.hpp"
 
+namespace boost::asio::ssl {
+class context;
+}
+
 namespace irpos::dashboard {
 
 // A WebSocket client as the broadcast sees it; send() posts to the client's strand.
@@ -36,9 +40,12 @@ class WsClient {
 
 class State {
  public:
-  State(boost::asio::io_context::executor_type executor, DashboardOptions options, SceneInfo scene);
+  // `tls`: the HTTPS context (tls.hpp), null for plain HTTP.
+  State(boost::asio::io_context::executor_type executor, DashboardOptions options, SceneInfo scene,
+        std::shared_ptr<boost::asio::ssl::context> tls = nullptr);
 
   const DashboardOptions options;
+  const std::shared_ptr<boost::asio::ssl::context> tls;  // HTTPS/WSS; null: plain HTTP
   const HostAllowList allowed_hosts;  // from options.address and options.allowed_hosts
   const SceneInfo scene;
   const std::string hello_json;  // helloJson(scene), made once

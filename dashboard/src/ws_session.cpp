@@ -9,18 +9,21 @@ namespace {
 constexpr std::chrono::milliseconds kDrainPoll{10};
 }  // namespace
 
-WsSession::WsSession(tcp::socket&& socket, ConnectionGuard guard)
-    : ws_(std::move(socket)),
+template <class Stream>
+WsSession<Stream>::WsSession(Stream&& stream, ConnectionGuard guard)
+    : ws_(std::move(stream)),
       state_(guard.shared()),
       guard_(std::move(guard)),
       poll_timer_(ws_.get_executor()) {}
 
-WsSession::~WsSession() {
+template <class Stream>
+WsSession<Stream>::~WsSession() {
   state_->removeWs(this);
   if (counted_) state_->metrics.ws_clients.fetch_sub(1);
 }
 
-void WsSession::run(Request&& req) {
+template <class Stream>
+void WsSession<Stream>::run(Request&& req) {
   beast::get_lowest_layer(ws_).expires_never();  // the websocket timeouts take over
   websocket::stream_base::timeout timeouts{};
   timeouts.handshake_timeout = state_->options.write_timeout;
@@ -34,7 +37,8 @@ void WsSession::run(Request&& req) {
   ws_.async_accept(req, beast::bind_front_handler(&WsSession::onAccept, shared_from_this()));
 }
 
-void WsSession::onAccept(beast::error_code ec) {
+template <class Stream>
+void WsSession<Stream>::onAccept(beast::error_code ec) {
   if (ec) return;
   open_ = true;
   counted_ = true;
@@ -46,7 +50,8 @@ void WsSession::onAccept(beast::error_code ec) {
   doRead();
 }
 
-void WsSession::doRead() {
+template <class Stream>
+void WsSession<Stream>::doRead() {
   // Messages from the page are not used; reading keeps pings, pongs and close frames going.
   ws_.async_read(read_buffer_, [self = shared_from_this()](beast::error_code ec, std::size_t) {
     if (ec) {
@@ -59,13 +64,15 @@ void WsSession::doRead() {
   });
 }
 
-void WsSession::send(std::shared_ptr<const std::string> message, bool is_fix) {
+template <class Stream>
+void WsSession<Stream>::send(std::shared_ptr<const std::string> message, bool is_fix) {
   asio::post(ws_.get_executor(), [self = shared_from_this(), m = std::move(message), is_fix] {
     self->queue(m, is_fix);
   });
 }
 
-void WsSession::queue(std::shared_ptr<const std::string> message, bool is_fix) {
+template <class Stream>
+void WsSession<Stream>::queue(std::shared_ptr<const std::string> message, bool is_fix) {
   if (!open_) return;
   if (is_fix) {
     if (pending_fix_) state_->metrics.ws_fixes_decimated.fetch_add(1);
@@ -76,14 +83,16 @@ void WsSession::queue(std::shared_ptr<const std::string> message, bool is_fix) {
   maybeWrite();
 }
 
-bool WsSession::socketHasRoom() {
+template <class Stream>
+bool WsSession<Stream>::socketHasRoom() {
   int unacknowledged = 0;
   const int fd = beast::get_lowest_layer(ws_).socket().native_handle();
   if (::ioctl(fd, SIOCOUTQ, &unacknowledged) != 0) return true;
   return unacknowledged <= state_->options.ws_unacked_limit;
 }
 
-void WsSession::maybeWrite() {
+template <class Stream>
+void WsSession<Stream>::maybeWrite() {
   if (!open_ || writing_ || polling_ || (!pending_status_ && !pending_fix_)) return;
   const auto now = Clock::now();
   if (!socketHasRoom()) {
@@ -105,14 +114,16 @@ void WsSession::maybeWrite() {
   writeNext();
 }
 
-void WsSession::writeNext() {
+template <class Stream>
+void WsSession<Stream>::writeNext() {
   writing_ = true;
   ws_.async_write(
       asio::buffer(*current_),
       [self = shared_from_this()](beast::error_code ec, std::size_t) { self->onWrite(ec); });
 }
 
-void WsSession::onWrite(beast::error_code ec) {
+template <class Stream>
+void WsSession<Stream>::onWrite(beast::error_code ec) {
   writing_ = false;
   current_.reset();
   if (ec) {
@@ -123,10 +134,14 @@ void WsSession::onWrite(beast::error_code ec) {
   maybeWrite();
 }
 
-void WsSession::fail() {
+template <class Stream>
+void WsSession<Stream>::fail() {
   open_ = false;
   poll_timer_.cancel();
   beast::get_lowest_layer(ws_).close();
 }
+
+template class WsSession<PlainStream>;
+template class WsSession<TlsStream>;
 
 }  // namespace irpos::dashboard

@@ -17,11 +17,15 @@
 
 namespace irpos::dashboard {
 
-class WsSession : public WsClient, public std::enable_shared_from_this<WsSession> {
+template <class Stream>
+class WsSession : public WsClient, public std::enable_shared_from_this<WsSession<Stream>> {
   using Clock = std::chrono::steady_clock;
+  using std::enable_shared_from_this<WsSession<Stream>>::shared_from_this;
+  using std::enable_shared_from_this<WsSession<Stream>>::weak_from_this;
 
  public:
-  WsSession(tcp::socket&& socket, ConnectionGuard guard);
+  // `stream`: the HTTP session's connection (TLS: handshake done), WS or WSS.
+  WsSession(Stream&& stream, ConnectionGuard guard);
   ~WsSession() override;
 
   // Accepts the upgrade request read by the HTTP session.
@@ -39,7 +43,7 @@ class WsSession : public WsClient, public std::enable_shared_from_this<WsSession
   void onWrite(beast::error_code ec);
   void fail();  // closes the socket; every handler ends
 
-  websocket::stream<beast::tcp_stream> ws_;
+  websocket::stream<Stream> ws_;
   beast::flat_buffer read_buffer_;
   std::shared_ptr<State> state_;
   ConnectionGuard guard_;

@@ -82,6 +82,9 @@ dashboard:                    # browser dashboard embedded in irpos-service (das
   port: 8080                  # TCP port (0: ephemeral; the log says "dashboard: listening on ...")
   token: ""                   # access token (letters, digits, . _ ~ -); empty: none. Then every
                               # request needs ?token=, Authorization: Bearer or the cookie
+  tls_cert: ""                # HTTPS/WSS: PEM certificate file (irpos-keystore create-tls-cert);
+  tls_key: ""                 # and its PEM key; both empty: plain HTTP. Bad file/expired: exit 2
+  tls_redirect_http: true     # with TLS: a plain http:// request gets 308 to https://, else 400
   allowed_hosts: []           # host names for the browser besides localhost, 127.0.0.1, ::1 and
                               # `address` (bound to 0.0.0.0/::: any IP); other Host or Origin: 403
   max_clients: 16             # TCP connections at once (1..1000); more get 503

@@ -130,6 +130,9 @@ int main(int argc, char** argv) {
       dash = std::make_unique<dashboard::Dashboard>(
           dashboard::dashboardOptions(config.dashboard),
           dashboard::sceneInfo(config, camera, IRPOS_VERSION));
+    } catch (const dashboard::DashboardConfigError& e) {
+      spdlog::error("config: {}", e.what());  // a bad TLS certificate or key
+      return kExitBadConfig;
     } catch (const std::exception& e) {
       spdlog::error("{} (another port: --dashboard-port, none: --no-dashboard)", e.what());
       return 1;

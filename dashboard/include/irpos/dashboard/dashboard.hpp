@@ -38,6 +38,13 @@ struct DashboardOptions {
   // TCP port; 0: an ephemeral port (see Dashboard::port())
   std::uint16_t port = static_cast<std::uint16_t>(app::DashboardSettings{}.port);
   std::string token;  // access token; empty: none (every request allowed)
+  // HTTPS and WSS (issue #12): PEM certificate (chain) and its unencrypted PEM private key;
+  // both empty: plain HTTP. Checked at start (DashboardConfigError).
+  std::string tls_cert;
+  std::string tls_key;
+  // With TLS, a plain HTTP request on the port gets 308 to the https:// URL (true) or 400
+  // naming it (false); either closes the connection. The Host header is checked first.
+  bool tls_redirect_http = app::DashboardSettings{}.tls_redirect_http;
   // Host names (besides localhost, 127.0.0.1, ::1 and `address`) the Host and Origin headers
   // may give; others get 403 (DNS rebinding, cross-site WebSockets). host_check.hpp.
   std::vector<std::string> allowed_hosts;
@@ -111,14 +118,21 @@ class DashboardError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A bad setting (TLS certificate or key): the message starts with the config key; the
+// service exits 2 on it.
+class DashboardConfigError : public DashboardError {
+ public:
+  using DashboardError::DashboardError;
+};
+
 // The installed share folder (<exe>/../share/irpos/dashboard/web) if it exists, else the
 // source tree's dashboard/web (compile definition).
 std::string defaultWebRoot();
 
 class Dashboard {
  public:
-  // Binds and starts serving; logs "dashboard: listening on http://ADDRESS:PORT/". Throws
-  // DashboardError.
+  // Binds and starts serving; logs "dashboard: listening on http(s)://ADDRESS:PORT/". Throws
+  // DashboardError (DashboardConfigError for a bad TLS certificate or key).
   Dashboard(DashboardOptions options, SceneInfo scene);
   ~Dashboard();
   Dashboard(const Dashboard&) = delete;
@@ -128,7 +142,7 @@ class Dashboard {
   void stop();
 
   std::uint16_t port() const;  // the bound port
-  std::string url() const;     // http://ADDRESS:PORT/
+  std::string url() const;     // http://ADDRESS:PORT/, https:// with TLS
 
   // From the vision thread: counts the fix and hands it to the WebSocket clients; copies the
   // image only when someone watches and the encoder is due. Never blocks on a client.

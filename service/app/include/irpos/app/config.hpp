@@ -80,6 +80,9 @@ struct DashboardSettings {
   std::string address = "127.0.0.1";  // IP address to bind; beyond loopback is an explicit choice
   int port = 8080;                    // TCP port, 0..65535 (0: ephemeral, logged)
   std::string token;                  // access token ([A-Za-z0-9._~-]); empty: none
+  std::string tls_cert;  // HTTPS/WSS: PEM certificate (chain) file; empty (and tls_key): HTTP
+  std::string tls_key;   // its unencrypted PEM private key file
+  bool tls_redirect_http = true;  // with TLS: plain HTTP requests get 308 to https://, else 400
   // Host names the browser may use besides localhost, 127.0.0.1, ::1 and `address` (the Host
   // and Origin checks against DNS rebinding and cross-site requests).
   std::vector<std::string> allowed_hosts;
