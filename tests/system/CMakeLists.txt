@@ -60,14 +60,17 @@ gtest_discover_tests(irpos_fix_writer_trust_tests PROPERTIES LABELS system TIMEO
 find_package(Boost 1.74 REQUIRED)
 find_package(Threads REQUIRED)
 # dashboard_can_status_test writes irpos/can_status as the CAN bridge does.
+# dashboard_tls_test: HTTPS with a certificate of scripts/irpos-keystore (OpenSSL client).
+find_package(OpenSSL REQUIRED)
 add_executable(irpos_dashboard_system_tests dashboard_service_test.cpp
-  dashboard_can_status_test.cpp)
+  dashboard_can_status_test.cpp dashboard_tls_test.cpp)
 target_include_directories(irpos_dashboard_system_tests PRIVATE ${PROJECT_SOURCE_DIR}/dashboard/src)
 target_link_libraries(irpos_dashboard_system_tests PRIVATE Boost::headers Threads::Threads
   nlohmann_json::nlohmann_json opencv_imgcodecs irpos_test_dds fastrtps fastcdr
-  GTest::gtest_main irpos_warnings)
+  OpenSSL::SSL OpenSSL::Crypto GTest::gtest_main irpos_warnings)
 target_compile_definitions(irpos_dashboard_system_tests PRIVATE
-  IRPOS_SERVICE_EXE="$<TARGET_FILE:irpos-service>")
+  IRPOS_SERVICE_EXE="$<TARGET_FILE:irpos-service>"
+  IRPOS_KEYSTORE_TOOL="${PROJECT_SOURCE_DIR}/scripts/irpos-keystore")
 add_dependencies(irpos_dashboard_system_tests irpos-service)
 gtest_discover_tests(irpos_dashboard_system_tests PROPERTIES LABELS system TIMEOUT 60 RUN_SERIAL TRUE)
 

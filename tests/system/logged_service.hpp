@@ -39,10 +39,10 @@ inline ChildProcess startLogged(const std::filesystem::path& log, const std::str
   return ChildProcess(argv);
 }
 
-// The port from "dashboard: listening on http://127.0.0.1:PORT/" in the log, 0 if not there
+// The port from "dashboard: listening on http(s)://127.0.0.1:PORT/" in the log, 0 if not there
 // within `timeout`.
 inline std::uint16_t waitForPort(const std::filesystem::path& log, std::chrono::seconds timeout) {
-  const std::regex line(R"(dashboard: listening on http://127\.0\.0\.1:([0-9]+)/)");
+  const std::regex line(R"(dashboard: listening on https?://127\.0\.0\.1:([0-9]+)/)");
   const auto until = std::chrono::steady_clock::now() + timeout;
   while (std::chrono::steady_clock::now() < until) {
     const std::string s = readLog(log);
