@@ -84,6 +84,8 @@ typedef struct {
 typedef struct {
   uint8_t state;           /* IRPOS_CAN_STATE_* as seen by the bridge */
   uint8_t age_clamped;     /* 1: the fix age is >= 65534 ms */
+  uint8_t writer_conflict; /* 1: another writer of the fix is matched; the bridge refuses it and
+                              forwards only the trusted one (0 from bridges before issue #12) */
   uint8_t last_fix_status; /* FixStatus of the bridge's last fix, 255 = none */
   uint16_t age_ms;         /* age of the bridge's last fix when sent, ms (65535 = none) */
   uint8_t fixes_sent;      /* fixes sent, mod 256 */
@@ -178,6 +180,7 @@ static inline int irpos_can_rx_frame(irpos_can_rx* rx, uint32_t id, const uint8_
   if (off == IRPOS_CAN_OFF_STATUS) {
     rx->status.state = (uint8_t)(data[2] & 0x0Fu);
     rx->status.age_clamped = (uint8_t)((data[2] >> 4) & 1u);
+    rx->status.writer_conflict = (uint8_t)((data[2] >> 5) & 1u);
     rx->status.last_fix_status = data[3];
     rx->status.age_ms = irpos_can_u16(data + 4);
     rx->status.fixes_sent = data[6];

@@ -148,14 +148,18 @@ StatusInput Bridge::statusInput(std::int64_t now) const {
   const std::int64_t age_ns = now - last_fix_ns_;
   in.age_ms = age_ns <= 0 ? 0 : (age_ns + kNsPerMs - 1) / kNsPerMs;  // rounded up
   in.source_lost = slot_.sourceLost();
+  in.writer_conflict = slot_.foreignWriters() > 0;
   return in;
 }
 
 void Bridge::sendStatusIfDue(std::int64_t now) {
   const StatusInput in = statusInput(now);
   const BridgeState state = bridgeState(in, encoder_, options_.encoder);
-  // A change of state goes out at once; otherwise at the heartbeat rate.
-  if (sent_status_once_ && state == last_sent_state_ && now < next_heartbeat_) return;
+  // A change of state (or of the writer conflict) goes out at once; else at the heartbeat rate.
+  if (sent_status_once_ && state == last_sent_state_ && in.writer_conflict == last_sent_conflict_ &&
+      now < next_heartbeat_) {
+    return;
+  }
   if (sent_status_once_ && state != last_sent_state_) {
     spdlog::info("bridge state {} -> {}", static_cast<int>(last_sent_state_),
                  static_cast<int>(state));
@@ -164,6 +168,7 @@ void Bridge::sendStatusIfDue(std::int64_t now) {
   const CanFrame frame = encodeStatus(in, encoder_, options_.encoder);
   sent_status_once_ = true;
   last_sent_state_ = state;
+  last_sent_conflict_ = in.writer_conflict;
   if (socket_->isOpen()) enqueue(Pending{{frame}, false, 0});
 }
 

@@ -41,12 +41,16 @@ class DdsLink::Listener : public dds::SampleListener<irpos_msgs::msg::FixPubSubT
     TrustedWriter::Event event = TrustedWriter::Event::None;
     const bool accepted = trust_.accept(writer, event);
     report(writer, event);
+    if (event != TrustedWriter::Event::None) updateForeign();
     if (accepted) slot_.put(dds::fromFixMsg(msg), common::steadyNowNs());
   }
   void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& s) override {
     // Only the trusted writer's liveliness counts: a live intruder must not hide a dead service.
     const std::string writer = writerName(s.last_publication_handle);
-    if (s.alive_count_change > 0) report(writer, trust_.matched(writer));  // before its match
+    if (s.alive_count_change > 0) {
+      report(writer, trust_.matched(writer));  // before its match
+      updateForeign();
+    }
     if (writer != trust_.snapshot().trusted) return;
     const bool alive = s.alive_count_change > 0;
     trust_.livelinessChanged(writer, alive);
@@ -71,12 +75,16 @@ class DdsLink::Listener : public dds::SampleListener<irpos_msgs::msg::FixPubSubT
       slot_.setPublisherAlive(false);
       slot_.publisherLost();
     }
+    updateForeign();
     spdlog::info("fix publishers matched: {}", s.current_count);
   }
 
   WriterTrust trust() const { return trust_.snapshot(); }
 
  private:
+  // The CAN status frame's WriterConflict follows the writers matched now.
+  void updateForeign() { slot_.setForeignWriters(trust_.snapshot().foreign_writers); }
+
   // One log line per writer: when it is trusted, and when another one is first seen.
   void report(const std::string& writer, TrustedWriter::Event event) {
     if (event == TrustedWriter::Event::Locked) {

@@ -29,6 +29,21 @@ void FixSlot::setPublisherAlive(bool alive) {
   publisher_alive_ = alive;
 }
 
+void FixSlot::setForeignWriters(std::uint32_t count) {
+  {
+    std::lock_guard lock(mutex_);
+    if (foreign_writers_ == count) return;
+    foreign_writers_ = count;
+    ++events_;
+  }
+  cv_.notify_one();
+}
+
+std::uint32_t FixSlot::foreignWriters() const {
+  std::lock_guard lock(mutex_);
+  return foreign_writers_;
+}
+
 std::optional<ReceivedFix> FixSlot::take() {
   std::lock_guard lock(mutex_);
   std::optional<ReceivedFix> out = std::move(fix_);

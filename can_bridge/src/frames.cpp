@@ -176,7 +176,8 @@ CanFrame encodeStatus(const StatusInput& input, EncoderState& state, const Encod
     age = age_clamped ? 65534u : static_cast<std::uint32_t>(a);
   }
   d[2] = static_cast<std::uint8_t>(static_cast<std::uint8_t>(s) |
-                                   (age_clamped ? kStatusAgeClamped : 0u));
+                                   (age_clamped ? kStatusAgeClamped : 0u) |
+                                   (input.writer_conflict ? kStatusWriterConflict : 0u));
   d[3] = input.have_fix ? static_cast<std::uint8_t>(input.last_status) : kNoLastFixStatus;
   putU16(d, 4, age);
   d[6] = static_cast<std::uint8_t>(state.fixes_sent & 0xFFu);

@@ -189,6 +189,34 @@ TEST(Bridge, PublisherLostIsStaleAtOnceAndInvalidFixIsInvalid) {
   EXPECT_EQ(r.frames(FrameOffset::Position).size(), 2u);  // invalid fixes are sent too (quality)
 }
 
+// Another writer of the fix matched (the DDS listener refuses it): the status frame says so at
+// once, not at the next heartbeat, and the fixes still go out; the bit clears when it leaves.
+TEST(Bridge, WriterConflictIsOnTheStatusFrameAtOnce) {
+  Rig r;
+  r.fix(1.0);
+  r.runUntil(20);
+  auto status = r.frames(FrameOffset::Status);
+  EXPECT_EQ(status.back().frame.data[2] & kStatusWriterConflict, 0);
+  const std::size_t before = status.size();
+  r.slot.setForeignWriters(1);
+  r.runUntil(21);
+  status = r.frames(FrameOffset::Status);
+  ASSERT_EQ(status.size(), before + 1);
+  EXPECT_EQ(status.back().at_ns, 20 * kMs);
+  EXPECT_EQ(status.back().frame.data[2] & kStatusWriterConflict, kStatusWriterConflict);
+  EXPECT_EQ(Rig::state(status.back().frame), BridgeState::Ok);
+  r.runUntil(250);  // heartbeats keep it
+  r.fix(2.0);
+  r.runUntil(260);
+  status = r.frames(FrameOffset::Status);
+  EXPECT_EQ(status.back().frame.data[2] & kStatusWriterConflict, kStatusWriterConflict);
+  r.slot.setForeignWriters(0);
+  r.runUntil(261);
+  status = r.frames(FrameOffset::Status);
+  EXPECT_EQ(status.back().at_ns, 260 * kMs);
+  EXPECT_EQ(status.back().frame.data[2] & kStatusWriterConflict, 0);
+}
+
 // The TX queue stays full: at most tx_pending_fixes fixes wait, the oldest is dropped and
 // counted; when the queue drains, the newest fixes go out in order, none blocked.
 TEST(Bridge, FullTxQueueDropsOldestPendingFix) {

@@ -110,15 +110,17 @@ static void test_skip_and_status(void) {
   for (i = 0; i < 3; ++i) feed(&rx, &f1[i], 10u);
   for (i = 0; i < 3; ++i) CHECK(feed(&rx, &f2[i], 20u) == (i == 2 ? IRPOS_CAN_FIX : 1));
   CHECK(rx.lost_frames == 3u);
-  irpos_shim_encode_status(1, 0u, 30, &st);
+  irpos_shim_encode_status(1, 0u, 30, 0, &st);
   CHECK(feed(&rx, &st, 0xFFFFFFF0u) == IRPOS_CAN_STATUS);
   CHECK(rx.status.state == IRPOS_CAN_STATE_OK && rx.status.age_ms == 30u);
+  CHECK(rx.status.writer_conflict == 0u);
   CHECK(rx.status.fixes_sent == 3u && rx.status.last_group == 2u);
   CHECK(irpos_can_link_alive(&rx, 0x10u, 0x20u)); /* the tick wrapped */
   CHECK(!irpos_can_link_alive(&rx, 0x11u, 0x20u));
-  irpos_shim_encode_status(0, 0u, 0, &st);
+  irpos_shim_encode_status(0, 0u, 0, 1, &st); /* another writer of the fix matched */
   CHECK(feed(&rx, &st, 0u) == IRPOS_CAN_STATUS);
   CHECK(rx.status.state == IRPOS_CAN_STATE_STALE && rx.status.age_ms == IRPOS_CAN_NA_U16);
+  CHECK(rx.status.writer_conflict == 1u && rx.status.age_clamped == 0u);
   CHECK(rx.status.last_fix_status == 255u);
   /* after a silence longer than IRPOS_CAN_RESYNC_MS the same counter is accepted (restart) */
   CHECK(feed(&rx, &st, 0u + IRPOS_CAN_RESYNC_MS) == IRPOS_CAN_ERR_REPEAT);

@@ -40,8 +40,9 @@ extern "C" void irpos_shim_encode_fix(const irpos_shim_fix* in, irpos_shim_frame
 }
 
 extern "C" void irpos_shim_encode_status(int have_fix, uint8_t last_status, int64_t age_ms,
-                                         irpos_shim_frame* out) {
+                                         int writer_conflict, irpos_shim_frame* out) {
   irpos::can::StatusInput in;
+  in.writer_conflict = writer_conflict != 0;
   in.have_fix = have_fix != 0;
   in.last_status = static_cast<irpos::vision::FixStatus>(last_status);
   in.age_ms = age_ms;

@@ -25,7 +25,7 @@ typedef struct {
 void irpos_shim_reset(uint32_t base_id); /* fresh encoder state and config */
 void irpos_shim_encode_fix(const irpos_shim_fix* fix, irpos_shim_frame out[3]);
 void irpos_shim_encode_status(int have_fix, uint8_t last_status, int64_t age_ms,
-                              irpos_shim_frame* out);
+                              int writer_conflict, irpos_shim_frame* out);
 
 #ifdef __cplusplus
 }

@@ -122,6 +122,10 @@ TEST(Encoder, StatusStates) {
   f = encodeStatus({true, vision::FixStatus::Ok, 100000}, st, cfg);  // clamped, flagged
   EXPECT_EQ(f.data[2], static_cast<int>(BridgeState::Stale) | kStatusAgeClamped);
   EXPECT_EQ(u16(f, 4), 65534);
+  // Another writer of the fix matched: WriterConflict (bit 5), the state bits unchanged.
+  f = encodeStatus({true, vision::FixStatus::Ok, 200, false, true}, st, cfg);
+  EXPECT_EQ(f.data[2], static_cast<int>(BridgeState::Ok) | kStatusWriterConflict);
+  EXPECT_EQ(kStatusWriterConflict, 1u << 5);
 
   vision::Fix bad;
   bad.status = vision::FixStatus::NoTriplet;

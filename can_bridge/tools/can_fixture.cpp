@@ -70,13 +70,16 @@ int main(int argc, char** argv) {
                                       {"Residual", in.residual_px},
                                       {"PosSigma", in.sigma_mm}}));
     const int age = 40 * group;
-    frames.push_back(frameJson(irpos::can::encodeStatus({true, in.status, age}, st, cfg),
-                               {{"StatLastGroup", group},
-                                {"BridgeState", in.status == FixStatus::Ok ? 0 : 1},
-                                {"LastFixStatus", static_cast<int>(in.status)},
-                                {"FixAge", age},
-                                {"FixCount", group + 1},
-                                {"InvalidFixCount", group < 2 ? 0 : group - 1}}));
+    const bool conflict = group % 2 == 1;  // WriterConflict both ways
+    frames.push_back(
+        frameJson(irpos::can::encodeStatus({true, in.status, age, false, conflict}, st, cfg),
+                  {{"StatLastGroup", group},
+                   {"WriterConflict", conflict ? 1 : 0},
+                   {"BridgeState", in.status == FixStatus::Ok ? 0 : 1},
+                   {"LastFixStatus", static_cast<int>(in.status)},
+                   {"FixAge", age},
+                   {"FixCount", group + 1},
+                   {"InvalidFixCount", group < 2 ? 0 : group - 1}}));
     ++group;
   }
   std::ofstream out(argv[1]);

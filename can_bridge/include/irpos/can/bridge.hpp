@@ -104,7 +104,8 @@ class Bridge {
   std::int64_t last_fix_ns_ = 0;  // receive time of the last fix
   bool sent_status_once_ = false;
   BridgeState last_sent_state_ = BridgeState::Stale;
-  std::string last_open_error_;  // to log a repeated reopen failure once
+  bool last_sent_conflict_ = false;  // WriterConflict of the last status frame
+  std::string last_open_error_;      // to log a repeated reopen failure once
 
   std::int64_t next_error_log_ = 0;          // error frames are logged at most once a second
   std::uint64_t unlogged_error_frames_ = 0;  // error frames since the last log line

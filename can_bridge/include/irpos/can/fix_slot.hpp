@@ -25,14 +25,18 @@ class FixSlot {
   void publisherLost();
   // Liveliness as DDS reports it (alive writers > 0), for the status topic only.
   void setPublisherAlive(bool alive);
+  // Other writers of the fix matched now (refused by the listener), for the CAN status frame;
+  // a change is an event (the status frame goes out at once).
+  void setForeignWriters(std::uint32_t count);
 
   // CAN side.
   std::optional<ReceivedFix> take();
   bool hasFix() const;
   bool sourceLost() const;  // publisherLost() since the last put()
   bool publisherAlive() const;
+  std::uint32_t foreignWriters() const;
   std::uint64_t replaced() const;  // fixes replaced before they were taken
-  // Count of put()/publisherLost()/stop() calls so far.
+  // Count of put()/publisherLost()/stop() calls (and foreign-writer changes) so far.
   std::uint64_t events() const;
   // Waits until deadline_ns (steady clock) or until events() differs from `seen` (read before
   // the caller last looked at the slot, so nothing that came meanwhile is slept through).
@@ -46,6 +50,7 @@ class FixSlot {
   std::optional<ReceivedFix> fix_;
   bool source_lost_ = false;
   bool publisher_alive_ = false;
+  std::uint32_t foreign_writers_ = 0;  // other writers of the fix matched now
   bool stopped_ = false;
   std::uint64_t events_ = 0;  // put/lost/stop calls, so waitUntil sees every one
   std::uint64_t replaced_ = 0;

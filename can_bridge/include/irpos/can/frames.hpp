@@ -53,7 +53,10 @@ enum class BridgeState : std::uint8_t {
   Stale = 2,    // no fix yet, the last one is older than stale_after_ms, or the source is lost
 };
 inline constexpr std::uint8_t kStatusAgeClamped = 1u << 4;  // byte 2 bit 4: age >= 65535 ms
-inline constexpr std::uint8_t kNoLastFixStatus = 0xFF;      // LastFixStatus when there is none
+// Byte 2 bit 5 (issue #12): other writers of the fix are matched now; the bridge refuses them and
+// forwards only the trusted one. Was always 0 before, so old decoders read it as "no conflict".
+inline constexpr std::uint8_t kStatusWriterConflict = 1u << 5;
+inline constexpr std::uint8_t kNoLastFixStatus = 0xFF;  // LastFixStatus when there is none
 
 struct EncoderConfig {
   std::uint32_t base_id = 0x300;      // identifier of the position frame; +1..+3 follow
@@ -79,6 +82,8 @@ struct StatusInput {
   // The fix publisher is known to be gone (DDS liveliness lost or deadline missed) since the
   // last fix: Stale whatever the age, until the next fix.
   bool source_lost = false;
+  // Other writers of the fix are matched now (refused; TrustedWriter): WriterConflict set.
+  bool writer_conflict = false;
 };
 
 // Throws std::invalid_argument when the identifiers do not fit 11 (or 29) bits.
