@@ -68,6 +68,7 @@ void HttpSession<Stream>::startTls(ConnectionGuard&& guard, beast::flat_buffer&&
   if constexpr (kIsTls<Stream>) {
     guard_.emplace(std::move(guard));
     buffer_ = std::move(buffer);
+    handshaking_ = true;
     state_->connections.rebind(guard_->id(), weak_from_this());
     // The handshake shares the header deadline of a new connection.
     const auto& o = state_->options;
@@ -82,6 +83,7 @@ template <class Stream>
 void HttpSession<Stream>::onHandshake(beast::error_code ec, std::size_t used) {
   if constexpr (kIsTls<Stream>) {
     buffer_.consume(used);
+    handshaking_ = false;
     if (ec == beast::error::timeout) state_->metrics.clients_timed_out.fetch_add(1);
     if (ec) {
       state_->metrics.tls_handshakes_failed.fetch_add(1);
@@ -134,6 +136,10 @@ void HttpSession<Stream>::evict() {
 
 template <class Stream>
 bool HttpSession<Stream>::hasUnreadBytes() const {
+  // In its TLS handshake the client's request is on its way as surely as when its bytes wait
+  // unread: the ClientHello was read, the rest needs our answer first (bounded by the header
+  // deadline, as any pending connection).
+  if (handshaking_.load(std::memory_order_relaxed)) return true;
   int bytes = 0;
   return ioctl(fd_, FIONREAD, &bytes) == 0 && bytes > 0;  // TLS: encrypted bytes count too
 }

@@ -9,6 +9,7 @@
 // which does the handshake and then the same as here; plain HTTP gets the redirect (or 400).
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <memory>
 #include <optional>
@@ -78,7 +79,9 @@ class HttpSession : public FrameListener,
   std::optional<ConnectionGuard> guard_;  // handed on when the connection is upgraded
   bool client_ = false;                   // an authorised request was read: holds a client slot
   bool handed_over_ = false;              // the socket went to a TLS, WebSocket or MJPEG session
-  bool tls_closing_ = false;   // TLS: close_notify sent (or tried), the TCP close follows
+  bool tls_closing_ = false;  // TLS: close_notify sent (or tried), the TCP close follows
+  // TLS handshake under way (hasUnreadBytes(), read by the table's callers on any thread).
+  std::atomic<bool> handshaking_{false};
   std::shared_ptr<void> res_;  // the response being written
 
   // A /snapshot.jpg request waiting for a JPEG newer than `snapshot_before_`.

@@ -146,6 +146,43 @@ TEST(DashboardTls, PlainHttpIsRefusedWithoutRedirect) {
   EXPECT_NE(body.find("HTTPS only"), std::string::npos) << body;
 }
 
+// A TLS ClientHello as a client sends it first (OpenSSL on memory BIOs, no socket).
+std::string clientHello() {
+  SSL_CTX* ctx = SSL_CTX_new(TLS_client_method());
+  SSL* ssl = SSL_new(ctx);
+  BIO* out = BIO_new(BIO_s_mem());
+  SSL_set_bio(ssl, BIO_new(BIO_s_mem()), out);
+  SSL_set_connect_state(ssl);
+  SSL_do_handshake(ssl);  // wants the server's answer; the ClientHello is in `out`
+  char* data = nullptr;
+  const long n = BIO_get_mem_data(out, &data);
+  std::string hello(data, static_cast<std::size_t>(n));
+  SSL_free(ssl);
+  SSL_CTX_free(ctx);
+  return hello;
+}
+
+// A connection in its TLS handshake has its request on the way, like one whose request bytes
+// wait unread: connections that sent nothing are evicted before it when one address goes over
+// its pending limit (with a handshake taking milliseconds, a page's or the load bench's burst
+// of connections would otherwise lose its own handshakes to them).
+TEST(DashboardTls, ConnectionInItsHandshakeIsEvictedAfterIdleOnes) {
+  const TlsFiles files;
+  DashboardOptions o = tlsOptions(files);
+  o.max_pending_per_address = 3;
+  Server server(o);
+  Connection handshaking(server.port());
+  ASSERT_FALSE(handshaking.write(clientHello()));
+  ASSERT_TRUE(handshaking.readSome(16384));  // the ServerHello: the server waits for us now
+  Connection idle1(server.port());
+  std::this_thread::sleep_for(20ms);
+  Connection idle2(server.port());
+  std::this_thread::sleep_for(20ms);
+  Connection idle3(server.port());  // the 4th pending connection of 127.0.0.1: one must go
+  EXPECT_TRUE(idle1.closedWithin(2s)) << "the oldest idle connection was not evicted";
+  EXPECT_FALSE(handshaking.closedWithin(300ms)) << "the handshaking connection was evicted";
+}
+
 TEST(DashboardTls, ClientThatDoesNotTrustTheCertificateFailsTheHandshake) {
   const TlsFiles files;
   const TlsFiles other;  // another self-signed certificate: not the server's
