@@ -1,5 +1,7 @@
 #include "irpos/dashboard/dashboard_sink.hpp"
 
+#include <algorithm>
+
 #include "irpos/app/config.hpp"
 
 namespace irpos::dashboard {
@@ -41,6 +43,9 @@ DashboardOptions dashboardOptions(const app::DashboardSettings& d) {
   o.tls_redirect_http = d.tls_redirect_http;
   o.allowed_hosts = d.allowed_hosts;
   o.max_clients = d.max_clients;
+  // As many pending connections per address as client slots (a NAT's viewers, a burst of TLS
+  // handshakes from one page), never fewer than the default.
+  o.max_pending_per_address = std::max(o.max_pending_per_address, d.max_clients);
   o.web_root = d.web_root;
   o.max_fps = d.max_fps;
   o.jpeg_quality = d.jpeg_quality;
