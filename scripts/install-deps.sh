@@ -27,8 +27,9 @@ packages=(
   systemd
   # dashboard: Boost.Beast/Asio, header-only (Boost 1.74, Debian's default)
   libboost-dev
-  # dashboard browser test (tests/system/dashboard): playwright-core drives Debian's Chromium
-  chromium
+  # dashboard browser test (tests/system/dashboard): playwright-core drives Debian's Chromium;
+  # curl (and openssl s_client) check the dashboard's HTTPS as independent clients
+  chromium curl
 )
 
 # Runtimes that may come from elsewhere than Debian (e.g. NodeSource's nodejs ships npm): only

@@ -4,6 +4,9 @@
 // without viewers again, all in one run. Prints JSON (docs/benchmarks.md "Dashboard under load").
 //   node --experimental-websocket dashboard/bench/load.mjs --service build/bin/irpos-service \
 //     --xml-profiles service/dds/profiles/loopback.xml > load.json
+// Over HTTPS/WSS: --tls-cert F --tls-key K (scripts/irpos-keystore create-tls-cert), with
+// NODE_EXTRA_CA_CERTS=F so that Node trusts the certificate. --check: exit 1 unless every
+// client was served without an error and the service exited 0 (the ctest dashboard_load_tls).
 // Node built-ins only (Node 22 has WebSocket without the flag).
 import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -25,6 +28,9 @@ const { values: opt } = parseArgs({
     slow: { type: 'string', default: '1' },            // MJPEG clients reading 1 part/s
     fps: { type: 'string', default: '15' },            // ?fps= the viewers ask for
     'service-arg': { type: 'string', multiple: true, default: [] },  // passed on as they are
+    'tls-cert': { type: 'string' },  // dashboard.tls_cert (HTTPS, WSS)
+    'tls-key': { type: 'string' },   // dashboard.tls_key
+    check: { type: 'boolean', default: false },
   },
 });
 if (!opt.service) {
@@ -142,7 +148,8 @@ async function main() {
   const configDir = mkdtempSync(path.join(tmpdir(), 'irpos-load-'));
   const config = path.join(configDir, 'irpos.yaml');
   const connections = num('mjpeg') + num('ws') + num('slow') + 8;
-  writeFileSync(config, `dashboard:\n  max_clients: ${connections}\n`);
+  const tls = opt['tls-cert'] ? `  tls_cert: ${opt['tls-cert']}\n  tls_key: ${opt['tls-key']}\n` : '';
+  writeFileSync(config, `dashboard:\n  max_clients: ${connections}\n${tls}`);
   const service = await startService({ exe: opt.service, xmlProfiles: opt['xml-profiles'],
     source: opt.source, extraArgs: ['--config', config, ...opt['service-arg']] });
   rmSync(configDir, { recursive: true });
@@ -237,7 +244,24 @@ async function main() {
     status_errors: samples.filter((x) => x.error).map((x) => `${x.phase}: ${x.error}`),
     service_exit_code: exitCode,
   };
+  result.scheme = new URL(service.url).protocol.replace(':', '');
   console.log(JSON.stringify(result, null, 2));
+  if (opt.check) {
+    const problems = [];
+    if (opt['tls-cert'] && result.scheme !== 'https') problems.push(`served ${result.scheme}, not https`);
+    if (!(result.mjpeg_viewers.parts_per_s_min > 0)) problems.push('an MJPEG viewer got no part');
+    if (!(result.ws_clients.fix_per_s_median > 0)) problems.push('the WebSocket clients got no fix');
+    for (const [what, errors] of [['mjpeg', result.mjpeg_viewers.errors],
+      ['slow', result.slow_reader.flatMap((s) => s.errors)], ['ws', result.ws_clients.errors],
+      ['status', result.status_errors]]) {
+      if (errors.length) problems.push(`${what} errors: ${errors.join('; ')}`);
+    }
+    if (exitCode !== 0) problems.push(`irpos-service exited ${exitCode}`);
+    if (problems.length) {
+      console.error(`load.mjs --check failed:\n  ${problems.join('\n  ')}`);
+      process.exit(1);
+    }
+  }
 }
 
 main().catch((e) => {

@@ -2,6 +2,7 @@
 // reads, pulling from the socket only when asked: a slow reader lets TCP push back on the
 // server, as a viewer on a slow link would.
 import http from 'node:http';
+import https from 'node:https';  // an https:// URL: trusted through NODE_EXTRA_CA_CERTS
 
 const HEADER_END = Buffer.from('\r\n\r\n');
 
@@ -14,7 +15,8 @@ export class MjpegReader {
 
   async open() {
     const response = await new Promise((resolve, reject) => {
-      const req = http.get(this.url, { agent: false }, resolve);
+      const client = this.url.startsWith('https:') ? https : http;
+      const req = client.get(this.url, { agent: false }, resolve);
       req.on('error', reject);
       this.request = req;
     });

@@ -24,7 +24,24 @@ add_test(NAME dashboard_browser COMMAND ${IRPOS_NODE} --test browser.test.mjs
   WORKING_DIRECTORY ${js_dir})
 set_tests_properties(dashboard_browser PROPERTIES LABELS system FIXTURES_REQUIRED dashboard_npm
   TIMEOUT 180 RUN_SERIAL TRUE
-  ENVIRONMENT "IRPOS_SERVICE=$<TARGET_FILE:irpos-service>;IRPOS_XML_PROFILES=${PROJECT_SOURCE_DIR}/service/dds/profiles/loopback.xml;IRPOS_ARTIFACTS=${CMAKE_CURRENT_BINARY_DIR}/artifacts;IRPOS_WEB_VENDOR=${PROJECT_SOURCE_DIR}/dashboard/web/vendor")
+  ENVIRONMENT "IRPOS_SERVICE=$<TARGET_FILE:irpos-service>;IRPOS_KEYSTORE=${PROJECT_SOURCE_DIR}/scripts/irpos-keystore;IRPOS_XML_PROFILES=${PROJECT_SOURCE_DIR}/service/dds/profiles/loopback.xml;IRPOS_ARTIFACTS=${CMAKE_CURRENT_BINARY_DIR}/artifacts;IRPOS_WEB_VENDOR=${PROJECT_SOURCE_DIR}/dashboard/web/vendor")
+
+# The load bench over HTTPS/WSS, short (dashboard/bench/load.mjs --check): 16 MJPEG viewers,
+# 4 WebSocket clients and a slow reader through TLS for 20 s; every client served without an
+# error. The certificate comes from scripts/irpos-keystore (fixture), Node trusts it through
+# NODE_EXTRA_CA_CERTS. RUN_SERIAL: the service's frame rate is measured.
+set(tls_dir ${CMAKE_CURRENT_BINARY_DIR}/tls)
+add_test(NAME dashboard_tls_cert
+  COMMAND ${PROJECT_SOURCE_DIR}/scripts/irpos-keystore create-tls-cert ${tls_dir})
+set_tests_properties(dashboard_tls_cert PROPERTIES LABELS system FIXTURES_SETUP dashboard_tls)
+add_test(NAME dashboard_load_tls
+  COMMAND ${IRPOS_NODE} --experimental-websocket ${PROJECT_SOURCE_DIR}/dashboard/bench/load.mjs
+    --service $<TARGET_FILE:irpos-service>
+    --xml-profiles ${PROJECT_SOURCE_DIR}/service/dds/profiles/loopback.xml
+    --tls-cert ${tls_dir}/dashboard.crt --tls-key ${tls_dir}/dashboard.key
+    --load-s 20 --baseline-s 5 --check)
+set_tests_properties(dashboard_load_tls PROPERTIES LABELS system FIXTURES_REQUIRED dashboard_tls
+  TIMEOUT 120 RUN_SERIAL TRUE ENVIRONMENT NODE_EXTRA_CA_CERTS=${tls_dir}/dashboard.crt)
 
 # A few minutes of the dashboard soak (dashboard/bench/soak.mjs; the hour-long run is not in CI):
 # irpos-service on sim: with 16 viewers joining and leaving and a WebSocket reader at 8 kB/s,

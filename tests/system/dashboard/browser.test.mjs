@@ -3,8 +3,13 @@
 // video shows changing frames, every plot receives points, the panels fill in; then the
 // service is restarted on the same port and the page must recover by itself (WebSocket and
 // video). Screenshots land in IRPOS_ARTIFACTS. Run by ctest (dashboard_browser, label system).
+// Then over HTTPS (a certificate of scripts/irpos-keystore create-tls-cert): openssl s_client and
+// curl verify the handshake against it, a foreign Host and a cross-origin upgrade get 403, plain
+// http:// is redirected, and the page in Chromium runs over https:// and wss://.
 import assert from 'node:assert/strict';
-import { existsSync, mkdirSync, readFileSync } from 'node:fs';
+import { execFileSync, spawnSync } from 'node:child_process';
+import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
 import path from 'node:path';
 import { test } from 'node:test';
 import { chromium } from 'playwright-core';
@@ -171,5 +176,92 @@ test('dashboard in Chromium against irpos-service on sim:', { timeout: 150000 },
       !/ERR_CONNECTION_REFUSED|ERR_CONNECTION_RESET|ERR_EMPTY_RESPONSE|ERR_INCOMPLETE_CHUNKED_ENCODING|WebSocket connection to .* failed/
         .test(p.text)));
     assert.deepEqual(unexpected, [], 'no errors but the refused connections during the restart');
+  });
+});
+
+// curl's answer: the status code of the first response line (0: none) and the whole output.
+function curl(args) {
+  const r = spawnSync('curl', ['-s', '-i', '--http1.1', '--max-time', '3', ...args],
+    { encoding: 'utf8', timeout: 10000 });
+  const m = /^HTTP\/1\.1 (\d{3})/.exec(r.stdout ?? '');
+  return { code: m ? Number(m[1]) : 0, out: `${r.stdout}${r.stderr}`, status: r.status };
+}
+
+const upgradeHeaders = (origin) => ['-H', 'Connection: Upgrade', '-H', 'Upgrade: websocket',
+  '-H', 'Sec-WebSocket-Version: 13', '-H', 'Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==',
+  '-H', `Origin: ${origin}`];
+
+test('dashboard over HTTPS: openssl, curl and Chromium', { timeout: 120000 }, async (t) => {
+  const dir = mkdtempSync(path.join(tmpdir(), 'irpos-tls-'));
+  execFileSync(env('IRPOS_KEYSTORE'), ['create-tls-cert', dir]);
+  const cert = path.join(dir, 'dashboard.crt');
+  const config = path.join(dir, 'irpos.yaml');
+  writeFileSync(config, `dashboard:\n  tls_cert: ${cert}\n  tls_key: ${path.join(dir, 'dashboard.key')}\n`);
+  const service = await startService({ exe: env('IRPOS_SERVICE'),
+    xmlProfiles: process.env.IRPOS_XML_PROFILES, extraArgs: ['--config', config] });
+  const browser = await chromium.launch({ executablePath: CHROMIUM, args: CHROMIUM_ARGS });
+  t.after(async () => {
+    await browser.close();
+    await stopService(service);
+    rmSync(dir, { recursive: true, force: true });
+  });
+  assert.match(service.url, /^https:\/\/127\.0\.0\.1:\d+\/$/);
+  const self = `127.0.0.1:${service.port}`;
+
+  await t.test('openssl s_client verifies the certificate', () => {
+    const r = spawnSync('openssl', ['s_client', '-connect', self, '-CAfile', cert,
+      '-verify_return_error', '-verify_ip', '127.0.0.1', '-brief'],
+    { input: '', encoding: 'utf8', timeout: 10000 });
+    const out = `${r.stdout}${r.stderr}`;
+    assert.match(out, /Verification: OK/, out);
+    assert.match(out, /Protocol version: TLSv1\.[23]/, out);
+  });
+
+  await t.test('curl --cacert: API served, foreign Host and cross-origin upgrade refused', () => {
+    const ok = curl(['--cacert', cert, `https://${self}/api/status`]);
+    assert.equal(ok.code, 200, ok.out);
+    assert.match(ok.out, /"type":"status"/);
+    const host = curl(['--cacert', cert, '-H', 'Host: evil.example', `https://${self}/api/status`]);
+    assert.equal(host.code, 403, host.out);
+    const cross = curl(['--cacert', cert, ...upgradeHeaders('https://evil.example'), `https://${self}/ws`]);
+    assert.equal(cross.code, 403, cross.out);
+    const same = curl(['--cacert', cert, ...upgradeHeaders(`https://${self}`), `https://${self}/ws`]);
+    assert.equal(same.code, 101, same.out);
+    const plain = curl([`http://${self}/?x=1`]);
+    assert.equal(plain.code, 308, plain.out);
+    assert.match(plain.out, new RegExp(`Location: https://${self.replaceAll('.', '\\.')}/\\?x=1`));
+    const untrusted = curl([`https://${self}/api/status`]);  // the system CAs do not know it
+    assert.equal(untrusted.code, 0, untrusted.out);
+    assert.notEqual(untrusted.status, 0);
+  });
+
+  await t.test('the page runs over https:// and wss:// in Chromium', async () => {
+    // The bench certificate is self-signed: this browser context accepts it (curl and openssl
+    // above verified it against the file).
+    const context = await browser.newContext({ ignoreHTTPSErrors: true,
+      viewport: { width: 1440, height: 1400 } });
+    const page = await context.newPage();
+    const problems = [];
+    page.on('console', (m) => {
+      if (m.type() === 'error' || m.type() === 'warning') problems.push(m.text());
+    });
+    page.on('pageerror', (e) => problems.push(`uncaught: ${e.message}`));
+    const sockets = [];
+    page.on('websocket', (ws) => sockets.push(ws.url()));
+    await page.goto(`http://${self}/`);  // redirected
+    assert.equal(new URL(page.url()).protocol, 'https:');
+    await page.waitForFunction(() => {
+      const d = window.irposDashboard;
+      return d && d.counts.hello >= 1 && d.counts.fix >= 10 && d.counts.status >= 1;
+    }, null, { timeout: 20000 });
+    const hello = await page.evaluate(() => window.irposDashboard.hello);
+    await expectChangingVideo(page, hello.camera);
+    assert.ok(sockets.length >= 1 && sockets.every((u) => u.startsWith('wss://')),
+      `WebSocket URLs: ${sockets}`);
+    const shot = path.join(env('IRPOS_ARTIFACTS'), 'dashboard-https.png');
+    await page.screenshot({ path: shot, fullPage: true });
+    console.log(`screenshot: ${shot}`);
+    assert.deepEqual(problems, [], 'no console errors or warnings over HTTPS');
+    await context.close();
   });
 });

@@ -1,12 +1,12 @@
 // Starts irpos-service on the simulator with the dashboard on an ephemeral loopback port and
-// finds the port in its log ("dashboard: listening on http://127.0.0.1:PORT/"). Used by the
+// finds the port in its log ("dashboard: listening on http(s)://127.0.0.1:PORT/"). Used by the
 // browser test and the load bench. DDS stays on loopback (the loopback profile) in a domain of
 // its own, so concurrent runs do not see each other.
 import { spawn } from 'node:child_process';
 import { once } from 'node:events';
 import { readFileSync } from 'node:fs';
 
-const LISTENING = /dashboard: listening on (http:\/\/[^\s/]+\/)/;
+const LISTENING = /dashboard: listening on (https?:\/\/[^\s/]+\/)/;
 
 // options: exe, xmlProfiles, source ('sim:figure_eight'), port (0: ephemeral), extraArgs,
 // startTimeoutMs. Resolves to { child, url, port, log() }.
