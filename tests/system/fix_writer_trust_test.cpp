@@ -46,10 +46,13 @@ std::string g_netns_problem;  // why this process is not in a namespace of its o
 
 constexpr std::int16_t kIntruderXmm = 10000;  // the intruder's x, millimetres (CAN raw units)
 
-// Position frames in a candump -L log: how many, how many with the intruder's x.
+// Position frames in a candump -L log: how many, how many with the intruder's x; status
+// frames (position id + 3): how many said WriterConflict (byte 2 bit 5), and the first one's.
 struct Bus {
   int positions = 0;
   int intruder = 0;
+  int status_conflict = 0;
+  int first_status_conflict = -1;  // -1: no status frame
 };
 
 Bus readBus(const fs::path& log, std::uint32_t position_id = 0x300) {
@@ -58,9 +61,16 @@ Bus readBus(const fs::path& log, std::uint32_t position_id = 0x300) {
   Bus bus;
   for (std::string l; std::getline(in, l);) {
     std::smatch m;
-    if (!std::regex_match(l, m, line) || std::stoul(m[1], nullptr, 16) != position_id) continue;
+    if (!std::regex_match(l, m, line)) continue;
     const std::string data = m[2];
     const auto byte = [&](int i) { return std::stoi(data.substr(2 * i, 2), nullptr, 16); };
+    const auto id = std::stoul(m[1], nullptr, 16);
+    if (id == position_id + 3) {
+      const int conflict = (byte(2) >> 5) & 1;
+      if (bus.first_status_conflict < 0) bus.first_status_conflict = conflict;
+      bus.status_conflict += conflict;
+    }
+    if (id != position_id) continue;
     const auto x = static_cast<std::int16_t>(byte(2) | (byte(3) << 8));  // little-endian, mm
     ++bus.positions;
     if (x == kIntruderXmm) ++bus.intruder;
@@ -199,6 +209,9 @@ TEST_F(FixWriterTrust, WithoutSecurityTheBridgeRefusesASecondWriter) {
   EXPECT_GT(bus.positions, 50) << "the service's fixes must reach the bus";
   EXPECT_EQ(bus.intruder, 0) << bus.intruder << " of " << bus.positions
                              << " position frames carry the intruder's x = 10 m";
+  // The CAN status says so: WriterConflict while the intruder is matched, not before.
+  EXPECT_EQ(bus.first_status_conflict, 0);
+  EXPECT_GT(bus.status_conflict, 10) << "no status frame said WriterConflict";
   const std::string log = readLog(bridge_log_);
   EXPECT_EQ(occurrences(log, "REFUSING rt/irpos/fix from writer"), 1) << log;
   // The control that the intruder's samples did reach the bridge (and were refused).
