@@ -75,6 +75,9 @@ TEST(Config, ExampleFileIsTheDefaults) {
   EXPECT_EQ(c.dashboard.address, d.dashboard.address);
   EXPECT_EQ(c.dashboard.port, d.dashboard.port);
   EXPECT_EQ(c.dashboard.token, d.dashboard.token);
+  EXPECT_EQ(c.dashboard.tls_cert, d.dashboard.tls_cert);
+  EXPECT_EQ(c.dashboard.tls_key, d.dashboard.tls_key);
+  EXPECT_EQ(c.dashboard.tls_redirect_http, d.dashboard.tls_redirect_http);
   EXPECT_EQ(c.dashboard.allowed_hosts, d.dashboard.allowed_hosts);
   EXPECT_EQ(c.dashboard.max_clients, d.dashboard.max_clients);
   EXPECT_EQ(c.dashboard.web_root, d.dashboard.web_root);
@@ -226,6 +229,21 @@ TEST(Config, EachBadAttitudeKeyIsNamed) {
   e = validate(c);
   EXPECT_TRUE(mentions(e, "attitude.camera_from_body_rpy_deg: [0, 0, 270] must be")) << join(e);
   EXPECT_TRUE(mentions(e, "attitude.sigma_deg: 90 must be")) << join(e);
+}
+
+// The TLS files are checked when the dashboard starts (dashboard/src/tls.cpp, exit 2); here
+// only that the keys are read, with their types.
+TEST(Config, DashboardTlsKeys) {
+  const ServiceConfig c = parseConfig(
+      "dashboard:\n  tls_cert: /etc/irpos/tls/dashboard.crt\n  tls_key: /etc/irpos/tls/k.pem\n"
+      "  tls_redirect_http: false\n");
+  EXPECT_EQ(c.dashboard.tls_cert, "/etc/irpos/tls/dashboard.crt");
+  EXPECT_EQ(c.dashboard.tls_key, "/etc/irpos/tls/k.pem");
+  EXPECT_FALSE(c.dashboard.tls_redirect_http);
+  EXPECT_TRUE(parseConfig("").dashboard.tls_redirect_http);
+  EXPECT_TRUE(parseConfig("").dashboard.tls_cert.empty());
+  const std::string bad = loadError("dashboard:\n  tls_redirect_http: sometimes\n");
+  EXPECT_NE(bad.find("dashboard.tls_redirect_http"), std::string::npos) << bad;
 }
 
 TEST(Config, DashboardAllowedHosts) {
