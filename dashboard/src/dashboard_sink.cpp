@@ -1,5 +1,7 @@
 #include "irpos/dashboard/dashboard_sink.hpp"
 
+#include <algorithm>
+
 #include "irpos/app/config.hpp"
 
 namespace irpos::dashboard {
@@ -36,8 +38,14 @@ DashboardOptions dashboardOptions(const app::DashboardSettings& d) {
   o.address = d.address;
   o.port = static_cast<std::uint16_t>(d.port);
   o.token = d.token;
+  o.tls_cert = d.tls_cert;
+  o.tls_key = d.tls_key;
+  o.tls_redirect_http = d.tls_redirect_http;
   o.allowed_hosts = d.allowed_hosts;
   o.max_clients = d.max_clients;
+  // As many pending connections per address as client slots (a NAT's viewers, a burst of TLS
+  // handshakes from one page), never fewer than the default.
+  o.max_pending_per_address = std::max(o.max_pending_per_address, d.max_clients);
   o.web_root = d.web_root;
   o.max_fps = d.max_fps;
   o.jpeg_quality = d.jpeg_quality;
