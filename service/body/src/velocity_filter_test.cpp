@@ -1,0 +1,112 @@
+#include "irpos/body/velocity_filter.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace irpos::body {
+namespace {
+
+constexpr std::int64_t kFrameNs = 16'666'667;  // 60 fps
+
+struct Track {
+  std::mt19937 rng{7};
+  std::normal_distribution<double> noise{0.0, 0.005};  // 5 mm per axis, as the sim's at 5 m
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Identity() * 25e-6;
+
+  Eigen::Vector3d measure(const Eigen::Vector3d& truth) {
+    return truth + Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+  }
+};
+
+TEST(VelocityFilter, ConstantVelocityIsFoundWithAnHonestCovariance) {
+  VelocityFilter f;
+  Track t;
+  const Eigen::Vector3d v(1.0, -0.5, 0.2);
+  Restart first = f.update(t.measure({0, 0, 0}), t.cov, 0);
+  EXPECT_EQ(first, Restart::First);
+  EXPECT_FALSE(f.velocityValid());
+  double worst_ratio = 0;
+  double sq = 0;
+  int n = 0;
+  for (int i = 1; i <= 240; ++i) {
+    const double ts = i * kFrameNs * 1e-9;
+    ASSERT_EQ(f.update(t.measure(v * ts), t.cov, i * kFrameNs), Restart::None) << i;
+    EXPECT_TRUE(f.velocityValid());
+    if (i > 60) {  // after 1 s
+      const Eigen::Vector3d err = f.velocity() - v;
+      sq += err.squaredNorm();
+      ++n;
+      for (int k = 0; k < 3; ++k) {
+        worst_ratio =
+            std::max(worst_ratio, std::abs(err[k]) / std::sqrt(f.velocityCovariance()(k, k)));
+      }
+    }
+  }
+  EXPECT_LT(std::sqrt(sq / n), 0.1);
+  EXPECT_LT(worst_ratio, 4.0);  // errors within 4 sigma: the covariance is not over-confident
+  EXPECT_EQ(f.restarts(), 0u);
+}
+
+TEST(VelocityFilter, TwoFixesMakeTheVelocityValid) {
+  VelocityFilter f;
+  const Eigen::Matrix3d cov = Eigen::Matrix3d::Identity() * 1e-6;
+  f.update({0, 0, 0}, cov, 1'000'000'000);
+  EXPECT_FALSE(f.velocityValid());
+  f.update({0.02, 0, 0}, cov, 1'000'000'000 + 10'000'000);
+  EXPECT_TRUE(f.velocityValid());
+  EXPECT_GT(f.velocity().x(), 0.5);  // moving along +x
+}
+
+TEST(VelocityFilter, AGapLongerThanTheStaleTimeoutRestarts) {
+  VelocityFilter f;
+  const Eigen::Matrix3d cov = Eigen::Matrix3d::Identity() * 1e-4;
+  f.update({0, 0, 0}, cov, 0);
+  f.update({0, 0, 0}, cov, kFrameNs);
+  EXPECT_EQ(f.update({0, 0, 0}, cov, kFrameNs + 400'000'000), Restart::None);  // 0.4 s < 0.5 s
+  EXPECT_EQ(f.update({0, 0, 0}, cov, kFrameNs + 1'000'000'000), Restart::Stale);
+  EXPECT_EQ(f.restarts(), 1u);
+  EXPECT_FALSE(f.velocityValid());
+}
+
+TEST(VelocityFilter, ASceneJumpOutsideTheGateRestarts) {
+  VelocityFilter f;
+  Track t;
+  for (int i = 0; i < 60; ++i) f.update(t.measure({1, 2, 1}), t.cov, i * kFrameNs);
+  EXPECT_EQ(f.update(t.measure({1, 2.5, 1}), t.cov, 60 * kFrameNs), Restart::Jump);  // 0.5 m
+  EXPECT_EQ(f.restarts(), 1u);
+  EXPECT_FALSE(f.velocityValid());
+  EXPECT_LT((f.velocity()).norm(), 1e-12);  // the jump is not taken as a speed
+  EXPECT_EQ(f.update(t.measure({1, 2.5, 1}), t.cov, 61 * kFrameNs), Restart::None);
+}
+
+TEST(VelocityFilter, NoiseOfTheCovarianceDoesNotTripTheGate) {
+  VelocityFilter f;
+  Track t;
+  for (int i = 0; i < 3600; ++i) {
+    ASSERT_NE(f.update(t.measure({3, 0, 1}), t.cov, i * kFrameNs), Restart::Jump) << i;
+  }
+}
+
+TEST(VelocityFilter, ResetAndStampsThatDoNotAdvanceRestart) {
+  VelocityFilter f;
+  const Eigen::Matrix3d cov = Eigen::Matrix3d::Identity() * 1e-4;
+  f.reset();  // before any fix: the first fix is still a start, not a restart
+  EXPECT_EQ(f.update({0, 0, 0}, cov, 0), Restart::First);
+  f.reset();
+  EXPECT_EQ(f.update({0, 0, 0}, cov, kFrameNs), Restart::Told);
+  EXPECT_EQ(f.update({0, 0, 0}, cov, kFrameNs), Restart::BadTime);
+  EXPECT_EQ(f.update({0, 0, 0}, cov, 0), Restart::BadTime);
+  EXPECT_EQ(f.restarts(), 3u);
+}
+
+TEST(VelocityFilter, NonFiniteFixRestartsInsteadOfPoisoningTheState) {
+  VelocityFilter f;
+  const Eigen::Matrix3d cov = Eigen::Matrix3d::Identity() * 1e-4;
+  f.update({0, 0, 0}, cov, 0);
+  EXPECT_EQ(f.update({std::nan(""), 0, 0}, cov, kFrameNs), Restart::Jump);
+}
+
+}  // namespace
+}  // namespace irpos::body
