@@ -1,9 +1,9 @@
 # irpos-eval: accuracy and reliability figures. The evaluation itself is a library so that the
 # accuracy tests run the same code.
-add_library(irpos_eval evaluation.cpp)
+add_library(irpos_eval evaluation.cpp body_track.cpp)
 target_include_directories(irpos_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(irpos_eval
-  PUBLIC irpos_vision
+  PUBLIC irpos_vision irpos_body
   PRIVATE irpos_common irpos_sim irpos_replay nlohmann_json::nlohmann_json irpos_warnings)
 
 add_executable(irpos-eval main.cpp)

@@ -8,6 +8,7 @@
 #include <numbers>
 #include <random>
 
+#include "body_track.hpp"
 #include "irpos/common/percentile.hpp"
 #include "irpos/replay/replay.hpp"
 #include "irpos/sim/scenario.hpp"
@@ -107,6 +108,8 @@ std::vector<Row> evaluate(const FrameSource& source, const Processor& process, c
       opt.max_frames > 0 ? std::min(opt.max_frames, source.size()) : source.size();
   auto last_report = std::chrono::steady_clock::now();
   if (opt.progress) opt.progress(0, n);  // the start, for the rate and the time left
+  std::optional<BodyTrack> body;
+  if (opt.body) body.emplace(*opt.body);
   for (std::size_t i = 0; i < n; ++i) {
     FrameSample s = source.get(i);
     if (opt.imu_sigma_deg > 0 && s.world_from_camera) {
@@ -127,6 +130,7 @@ std::vector<Row> evaluate(const FrameSource& source, const Processor& process, c
     g.times_us.push_back(
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
     ++g.row.statuses[std::string(vision::toString(fix.status))];
+    if (body) body->add(i, s, fix);
     if (s.fix_expected && !fix.valid()) {
       ++g.row.missed[std::string(vision::toString(fix.status)) + ": " + std::string(fix.detail)];
     }
@@ -153,9 +157,15 @@ std::vector<Row> evaluate(const FrameSource& source, const Processor& process, c
     }
   }
   if (opt.progress) opt.progress(n, n);
+  const std::map<double, BodyFigures> body_figures =
+      body ? body->figures() : decltype(body_figures){};
   std::vector<Row> rows;
   for (auto& [distance, g] : groups) {
     Row r = g.row;
+    if (body) {
+      const auto it = body_figures.find(distance);
+      r.body = it != body_figures.end() ? it->second : BodyFigures{};
+    }
     r.valid_rate = r.expected ? static_cast<double>(r.valid) / static_cast<double>(r.expected) : 0;
     r.wrong_rate = r.frames ? static_cast<double>(r.wrong) / static_cast<double>(r.frames) : 0;
     if (g.with_truth) {
@@ -180,6 +190,21 @@ std::string formatTable(const std::vector<Row>& rows) {
                   r.name.c_str(), r.distance_m, r.frames, 100.0 * r.valid_rate,
                   100.0 * r.wrong_rate, r.rms_error_m, r.rms_error_pct, r.max_error_m,
                   r.median_time_us);
+    out += line;
+  }
+  if (std::none_of(rows.begin(), rows.end(), [](const Row& r) { return r.body.has_value(); })) {
+    return out;
+  }
+  std::snprintf(line, sizeof line,
+                "\nbody (vehicle frame through the mounting):\n%-16s %7s %8s %10s %10s %10s %8s\n",
+                "scenario", "dist_m", "v_frames", "v_rms_mps", "v_max_mps", "pos_rms_m", "resets");
+  out += line;
+  for (const Row& r : rows) {
+    if (!r.body) continue;
+    const BodyFigures& b = *r.body;
+    std::snprintf(line, sizeof line, "%-16s %7.1f %8zu %10.4f %10.4f %10.4f %8zu\n", r.name.c_str(),
+                  r.distance_m, b.velocity_frames, b.velocity_rms_mps, b.velocity_max_mps,
+                  b.position_rms_m, b.restarts);
     out += line;
   }
   return out;
@@ -207,6 +232,13 @@ std::string formatJson(const std::vector<Row>& rows, const std::string& pipeline
                               {"p99_time_us", r.p99_time_us},
                               {"statuses", r.statuses},
                               {"missed", r.missed}});
+    if (r.body) {
+      j["scenarios"].back()["body"] = {{"velocity_frames", r.body->velocity_frames},
+                                       {"velocity_rms_mps", r.body->velocity_rms_mps},
+                                       {"velocity_max_mps", r.body->velocity_max_mps},
+                                       {"position_rms_m", r.body->position_rms_m},
+                                       {"restarts", r.body->restarts}};
+    }
   }
   return j.dump(2);
 }

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "irpos/body/estimator.hpp"
 #include "irpos/vision/fix.hpp"
 #include "irpos/vision/geometry.hpp"
 #include "irpos/vision/pipeline.hpp"
@@ -53,6 +54,18 @@ std::unique_ptr<FrameSource> replaySource(const replay::ReplayReader& reader, st
 using Processor =
     std::function<vision::Fix(const cv::Mat&, const vision::FrameInfo&, bool restart)>;
 
+// The vehicle body's estimate (irpos_body: mounting, velocity filter) against the truth, when
+// Options::body is set. The truth body pose is the true camera pose through the same mounting;
+// the truth velocity is the central difference of the truth body positions of the neighbouring
+// frames (error ~dt^2/6 * jerk, below 1e-4 m/s on the sim's paths).
+struct BodyFigures {
+  std::size_t velocity_frames = 0;  // frames with a valid velocity and both neighbours' truth
+  double velocity_rms_mps = 0;      // RMS of |v - v_true| over those, m/s
+  double velocity_max_mps = 0;      // largest |v - v_true|, m/s
+  double position_rms_m = 0;        // RMS body position error of the valid fixes, metres
+  std::size_t restarts = 0;         // filter restarts (reset_counter steps) in this row
+};
+
 // One row of the report: a scenario, or one distance group of it.
 struct Row {
   std::string name;                  // scenario or replay name
@@ -73,6 +86,7 @@ struct Row {
   std::map<std::string, std::size_t> statuses;  // fix status name -> count
   // "STATUS: detail" -> count, for frames where a fix was expected and none came (why not).
   std::map<std::string, std::size_t> missed;
+  std::optional<BodyFigures> body;  // set when Options::body is
 };
 
 struct Options {
@@ -84,6 +98,9 @@ struct Options {
   // degrees. <= 0: no attitude (as without a flight-controller link).
   double imu_sigma_deg = 0;
   double imu_mount_error_deg = 1.0;  // fixed camera-to-IMU misalignment, degrees
+  // The vehicle: mounting and filter of a body::BodyEstimator run over the fixes (reset where a
+  // frame does not continue the previous one); unset: no body figures.
+  std::optional<body::EstimatorParams> body;
   // Called now and then with (frames done, frames total), for progress output.
   std::function<void(std::size_t, std::size_t)> progress;
   // Called for every wrong fix with (frame index, the frame, the fix), for diagnosis.

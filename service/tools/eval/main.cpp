@@ -169,6 +169,24 @@ int main(int argc, char** argv) {
                  "give the pipeline a simulated flight-controller attitude from the ground truth "
                  "(1-sigma noise in degrees, plus a fixed 1 deg mounting error); 0: none")
       ->check(CLI::Range(0.0, 30.0));
+  bool body = false;
+  std::vector<double> body_rpy_deg{0, 0, 0}, body_offset_m{0, 0, 0};
+  body::VelocityFilterParams filter;
+  app.add_flag("--body", body,
+               "also the vehicle body's figures (irpos_body): body position error, velocity RMS "
+               "against the truth's central difference, filter restarts");
+  app.add_option("--body-rpy-deg", body_rpy_deg,
+                 "the camera mounting, vehicle.body_from_camera.rpy_deg (roll pitch yaw)")
+      ->expected(3)
+      ->default_str("0 0 0");
+  app.add_option("--body-offset-m", body_offset_m,
+                 "the camera's offset in the body, vehicle.body_from_camera.offset_m (x y z)")
+      ->expected(3)
+      ->default_str("0 0 0");
+  app.add_option("--body-jerk-psd", filter.jerk_psd_m2ps5,
+                 "velocity filter jerk noise density, m^2/s^5 (odometry.jerk_psd_m2ps5)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_flag("--json", json, "print JSON instead of a table");
   app.add_flag("--progress", progress,
                "progress lines on stderr even when it is not a terminal (on a terminal: always)");
@@ -198,6 +216,14 @@ int main(int argc, char** argv) {
   eval::Options options;
   options.max_frames = frames;
   options.imu_sigma_deg = imu_sigma_deg;
+  if (body) {
+    body::EstimatorParams p;
+    p.mounting.body_from_camera = {
+        body::bodyFromCameraRpy({body_rpy_deg[0], body_rpy_deg[1], body_rpy_deg[2]}),
+        {body_offset_m[0], body_offset_m[1], body_offset_m[2]}};
+    p.filter = filter;
+    options.body = p;
+  }
   // Frames, percent, frames/s and time left on stderr, once a second; stdout keeps the report.
   tools::Progress reporter(tools::progressMode(progress, quiet));
   const auto run = [&](const eval::FrameSource& source, const vision::VisionConfig& config) {
