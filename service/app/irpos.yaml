@@ -100,3 +100,25 @@ attitude:                     # the vehicle's attitude from its flight controlle
                               # looking forward along body x, image rows level; pitch 30: 30 deg down
   sigma_deg: 2.0              # 1-sigma attitude, degrees (0..45), when a message's
                               # orientation_covariance is all zero (unknown)
+
+vehicle:                      # the vehicle the camera is on (README "Vehicle body and odometry"):
+                              # irpos/body, irpos/odom, /tf and PX4's topic carry its body pose
+  body_frame_id: base_link    # the body frame (REP 103: x forward, y left, z up), tf child frame
+  body_from_camera:           # the camera's mounting; rotation: rpy_deg or quaternion, not both
+                              # (neither: looking forward along body x, image rows level)
+    # rpy_deg: [0, 30, 0]     # [roll, pitch, yaw] degrees, R = Rz Ry Rx of the forward-looking
+                              # camera, as attitude.camera_from_body_rpy_deg; pitch 30: 30 deg down
+    # quaternion: [-0.5, 0.5, -0.5, 0.5]  # or body_from_camera itself, [x, y, z, w] (this one:
+                              # the forward-looking camera)
+    offset_m: [0, 0, 0]       # the camera's optical centre in the body frame, metres (|v| <= 10)
+
+odometry:                     # ROS 2 odometry of the body (nav_msgs/Odometry, tf2)
+  enable: true                # irpos/odom for every valid fix (twist in the body frame)
+  tf: false                   # /tf: <dds.frame_id> -> <vehicle.body_frame_id> for every valid fix
+  jerk_psd_m2ps5: 10.0        # velocity filter's jerk noise density (0..10000]; larger follows
+                              # manoeuvres faster, smaller smooths more (docs/accuracy.md)
+
+px4:                          # PX4 over DDS (uXRCE-DDS): EKF2 external vision
+  enable: false               # px4_msgs/VehicleOdometry on [<namespace>/]fmu/in/vehicle_visual_odometry
+  namespace: ""               # PX4 multi-vehicle namespace, e.g. px4_1; empty: none
+  pose_frame: frd             # frd (world-fixed, arbitrary heading) or ned (world y is true north)

@@ -25,6 +25,24 @@ Handler vector3(Eigen::Vector3d& out, Errors& errors,
   };
 }
 
+// An optional fixed-size list of numbers (set when the key is there).
+template <int N>
+Handler optionalVector(std::optional<Eigen::Matrix<double, N, 1>>& out, Errors& errors,
+                       const char* expected) {
+  return [&out, &errors, expected](const YAML::Node& n, const std::string& key) {
+    try {
+      if (!n.IsSequence() || n.size() != static_cast<std::size_t>(N)) {
+        throw YAML::BadConversion(n.Mark());
+      }
+      Eigen::Matrix<double, N, 1> v;
+      for (int i = 0; i < N; ++i) v[i] = n[static_cast<std::size_t>(i)].as<double>();
+      out = v;
+    } catch (const YAML::Exception&) {
+      errors.push_back(key + ": expected " + expected + ", got " + yaml::describe(n));
+    }
+  };
+}
+
 // A list of strings ([a, b] or a block sequence); a single string is a one-name list.
 Handler stringList(std::vector<std::string>& out, Errors& errors) {
   return [&out, &errors](const YAML::Node& n, const std::string& key) {
@@ -107,6 +125,19 @@ ServiceConfig parseConfig(const std::string& yaml, const std::string& name) {
       {"camera_from_body_rpy_deg",
        vector3(c.attitude.camera_from_body_rpy_deg, errors, "[roll, pitch, yaw] in degrees")},
       {"sigma_deg", scalar(c.attitude.sigma_deg, errors)}};
+  const Table body_from_camera{
+      {"rpy_deg", optionalVector<3>(c.vehicle.rpy_deg, errors, "[roll, pitch, yaw] in degrees")},
+      {"quaternion",
+       optionalVector<4>(c.vehicle.quaternion_xyzw, errors, "a quaternion [x, y, z, w]")},
+      {"offset_m", vector3(c.vehicle.offset_m, errors)}};
+  const Table vehicle{{"body_frame_id", scalar(c.vehicle.body_frame_id, errors)},
+                      {"body_from_camera", section(body_from_camera, errors)}};
+  const Table odometry{{"enable", scalar(c.odometry.enable, errors)},
+                       {"tf", scalar(c.odometry.tf, errors)},
+                       {"jerk_psd_m2ps5", scalar(c.odometry.jerk_psd_m2ps5, errors)}};
+  const Table px4{{"enable", scalar(c.px4.enable, errors)},
+                  {"namespace", scalar(c.px4.ns, errors)},
+                  {"pose_frame", scalar(c.px4.pose_frame, errors)}};
   const Table top{{"source", scalar(c.source, errors)},
                   {"calibration", scalar(c.calibration, errors)},
                   {"sim", section(sim, errors)},
@@ -117,7 +148,10 @@ ServiceConfig parseConfig(const std::string& yaml, const std::string& name) {
                   {"vision", section(vision, errors)},
                   {"record", section(record, errors)},
                   {"dashboard", section(dashboard, errors)},
-                  {"attitude", section(attitude, errors)}};
+                  {"attitude", section(attitude, errors)},
+                  {"vehicle", section(vehicle, errors)},
+                  {"odometry", section(odometry, errors)},
+                  {"px4", section(px4, errors)}};
   const std::string problems = yaml::readDocument(yaml, name, top, errors);
   if (!problems.empty()) throw ConfigError(problems);
   return c;
@@ -176,6 +210,22 @@ SourceOptions sourceOptions(const ServiceConfig& config, const vision::CameraMod
 
 bool dropsLateFrames(const ServiceConfig& config) {
   return config.drop_late_frames || parseSourceUri(config.source).kind->live;
+}
+
+body::EstimatorParams bodyEstimatorParams(const ServiceConfig& c) {
+  body::EstimatorParams p;
+  const VehicleSettings& v = c.vehicle;
+  Eigen::Quaterniond rotation = body::forwardLookingCamera();
+  if (v.quaternion_xyzw) {
+    const Eigen::Vector4d& q = *v.quaternion_xyzw;
+    rotation = Eigen::Quaterniond(q[3], q[0], q[1], q[2]).normalized();
+  } else if (v.rpy_deg) {
+    rotation = body::bodyFromCameraRpy(*v.rpy_deg);
+  }
+  p.mounting.body_from_camera = {rotation, v.offset_m};
+  p.filter.jerk_psd_m2ps5 = c.odometry.jerk_psd_m2ps5;
+  p.filter.stale_timeout_s = c.vision.loss_timeout_s;
+  return p;
 }
 
 vision::VisionConfig toVisionConfig(const ServiceConfig& c, const vision::CameraModel& camera) {

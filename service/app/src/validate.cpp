@@ -104,6 +104,51 @@ std::vector<std::string> validateAttitude(const AttitudeSettings& a) {
   return e;
 }
 
+// vehicle.*, odometry.* and px4.* (issue #14), checked whether or not an output is on.
+std::vector<std::string> validateBody(const ServiceConfig& c) {
+  std::vector<std::string> e;
+  const VehicleSettings& v = c.vehicle;
+  const std::string frame = v.body_frame_id;
+  if (!common::isValidRosName(frame)) {
+    e.push_back(common::rosNameError("vehicle.body_frame_id:", frame) +
+                "; expected a tf frame name such as base_link");
+  } else if (frame == c.dds.frame_id) {
+    e.push_back("vehicle.body_frame_id: " + q(frame) +
+                " is the world frame (dds.frame_id); the body needs a frame of its own");
+  }
+  if (v.rpy_deg && v.quaternion_xyzw) {
+    e.push_back("vehicle.body_from_camera: both rpy_deg and quaternion are set; set one of them");
+  }
+  if (v.rpy_deg && !(v.rpy_deg->array().abs() <= 180).all()) {  // also NaN
+    e.push_back("vehicle.body_from_camera.rpy_deg: " + fmt(*v.rpy_deg) +
+                " must be [roll, pitch, yaw] within [-180, 180] degrees");
+  }
+  if (v.quaternion_xyzw) {
+    const Eigen::Vector4d& qv = *v.quaternion_xyzw;
+    if (!qv.allFinite() || !(std::abs(qv.norm() - 1.0) <= 1e-3)) {
+      e.push_back("vehicle.body_from_camera.quaternion: [" + fmt(qv[0]) + ", " + fmt(qv[1]) + ", " +
+                  fmt(qv[2]) + ", " + fmt(qv[3]) +
+                  "] must be a unit quaternion [x, y, z, w] (norm 1 within 0.001)");
+    }
+  }
+  if (!(v.offset_m.array().abs() <= 10).all()) {
+    e.push_back("vehicle.body_from_camera.offset_m: " + fmt(v.offset_m) +
+                " must be within 10 m of the body origin on each axis");
+  }
+  const double jerk = c.odometry.jerk_psd_m2ps5;
+  if (!(jerk > 0 && jerk <= 1e4)) {
+    e.push_back("odometry.jerk_psd_m2ps5: " + fmt(jerk) + " must be in (0, 10000] m^2/s^5");
+  }
+  if (!c.px4.ns.empty() && !common::isValidRosName(c.px4.ns)) {
+    e.push_back(common::rosNameError("px4.namespace:", c.px4.ns) +
+                "; expected a PX4 namespace such as px4_1, or empty");
+  }
+  if (c.px4.pose_frame != "frd" && c.px4.pose_frame != "ned") {
+    e.push_back("px4.pose_frame: " + q(c.px4.pose_frame) + " must be frd or ned");
+  }
+  return e;
+}
+
 }  // namespace
 
 std::vector<std::string> validate(const ServiceConfig& c) {
@@ -159,6 +204,7 @@ std::vector<std::string> validate(const ServiceConfig& c) {
   range("record.queue_frames", c.record.queue_frames, 1, 10000);
   for (std::string& p : validateDashboard(c.dashboard)) e.push_back(std::move(p));
   for (std::string& p : validateAttitude(c.attitude)) e.push_back(std::move(p));
+  for (std::string& p : validateBody(c)) e.push_back(std::move(p));
   // record.dir is not checked here: a folder that cannot be written is reported by the recorder
   // (path and reason) while the service goes on publishing.
 

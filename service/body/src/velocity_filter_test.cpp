@@ -60,7 +60,9 @@ TEST(VelocityFilter, TwoFixesMakeTheVelocityValid) {
 }
 
 TEST(VelocityFilter, AGapLongerThanTheStaleTimeoutRestarts) {
-  VelocityFilter f;
+  VelocityFilterParams p;
+  p.stale_timeout_s = 0.5;
+  VelocityFilter f(p);
   const Eigen::Matrix3d cov = Eigen::Matrix3d::Identity() * 1e-4;
   f.update({0, 0, 0}, cov, 0);
   f.update({0, 0, 0}, cov, kFrameNs);

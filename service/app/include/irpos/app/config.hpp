@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "irpos/app/source.hpp"
+#include "irpos/body/estimator.hpp"
 #include "irpos/dds/security.hpp"
 #include "irpos/vision/pipeline.hpp"
 
@@ -105,6 +106,43 @@ struct AttitudeSettings {
   double sigma_deg = 2.0;
 };
 
+// The vehicle the camera is mounted on (issue #14): irpos/body, irpos/odom, /tf and PX4's topic
+// carry the pose of its body frame (REP 103 FLU: x forward, y left, z up) in the world frame
+// (dds.frame_id, ENU), derived from the camera's through this mounting. irpos/fix stays the
+// camera's.
+struct VehicleSettings {
+  std::string body_frame_id = "base_link";  // child_frame_id of the body outputs (tf frame)
+  // body_from_camera's rotation, one of the two (neither: the forward-looking camera):
+  // [roll, pitch, yaw] degrees, R = Rz(yaw) Ry(pitch) Rx(roll) applied to the forward-looking
+  // camera (body::bodyFromCameraRpy, as attitude.camera_from_body_rpy_deg) ...
+  std::optional<Eigen::Vector3d> rpy_deg;
+  // ... or the rotation of the optical frame (x right, y down, z forward) into the body frame as
+  // a unit quaternion [x, y, z, w] (the ROS order); the forward-looking camera is
+  // [-0.5, 0.5, -0.5, 0.5].
+  std::optional<Eigen::Vector4d> quaternion_xyzw;
+  Eigen::Vector3d offset_m = Eigen::Vector3d::Zero();  // camera optical centre in the body, m
+};
+
+// The ROS 2 odometry outputs of the body estimate.
+struct OdometrySettings {
+  bool enable = true;  // publish irpos/odom (nav_msgs/Odometry) for every valid fix
+  bool tf = false;     // publish /tf (tf2_msgs/TFMessage): world -> body for every valid fix
+  // The velocity filter's jerk noise density, m^2/s^5 (body::VelocityFilterParams); its stale
+  // timeout is vision.loss_timeout_s.
+  double jerk_psd_m2ps5 = body::VelocityFilterParams{}.jerk_psd_m2ps5;
+};
+
+// PX4 over DDS: px4_msgs/VehicleOdometry on [<namespace>/]fmu/in/vehicle_visual_odometry, the
+// topic PX4's uXRCE-DDS bridge feeds to EKF2 as external vision.
+struct Px4Settings {
+  bool enable = false;  // publish the topic
+  // PX4 multi-vehicle namespace, e.g. px4_1 (UXRCE_DDS_NS / the instance); empty: none.
+  std::string ns;
+  // POSE_FRAME_ of the message: "frd" (world-fixed, arbitrary heading: our world frame's y axis
+  // becomes x) or "ned" (only when the world frame's y axis points to true north).
+  std::string pose_frame = "frd";
+};
+
 struct ServiceConfig {
   // Frame source: sim:<scenario>, dir:<replay folder>, file:<video>, v4l2:/dev/videoN.
   std::string source = "sim:figure_eight";
@@ -124,6 +162,9 @@ struct ServiceConfig {
   RecordSettings record;         // --record: frames, fixes and stamps into a replay folder
   DashboardSettings dashboard;   // the embedded HTTP/WebSocket dashboard
   AttitudeSettings attitude;     // the vehicle's IMU attitude in, for the orientation prior
+  VehicleSettings vehicle;       // the camera's mounting on the vehicle, the body frame's name
+  OdometrySettings odometry;     // irpos/odom and /tf
+  Px4Settings px4;               // PX4's vehicle_visual_odometry over DDS
 };
 
 // A config file that cannot be read or has unknown keys or wrongly typed values. The message has
@@ -181,6 +222,9 @@ SourceOptions sourceOptions(const ServiceConfig& config, const vision::CameraMod
 // Whether frames the vision thread has not taken yet are dropped (latest wins): for a live source,
 // or when drop_late_frames asks for it. Otherwise the source waits (back-pressure).
 bool dropsLateFrames(const ServiceConfig& config);
+// The body estimator's mounting (vehicle.*) and filter (odometry.jerk_psd_m2ps5,
+// vision.loss_timeout_s as the stale timeout). For a validated config.
+body::EstimatorParams bodyEstimatorParams(const ServiceConfig& config);
 // vision::VisionConfig for the pipeline: defaults, with the settings above and the camera.
 vision::VisionConfig toVisionConfig(const ServiceConfig& config, const vision::CameraModel& camera);
 

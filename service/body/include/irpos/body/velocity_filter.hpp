@@ -16,6 +16,8 @@
 #include <Eigen/Core>
 #include <cstdint>
 
+#include "irpos/vision/plausibility.hpp"
+
 namespace irpos::body {
 
 struct VelocityFilterParams {
@@ -31,9 +33,10 @@ struct VelocityFilterParams {
   // Innovation gate: a fix whose squared Mahalanobis distance to the prediction exceeds this (chi^2
   // with 3 degrees of freedom; 30 is p < 2e-6 for a consistent filter) is a scene jump: restart.
   double gate_chi2 = 30.0;
-  // A gap between valid fixes longer than this restarts the filter (seconds). The default is the
-  // vision core's loss timeout (vision::PlausibilityParams::loss_timeout_s).
-  double stale_timeout_s = 0.5;
+  // A gap between valid fixes longer than this restarts the filter (seconds): the vision core's
+  // loss timeout, after which its next fix starts a new track anyway. irpos-service passes
+  // vision.loss_timeout_s.
+  double stale_timeout_s = vision::PlausibilityParams{}.loss_timeout_s;
 };
 
 // Why update() restarted the filter (None: it went on).
