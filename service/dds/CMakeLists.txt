@@ -28,7 +28,8 @@ set(irpos_idl_types
   irpos_msgs/msg/Fix
   irpos_msgs/msg/Status
   irpos_msgs/msg/CanStatus
-  irpos_msgs/msg/BodyState)
+  irpos_msgs/msg/BodyState
+  px4_msgs/msg/VehicleOdometry)
 set(irpos_idl_files "")
 foreach(type IN LISTS irpos_idl_types)
   list(APPEND irpos_idl_files ${irpos_idl_dir}/${type}.idl)
@@ -72,6 +73,7 @@ target_include_directories(irpos_dds_msgs SYSTEM PUBLIC ${gen_root})
 target_link_libraries(irpos_dds_msgs PUBLIC fastrtps fastcdr)
 
 add_library(irpos_dds
+  src/body_convert.cpp
   src/can_status_reader.cpp
   src/convert.cpp
   src/imu_reader.cpp
@@ -83,11 +85,12 @@ add_library(irpos_dds
 add_library(irpos::dds ALIAS irpos_dds)
 target_include_directories(irpos_dds PUBLIC include)
 target_link_libraries(irpos_dds
-  PUBLIC irpos_dds_msgs irpos_vision irpos_common irpos_dds_security fastrtps fastcdr
+  PUBLIC irpos_dds_msgs irpos_vision irpos_body irpos_common irpos_dds_security fastrtps fastcdr
   PRIVATE spdlog::spdlog irpos_warnings)
 
 if(IRPOS_BUILD_TESTS)
   add_executable(irpos_dds_unit_tests
+    src/body_convert_test.cpp
     src/can_status_reader_test.cpp
     src/convert_test.cpp
     src/imu_reader_test.cpp

@@ -15,7 +15,10 @@ namespace fdds = eprosima::fastdds::dds;
 ServicePublisher::ServicePublisher(const PublisherConfig& config)
     : config_(config),
       topics_(topicNames(config.ns, config.vehicle)),
-      foreign_writers_({topics_.fix, topics_.pose, topics_.pose_cov, topics_.status}) {
+      foreign_writers_({topics_.fix, topics_.pose, topics_.pose_cov, topics_.status, topics_.body,
+                        topics_.odom}),
+      body_frames_{config.frame_id, config.body.body_frame_id},
+      px4_topic_(px4VisualOdometryTopic(config.body.px4_ns)) {
   checkDomainId(config.participant.domain_id);
   if (config.fix_deadline_s < 0 || !(config.fix_liveliness_lease_s > 0)) {
     throw std::invalid_argument("fix deadline must be >= 0 s and liveliness lease > 0 s");
@@ -39,6 +42,11 @@ ServicePublisher::ServicePublisher(const PublisherConfig& config)
   pose_writer_.emplace(*participant_, *publisher_, topics_.pose, ros);
   pose_cov_writer_.emplace(*participant_, *publisher_, topics_.pose_cov, ros);
   status_writer_.emplace(*participant_, *publisher_, topics_.status, ros);
+  body_writer_.emplace(*participant_, *publisher_, topics_.body, ros);
+  if (config.body.odom) odom_writer_.emplace(*participant_, *publisher_, topics_.odom, ros);
+  if (config.body.tf) tf_writer_.emplace(*participant_, *publisher_, std::string(kTfTopic), ros);
+  // Reliable matches PX4's reader whether it asks for reliable or best effort.
+  if (config.body.px4) px4_writer_.emplace(*participant_, *publisher_, px4_topic_, ros);
 }
 
 ServicePublisher::~ServicePublisher() = default;
@@ -57,6 +65,23 @@ bool ServicePublisher::publish(const vision::Fix& fix) {
   return publish(fix, common::systemNowNs());
 }
 
+bool ServicePublisher::publishBody(const body::BodyEstimate& e, std::int64_t stamp_ns) {
+  const builtin_interfaces::msg::Time stamp = toTime(stamp_ns);
+  bool ok = body_writer_->write(toBodyStateMsg(e, body_frames_, stamp));
+  if (!e.valid()) return ok;
+  if (odom_writer_) ok = odom_writer_->write(toOdometryMsg(e, body_frames_, stamp)) && ok;
+  if (tf_writer_) ok = tf_writer_->write(toTfMessage(e, body_frames_, stamp)) && ok;
+  if (px4_writer_) {
+    const auto us = [](std::int64_t ns) {
+      return ns > 0 ? static_cast<std::uint64_t>(ns / 1000) : 0u;
+    };
+    ok = px4_writer_->write(toVehicleOdometryMsg(e, config_.body.px4_frame,
+                                                 us(common::systemNowNs()), us(stamp_ns))) &&
+         ok;
+  }
+  return ok;
+}
+
 bool ServicePublisher::publishStatus(const ServiceStatus& status) {
   irpos_msgs::msg::Status m = toStatusMsg(status, "", toTime(common::systemNowNs()));
   const ForeignWriters foreign = foreign_writers_.snapshot();
@@ -66,8 +91,10 @@ bool ServicePublisher::publishStatus(const ServiceStatus& status) {
 }
 
 ServicePublisher::Subscriptions ServicePublisher::subscriptions() const {
-  return {fix_writer_->matched(), pose_writer_->matched(), pose_cov_writer_->matched(),
-          status_writer_->matched()};
+  const auto matched = [](const auto& w) { return w ? w->matched() : 0; };
+  return {fix_writer_->matched(),    pose_writer_->matched(), pose_cov_writer_->matched(),
+          status_writer_->matched(), body_writer_->matched(), matched(odom_writer_),
+          matched(tf_writer_),       matched(px4_writer_)};
 }
 
 }  // namespace irpos::dds

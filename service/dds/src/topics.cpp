@@ -20,8 +20,17 @@ TopicNames topicNames(std::string_view ns, std::string_view vehicle) {
   std::string prefix = "rt/";
   if (!vehicle.empty()) prefix.append(vehicle).append("/");
   prefix.append(ns).append("/");
-  return {prefix + "fix",    prefix + "pose",       prefix + "pose_cov",
-          prefix + "status", prefix + "can_status", prefix + "imu"};
+  return {prefix + "fix",        prefix + "pose", prefix + "pose_cov", prefix + "status",
+          prefix + "can_status", prefix + "imu",  prefix + "body",     prefix + "odom"};
+}
+
+std::string px4VisualOdometryTopic(std::string_view px4_ns) {
+  if (!px4_ns.empty() && !isValidNamePart(px4_ns)) {
+    throw std::invalid_argument(common::rosNameError("PX4 namespace", px4_ns));
+  }
+  std::string topic = "rt/";
+  if (!px4_ns.empty()) topic.append(px4_ns).append("/");
+  return topic + "fmu/in/vehicle_visual_odometry";
 }
 
 std::string ddsTopicOf(std::string_view ros_topic, std::string_view what) {

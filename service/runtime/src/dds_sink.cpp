@@ -24,6 +24,18 @@ dds::ServiceStatus toServiceStatus(const StatusReport& r, const std::string& ver
 
 void DdsSink::publish(const ProcessedFrame& frame) {
   publisher_.publish(frame.fix, frame.system_stamp_ns);
+  publisher_.publishBody(body_.update(frame.fix, frame.discontinuity), frame.system_stamp_ns);
+}
+
+dds::BodyOutputs bodyOutputs(const app::ServiceConfig& c) {
+  dds::BodyOutputs b;
+  b.body_frame_id = c.vehicle.body_frame_id;
+  b.odom = c.odometry.enable;
+  b.tf = c.odometry.tf;
+  b.px4 = c.px4.enable;
+  b.px4_ns = c.px4.ns;
+  b.px4_frame = c.px4.pose_frame == "ned" ? dds::Px4PoseFrame::Ned : dds::Px4PoseFrame::Frd;
+  return b;
 }
 
 void DdsSink::publishStatus(const StatusReport& report) {

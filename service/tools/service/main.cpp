@@ -105,6 +105,7 @@ int main(int argc, char** argv) {
   pc.ns = config.dds.ns;
   pc.vehicle = config.dds.vehicle;
   pc.frame_id = config.dds.frame_id;
+  pc.body = runtime::bodyOutputs(config);
   pc.participant.udp_only = config.dds.udp_only;
   pc.participant.xml_profiles_file = config.dds.xml_profiles;
   pc.participant.security = *security.plan;
@@ -119,7 +120,7 @@ int main(int argc, char** argv) {
     spdlog::error("dds: {}", e.what());
     return 1;
   }
-  runtime::DdsSink dds_sink{*publisher, IRPOS_VERSION};
+  runtime::DdsSink dds_sink{*publisher, IRPOS_VERSION, app::bodyEstimatorParams(config)};
   runtime::FanoutSink sink;
   sink.add(dds_sink);  // first: it carries the latency budget
   // The browser dashboard (dashboard/README.md); its own threads, never blocking the vision one.
