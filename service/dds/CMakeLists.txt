@@ -108,7 +108,8 @@ if(IRPOS_BUILD_TESTS)
   gtest_discover_tests(irpos_dds_loopback_tests PROPERTIES LABELS integration TIMEOUT 30)
 endif()
 
-# Interop: a Cyclone DDS C program reads rt/irpos/pose from ServicePublisher (cyclonedds-dev and
+# Interop: Cyclone DDS C programs read rt/irpos/pose and PX4's topic from ServicePublisher
+# (cyclonedds-dev and
 # cyclonedds-tools' idlc; skipped with a message when they are missing).
 find_package(CycloneDDS QUIET)
 find_program(CYCLONE_IDLC idlc)
@@ -133,12 +134,28 @@ if(IRPOS_BUILD_TESTS AND CycloneDDS_FOUND AND CYCLONE_IDLC)
   target_include_directories(irpos_cyclone_pose_reader PRIVATE ${cyclone_gen})
   target_link_libraries(irpos_cyclone_pose_reader PRIVATE CycloneDDS::ddsc)
 
+  # PX4's topic, read from the reader's own copy of the IDL (interop/px4_msgs), not idl/'s.
+  set(cyclone_px4_idl ${CMAKE_CURRENT_SOURCE_DIR}/interop)
+  add_custom_command(OUTPUT ${cyclone_gen}/px4_msgs/msg/VehicleOdometry.c
+      ${cyclone_gen}/px4_msgs/msg/VehicleOdometry.h
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${cyclone_gen}
+    COMMAND ${CYCLONE_IDLC} -t -I ${cyclone_px4_idl} -b ${cyclone_px4_idl} -o ${cyclone_gen}
+      ${cyclone_px4_idl}/px4_msgs/msg/VehicleOdometry.idl
+    DEPENDS ${cyclone_px4_idl}/px4_msgs/msg/VehicleOdometry.idl
+    COMMENT "idlc interop/px4_msgs/msg/VehicleOdometry.idl"
+    VERBATIM)
+  add_executable(irpos_cyclone_px4_reader interop/cyclone_px4_reader.c
+    ${cyclone_gen}/px4_msgs/msg/VehicleOdometry.c)
+  target_include_directories(irpos_cyclone_px4_reader PRIVATE ${cyclone_gen})
+  target_link_libraries(irpos_cyclone_px4_reader PRIVATE CycloneDDS::ddsc m)
+
   add_executable(irpos_dds_interop_tests src/interop_test.cpp)
   target_link_libraries(irpos_dds_interop_tests PRIVATE irpos_dds irpos_test_support
     GTest::gtest_main irpos_warnings)
   target_compile_definitions(irpos_dds_interop_tests PRIVATE
-    IRPOS_CYCLONE_READER="$<TARGET_FILE:irpos_cyclone_pose_reader>")
-  add_dependencies(irpos_dds_interop_tests irpos_cyclone_pose_reader)
+    IRPOS_CYCLONE_READER="$<TARGET_FILE:irpos_cyclone_pose_reader>"
+    IRPOS_CYCLONE_PX4_READER="$<TARGET_FILE:irpos_cyclone_px4_reader>")
+  add_dependencies(irpos_dds_interop_tests irpos_cyclone_pose_reader irpos_cyclone_px4_reader)
   gtest_discover_tests(irpos_dds_interop_tests PROPERTIES LABELS integration TIMEOUT 30)
 elseif(IRPOS_BUILD_TESTS)
   message(STATUS "Cyclone DDS or idlc not found: no Fast DDS -> Cyclone interop test")

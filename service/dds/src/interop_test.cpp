@@ -6,7 +6,9 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <functional>
 #include <string>
 #include <thread>
 #include <utility>
@@ -34,20 +36,21 @@ vision::Fix validFix() {
   return fix;
 }
 
-// Runs the Cyclone reader (bound to lo) on `pub`'s pose topic while `pub` publishes at 20 Hz;
-// the reader exits on its first sample or after 5 s, so the test needs neither side's matched
-// state (volatile: early samples are simply lost). Returns its exit status and output.
-std::pair<int, std::string> cycloneReads(ServicePublisher& pub, std::uint32_t domain) {
+// Runs a Cyclone reader (bound to lo) on `topic` while `publish` is called at 20 Hz; the
+// reader exits on its first sample or after 5 s, so the test needs neither side's matched state
+// (volatile: early samples are simply lost). Returns its exit status and output.
+std::pair<int, std::string> cycloneReads(const char* reader, const std::string& topic,
+                                         std::uint32_t domain,
+                                         const std::function<void()>& publish) {
   std::atomic<bool> done{false};
   std::thread writer([&] {
     while (!done) {
-      pub.publish(validFix(), 2'500'000'000);
+      publish();
       std::this_thread::sleep_for(50ms);
     }
   });
-  const std::string cmd = std::string("CYCLONEDDS_URI='") + kCycloneConfig + "' " +
-                          IRPOS_CYCLONE_READER + " " + std::to_string(domain) + " " +
-                          pub.topics().pose + " 5";
+  const std::string cmd = std::string("CYCLONEDDS_URI='") + kCycloneConfig + "' " + reader + " " +
+                          std::to_string(domain) + " " + topic + " 5";
   std::string out;
   FILE* p = popen(cmd.c_str(), "r");
   if (p != nullptr) {
@@ -64,7 +67,7 @@ constexpr const char* kExpectedPose =
     "frame_id=world sec=2 nanosec=500000000 x=3.000 y=0.500 z=-0.250 qx=0.500 qy=-0.500 "
     "qz=0.500 qw=0.500\n";
 
-TEST(Interop, CycloneReaderReceivesPoseStamped) {
+PublisherConfig loopbackConfig() {
   const pid_t pid = getpid();
   PublisherConfig config;
   config.participant.domain_id = 1 + static_cast<std::uint32_t>(pid) % 200;  // this process's
@@ -72,11 +75,48 @@ TEST(Interop, CycloneReaderReceivesPoseStamped) {
   config.participant.udp_only = true;
   config.participant.initial_peers = {"127.0.0.1"};
   config.participant.interface_whitelist = {"127.0.0.1"};  // Cyclone is bound to lo
+  return config;
+}
+
+TEST(Interop, CycloneReaderReceivesPoseStamped) {
+  const PublisherConfig config = loopbackConfig();
   ServicePublisher pub(config);
-  const auto [status, out] = cycloneReads(pub, config.participant.domain_id);
+  const auto [status, out] =
+      cycloneReads(IRPOS_CYCLONE_READER, pub.topics().pose, config.participant.domain_id,
+                   [&pub] { pub.publish(validFix(), 2'500'000'000); });
   ASSERT_TRUE(WIFEXITED(status));
   ASSERT_EQ(WEXITSTATUS(status), 0) << "Cyclone reader got nothing: " << out;
   EXPECT_EQ(out, kExpectedPose);
+}
+
+// A body at (1, 2, 3) ENU facing north (world +y), moving north at 2 m/s, in PX4's namespace.
+TEST(Interop, CycloneReaderReceivesPx4VehicleOdometryInNed) {
+  PublisherConfig config = loopbackConfig();
+  config.body.px4 = true;
+  config.body.px4_ns = "px4_" + std::to_string(getpid() % 1000);
+  config.body.px4_frame = Px4PoseFrame::Ned;
+  ServicePublisher pub(config);
+  EXPECT_EQ(pub.px4Topic(), "rt/" + config.body.px4_ns + "/fmu/in/vehicle_visual_odometry");
+  body::BodyEstimate e;
+  e.status = vision::FixStatus::Ok;
+  e.pose.position_m = {1, 2, 3};
+  e.pose.orientation = Eigen::Quaterniond(std::sqrt(0.5), 0, 0, std::sqrt(0.5));  // yaw 90 ENU
+  e.pose.covariance.topLeftCorner<3, 3>() = Eigen::Vector3d(1e-4, 4e-4, 9e-4).asDiagonal();
+  e.velocity_mps = {0, 2, 0};
+  e.velocity_cov = Eigen::Vector3d(0.01, 0.04, 0.09).asDiagonal();
+  e.velocity_valid = true;
+  e.reset_counter = 3;
+  e.quality = 77;
+  const auto [status, out] =
+      cycloneReads(IRPOS_CYCLONE_PX4_READER, pub.px4Topic(), config.participant.domain_id,
+                   [&pub, &e] { pub.publishBody(e, 2'500'000'000); });
+  ASSERT_TRUE(WIFEXITED(status));
+  ASSERT_EQ(WEXITSTATUS(status), 0) << "Cyclone reader got nothing: " << out;
+  EXPECT_EQ(out,
+            "timestamp_sample=2500000 pose_frame=1 velocity_frame=1 position=2.000,1.000,-3.000 "
+            "q=1.000,0.000,0.000,0.000 velocity=2.000,0.000,0.000 angular_nan=1 "
+            "position_variance=0.00040,0.00010,0.00090 orientation_nan=1 "
+            "velocity_variance=0.040,0.010,0.090 reset_counter=3 quality=77\n");
 }
 
 }  // namespace
