@@ -6,9 +6,11 @@ add_executable(irpos_integration_tests
   roundtrip_test.cpp
   accuracy_test.cpp
   bad_input_test.cpp
-  continuity_test.cpp)
+  continuity_test.cpp
+  body_test.cpp)
 target_link_libraries(irpos_integration_tests PRIVATE
-  irpos_vision irpos_sim irpos_replay irpos_eval irpos_test_support opencv_core GTest::gtest_main
+  irpos_vision irpos_body irpos_sim irpos_replay irpos_eval irpos_test_support opencv_core
+  GTest::gtest_main
   irpos_warnings)
 target_compile_definitions(irpos_integration_tests PRIVATE
   IRPOS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
