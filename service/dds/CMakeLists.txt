@@ -101,8 +101,8 @@ if(IRPOS_BUILD_TESTS)
 
   # Pub/sub over UDPv4 on loopback; every test uses its own DDS domain (see the test) so ctest -j
   # and other processes on the machine do not cross-talk. TIMEOUT: a hang fails, it never blocks.
-  add_executable(irpos_dds_loopback_tests src/loopback_test.cpp src/publisher_config_test.cpp
-    src/participant_test.cpp)
+  add_executable(irpos_dds_loopback_tests src/loopback_test.cpp src/body_loopback_test.cpp
+    src/publisher_config_test.cpp src/participant_test.cpp)
   target_link_libraries(irpos_dds_loopback_tests PRIVATE irpos_dds irpos_test_dds
     GTest::gtest_main irpos_warnings)
   gtest_discover_tests(irpos_dds_loopback_tests PROPERTIES LABELS integration TIMEOUT 30)
