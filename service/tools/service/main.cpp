@@ -196,10 +196,14 @@ int main(int argc, char** argv) {
     if (!finished) spdlog::info("signal {} ({}): stopping", sig, strsignal(sig));
     service.stop();
   });
+  std::string body_topics = publisher->topics().body;
+  if (config.odometry.enable) body_topics += " " + publisher->topics().odom;
+  if (config.odometry.tf) body_topics += " " + std::string(dds::kTfTopic);
+  if (config.px4.enable) body_topics += " " + publisher->px4Topic();
   spdlog::info(
-      "irpos-service {}: source {}, topics {} {} {} {}, domain {}, DDS Security {}", IRPOS_VERSION,
-      config.source, publisher->topics().fix, publisher->topics().pose,
-      publisher->topics().pose_cov, publisher->topics().status, config.dds.domain_id,
+      "irpos-service {}: source {}, topics {} {} {} {} {}, domain {}, DDS Security {}",
+      IRPOS_VERSION, config.source, publisher->topics().fix, publisher->topics().pose,
+      publisher->topics().pose_cov, publisher->topics().status, body_topics, config.dds.domain_id,
       security.plan->enclave.empty() ? "off" : "on (enclave " + security.plan->enclave + ")");
   service.run();
   // run() returned by itself (a finite source ended) or after a signal; wake the signal thread.
