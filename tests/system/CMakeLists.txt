@@ -15,6 +15,16 @@ target_compile_definitions(irpos_system_tests PRIVATE
 add_dependencies(irpos_system_tests irpos-service irpos-dds-echo)
 gtest_discover_tests(irpos_system_tests PROPERTIES LABELS system TIMEOUT 60 RUN_SERIAL TRUE)
 
+# The vehicle body's topics (issue #14) from irpos-service with a non-trivial mounting: irpos/body
+# against irpos/fix, PX4's vehicle_visual_odometry against irpos/body.
+add_executable(irpos_body_system_tests body_test.cpp)
+target_link_libraries(irpos_body_system_tests PRIVATE irpos_test_dds irpos_dds_msgs fastrtps
+  fastcdr Eigen3::Eigen GTest::gtest_main irpos_warnings)
+target_compile_definitions(irpos_body_system_tests PRIVATE
+  IRPOS_SERVICE_EXE="$<TARGET_FILE:irpos-service>")
+add_dependencies(irpos_body_system_tests irpos-service)
+gtest_discover_tests(irpos_body_system_tests PROPERTIES LABELS system TIMEOUT 60 RUN_SERIAL TRUE)
+
 # DDS Security with Fast DDS on a keystore of scripts/irpos-keystore (dds_security_test.cpp):
 # who may read and write the fix, and a capture of the UDP payloads. Each test process runs in a
 # network namespace of its own (loopback only, nothing of other processes on its wire).
