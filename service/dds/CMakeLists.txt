@@ -28,7 +28,8 @@ set(irpos_idl_types
   irpos_msgs/msg/Fix
   irpos_msgs/msg/Status
   irpos_msgs/msg/CanStatus
-  irpos_msgs/msg/BodyState)
+  irpos_msgs/msg/BodyState
+  px4_msgs/msg/VehicleOdometry)
 set(irpos_idl_files "")
 foreach(type IN LISTS irpos_idl_types)
   list(APPEND irpos_idl_files ${irpos_idl_dir}/${type}.idl)
@@ -72,6 +73,7 @@ target_include_directories(irpos_dds_msgs SYSTEM PUBLIC ${gen_root})
 target_link_libraries(irpos_dds_msgs PUBLIC fastrtps fastcdr)
 
 add_library(irpos_dds
+  src/body_convert.cpp
   src/can_status_reader.cpp
   src/convert.cpp
   src/imu_reader.cpp
@@ -83,11 +85,12 @@ add_library(irpos_dds
 add_library(irpos::dds ALIAS irpos_dds)
 target_include_directories(irpos_dds PUBLIC include)
 target_link_libraries(irpos_dds
-  PUBLIC irpos_dds_msgs irpos_vision irpos_common irpos_dds_security fastrtps fastcdr
+  PUBLIC irpos_dds_msgs irpos_vision irpos_body irpos_common irpos_dds_security fastrtps fastcdr
   PRIVATE spdlog::spdlog irpos_warnings)
 
 if(IRPOS_BUILD_TESTS)
   add_executable(irpos_dds_unit_tests
+    src/body_convert_test.cpp
     src/can_status_reader_test.cpp
     src/convert_test.cpp
     src/imu_reader_test.cpp
@@ -98,14 +101,15 @@ if(IRPOS_BUILD_TESTS)
 
   # Pub/sub over UDPv4 on loopback; every test uses its own DDS domain (see the test) so ctest -j
   # and other processes on the machine do not cross-talk. TIMEOUT: a hang fails, it never blocks.
-  add_executable(irpos_dds_loopback_tests src/loopback_test.cpp src/publisher_config_test.cpp
-    src/participant_test.cpp)
+  add_executable(irpos_dds_loopback_tests src/loopback_test.cpp src/body_loopback_test.cpp
+    src/publisher_config_test.cpp src/participant_test.cpp)
   target_link_libraries(irpos_dds_loopback_tests PRIVATE irpos_dds irpos_test_dds
     GTest::gtest_main irpos_warnings)
   gtest_discover_tests(irpos_dds_loopback_tests PROPERTIES LABELS integration TIMEOUT 30)
 endif()
 
-# Interop: a Cyclone DDS C program reads rt/irpos/pose from ServicePublisher (cyclonedds-dev and
+# Interop: Cyclone DDS C programs read rt/irpos/pose and PX4's topic from ServicePublisher
+# (cyclonedds-dev and
 # cyclonedds-tools' idlc; skipped with a message when they are missing).
 find_package(CycloneDDS QUIET)
 find_program(CYCLONE_IDLC idlc)
@@ -130,12 +134,28 @@ if(IRPOS_BUILD_TESTS AND CycloneDDS_FOUND AND CYCLONE_IDLC)
   target_include_directories(irpos_cyclone_pose_reader PRIVATE ${cyclone_gen})
   target_link_libraries(irpos_cyclone_pose_reader PRIVATE CycloneDDS::ddsc)
 
+  # PX4's topic, read from the reader's own copy of the IDL (interop/px4_msgs), not idl/'s.
+  set(cyclone_px4_idl ${CMAKE_CURRENT_SOURCE_DIR}/interop)
+  add_custom_command(OUTPUT ${cyclone_gen}/px4_msgs/msg/VehicleOdometry.c
+      ${cyclone_gen}/px4_msgs/msg/VehicleOdometry.h
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${cyclone_gen}
+    COMMAND ${CYCLONE_IDLC} -t -I ${cyclone_px4_idl} -b ${cyclone_px4_idl} -o ${cyclone_gen}
+      ${cyclone_px4_idl}/px4_msgs/msg/VehicleOdometry.idl
+    DEPENDS ${cyclone_px4_idl}/px4_msgs/msg/VehicleOdometry.idl
+    COMMENT "idlc interop/px4_msgs/msg/VehicleOdometry.idl"
+    VERBATIM)
+  add_executable(irpos_cyclone_px4_reader interop/cyclone_px4_reader.c
+    ${cyclone_gen}/px4_msgs/msg/VehicleOdometry.c)
+  target_include_directories(irpos_cyclone_px4_reader PRIVATE ${cyclone_gen})
+  target_link_libraries(irpos_cyclone_px4_reader PRIVATE CycloneDDS::ddsc m)
+
   add_executable(irpos_dds_interop_tests src/interop_test.cpp)
   target_link_libraries(irpos_dds_interop_tests PRIVATE irpos_dds irpos_test_support
     GTest::gtest_main irpos_warnings)
   target_compile_definitions(irpos_dds_interop_tests PRIVATE
-    IRPOS_CYCLONE_READER="$<TARGET_FILE:irpos_cyclone_pose_reader>")
-  add_dependencies(irpos_dds_interop_tests irpos_cyclone_pose_reader)
+    IRPOS_CYCLONE_READER="$<TARGET_FILE:irpos_cyclone_pose_reader>"
+    IRPOS_CYCLONE_PX4_READER="$<TARGET_FILE:irpos_cyclone_px4_reader>")
+  add_dependencies(irpos_dds_interop_tests irpos_cyclone_pose_reader irpos_cyclone_px4_reader)
   gtest_discover_tests(irpos_dds_interop_tests PROPERTIES LABELS integration TIMEOUT 30)
 elseif(IRPOS_BUILD_TESTS)
   message(STATUS "Cyclone DDS or idlc not found: no Fast DDS -> Cyclone interop test")

@@ -124,6 +124,7 @@ int main(int argc, char** argv) {
   pc.ns = config.dds.ns;
   pc.vehicle = config.dds.vehicle;
   pc.frame_id = config.dds.frame_id;
+  pc.body = runtime::bodyOutputs(config);
   pc.participant.udp_only = config.dds.udp_only;
   pc.participant.xml_profiles_file = config.dds.xml_profiles;
   pc.participant.security = *security.plan;
@@ -138,7 +139,7 @@ int main(int argc, char** argv) {
     spdlog::error("dds: {}", e.what());
     return 1;
   }
-  runtime::DdsSink dds_sink{*publisher, IRPOS_VERSION};
+  runtime::DdsSink dds_sink{*publisher, IRPOS_VERSION, app::bodyEstimatorParams(config)};
   runtime::FanoutSink sink;
   sink.add(dds_sink);  // first: it carries the latency budget
   // The browser dashboard (dashboard/README.md); its own threads, never blocking the vision one.
@@ -218,10 +219,14 @@ int main(int argc, char** argv) {
     if (!finished) spdlog::info("signal {} ({}): stopping", sig, strsignal(sig));
     service.stop();
   });
+  std::string body_topics = publisher->topics().body;
+  if (config.odometry.enable) body_topics += " " + publisher->topics().odom;
+  if (config.odometry.tf) body_topics += " " + std::string(dds::kTfTopic);
+  if (config.px4.enable) body_topics += " " + publisher->px4Topic();
   spdlog::info(
-      "irpos-service {}: source {}, topics {} {} {} {}, domain {}, DDS Security {}", IRPOS_VERSION,
-      config.source, publisher->topics().fix, publisher->topics().pose,
-      publisher->topics().pose_cov, publisher->topics().status, config.dds.domain_id,
+      "irpos-service {}: source {}, topics {} {} {} {} {}, domain {}, DDS Security {}",
+      IRPOS_VERSION, config.source, publisher->topics().fix, publisher->topics().pose,
+      publisher->topics().pose_cov, publisher->topics().status, body_topics, config.dds.domain_id,
       security.plan->enclave.empty() ? "off" : "on (enclave " + security.plan->enclave + ")");
   service.run();
   // run() returned by itself (a finite source ended) or after a signal; wake the signal thread.
