@@ -40,6 +40,7 @@ endif()
 
 add_subdirectory(service)
 add_subdirectory(can_bridge)
+add_subdirectory(mavlink)  # MAVLink external vision: irpos_mavlink, irpos-mavlink
 add_subdirectory(dashboard)
 add_subdirectory(deploy)  # systemd units, example configs (install rules)
 if(IRPOS_BUILD_TESTS)

@@ -1,0 +1,260 @@
+// Table-driven YAML reading (irpos/yaml/table.hpp), as irpos-can-bridge's config.
+#include "config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <set>
+#include <sstream>
+
+#include "irpos/common/dds_domain.hpp"
+#include "irpos/common/excerpt.hpp"
+#include "irpos/common/input_file.hpp"
+#include "irpos/common/ros_name.hpp"
+#include "irpos/dds/security_config.hpp"
+#include "irpos/yaml/table.hpp"
+
+namespace irpos::mavlink {
+namespace {
+
+using yaml::Errors;
+using yaml::scalar;
+using yaml::section;
+using yaml::Table;
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+const std::set<std::string> kLogLevels{"trace", "debug", "info", "warn", "error"};
+
+std::int64_t periodNs(double hz) {
+  return static_cast<std::int64_t>(std::llround(1e9 / hz));
+}
+
+}  // namespace
+
+MavlinkConfig parseMavlinkConfig(const std::string& yaml, const std::string& name) {
+  MavlinkConfig c;
+  Errors errors;
+  MavlinkSettings& m = c.mavlink;
+  const Table gps{{"enable", scalar(m.gps_origin_enable, errors)},
+                  {"latitude_deg", scalar(m.gps_origin_latitude_deg, errors)},
+                  {"longitude_deg", scalar(m.gps_origin_longitude_deg, errors)},
+                  {"altitude_m", scalar(m.gps_origin_altitude_m, errors)}};
+  const Table mavlink{{"system_id", scalar(m.system_id, errors)},
+                      {"component_id", scalar(m.component_id, errors)},
+                      {"message", scalar(m.message, errors)},
+                      {"max_rate_hz", scalar(m.max_rate_hz, errors)},
+                      {"stale_timeout_ms", scalar(m.stale_timeout_ms, errors)},
+                      {"heartbeat_hz", scalar(m.heartbeat_hz, errors)},
+                      {"timesync_hz", scalar(m.timesync_hz, errors)},
+                      {"timesync_max_rtt_ms", scalar(m.timesync_max_rtt_ms, errors)},
+                      {"time_base", scalar(m.time_base, errors)},
+                      {"gps_origin", section(gps, errors)}};
+  TransportSettings& t = c.transport;
+  const Table udp{{"bind", scalar(t.udp_bind, errors)}, {"remote", scalar(t.udp_remote, errors)}};
+  const Table serial{{"device", scalar(t.serial_device, errors)},
+                     {"baud", scalar(t.serial_baud, errors)}};
+  const Table transport{{"type", scalar(t.type, errors)},
+                        {"udp", section(udp, errors)},
+                        {"serial", section(serial, errors)},
+                        {"reopen_min_ms", scalar(t.reopen_min_ms, errors)},
+                        {"reopen_max_ms", scalar(t.reopen_max_ms, errors)}};
+  const Table dds{
+      {"domain_id", scalar(c.dds.domain_id, errors)},
+      {"namespace", scalar(c.dds.ns, errors)},
+      {"vehicle", scalar(c.dds.vehicle, errors)},
+      {"udp_only", scalar(c.dds.udp_only, errors)},
+      {"xml_profiles", scalar(c.dds.xml_profiles, errors)},
+      {"security", section(dds::security::settingsTable(c.dds.security, errors), errors)}};
+  const Table top{{"mavlink", section(mavlink, errors)},
+                  {"transport", section(transport, errors)},
+                  {"dds", section(dds, errors)},
+                  {"log_level", scalar(c.log_level, errors)}};
+  const std::string problems = yaml::readDocument(yaml, name, top, errors);
+  if (!problems.empty()) throw ConfigError(problems);
+  return c;
+}
+
+MavlinkConfig loadMavlinkConfig(const std::string& path) {
+  return parseMavlinkConfig(yaml::readConfigFile<ConfigError>(path), path);
+}
+
+void applyOverrides(MavlinkConfig& c, const MavlinkOverrides& o) {
+  const auto set = [](auto& field, const auto& value) {
+    if (value) field = *value;
+  };
+  set(c.transport.type, o.transport);
+  set(c.transport.udp_bind, o.udp_bind);
+  set(c.transport.udp_remote, o.udp_remote);
+  set(c.transport.serial_device, o.serial_device);
+  set(c.transport.serial_baud, o.serial_baud);
+  set(c.mavlink.message, o.message);
+  set(c.mavlink.max_rate_hz, o.max_rate_hz);
+  set(c.mavlink.stale_timeout_ms, o.stale_timeout_ms);
+  set(c.dds.domain_id, o.domain_id);
+  set(c.dds.ns, o.ns);
+  set(c.dds.vehicle, o.vehicle);
+  set(c.dds.udp_only, o.udp_only);
+  set(c.dds.xml_profiles, o.xml_profiles);
+  set(c.log_level, o.log_level);
+}
+
+void addMavlinkOptions(CLI::App& app, std::string& config_path, MavlinkOverrides& o) {
+  app.add_option("-c,--config", config_path, "YAML config file (see mavlink/irpos-mavlink.yaml)");
+  app.add_option("--transport", o.transport, "udp or serial (transport.type)");
+  app.add_option("--udp-bind", o.udp_bind, "local address:port (transport.udp.bind)");
+  app.add_option("--udp-remote", o.udp_remote, "host:port to send to (transport.udp.remote)");
+  app.add_option("--serial", o.serial_device, "serial device (transport.serial.device)");
+  app.add_option("--baud", o.serial_baud, "serial baud rate (transport.serial.baud)");
+  app.add_option("--message", o.message, "odometry or vision_position_estimate (mavlink.message)");
+  app.add_option("--max-rate", o.max_rate_hz,
+                 "positions per second at most, 0: all "
+                 "(mavlink.max_rate_hz)");
+  app.add_option("--stale-timeout-ms", o.stale_timeout_ms,
+                 "no estimate for longer: positions stop (mavlink.stale_timeout_ms)");
+  app.add_option("--domain-id", o.domain_id, "DDS domain, 0..232 (dds.domain_id)");
+  app.add_option("--namespace", o.ns, "topic namespace (dds.namespace)");
+  app.add_option("--vehicle", o.vehicle, "vehicle name in the topic names (dds.vehicle)");
+  app.add_flag_callback(
+      "--udp-only", [&o] { o.udp_only = true; }, "UDPv4 transport only (dds.udp_only)");
+  app.add_option("--xml-profiles", o.xml_profiles, "Fast DDS XML profiles file (dds.xml_profiles)");
+  app.add_option("--log-level", o.log_level, "trace, debug, info, warn, error (log_level)");
+}
+
+std::vector<std::string> validate(const MavlinkConfig& c) {
+  std::vector<std::string> e;
+  const auto range = [&e](const std::string& key, double v, double lo, double hi) {
+    if (!(v >= lo && v <= hi)) {
+      e.push_back(key + ": " + fmt(v) + " is out of range " + fmt(lo) + ".." + fmt(hi));
+    }
+  };
+  const MavlinkSettings& m = c.mavlink;
+  range("mavlink.system_id", m.system_id, 1, 255);
+  range("mavlink.component_id", m.component_id, 1, 255);
+  if (m.message != "odometry" && m.message != "vision_position_estimate") {
+    e.push_back("mavlink.message: " + common::quoteValue(m.message) +
+                " is not odometry or vision_position_estimate");
+  }
+  if (!(m.max_rate_hz == 0 || (m.max_rate_hz >= 1 && m.max_rate_hz <= 1000))) {
+    e.push_back("mavlink.max_rate_hz: " + fmt(m.max_rate_hz) +
+                " must be 0 (every fix) or in 1..1000");
+  }
+  // The service offers a 100 ms deadline and liveliness lease on the body topic; the link
+  // requests its stale timeout for both, and DDS matches only if it requests no less.
+  range("mavlink.stale_timeout_ms", m.stale_timeout_ms, 100, 10000);
+  range("mavlink.heartbeat_hz", m.heartbeat_hz, 0.2, 10);
+  if (!(m.timesync_hz == 0 || (m.timesync_hz >= 0.1 && m.timesync_hz <= 50))) {
+    e.push_back("mavlink.timesync_hz: " + fmt(m.timesync_hz) + " must be 0 (none) or in 0.1..50");
+  }
+  range("mavlink.timesync_max_rtt_ms", m.timesync_max_rtt_ms, 1, 1000);
+  if (m.time_base != "local" && m.time_base != "flight_controller") {
+    e.push_back("mavlink.time_base: " + common::quoteValue(m.time_base) +
+                " is not local or flight_controller");
+  }
+  if (m.time_base == "flight_controller" && m.timesync_hz == 0) {
+    e.push_back("mavlink.time_base: flight_controller needs TIMESYNC (mavlink.timesync_hz > 0)");
+  }
+  if (m.gps_origin_enable) {
+    range("mavlink.gps_origin.latitude_deg", m.gps_origin_latitude_deg, -90, 90);
+    range("mavlink.gps_origin.longitude_deg", m.gps_origin_longitude_deg, -180, 180);
+    range("mavlink.gps_origin.altitude_m", m.gps_origin_altitude_m, -1000, 10000);
+  }
+
+  const TransportSettings& t = c.transport;
+  std::string why;
+  if (t.type == "udp") {
+    if (!parseUdpEndpoint(t.udp_bind, why)) {
+      // Port 0 (any) is allowed for bind; parseUdpEndpoint wants 1..65535, so try it as :1.
+      const std::size_t colon = t.udp_bind.rfind(':');
+      std::string why0;
+      if (colon == std::string::npos || t.udp_bind.substr(colon + 1) != "0" ||
+          !parseUdpEndpoint(t.udp_bind.substr(0, colon) + ":1", why0)) {
+        e.push_back("transport.udp.bind: " + common::quoteValue(t.udp_bind) + ": " + why);
+      }
+    }
+    if (!t.udp_remote.empty() && !parseUdpEndpoint(t.udp_remote, why)) {
+      e.push_back("transport.udp.remote: " + common::quoteValue(t.udp_remote) + ": " + why);
+    }
+    if (t.udp_remote.empty() && t.udp_bind.ends_with(":0")) {
+      e.push_back(
+          "transport.udp: with no remote and bind port 0 nobody can reach us "
+          "(set transport.udp.remote or a bind port)");
+    }
+  } else if (t.type == "serial") {
+    if (t.serial_device.empty()) e.push_back("transport.serial.device: empty");
+    if (!baudConstant(t.serial_baud)) {
+      e.push_back("transport.serial.baud: " + std::to_string(t.serial_baud) +
+                  " is not a baud rate the kernel has (9600 .. 3000000, e.g. 57600, 115200, "
+                  "921600)");
+    }
+  } else {
+    e.push_back("transport.type: " + common::quoteValue(t.type) + " is not udp or serial");
+  }
+  range("transport.reopen_min_ms", t.reopen_min_ms, 10, 60000);
+  range("transport.reopen_max_ms", t.reopen_max_ms, t.reopen_min_ms, 60000);
+
+  range("dds.domain_id", c.dds.domain_id, 0, static_cast<int>(common::kMaxDdsDomainId));
+  if (!common::isValidRosName(c.dds.ns)) {
+    e.push_back(common::rosNameError("dds.namespace:", c.dds.ns));
+  }
+  if (!c.dds.vehicle.empty() && !common::isValidRosName(c.dds.vehicle)) {
+    e.push_back(common::rosNameError("dds.vehicle:", c.dds.vehicle));
+  }
+  if (!c.dds.xml_profiles.empty()) {
+    if (const auto why2 = common::inputFileProblem(c.dds.xml_profiles, common::kMaxConfigBytes)) {
+      e.push_back("dds.xml_profiles: " + common::quoteValue(c.dds.xml_profiles) + " " + *why2);
+    }
+  }
+  if (!kLogLevels.count(c.log_level)) {
+    e.push_back("log_level: " + common::quoteValue(c.log_level) +
+                " is not one of trace, debug, info, warn, error");
+  }
+  return common::capProblems(std::move(e));
+}
+
+LinkOptions toLinkOptions(const MavlinkConfig& c) {
+  const MavlinkSettings& m = c.mavlink;
+  LinkOptions o;
+  o.system_id = static_cast<std::uint8_t>(m.system_id);
+  o.component_id = static_cast<std::uint8_t>(m.component_id);
+  o.message = m.message == "vision_position_estimate" ? PositionMessage::VisionPositionEstimate
+                                                      : PositionMessage::Odometry;
+  o.min_interval_ns = m.max_rate_hz > 0 ? periodNs(m.max_rate_hz) : 0;
+  o.stale_timeout_ns = static_cast<std::int64_t>(m.stale_timeout_ms) * 1'000'000;
+  o.heartbeat_period_ns = periodNs(m.heartbeat_hz);
+  o.timesync_period_ns = m.timesync_hz > 0 ? periodNs(m.timesync_hz) : 0;
+  o.timesync.max_round_trip_ns = static_cast<std::int64_t>(m.timesync_max_rtt_ms) * 1'000'000;
+  o.time_base = m.time_base == "flight_controller" ? TimeBase::FlightController : TimeBase::Local;
+  if (m.gps_origin_enable) {
+    o.gps_origin =
+        GpsOrigin{m.gps_origin_latitude_deg, m.gps_origin_longitude_deg, m.gps_origin_altitude_m};
+  }
+  o.reopen_min_ns = static_cast<std::int64_t>(c.transport.reopen_min_ms) * 1'000'000;
+  o.reopen_max_ns = static_cast<std::int64_t>(c.transport.reopen_max_ms) * 1'000'000;
+  return o;
+}
+
+UdpOptions toUdpOptions(const MavlinkConfig& c) {
+  UdpOptions o;
+  const std::size_t colon = c.transport.udp_bind.rfind(':');
+  o.bind_host = c.transport.udp_bind.substr(0, colon);
+  o.bind_port = std::stoi(c.transport.udp_bind.substr(colon + 1));
+  std::string why;
+  if (!c.transport.udp_remote.empty()) o.remote = parseUdpEndpoint(c.transport.udp_remote, why);
+  return o;
+}
+
+SerialOptions toSerialOptions(const MavlinkConfig& c) {
+  return {c.transport.serial_device, c.transport.serial_baud};
+}
+
+std::string bodyTopic(const MavlinkConfig& c) {
+  return "rt/" + (c.dds.vehicle.empty() ? std::string() : c.dds.vehicle + "/") + c.dds.ns + "/body";
+}
+
+}  // namespace irpos::mavlink

@@ -1,0 +1,183 @@
+// irpos-mavlink: the body estimate rt/[vehicle/]irpos/body (DDS) -> MAVLink external vision
+// (ODOMETRY or VISION_POSITION_ESTIMATE, HEARTBEAT, TIMESYNC) on UDP or a serial port. Thin:
+// config, link, transports are irpos_mavlink and app/; this wires them, runs the link thread
+// (poll on the slot's eventfd and the transport) and handles signals.
+#include <poll.h>
+#include <signal.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cstring>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "config.hpp"
+#include "dds_body.hpp"
+#include "irpos/common/clock.hpp"
+#include "irpos/common/exit_codes.hpp"
+#include "irpos/common/percentile.hpp"
+#include "irpos/common/stop_signals.hpp"
+#include "irpos/dds/security_config.hpp"
+
+#ifndef IRPOS_VERSION
+#define IRPOS_VERSION "unknown"
+#endif
+
+namespace {
+
+using namespace irpos;
+using common::kExitBadConfig;
+
+// --latency-report: the receive -> write latencies as JSON (microseconds).
+bool writeLatencyReport(const std::string& path, const std::vector<std::int64_t>& ns) {
+  std::vector<double> us_values;
+  for (const std::int64_t v : ns) us_values.push_back(static_cast<double>(v) / 1e3);
+  std::sort(us_values.begin(), us_values.end());
+  const auto us = [&](double p) { return common::percentileOfSorted(us_values, p); };
+  const nlohmann::json j = {
+      {"what", "DDS sample taken in the listener -> write() of its MAVLink frame returned"},
+      {"samples", ns.size()},
+      {"p50_us", us(50)},
+      {"p90_us", us(90)},
+      {"p99_us", us(99)},
+      {"max_us", us(100)}};
+  if (path == "-") {
+    std::printf("%s\n", j.dump().c_str());
+    return true;
+  }
+  std::ofstream out(path);
+  out << j.dump(2) << "\n";
+  return static_cast<bool>(out);
+}
+
+// Sleeps until `deadline_ns` (steady) or until the slot or the transport has something.
+void waitForWork(const mavlink::BodySlot& slot, const mavlink::Link& link,
+                 std::int64_t deadline_ns) {
+  const std::int64_t wait_ns = deadline_ns - common::steadyNowNs();
+  if (wait_ns <= 0) return;
+  pollfd fds[2] = {{slot.wakeFd(), POLLIN, 0}, {link.transport().pollFd(), POLLIN, 0}};
+  const int count = fds[1].fd >= 0 ? 2 : 1;
+  const auto ms = static_cast<int>(std::min<std::int64_t>((wait_ns + 999'999) / 1'000'000, 1000));
+  ::poll(fds, static_cast<nfds_t>(count), ms);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const sigset_t signals = common::blockStopSignals();
+  CLI::App cli{
+      "irpos-mavlink: rt/irpos/body (DDS) -> MAVLink 2 external vision (ODOMETRY or "
+      "VISION_POSITION_ESTIMATE, HEARTBEAT, TIMESYNC) on UDP or a serial port"};
+  std::string config_path;
+  mavlink::MavlinkOverrides overrides;
+  mavlink::addMavlinkOptions(cli, config_path, overrides);
+  std::string latency_report;
+  cli.add_option("--latency-report", latency_report,
+                 "at exit, write receive -> write() latency percentiles as JSON here ('-': "
+                 "stdout)");
+  cli.set_version_flag("--version", IRPOS_VERSION);
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return cli.exit(e) == 0 ? 0 : kExitBadConfig;
+  }
+
+  mavlink::MavlinkConfig config;
+  try {
+    if (!config_path.empty()) config = mavlink::loadMavlinkConfig(config_path);
+    mavlink::applyOverrides(config, overrides);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return kExitBadConfig;
+  }
+  const auto problems = mavlink::validate(config);
+  if (!problems.empty()) {
+    for (const auto& p : problems) spdlog::error("config: {}", p);
+    return kExitBadConfig;
+  }
+  spdlog::set_level(spdlog::level::from_str(config.log_level));
+  if (!config.dds.xml_profiles.empty()) {
+    if (const auto why = dds::loadXmlProfiles(config.dds.xml_profiles)) {
+      spdlog::error("config: {}", *why);
+      return kExitBadConfig;
+    }
+  }
+  const dds::security::PlanResult security =
+      dds::security::planSecurity(config.dds.security, dds::security::processEnvironment(),
+                                  dds::security::defaultEnclave(config.dds.vehicle, "mavlink"));
+  if (!security.plan) {
+    spdlog::error("config: {}", security.error);
+    return kExitBadConfig;
+  }
+  if (!security.plan->notice.empty()) spdlog::warn("dds security: {}", security.plan->notice);
+
+  mavlink::LinkOptions options = mavlink::toLinkOptions(config);
+  options.record_latency = !latency_report.empty();
+  std::unique_ptr<mavlink::Transport> transport;
+  if (config.transport.type == "serial") {
+    transport = std::make_unique<mavlink::SerialTransport>(mavlink::toSerialOptions(config));
+  } else {
+    transport = std::make_unique<mavlink::UdpTransport>(mavlink::toUdpOptions(config));
+  }
+  const std::string where = transport->describe();
+  mavlink::BodySlot slot;
+  mavlink::Link link(options, std::move(transport), slot, common::steadyNowNs, common::systemNowNs);
+
+  dds::ParticipantConfig pc;
+  pc.name = "irpos_mavlink";
+  if (!config.dds.vehicle.empty()) pc.name += "_" + config.dds.vehicle;
+  pc.domain_id = static_cast<std::uint32_t>(config.dds.domain_id);
+  pc.udp_only = config.dds.udp_only;
+  pc.xml_profiles_file = config.dds.xml_profiles;
+  pc.security = *security.plan;
+  const std::string topic = mavlink::bodyTopic(config);
+  std::unique_ptr<mavlink::DdsBodyReader> reader;
+  try {
+    reader = std::make_unique<mavlink::DdsBodyReader>(pc, topic, slot);
+  } catch (const std::invalid_argument& e) {
+    spdlog::error("dds: {}", e.what());
+    return kExitBadConfig;
+  } catch (const std::exception& e) {
+    spdlog::error("dds: {}", e.what());
+    return 1;
+  }
+
+  std::thread link_thread([&] {
+    while (!slot.stopped()) {
+      slot.clearWake();  // before step(): a put() during the step wakes the next wait
+      const std::int64_t next = link.step();
+      waitForWork(slot, link, next);
+    }
+  });
+  spdlog::info(
+      "irpos-mavlink {}: {} -> MAVLink {} on {}, system {} component {}, domain {}, "
+      "DDS Security {}",
+      IRPOS_VERSION, topic, config.mavlink.message, where, config.mavlink.system_id,
+      config.mavlink.component_id, config.dds.domain_id,
+      security.plan->enclave.empty() ? "off" : "on (enclave " + security.plan->enclave + ")");
+
+  for (;;) {
+    const timespec period{1, 0};
+    const int sig = sigtimedwait(&signals, nullptr, &period);
+    if (sig > 0) {
+      spdlog::info("signal {} ({}): stopping", sig, strsignal(sig));
+      break;
+    }
+  }
+  slot.stop();
+  link_thread.join();
+  reader.reset();
+  const mavlink::LinkCounters c = link.counters();
+  spdlog::info(
+      "stopped: {} estimates received, {} positions sent, {} invalid, {} dropped, {} "
+      "heartbeats, {} TIMESYNC answered, {} frames in ({} bad CRC), {} reconnects",
+      c.samples_received, c.positions_sent, c.samples_invalid, c.positions_dropped,
+      c.heartbeats_sent, c.timesync_answered, c.frames_received, c.bad_crc, c.reconnects);
+  if (!latency_report.empty() && !writeLatencyReport(latency_report, link.latencies())) {
+    spdlog::error("cannot write the latency report to '{}'", latency_report);
+    return 1;
+  }
+  return 0;
+}
