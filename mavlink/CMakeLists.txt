@@ -34,7 +34,10 @@ install(TARGETS irpos-mavlink)
 if(IRPOS_BUILD_TESTS)
   add_executable(irpos_mavlink_tests
     src/frame_test.cpp
-    src/ned_test.cpp)
+    src/link_test.cpp
+    src/ned_test.cpp
+    src/timesync_test.cpp
+    src/transport_test.cpp)
   target_link_libraries(irpos_mavlink_tests PRIVATE irpos_mavlink GTest::gtest_main
     irpos_warnings)
   gtest_discover_tests(irpos_mavlink_tests PROPERTIES LABELS unit TIMEOUT 60)

@@ -1,6 +1,7 @@
 #include "irpos/mavlink/timesync.hpp"
 
 #include <cmath>
+#include <cstdlib>
 
 namespace irpos::mavlink {
 
@@ -9,13 +10,15 @@ bool TimesyncEstimator::addSample(std::int64_t request_ns, std::int64_t fc_ns,
   const std::int64_t rtt = now_ns - request_ns;
   if (rtt < 0 || rtt > options_.max_round_trip_ns) return false;
   last_rtt_ = rtt;
-  const double sample =
-      static_cast<double>(fc_ns) - (static_cast<double>(request_ns) + static_cast<double>(rtt) / 2);
-  if (offset_ && std::abs(sample - *offset_) > static_cast<double>(options_.reset_jump_ns)) {
+  const std::int64_t sample = fc_ns - (request_ns + rtt / 2);
+  if (offset_ && std::abs(sample - *offset_) > options_.reset_jump_ns) {
     offset_.reset();
     ++resets_;
   }
-  offset_ = offset_ ? *offset_ + options_.smoothing * (sample - *offset_) : sample;
+  // Smoothing on the difference only (small), so no precision is lost on the offset itself.
+  offset_ =
+      offset_ ? *offset_ + std::llround(options_.smoothing * static_cast<double>(sample - *offset_))
+              : sample;
   ++samples_;
   return true;
 }

@@ -24,7 +24,7 @@ class TimesyncEstimator {
   bool addSample(std::int64_t request_ns, std::int64_t fc_ns, std::int64_t now_ns);
 
   bool synced() const { return offset_.has_value(); }
-  std::int64_t offsetNs() const { return offset_ ? static_cast<std::int64_t>(*offset_) : 0; }
+  std::int64_t offsetNs() const { return offset_.value_or(0); }
   // Our time -> the FC's time; unchanged while not synced.
   std::int64_t toFcTime(std::int64_t our_ns) const { return our_ns + offsetNs(); }
   std::uint64_t samples() const { return samples_; }  // accepted so far
@@ -33,7 +33,9 @@ class TimesyncEstimator {
 
  private:
   TimesyncOptions options_;
-  std::optional<double> offset_;  // FC time - our time, ns
+  // FC time - our time, ns. Integer: the two clocks can be 1.7e18 ns apart (Unix time against
+  // boot time), where a double would keep only 256 ns steps.
+  std::optional<std::int64_t> offset_;
   std::uint64_t samples_ = 0;
   std::uint64_t resets_ = 0;
   std::int64_t last_rtt_ = 0;
