@@ -41,4 +41,41 @@ if(IRPOS_BUILD_TESTS)
   target_link_libraries(irpos_mavlink_tests PRIVATE irpos_mavlink GTest::gtest_main
     irpos_warnings)
   gtest_discover_tests(irpos_mavlink_tests PROPERTIES LABELS unit TIMEOUT 60)
+
+  add_executable(irpos_mavlink_config_tests app/config_test.cpp)
+  target_link_libraries(irpos_mavlink_config_tests PRIVATE irpos_mavlink_app GTest::gtest_main
+    irpos_warnings)
+  target_compile_definitions(irpos_mavlink_config_tests PRIVATE
+    IRPOS_MAVLINK_YAML="${CMAKE_CURRENT_SOURCE_DIR}/irpos-mavlink.yaml")
+  gtest_discover_tests(irpos_mavlink_config_tests PROPERTIES LABELS unit TIMEOUT 60)
+
+  # Independent check of the frames: the npm MAVLink library node-mavlink decodes what the link
+  # wrote for known poses (tools/mavlink_fixture.cpp), as candied checks the DBC.
+  find_program(IRPOS_NODE node)
+  find_program(IRPOS_NPM npm)
+  add_executable(irpos-mavlink-fixture tools/mavlink_fixture.cpp)
+  target_link_libraries(irpos-mavlink-fixture PRIVATE irpos_mavlink nlohmann_json::nlohmann_json
+    irpos_warnings)
+  if(IRPOS_NODE AND IRPOS_NPM)
+    # Copied to the build tree so node_modules never lands in the sources.
+    set(mavlink_js_dir ${CMAKE_CURRENT_BINARY_DIR}/test-mavlink)
+    set(IRPOS_MAVLINK_JS_DIR ${mavlink_js_dir} CACHE INTERNAL "node-mavlink test folder")
+    foreach(f package.json package-lock.json decode.mjs fixture.test.mjs udp.test.mjs)
+      configure_file(test-mavlink/${f} ${mavlink_js_dir}/${f} COPYONLY)
+    endforeach()
+    add_test(NAME mavlink_npm_ci COMMAND ${IRPOS_NPM} ci --no-audit --no-fund
+      WORKING_DIRECTORY ${mavlink_js_dir})
+    add_test(NAME mavlink_fixture COMMAND irpos-mavlink-fixture ${mavlink_js_dir})
+    add_test(NAME mavlink_node_decoder COMMAND ${IRPOS_NODE} --test fixture.test.mjs
+      WORKING_DIRECTORY ${mavlink_js_dir})
+    set_tests_properties(mavlink_npm_ci PROPERTIES LABELS integration
+      FIXTURES_SETUP mavlink_npm RESOURCE_LOCK mavlink_npm)
+    set_tests_properties(mavlink_fixture PROPERTIES LABELS integration
+      FIXTURES_SETUP mavlink_frames)
+    set_tests_properties(mavlink_node_decoder PROPERTIES LABELS integration
+      FIXTURES_REQUIRED "mavlink_npm;mavlink_frames"
+      ENVIRONMENT "IRPOS_FIXTURE_DIR=${mavlink_js_dir}")
+  else()
+    message(FATAL_ERROR "node/npm not found (run scripts/install-deps.sh): the node-mavlink test needs them")
+  endif()
 endif()

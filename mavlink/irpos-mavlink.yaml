@@ -1,0 +1,45 @@
+# irpos-mavlink configuration: every key with its default. Flags override the file
+# (irpos-mavlink --help); every value is checked before anything opens (exit code 2).
+
+mavlink:
+  system_id: 1             # ours: the vehicle's system id (the flight controller's, usually 1)
+  component_id: 197        # MAV_COMP_ID_VISUAL_INERTIAL_ODOMETRY
+  message: odometry        # odometry (ODOMETRY #331) or vision_position_estimate (#102, older stacks)
+  max_rate_hz: 50          # positions per second at most, newest wins (PX4 wants 30..50); 0: every fix
+  stale_timeout_ms: 200    # no estimate for longer (or the publisher gone): positions stop,
+                           # HEARTBEAT says MAV_STATE_CRITICAL (100..10000)
+  heartbeat_hz: 1          # HEARTBEAT rate (0.2..10), sent with or without estimates
+  timesync_hz: 1           # our TIMESYNC requests per second (0.1..50), 0: none; theirs are always answered
+  timesync_max_rtt_ms: 50  # slower TIMESYNC round trips are not used
+  time_base: local         # timestamps in our clock (local: PX4 maps them with its own TIMESYNC)
+                           # or in the FC's (flight_controller: mapped by our TIMESYNC to it)
+  gps_origin:              # SET_GPS_GLOBAL_ORIGIN every 5 s, for modes that need a global position
+    enable: false
+    latitude_deg: 0        # WGS84
+    longitude_deg: 0
+    altitude_m: 0          # above mean sea level
+
+transport:
+  type: udp                # udp or serial
+  udp:
+    bind: 0.0.0.0:14540    # local address:port we listen on (port 0: any)
+    remote:                # host:port every frame goes to (e.g. 127.0.0.1:14580); empty: only
+                           # answer whoever sends to `bind`
+  serial:
+    device: /dev/ttyAMA0   # e.g. /dev/serial/by-id/usb-... (the name survives a replug)
+    baud: 921600           # 57600, 115200, 460800, 921600, ...
+  reopen_min_ms: 100       # the device gone: first reopen after this, doubling
+  reopen_max_ms: 2000      # up to this
+
+dds:                       # as irpos-service's dds section
+  domain_id: 0             # DDS domain (ROS_DOMAIN_ID), 0..232
+  namespace: irpos         # reads rt/[<vehicle>/]<namespace>/body
+  vehicle:                 # vehicle name; empty: none
+  udp_only: false          # UDPv4 only, no shared memory
+  xml_profiles:            # Fast DDS XML profiles file; empty: built-in QoS
+  # security:              # DDS Security (docs/security.md), as irpos-can-bridge's
+  #   enable: true
+  #   keystore: /srv/irpos/keystore
+  #   enclave: /irpos/v1/mavlink      # default /irpos/[<vehicle>/]mavlink
+
+log_level: info            # trace, debug, info, warn, error
