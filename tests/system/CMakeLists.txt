@@ -214,3 +214,22 @@ add_test(NAME irpos_can_bridge_cli_no_af_can
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/can_no_af_can.sh ${bridge_exe})
 set_tests_properties(irpos_can_bridge_cli_no_af_can PROPERTIES LABELS system TIMEOUT 30
   SKIP_RETURN_CODE 77)
+
+# irpos-mavlink fed by this test's BodyState writer on loopback, a UDP socket as the flight
+# controller (mavlink_test.cpp); node-mavlink then decodes the bytes it received
+# (mavlink/test-mavlink/udp.test.mjs).
+add_executable(irpos_mavlink_system_tests mavlink_test.cpp)
+target_link_libraries(irpos_mavlink_system_tests PRIVATE irpos_test_dds irpos_mavlink
+  nlohmann_json::nlohmann_json fastrtps fastcdr GTest::gtest_main irpos_warnings)
+target_compile_definitions(irpos_mavlink_system_tests PRIVATE
+  IRPOS_MAVLINK_EXE="$<TARGET_FILE:irpos-mavlink>"
+  IRPOS_MAVLINK_CAPTURE_DIR="${IRPOS_MAVLINK_JS_DIR}")
+add_dependencies(irpos_mavlink_system_tests irpos-mavlink)
+add_test(NAME mavlink_udp_system COMMAND irpos_mavlink_system_tests)
+set_tests_properties(mavlink_udp_system PROPERTIES LABELS system TIMEOUT 60
+  FIXTURES_SETUP mavlink_udp_capture)
+add_test(NAME mavlink_udp_node_decoder COMMAND ${IRPOS_NODE} --test udp.test.mjs
+  WORKING_DIRECTORY ${IRPOS_MAVLINK_JS_DIR})
+set_tests_properties(mavlink_udp_node_decoder PROPERTIES LABELS system
+  FIXTURES_REQUIRED "mavlink_npm;mavlink_udp_capture"
+  ENVIRONMENT "IRPOS_CAPTURE_DIR=${IRPOS_MAVLINK_JS_DIR}")
