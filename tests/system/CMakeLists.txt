@@ -233,3 +233,17 @@ add_test(NAME mavlink_udp_node_decoder COMMAND ${IRPOS_NODE} --test udp.test.mjs
 set_tests_properties(mavlink_udp_node_decoder PROPERTIES LABELS system
   FIXTURES_REQUIRED "mavlink_npm;mavlink_udp_capture"
   ENVIRONMENT "IRPOS_CAPTURE_DIR=${IRPOS_MAVLINK_JS_DIR}")
+# irpos-mavlink's command line on bad input: exit code 2, the key and value named.
+set(mavlink_bad_yaml ${CMAKE_CURRENT_BINARY_DIR}/mavlink_bad_key.yaml)
+file(WRITE ${mavlink_bad_yaml} "mavlink:\n  max_rate: 30\n")
+set(mavlink_bad_baud_yaml ${CMAKE_CURRENT_BINARY_DIR}/mavlink_bad_baud.yaml)
+file(WRITE ${mavlink_bad_baud_yaml} "transport:\n  type: serial\n  serial:\n    baud: 12345\n")
+add_cli_cases(irpos_mavlink_cli $<TARGET_FILE:irpos-mavlink>
+  "unknown_key|-c|${mavlink_bad_yaml}|2|mavlink\\.max_rate: unknown key"
+  "missing_file|-c|/nonexistent/irpos-mavlink.yaml|2|cannot read the config file"
+  "bad_transport|--transport|can|2|transport\\.type: 'can' is not udp or serial"
+  "bad_remote|--udp-remote|localhost:14540|2|transport\\.udp\\.remote: 'localhost:14540'"
+  "bad_message|--message|odom|2|mavlink\\.message: 'odom'"
+  "bad_baud|-c|${mavlink_bad_baud_yaml}|2|transport\\.serial\\.baud: 12345"
+  "bad_rate|--max-rate|0.5|2|mavlink\\.max_rate_hz: 0\\.5"
+  "bad_domain|--domain-id|999|2|dds\\.domain_id: 999")
