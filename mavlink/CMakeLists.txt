@@ -79,3 +79,20 @@ if(IRPOS_BUILD_TESTS)
     message(FATAL_ERROR "node/npm not found (run scripts/install-deps.sh): the node-mavlink test needs them")
   endif()
 endif()
+
+# irpos-mavlink-bench: fix -> bytes on the wire, UDP and serial (docs/benchmarks.md).
+if(IRPOS_BUILD_BENCH)
+  add_executable(irpos-mavlink-bench bench/mavlink_bench.cpp)
+  target_link_libraries(irpos-mavlink-bench PRIVATE irpos_mavlink irpos_dds CLI11::CLI11
+    nlohmann_json::nlohmann_json irpos_warnings)
+  target_compile_definitions(irpos-mavlink-bench PRIVATE
+    IRPOS_LOOPBACK_PROFILE="${PROJECT_SOURCE_DIR}/service/dds/profiles/loopback.xml")
+  add_dependencies(irpos-mavlink-bench irpos-mavlink)
+  if(IRPOS_BUILD_TESTS)
+    # Smoke test, not a timing: every sample must come back on both transports.
+    add_test(NAME irpos_mavlink_bench_smoke
+      COMMAND irpos-mavlink-bench --samples 100 --rate-hz 50)
+    set_tests_properties(irpos_mavlink_bench_smoke PROPERTIES LABELS integration TIMEOUT 120
+      PASS_REGULAR_EXPRESSION "\"samples\":(9[0-9]|100),\"transport\":\"udp\".*\"samples\":(9[0-9]|100),\"transport\":\"serial\"")
+  endif()
+endif()
