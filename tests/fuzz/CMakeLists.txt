@@ -60,3 +60,7 @@ target_compile_options(fuzz_fc_decoder PRIVATE -Wall -Wextra -pedantic)
 target_include_directories(fuzz_fc_decoder PRIVATE ${PROJECT_SOURCE_DIR}/can_bridge/fc)
 
 add_custom_target(irpos_fuzz DEPENDS ${IRPOS_FUZZ_TARGETS})
+
+# irpos-mavlink's MAVLink parser and the link acting on what it parses.
+irpos_fuzz_target(fuzz_mavlink_parser fuzz_mavlink_parser.cpp)
+target_link_libraries(fuzz_mavlink_parser PRIVATE irpos_mavlink irpos_warnings)
