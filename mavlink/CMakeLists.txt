@@ -5,6 +5,8 @@ find_package(spdlog REQUIRED)
 find_package(yaml-cpp REQUIRED)
 add_library(irpos_mavlink
   src/body_slot.cpp
+  src/dronecan.cpp
+  src/dronecan_transport.cpp
   src/frame.cpp
   src/link.cpp
   src/messages.cpp
@@ -33,6 +35,7 @@ install(TARGETS irpos-mavlink)
 
 if(IRPOS_BUILD_TESTS)
   add_executable(irpos_mavlink_tests
+    src/dronecan_test.cpp
     src/frame_test.cpp
     src/link_test.cpp
     src/ned_test.cpp

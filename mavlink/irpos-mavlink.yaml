@@ -20,7 +20,7 @@ mavlink:
     altitude_m: 0          # above mean sea level
 
 transport:
-  type: udp                # udp or serial
+  type: udp                # udp, serial or dronecan (MAVLink in uavcan.tunnel.Targetted on CAN)
   udp:
     bind: 0.0.0.0:14540    # local address:port we listen on (port 0: any)
     remote:                # host:port every frame goes to (e.g. 127.0.0.1:14580); empty: only
@@ -28,6 +28,12 @@ transport:
   serial:
     device: /dev/ttyAMA0   # e.g. /dev/serial/by-id/usb-... (the name survives a replug)
     baud: 921600           # 57600, 115200, 460800, 921600, ...
+  dronecan:                # ArduPilot >= 4.5: CAN_D1_UC_SER_EN 1, CAN_D1_UC_S1_NOD = node_id,
+                           # CAN_D1_UC_S1_IDX = serial_id, CAN_D1_UC_S1_PRO 2 (MAVLink2)
+    interface: can0        # SocketCAN interface (shared with irpos-can-bridge's DBC frames)
+    node_id: 100           # our DroneCAN node id, 1..127, unique on the bus
+    target_node: 10        # the flight controller's node id (ArduPilot's default CAN_D1_UC_NODE 10)
+    serial_id: 0           # the tunnel's index on the flight controller, 0..15
   reopen_min_ms: 100       # the device gone: first reopen after this, doubling
   reopen_max_ms: 2000      # up to this
 

@@ -1,6 +1,7 @@
 // Table-driven YAML reading (irpos/yaml/table.hpp), as irpos-can-bridge's config.
 #include "config.hpp"
 
+#include <net/if.h>
 #include <yaml-cpp/yaml.h>
 
 #include <CLI/CLI.hpp>
@@ -59,7 +60,12 @@ MavlinkConfig parseMavlinkConfig(const std::string& yaml, const std::string& nam
   const Table udp{{"bind", scalar(t.udp_bind, errors)}, {"remote", scalar(t.udp_remote, errors)}};
   const Table serial{{"device", scalar(t.serial_device, errors)},
                      {"baud", scalar(t.serial_baud, errors)}};
+  const Table dronecan{{"interface", scalar(t.can_interface, errors)},
+                       {"node_id", scalar(t.can_node_id, errors)},
+                       {"target_node", scalar(t.can_target_node, errors)},
+                       {"serial_id", scalar(t.can_serial_id, errors)}};
   const Table transport{{"type", scalar(t.type, errors)},
+                        {"dronecan", section(dronecan, errors)},
                         {"udp", section(udp, errors)},
                         {"serial", section(serial, errors)},
                         {"reopen_min_ms", scalar(t.reopen_min_ms, errors)},
@@ -192,8 +198,22 @@ std::vector<std::string> validate(const MavlinkConfig& c) {
                   " is not a baud rate the kernel has (9600 .. 3000000, e.g. 57600, 115200, "
                   "921600)");
     }
+  } else if (t.type == "dronecan") {
+    if (t.can_interface.empty() || t.can_interface.size() >= IFNAMSIZ ||
+        t.can_interface.find_first_of("/ \t\r\n:") != std::string::npos) {
+      e.push_back("transport.dronecan.interface: " + common::quoteValue(t.can_interface) +
+                  " is not an interface name");
+    }
+    range("transport.dronecan.node_id", t.can_node_id, 1, 127);
+    range("transport.dronecan.target_node", t.can_target_node, 1, 127);
+    range("transport.dronecan.serial_id", t.can_serial_id, 0, 15);
+    if (t.can_node_id == t.can_target_node) {
+      e.push_back("transport.dronecan.node_id: " + std::to_string(t.can_node_id) +
+                  " is the flight controller's (target_node): node ids must differ");
+    }
   } else {
-    e.push_back("transport.type: " + common::quoteValue(t.type) + " is not udp or serial");
+    e.push_back("transport.type: " + common::quoteValue(t.type) +
+                " is not udp, serial or dronecan");
   }
   range("transport.reopen_min_ms", t.reopen_min_ms, 10, 60000);
   range("transport.reopen_max_ms", t.reopen_max_ms, t.reopen_min_ms, 60000);
@@ -246,6 +266,15 @@ UdpOptions toUdpOptions(const MavlinkConfig& c) {
   o.bind_port = std::stoi(c.transport.udp_bind.substr(colon + 1));
   std::string why;
   if (!c.transport.udp_remote.empty()) o.remote = parseUdpEndpoint(c.transport.udp_remote, why);
+  return o;
+}
+
+DroneCanOptions toDroneCanOptions(const MavlinkConfig& c) {
+  DroneCanOptions o;
+  o.interface_name = c.transport.can_interface;
+  o.node_id = static_cast<std::uint8_t>(c.transport.can_node_id);
+  o.target_node = static_cast<std::uint8_t>(c.transport.can_target_node);
+  o.serial_id = static_cast<std::int8_t>(c.transport.can_serial_id);
   return o;
 }
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "irpos/dds/security.hpp"
+#include "irpos/mavlink/dronecan_transport.hpp"
 #include "irpos/mavlink/link.hpp"
 #include "irpos/mavlink/serial.hpp"
 #include "irpos/mavlink/udp.hpp"
@@ -40,8 +41,12 @@ struct TransportSettings {
   std::string udp_remote;                      // host:port every frame goes to; empty: only answer
   std::string serial_device = "/dev/ttyAMA0";  // serial device path
   int serial_baud = 921600;                    // bits per second
-  int reopen_min_ms = 100;                     // first reopen backoff
-  int reopen_max_ms = 2000;                    // backoff doubles up to this
+  std::string can_interface = "can0";          // dronecan: SocketCAN interface
+  int can_node_id = 100;                       // dronecan: our node id (1..127, unique on the bus)
+  int can_target_node = 10;                    // dronecan: the flight controller's node id
+  int can_serial_id = 0;     // dronecan: tunnel index on the FC (CAN_D1_UC_S1_IDX), 0..15
+  int reopen_min_ms = 100;   // first reopen backoff
+  int reopen_max_ms = 2000;  // backoff doubles up to this
 };
 
 // Same keys and meaning as irpos-service's `dds` section (service/app/irpos.yaml).
@@ -96,6 +101,7 @@ std::vector<std::string> validate(const MavlinkConfig& config);
 LinkOptions toLinkOptions(const MavlinkConfig& config);
 UdpOptions toUdpOptions(const MavlinkConfig& config);
 SerialOptions toSerialOptions(const MavlinkConfig& config);
+DroneCanOptions toDroneCanOptions(const MavlinkConfig& config);
 // "rt/[<vehicle>/]<namespace>/body".
 std::string bodyTopic(const MavlinkConfig& config);
 

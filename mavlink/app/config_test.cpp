@@ -77,6 +77,26 @@ TEST(MavlinkConfig, UdpNeedsSomeoneToTalkTo) {
   EXPECT_EQ(u.remote->port, 14580);
 }
 
+TEST(MavlinkConfig, DroneCanNodeIdsAreChecked) {
+  MavlinkConfig c;
+  c.transport.type = "dronecan";
+  EXPECT_TRUE(validate(c).empty());
+  c.transport.can_node_id = 10;  // the FC's
+  EXPECT_TRUE(mentions(validate(c), "node ids must differ"));
+  c.transport.can_node_id = 128;
+  EXPECT_TRUE(mentions(validate(c), "transport.dronecan.node_id: 128"));
+  c.transport.can_node_id = 100;
+  c.transport.can_interface = "can/0";
+  EXPECT_TRUE(mentions(validate(c), "transport.dronecan.interface: 'can/0'"));
+  c.transport.can_interface = "can1";
+  c.transport.can_serial_id = 2;
+  const DroneCanOptions o = toDroneCanOptions(c);
+  EXPECT_EQ(o.interface_name, "can1");
+  EXPECT_EQ(o.node_id, 100);
+  EXPECT_EQ(o.target_node, 10);
+  EXPECT_EQ(o.serial_id, 2);
+}
+
 TEST(MavlinkConfig, BodyTopicHasTheVehicle) {
   MavlinkConfig c;
   EXPECT_EQ(bodyTopic(c), "rt/irpos/body");

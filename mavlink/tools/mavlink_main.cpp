@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
   const sigset_t signals = common::blockStopSignals();
   CLI::App cli{
       "irpos-mavlink: rt/irpos/body (DDS) -> MAVLink 2 external vision (ODOMETRY or "
-      "VISION_POSITION_ESTIMATE, HEARTBEAT, TIMESYNC) on UDP or a serial port"};
+      "VISION_POSITION_ESTIMATE, HEARTBEAT, TIMESYNC) on UDP, a serial port or DroneCAN"};
   std::string config_path;
   mavlink::MavlinkOverrides overrides;
   mavlink::addMavlinkOptions(cli, config_path, overrides);
@@ -116,7 +116,9 @@ int main(int argc, char** argv) {
   mavlink::LinkOptions options = mavlink::toLinkOptions(config);
   options.record_latency = !latency_report.empty();
   std::unique_ptr<mavlink::Transport> transport;
-  if (config.transport.type == "serial") {
+  if (config.transport.type == "dronecan") {
+    transport = std::make_unique<mavlink::DroneCanTransport>(mavlink::toDroneCanOptions(config));
+  } else if (config.transport.type == "serial") {
     transport = std::make_unique<mavlink::SerialTransport>(mavlink::toSerialOptions(config));
   } else {
     transport = std::make_unique<mavlink::UdpTransport>(mavlink::toUdpOptions(config));

@@ -241,7 +241,7 @@ file(WRITE ${mavlink_bad_baud_yaml} "transport:\n  type: serial\n  serial:\n    
 add_cli_cases(irpos_mavlink_cli $<TARGET_FILE:irpos-mavlink>
   "unknown_key|-c|${mavlink_bad_yaml}|2|mavlink\\.max_rate: unknown key"
   "missing_file|-c|/nonexistent/irpos-mavlink.yaml|2|cannot read the config file"
-  "bad_transport|--transport|can|2|transport\\.type: 'can' is not udp or serial"
+  "bad_transport|--transport|can|2|transport\\.type: 'can' is not udp, serial or dronecan"
   "bad_remote|--udp-remote|localhost:14540|2|transport\\.udp\\.remote: 'localhost:14540'"
   "bad_message|--message|odom|2|mavlink\\.message: 'odom'"
   "bad_baud|-c|${mavlink_bad_baud_yaml}|2|transport\\.serial\\.baud: 12345"

@@ -1,0 +1,93 @@
+// DroneCAN (UAVCAN v0) framing for the MAVLink tunnel: the MAVLink bytes ride in
+// uavcan.tunnel.Targetted (data type 3001) broadcasts to the flight controller, which maps them
+// to one of its serial ports (ArduPilot >= 4.5: CAN_D1_UC_SER_EN, CAN_D1_UC_S1_*), and the node
+// announces itself with uavcan.protocol.NodeStatus (341) at 1 Hz. Written from the DroneCAN
+// specification: 29-bit identifiers, a tail byte per frame (start, end, toggle, transfer id),
+// multi-frame transfers led by a CRC-16-CCITT seeded with the data type signature.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <vector>
+
+namespace irpos::mavlink::dronecan {
+
+inline constexpr std::uint16_t kNodeStatusId = 341;
+inline constexpr std::uint64_t kNodeStatusSignature = 0x0F0868D0C1A7C6F1ULL;
+inline constexpr std::uint16_t kTargettedId = 3001;
+inline constexpr std::uint64_t kTargettedSignature = 0xB138E7EA72A2A2E9ULL;
+inline constexpr std::uint8_t kProtocolMavlink2 = 1;     // uavcan.tunnel.Protocol.MAVLINK2
+inline constexpr std::size_t kTargettedMaxBuffer = 120;  // buffer: uint8[<=120]
+inline constexpr std::uint8_t kPriorityMedium = 16;      // of 0 (highest) .. 31
+
+// One classic CAN frame with a 29-bit identifier.
+struct CanFrame {
+  std::uint32_t id = 0;     // 29-bit identifier (no flag bits)
+  std::uint8_t length = 0;  // data bytes, 1..8
+  std::array<std::uint8_t, 8> data{};
+};
+
+// CRC-16-CCITT-FALSE (poly 0x1021, init 0xFFFF, MSB first), the transfer CRC.
+std::uint16_t crc16Ccitt(std::span<const std::uint8_t> bytes, std::uint16_t crc = 0xFFFF);
+// The transfer CRC: the data type signature (8 bytes, little-endian), then the payload.
+std::uint16_t transferCrc(std::uint64_t signature, std::span<const std::uint8_t> payload);
+
+// Identifier of a message broadcast: priority (5 bits), type id (16), message (0), source (7).
+std::uint32_t messageId(std::uint8_t priority, std::uint16_t type_id, std::uint8_t source_node);
+
+// The frames of one broadcast: one frame for up to 7 payload bytes, else the CRC in the first
+// two bytes and 7 bytes per frame (the tail byte last), the toggle bit alternating from 0.
+std::vector<CanFrame> encodeBroadcast(std::uint64_t signature, std::uint16_t type_id,
+                                      std::uint8_t priority, std::uint8_t source_node,
+                                      std::uint8_t transfer_id,
+                                      std::span<const std::uint8_t> payload);
+
+// uavcan.protocol.NodeStatus: health OK (0), mode OPERATIONAL (0).
+std::vector<std::uint8_t> nodeStatusPayload(std::uint32_t uptime_s, std::uint8_t health = 0,
+                                            std::uint8_t mode = 0);
+
+// uavcan.tunnel.Targetted with up to 120 bytes (tail array: no length prefix at the top level).
+struct Targetted {
+  std::uint8_t protocol = kProtocolMavlink2;  // uavcan.tunnel.Protocol
+  std::uint8_t target_node = 0;               // 7 bits: the flight controller's node id
+  std::int8_t serial_id = 0;                  // 5 bits signed: the tunnel's index on the target
+  std::uint8_t options = 0;                   // 4 bits (1: lock port)
+  std::uint32_t baudrate = 0;                 // 24 bits, informative
+  std::vector<std::uint8_t> buffer;           // the bytes carried
+};
+std::vector<std::uint8_t> targettedPayload(const Targetted& m);
+std::optional<Targetted> readTargetted(std::span<const std::uint8_t> payload);
+
+// A complete transfer as received.
+struct Transfer {
+  std::uint16_t type_id = 0;
+  std::uint8_t source_node = 0;
+  std::uint8_t transfer_id = 0;
+  std::vector<std::uint8_t> payload;
+};
+
+// Reassembles message broadcasts of one data type from any number of sources: start of
+// transfer, toggles, transfer id and the CRC checked; a broken transfer is dropped.
+class Reassembler {
+ public:
+  Reassembler(std::uint16_t type_id, std::uint64_t signature)
+      : type_id_(type_id), signature_(signature) {}
+  std::optional<Transfer> feed(const CanFrame& frame);
+  std::uint64_t dropped() const { return dropped_; }  // frames of broken transfers
+
+ private:
+  struct State {
+    bool active = false;
+    std::uint8_t transfer_id = 0;
+    bool toggle = false;              // expected in the next frame
+    std::vector<std::uint8_t> bytes;  // CRC + payload so far
+  };
+  std::uint16_t type_id_;
+  std::uint64_t signature_;
+  std::array<State, 128> sources_{};
+  std::uint64_t dropped_ = 0;
+};
+
+}  // namespace irpos::mavlink::dronecan

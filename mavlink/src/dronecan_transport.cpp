@@ -1,0 +1,148 @@
+#include "irpos/mavlink/dronecan_transport.hpp"
+
+#include <linux/can.h>
+#include <linux/can/raw.h>
+#include <net/if.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+
+#include "irpos/common/clock.hpp"
+
+namespace irpos::mavlink {
+namespace {
+
+bool isGone(int e) {
+  return e == ENETDOWN || e == ENODEV || e == ENXIO || e == EBADF;
+}
+
+}  // namespace
+
+DroneCanTransport::DroneCanTransport(DroneCanOptions options, std::function<std::int64_t()> clock)
+    : options_(std::move(options)), clock_(clock ? std::move(clock) : common::steadyNowNs) {
+  started_ns_ = clock_();
+}
+
+DroneCanTransport::~DroneCanTransport() {
+  close();
+}
+
+OpenStatus DroneCanTransport::open(std::string& error) {
+  const int fd = ::socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
+  if (fd < 0) {
+    error = std::string("dronecan: socket(AF_CAN): ") + std::strerror(errno);
+    return OpenStatus::Retry;
+  }
+  const unsigned index = ::if_nametoindex(options_.interface_name.c_str());
+  sockaddr_can a{};
+  a.can_family = AF_CAN;
+  a.can_ifindex = static_cast<int>(index);
+  if (index == 0 || ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+    error = "dronecan: " + options_.interface_name + ": " + std::strerror(errno);
+    ::close(fd);
+    return OpenStatus::Retry;
+  }
+  // Only extended frames of Targetted broadcasts: the DBC frames and the rest of the bus stay
+  // in the kernel.
+  can_filter filter{};
+  filter.can_id = CAN_EFF_FLAG | (static_cast<canid_t>(dronecan::kTargettedId) << 8);
+  filter.can_mask = CAN_EFF_FLAG | CAN_RTR_FLAG | (0xFFFFu << 8) | (1u << 7);
+  ::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, &filter, sizeof filter);
+  fd_ = fd;
+  pending_.clear();
+  next_status_ns_ = 0;  // announce at once
+  return OpenStatus::Ok;
+}
+
+void DroneCanTransport::close() {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+}
+
+WriteStatus DroneCanTransport::writeFrames(const std::vector<dronecan::CanFrame>& frames,
+                                           std::string& error) {
+  for (const dronecan::CanFrame& f : frames) {
+    can_frame c{};
+    c.can_id = f.id | CAN_EFF_FLAG;
+    c.len = f.length;
+    std::copy_n(f.data.begin(), f.length, c.data);
+    if (::write(fd_, &c, sizeof c) == static_cast<ssize_t>(sizeof c)) continue;
+    const int e = errno;
+    error = "dronecan: write on " + options_.interface_name + ": " + std::strerror(e);
+    if (e == EAGAIN || e == EWOULDBLOCK || e == ENOBUFS) return WriteStatus::QueueFull;
+    return isGone(e) ? WriteStatus::LinkDown : WriteStatus::Failed;
+  }
+  return WriteStatus::Ok;
+}
+
+WriteStatus DroneCanTransport::write(std::span<const std::uint8_t> frame, std::string& error) {
+  if (fd_ < 0) return WriteStatus::LinkDown;
+  const std::int64_t now = clock_();
+  if (now >= next_status_ns_) {
+    next_status_ns_ = now + 1'000'000'000;
+    const auto uptime = static_cast<std::uint32_t>((now - started_ns_) / 1'000'000'000);
+    const WriteStatus st = writeFrames(
+        dronecan::encodeBroadcast(dronecan::kNodeStatusSignature, dronecan::kNodeStatusId,
+                                  options_.priority, options_.node_id, status_transfer_id_++,
+                                  dronecan::nodeStatusPayload(uptime)),
+        error);
+    if (st == WriteStatus::LinkDown) return st;
+  }
+  for (std::size_t at = 0; at < frame.size(); at += dronecan::kTargettedMaxBuffer) {
+    dronecan::Targetted m;
+    m.target_node = options_.target_node;
+    m.serial_id = options_.serial_id;
+    m.baudrate = options_.baudrate;
+    const std::size_t n = std::min(dronecan::kTargettedMaxBuffer, frame.size() - at);
+    m.buffer.assign(frame.begin() + static_cast<std::ptrdiff_t>(at),
+                    frame.begin() + static_cast<std::ptrdiff_t>(at + n));
+    const WriteStatus st =
+        writeFrames(dronecan::encodeBroadcast(dronecan::kTargettedSignature, dronecan::kTargettedId,
+                                              options_.priority, options_.node_id,
+                                              tunnel_transfer_id_++, dronecan::targettedPayload(m)),
+                    error);
+    if (st != WriteStatus::Ok) return st;
+  }
+  return WriteStatus::Ok;
+}
+
+ReadResult DroneCanTransport::read(std::span<std::uint8_t> buffer, std::string& error) {
+  if (fd_ < 0) return {0, true};
+  for (int i = 0; i < 256 && pending_.size() < buffer.size(); ++i) {
+    can_frame c{};
+    const ssize_t n = ::read(fd_, &c, sizeof c);
+    if (n < 0) {
+      if (errno == EAGAIN || errno == EWOULDBLOCK) break;
+      error = "dronecan: read on " + options_.interface_name + ": " + std::strerror(errno);
+      if (isGone(errno)) return {0, true};
+      break;
+    }
+    if (n != sizeof c || !(c.can_id & CAN_EFF_FLAG) || (c.can_id & (CAN_RTR_FLAG | CAN_ERR_FLAG))) {
+      continue;
+    }
+    dronecan::CanFrame f{c.can_id & CAN_EFF_MASK, c.len, {}};
+    if (f.length > 8) continue;
+    std::copy_n(c.data, f.length, f.data.begin());
+    if (const auto t = reassembler_.feed(f)) {
+      const auto m = dronecan::readTargetted(t->payload);
+      if (m && m->target_node == options_.node_id) {
+        pending_.insert(pending_.end(), m->buffer.begin(), m->buffer.end());
+      }
+    }
+  }
+  const std::size_t out = std::min(pending_.size(), buffer.size());
+  std::copy_n(pending_.begin(), out, buffer.begin());
+  pending_.erase(pending_.begin(), pending_.begin() + static_cast<std::ptrdiff_t>(out));
+  return {out, false};
+}
+
+std::string DroneCanTransport::describe() const {
+  return "dronecan " + options_.interface_name + " node " + std::to_string(options_.node_id) +
+         " -> node " + std::to_string(options_.target_node) + " serial " +
+         std::to_string(options_.serial_id);
+}
+
+}  // namespace irpos::mavlink
