@@ -130,6 +130,25 @@ std::optional<Targetted> readTargetted(std::span<const std::uint8_t> payload) {
   return m;
 }
 
+std::vector<CanFrame> tunnelFrames(const TunnelEnds& ends, std::uint8_t& transfer_id,
+                                   std::span<const std::uint8_t> bytes) {
+  std::vector<CanFrame> out;
+  for (std::size_t at = 0; at < bytes.size(); at += kTargettedMaxBuffer) {
+    Targetted m;
+    m.target_node = ends.target_node;
+    m.serial_id = ends.serial_id;
+    m.baudrate = ends.baudrate;
+    const std::size_t n = std::min(kTargettedMaxBuffer, bytes.size() - at);
+    m.buffer.assign(bytes.begin() + static_cast<std::ptrdiff_t>(at),
+                    bytes.begin() + static_cast<std::ptrdiff_t>(at + n));
+    const std::vector<CanFrame> frames =
+        encodeBroadcast(kTargettedSignature, kTargettedId, ends.priority, ends.node_id,
+                        transfer_id++, targettedPayload(m));
+    out.insert(out.end(), frames.begin(), frames.end());
+  }
+  return out;
+}
+
 std::optional<Transfer> Reassembler::feed(const CanFrame& frame) {
   if (frame.length < 1 || frame.length > 8) return std::nullopt;
   if ((frame.id >> 7) & 1u) return std::nullopt;  // a service frame, not a broadcast

@@ -91,22 +91,9 @@ WriteStatus DroneCanTransport::write(std::span<const std::uint8_t> frame, std::s
         error);
     if (st == WriteStatus::LinkDown) return st;
   }
-  for (std::size_t at = 0; at < frame.size(); at += dronecan::kTargettedMaxBuffer) {
-    dronecan::Targetted m;
-    m.target_node = options_.target_node;
-    m.serial_id = options_.serial_id;
-    m.baudrate = options_.baudrate;
-    const std::size_t n = std::min(dronecan::kTargettedMaxBuffer, frame.size() - at);
-    m.buffer.assign(frame.begin() + static_cast<std::ptrdiff_t>(at),
-                    frame.begin() + static_cast<std::ptrdiff_t>(at + n));
-    const WriteStatus st =
-        writeFrames(dronecan::encodeBroadcast(dronecan::kTargettedSignature, dronecan::kTargettedId,
-                                              options_.priority, options_.node_id,
-                                              tunnel_transfer_id_++, dronecan::targettedPayload(m)),
-                    error);
-    if (st != WriteStatus::Ok) return st;
-  }
-  return WriteStatus::Ok;
+  const dronecan::TunnelEnds ends{options_.node_id, options_.target_node, options_.serial_id,
+                                  options_.baudrate, options_.priority};
+  return writeFrames(dronecan::tunnelFrames(ends, tunnel_transfer_id_, frame), error);
 }
 
 ReadResult DroneCanTransport::read(std::span<std::uint8_t> buffer, std::string& error) {

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
+#include "irpos/mavlink/dronecan.hpp"
 #include "irpos/mavlink/link.hpp"
 
 namespace {
@@ -18,10 +19,15 @@ constexpr std::int64_t kMs = 1'000'000;
 constexpr double kDeg = std::numbers::pi / 180;
 constexpr std::int64_t kSystemStart = 1'700'000'000'000 * kMs;  // Unix time of the run, ns
 
+// The CAN frames of the DroneCAN tunnel for every frame written, as {"id": n, "data": [...]}.
+nlohmann::json g_dronecan = nlohmann::json::array();
+std::uint8_t g_tunnel_transfer_id = 0;
+
 class Capture : public Transport {
  public:
-  explicit Capture(std::vector<std::uint8_t>& bytes, std::vector<std::vector<std::uint8_t>>& in)
-      : bytes_(bytes), in_(in) {}
+  explicit Capture(std::vector<std::uint8_t>& bytes, std::vector<std::vector<std::uint8_t>>& in,
+                   bool tunnel = false)
+      : bytes_(bytes), in_(in), tunnel_(tunnel) {}
   OpenStatus open(std::string&) override {
     open_ = true;
     return OpenStatus::Ok;
@@ -30,6 +36,12 @@ class Capture : public Transport {
   bool isOpen() const override { return open_; }
   WriteStatus write(std::span<const std::uint8_t> f, std::string&) override {
     bytes_.insert(bytes_.end(), f.begin(), f.end());
+    if (tunnel_) {
+      for (const auto& c : dronecan::tunnelFrames({}, g_tunnel_transfer_id, f)) {
+        g_dronecan.push_back(
+            {{"id", c.id}, {"data", std::vector<int>(c.data.begin(), c.data.begin() + c.length)}});
+      }
+    }
     return WriteStatus::Ok;
   }
   ReadResult read(std::span<std::uint8_t> buffer, std::string&) override {
@@ -45,6 +57,7 @@ class Capture : public Transport {
  private:
   std::vector<std::uint8_t>& bytes_;
   std::vector<std::vector<std::uint8_t>>& in_;
+  bool tunnel_;
   bool open_ = false;
 };
 
@@ -155,8 +168,8 @@ void run(PositionMessage message, std::vector<std::uint8_t>& out, nlohmann::json
   o.message = message;
   o.gps_origin = GpsOrigin{47.3977419, 8.5455938, 488.25};
   Link link(
-      o, std::make_unique<Capture>(out, incoming), slot, [&] { return steady; },
-      [&] { return system; });
+      o, std::make_unique<Capture>(out, incoming, message == PositionMessage::Odometry), slot,
+      [&] { return steady; }, [&] { return system; });
   link.step();  // heartbeat, TIMESYNC answer and request, origin
   expect["timesync_answer_tc1"] = std::to_string(system);
   std::uint8_t reset = 0;
@@ -201,5 +214,8 @@ int main(int argc, char** argv) {
       .write(reinterpret_cast<const char*>(vision.data()),
              static_cast<std::streamsize>(vision.size()));
   std::ofstream(dir + "/cases.json") << expect.dump(2) << "\n";
+  // The ODOMETRY stream as irpos-mavlink's DroneCAN transport puts it on the bus (node 100 ->
+  // node 10, serial 0), for the test's own DroneCAN decoder.
+  std::ofstream(dir + "/dronecan.json") << g_dronecan.dump() << "\n";
   return 0;
 }

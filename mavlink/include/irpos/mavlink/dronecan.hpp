@@ -60,6 +60,19 @@ struct Targetted {
 std::vector<std::uint8_t> targettedPayload(const Targetted& m);
 std::optional<Targetted> readTargetted(std::span<const std::uint8_t> payload);
 
+// Who the tunnel talks to, and how.
+struct TunnelEnds {
+  std::uint8_t node_id = 100;     // ours (the source of the broadcasts)
+  std::uint8_t target_node = 10;  // the flight controller
+  std::int8_t serial_id = 0;      // the tunnel's index on the flight controller
+  std::uint32_t baudrate = 0;     // informative
+  std::uint8_t priority = kPriorityMedium;
+};
+// The CAN frames carrying `bytes` (one MAVLink frame): Targetted broadcasts of up to 120 bytes
+// each, `transfer_id` advanced once per broadcast.
+std::vector<CanFrame> tunnelFrames(const TunnelEnds& ends, std::uint8_t& transfer_id,
+                                   std::span<const std::uint8_t> bytes);
+
 // A complete transfer as received.
 struct Transfer {
   std::uint16_t type_id = 0;
