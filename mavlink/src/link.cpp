@@ -166,6 +166,10 @@ void Link::readInput() {
 }
 
 void Link::handle(const Frame& f) {
+  // Our own frames echoed back (a MAVLink router, a UDP broadcast): never answered.
+  if (f.header.system_id == options_.system_id && f.header.component_id == options_.component_id) {
+    return;
+  }
   if (const auto hb = readHeartbeat(f)) {
     if (hb->autopilot != kMavAutopilotInvalid && !work_.fc_seen) {
       spdlog::info("flight controller seen: system {} component {} (autopilot {}, type {})",

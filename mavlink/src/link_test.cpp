@@ -255,6 +255,15 @@ TEST_F(LinkTest, AnswersTimesyncRequestsWithOurClock) {
   EXPECT_EQ(link_->counters().timesync_answered, 1u);
 }
 
+TEST_F(LinkTest, OwnEchoedFramesAreNotAnswered) {
+  make();
+  Timesync request{0, 555'000'000, 0, 0};
+  // From system 1, component 197: ourselves, as a router that echoes would send it back.
+  wire_.incoming.push_back(encodeFrame(kTimesync, {9, 1, kMavCompIdVio}, payloadOf(request)));
+  link_->step();
+  EXPECT_EQ(link_->counters().timesync_answered, 0u);
+}
+
 TEST_F(LinkTest, OwnTimesyncGivesTheFlightControllerTimeBase) {
   LinkOptions o;
   o.time_base = TimeBase::FlightController;
