@@ -98,17 +98,11 @@ int main(int argc, char** argv) {
     return kExitBadConfig;
   }
   spdlog::set_level(spdlog::level::from_str(config.log_level));
-  if (!config.dds.xml_profiles.empty()) {
-    if (const auto why = dds::loadXmlProfiles(config.dds.xml_profiles)) {
-      spdlog::error("config: {}", *why);
-      return kExitBadConfig;
-    }
-  }
 
-  // DDS Security: every enclave file checked now, so a bad one is a named config error.
+  // The XML profiles and DDS Security: every enclave file checked now, so a bad one is a named
+  // config error.
   const dds::security::PlanResult security =
-      dds::security::planSecurity(config.dds.security, dds::security::processEnvironment(),
-                                  dds::security::defaultEnclave(config.dds.vehicle, "bridge"));
+      dds::prepareDds(config.dds.xml_profiles, config.dds.security, config.dds.vehicle, "bridge");
   if (!security.plan) {
     spdlog::error("config: {}", security.error);
     return kExitBadConfig;

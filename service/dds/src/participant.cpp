@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "irpos/common/dds_domain.hpp"
+#include "irpos/dds/security_config.hpp"
 
 namespace irpos::dds {
 
@@ -85,6 +86,15 @@ std::optional<std::string> loadXmlProfiles(const std::string& path) {
   return "dds.xml_profiles: '" + path +
          "' is not a Fast DDS XML profiles file Fast DDS can load (its own log line above says "
          "why)";
+}
+
+security::PlanResult prepareDds(const std::string& xml_profiles, const security::Settings& security,
+                                std::string_view vehicle, std::string_view role) {
+  if (!xml_profiles.empty()) {
+    if (auto why = loadXmlProfiles(xml_profiles)) return {std::nullopt, std::move(*why)};
+  }
+  return security::planSecurity(security, security::processEnvironment(),
+                                security::defaultEnclave(vehicle, role));
 }
 
 void checkDomainId(std::uint32_t domain_id) {

@@ -94,17 +94,11 @@ int main(int argc, char** argv) {
                    config.photometry.state_file);
     }
   }
-  if (!config.dds.xml_profiles.empty()) {
-    if (const auto why = dds::loadXmlProfiles(config.dds.xml_profiles)) {
-      spdlog::error("config: {}", *why);
-      return kExitBadConfig;
-    }
-  }
 
-  // DDS Security: every enclave file checked now, so a bad one is a named config error.
+  // The XML profiles and DDS Security: every enclave file checked now, so a bad one is a named
+  // config error.
   const dds::security::PlanResult security =
-      dds::security::planSecurity(config.dds.security, dds::security::processEnvironment(),
-                                  dds::security::defaultEnclave(config.dds.vehicle, "service"));
+      dds::prepareDds(config.dds.xml_profiles, config.dds.security, config.dds.vehicle, "service");
   if (!security.plan) {
     spdlog::error("config: {}", security.error);
     return kExitBadConfig;
@@ -196,8 +190,7 @@ int main(int argc, char** argv) {
   std::unique_ptr<dds::ImuReader> imu_reader;
   if (config.attitude.enable) {
     const std::string topic = runtime::attitudeDdsTopic(config);  // validated above
-    attitude =
-        std::make_unique<runtime::AttitudeFeed>(runtime::imuMounting(config.attitude), topic);
+    attitude = std::make_unique<runtime::AttitudeFeed>(runtime::imuMounting(config), topic);
     try {
       imu_reader = std::make_unique<dds::ImuReader>(
           publisher->participant(), topic,

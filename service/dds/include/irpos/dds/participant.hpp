@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "irpos/dds/security.hpp"
@@ -27,6 +28,14 @@ void checkDomainId(std::uint32_t domain_id);
 // before anything opens: a file Fast DDS cannot parse is bad configuration (exit 2, which
 // systemd does not restart), not a DDS failure.
 std::optional<std::string> loadXmlProfiles(const std::string& path);
+
+// What each binary does with its `dds` settings before anything opens: the XML profiles file
+// loaded (loadXmlProfiles; empty: none) and the DDS Security plan made from the config, the
+// ROS_SECURITY_* environment and the binary's default enclave "/irpos/[<vehicle>/]<role>"
+// (security::planSecurity). The plan, whose notice (if any) the caller logs, or the error: a
+// configuration error, exit 2.
+security::PlanResult prepareDds(const std::string& xml_profiles, const security::Settings& security,
+                                std::string_view vehicle, std::string_view role);
 
 struct ParticipantConfig {
   std::uint32_t domain_id = 0;  // DDS domain (ROS_DOMAIN_ID), 0..common::kMaxDdsDomainId
