@@ -131,5 +131,24 @@ TEST(ConfigBody, TheBodyFrameMustNotBeTheWorldFrame) {
       << join(validate(c));
 }
 
+// attitude.camera_from_body_rpy_deg and vehicle.body_from_camera name the same mounting: the
+// same rotation twice is fine, two different ones are refused, and either alone is used by both
+// the attitude prior and the body outputs.
+TEST(ConfigBody, TheAttitudeAndTheBodyShareOneMounting) {
+  EXPECT_TRUE(validate(parseConfig(R"(
+vehicle: {body_from_camera: {rpy_deg: [0, 30, 0]}}
+attitude: {camera_from_body_rpy_deg: [0, 30, 0]}
+)"))
+                  .empty());
+  const auto errors = validate(parseConfig(R"(
+vehicle: {body_from_camera: {rpy_deg: [0, 30, 0]}}
+attitude: {camera_from_body_rpy_deg: [0, 20, 0]}
+)"));
+  EXPECT_TRUE(mentions(errors,
+                       "attitude.camera_from_body_rpy_deg [0, 20, 0] and "
+                       "vehicle.body_from_camera are the same camera's mounting but differ"))
+      << join(errors);
+}
+
 }  // namespace
 }  // namespace irpos::app

@@ -10,6 +10,7 @@
 
 #include "irpos/app/config.hpp"
 #include "irpos/app/source.hpp"
+#include "irpos/body/mounting.hpp"
 #include "irpos/common/dds_domain.hpp"
 #include "irpos/common/excerpt.hpp"
 #include "irpos/common/input_file.hpp"
@@ -216,6 +217,19 @@ std::vector<std::string> validate(const ServiceConfig& c) {
     }
   }
   for (std::string& p : validateBody(c)) e.push_back(std::move(p));
+  // One camera, one mounting: the attitude prior and the body outputs must not disagree on it.
+  const bool vehicle_rotation =
+      c.vehicle.rpy_deg.has_value() || c.vehicle.quaternion_xyzw.has_value();
+  if (vehicle_rotation && !c.attitude.camera_from_body_rpy_deg.isZero() &&
+      c.attitude.camera_from_body_rpy_deg.allFinite()) {
+    const Eigen::Quaterniond body = bodyEstimatorParams(c).mounting.body_from_camera.rotation;
+    const Eigen::Quaterniond imu = body::bodyFromCameraRpy(c.attitude.camera_from_body_rpy_deg);
+    if (body.coeffs().allFinite() && body.angularDistance(imu) > 1e-3) {
+      e.push_back("attitude.camera_from_body_rpy_deg " + fmt(c.attitude.camera_from_body_rpy_deg) +
+                  " and vehicle.body_from_camera are the same camera's mounting but differ; set "
+                  "only vehicle.body_from_camera");
+    }
+  }
   // record.dir is not checked here: a folder that cannot be written is reported by the recorder
   // (path and reason) while the service goes on publishing.
 

@@ -18,22 +18,13 @@ constexpr double kMaxNormError = 0.01;
 
 }  // namespace
 
-Eigen::Quaterniond bodyFromCamera(const Eigen::Vector3d& rpy_deg) {
-  // Columns: the optical frame's x (right), y (down), z (forward) in FLU body coordinates.
-  Eigen::Matrix3d level_forward;
-  level_forward << 0, 0, 1,  //
-      -1, 0, 0,              //
-      0, -1, 0;
-  const Eigen::Matrix3d mount =
-      (Eigen::AngleAxisd(rpy_deg.z() * kRadPerDeg, Eigen::Vector3d::UnitZ()) *
-       Eigen::AngleAxisd(rpy_deg.y() * kRadPerDeg, Eigen::Vector3d::UnitY()) *
-       Eigen::AngleAxisd(rpy_deg.x() * kRadPerDeg, Eigen::Vector3d::UnitX()))
-          .toRotationMatrix();
-  return Eigen::Quaterniond(mount * level_forward).normalized();
-}
-
-ImuMounting imuMounting(const app::AttitudeSettings& settings) {
-  return {bodyFromCamera(settings.camera_from_body_rpy_deg), settings.sigma_deg * kRadPerDeg};
+ImuMounting imuMounting(const app::ServiceConfig& config) {
+  const Eigen::Vector3d& rpy = config.attitude.camera_from_body_rpy_deg;
+  const Eigen::Quaterniond rotation =
+      rpy.isZero()
+          ? Eigen::Quaterniond(app::bodyEstimatorParams(config).mounting.body_from_camera.rotation)
+          : body::bodyFromCameraRpy(rpy);
+  return {rotation, config.attitude.sigma_deg * kRadPerDeg};
 }
 
 AttitudeConversion toAttitude(const dds::ImuSample& s, const ImuMounting& m,

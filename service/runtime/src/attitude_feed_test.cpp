@@ -31,7 +31,7 @@ dds::ImuSample sample(const Eigen::Quaterniond& world_from_body) {
 Eigen::Vector3d gravity(const Eigen::Quaterniond& world_from_body,
                         const Eigen::Vector3d& rpy_deg = Eigen::Vector3d::Zero()) {
   ImuMounting m;
-  m.body_from_camera = bodyFromCamera(rpy_deg);
+  m.body_from_camera = body::bodyFromCameraRpy(rpy_deg);
   EXPECT_TRUE(rpy_deg != Eigen::Vector3d::Zero() ||
               m.body_from_camera.isApprox(ImuMounting{}.body_from_camera))
       << "the default mounting is [0, 0, 0]";
@@ -87,7 +87,7 @@ TEST(AttitudeFeed, AgreesWithTheVisionCoresGravity) {
                                                about(Eigen::Vector3d::UnitY(), -12) *
                                                about(Eigen::Vector3d::UnitX(), 7);
     ImuMounting m;
-    m.body_from_camera = bodyFromCamera(rpy);
+    m.body_from_camera = body::bodyFromCameraRpy(rpy);
     const auto c = toAttitude(sample(world_from_body), m, 0);
     ASSERT_TRUE(c.attitude) << c.problem;
     EXPECT_LT(vision::attitudeErrorDeg(world_from_body * m.body_from_camera, *c.attitude), 1e-5)
@@ -175,6 +175,25 @@ TEST(AttitudeFeed, TopicFromTheConfig) {
   EXPECT_EQ(attitudeDdsTopic(c), "rt/v1/irpos/imu");
   c.attitude.topic = "/mavros/imu/data";
   EXPECT_EQ(attitudeDdsTopic(c), "rt/mavros/imu/data");
+}
+
+}  // namespace
+}  // namespace irpos::runtime
+
+namespace irpos::runtime {
+namespace {
+
+// One mounting for the attitude prior and the body outputs: vehicle.body_from_camera alone sets
+// both; attitude.camera_from_body_rpy_deg, when given, is the attitude's.
+TEST(AttitudeFeed, TheVehicleMountingIsTheAttitudesWhenItHasNoneOfItsOwn) {
+  app::ServiceConfig c;
+  EXPECT_TRUE(imuMounting(c).body_from_camera.isApprox(body::forwardLookingCamera()));
+  c.vehicle.rpy_deg = Eigen::Vector3d(0, 30, 0);
+  EXPECT_TRUE(
+      imuMounting(c).body_from_camera.isApprox(body::bodyFromCameraRpy(Eigen::Vector3d(0, 30, 0))));
+  c.attitude.camera_from_body_rpy_deg = Eigen::Vector3d(5, 0, 0);
+  EXPECT_TRUE(
+      imuMounting(c).body_from_camera.isApprox(body::bodyFromCameraRpy(Eigen::Vector3d(5, 0, 0))));
 }
 
 }  // namespace

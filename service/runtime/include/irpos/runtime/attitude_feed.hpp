@@ -17,25 +17,23 @@
 #include <string_view>
 
 #include "irpos/app/config.hpp"
+#include "irpos/body/mounting.hpp"
 #include "irpos/dds/imu_reader.hpp"
 #include "irpos/vision/evidence.hpp"
 
 namespace irpos::runtime {
 
-// body_from_camera for attitude.camera_from_body_rpy_deg ([roll, pitch, yaw], degrees):
-// Rz(yaw) Ry(pitch) Rx(roll) applied to the forward-looking level camera (image x = body -y,
-// image y = body -z, optical axis = body x).
-Eigen::Quaterniond bodyFromCamera(const Eigen::Vector3d& rpy_deg);
-
 // How the camera sits on the vehicle, and what an IMU message without a covariance is worth.
 struct ImuMounting {
   // Rotation of the camera optical frame (x right, y down, z forward) into the body frame (FLU).
   // Default: level, looking forward along body x.
-  Eigen::Quaterniond body_from_camera = bodyFromCamera(Eigen::Vector3d::Zero());
+  Eigen::Quaterniond body_from_camera = body::forwardLookingCamera();
   double default_sigma_rad = 0.035;  // 1-sigma when orientation_covariance is all zero, radians
 };
 
-ImuMounting imuMounting(const app::AttitudeSettings& settings);
+// The camera's rotation on the body is one mounting: attitude.camera_from_body_rpy_deg when set
+// (non-zero), else vehicle.body_from_camera (validate() refuses the two set and different).
+ImuMounting imuMounting(const app::ServiceConfig& config);
 
 // One sample as the pipeline's attitude, or why it is dropped (static text).
 struct AttitudeConversion {
