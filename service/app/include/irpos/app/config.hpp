@@ -168,16 +168,16 @@ struct ServiceConfig {
   // pace like a camera, and frames the vision thread has not taken are dropped (latest wins).
   // Live sources always drop.
   bool drop_late_frames = false;
-  V4l2Settings v4l2;             // manual exposure and gain for v4l2: sources
-  DdsSettings dds;               // DDS domain, topic names, transport
-  double status_period_s = 1.0;  // period of the status topic, seconds (0.1..60)
-  VisionSettings vision;         // tripod pose, LEDs, flight volume, speed, tracking, floor
-  RecordSettings record;         // --record: frames, fixes and stamps into a replay folder
-  DashboardSettings dashboard;   // the embedded HTTP/WebSocket dashboard
-  AttitudeSettings attitude;     // the vehicle's IMU attitude in, for the orientation prior
-  VehicleSettings vehicle;       // the camera's mounting on the vehicle, the body frame's name
-  OdometrySettings odometry;     // irpos/odom and /tf
-  Px4Settings px4;               // PX4's vehicle_visual_odometry over DDS
+  V4l2Settings v4l2;              // manual exposure and gain for v4l2: sources
+  DdsSettings dds;                // DDS domain, topic names, transport
+  double status_period_s = 1.0;   // period of the status topic, seconds (0.1..60)
+  VisionSettings vision;          // tripod pose, LEDs, flight volume, speed, tracking, floor
+  RecordSettings record;          // --record: frames, fixes and stamps into a replay folder
+  DashboardSettings dashboard;    // the embedded HTTP/WebSocket dashboard
+  AttitudeSettings attitude;      // the vehicle's IMU attitude in, for the orientation prior
+  VehicleSettings vehicle;        // the camera's mounting on the vehicle, the body frame's name
+  OdometrySettings odometry;      // irpos/odom and /tf
+  Px4Settings px4;                // PX4's vehicle_visual_odometry over DDS
   PhotometrySettings photometry;  // the learned LED photometry's file
 };
 
