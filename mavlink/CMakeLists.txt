@@ -17,7 +17,7 @@ add_library(irpos_mavlink
 add_library(irpos::mavlink ALIAS irpos_mavlink)
 target_include_directories(irpos_mavlink PUBLIC include)
 target_link_libraries(irpos_mavlink
-  PUBLIC irpos_common Eigen3::Eigen
+  PUBLIC irpos_common irpos_body Eigen3::Eigen
   PRIVATE spdlog::spdlog irpos_warnings)
 
 # The binary's side: config (YAML, CLI, DDS settings) and the DDS body reader.

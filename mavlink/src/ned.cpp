@@ -6,16 +6,6 @@
 
 namespace irpos::mavlink {
 
-Eigen::Matrix3d nedFromEnu() {
-  Eigen::Matrix3d m;
-  m << 0, 1, 0, 1, 0, 0, 0, 0, -1;
-  return m;
-}
-
-Eigen::Matrix3d frdFromFlu() {
-  return Eigen::Vector3d(1, -1, -1).asDiagonal();
-}
-
 Eigen::Vector3d rollPitchYaw(const Eigen::Matrix3d& r) {
   const double pitch = std::asin(std::clamp(-r(2, 0), -1.0, 1.0));
   return {std::atan2(r(2, 1), r(2, 2)), pitch, std::atan2(r(1, 0), r(0, 0))};

@@ -8,14 +8,16 @@
 #include <Eigen/Geometry>
 #include <array>
 
+#include "irpos/body/ned.hpp"
 #include "irpos/mavlink/body_sample.hpp"
 
 namespace irpos::mavlink {
 
-// World ENU -> world NED: (e, n, u) -> (n, e, -u).
-Eigen::Matrix3d nedFromEnu();
-// Body FLU -> body FRD: (f, l, u) -> (f, -l, -u).
-Eigen::Matrix3d frdFromFlu();
+// The axis swaps themselves are irpos_body's, the one place irpos converts ENU/FLU -> NED/FRD
+// (the service's PX4 topic uses them too): world (e, n, u) -> (n, e, -u), body (f, l, u) ->
+// (f, -l, -u).
+using body::frdFromFlu;
+using body::nedFromEnu;
 
 // The body estimate in NED/FRD.
 struct NedState {
