@@ -23,7 +23,9 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <optional>
 #include <regex>
+#include <sstream>
 #include <thread>
 
 #include "irpos/dds/qos.hpp"
@@ -87,6 +89,20 @@ bool waitForLog(const fs::path& log, const std::string& pattern, std::chrono::se
     std::this_thread::sleep_for(50ms);
   }
   return false;
+}
+
+// The spdlog time ("[2026-12-15 07:51:50.640] ...") of the first line of `log` containing `what`,
+// in seconds of the day; nullopt if there is none.
+std::optional<double> lineTime(const fs::path& log, const std::string& what) {
+  std::istringstream in(readLog(log));
+  for (std::string line; std::getline(in, line);) {
+    if (line.find(what) == std::string::npos || line.size() < 25 || line[0] != '[') continue;
+    int h = 0, m = 0;
+    double sec = 0;
+    if (std::sscanf(line.c_str() + 12, "%d:%d:%lf", &h, &m, &sec) == 3)
+      return h * 3600 + m * 60 + sec;
+  }
+  return std::nullopt;
 }
 
 int occurrences(const std::string& text, const std::string& what) {
@@ -253,6 +269,19 @@ TEST_F(FixWriterTrust, TwoServicesWithoutVehicleReportEachOther) {
   for (const fs::path& log : {service_log_, second_log}) {
     EXPECT_TRUE(waitForLog(log, "ANOTHER WRITER of rt/irpos/fix", 20s)) << readLog(log);
     EXPECT_TRUE(waitForLog(log, "ANOTHER WRITER of rt/irpos/status", 5s)) << readLog(log);
+  }
+  // Issue #12: reported by both within a second of both publishing (their start lines, which
+  // come once the publisher exists; same clock, one machine).
+  const auto first_up = lineTime(service_log_, "irpos-service ");
+  const auto second_up = lineTime(second_log, "irpos-service ");
+  ASSERT_TRUE(first_up && second_up) << readLog(service_log_) << readLog(second_log);
+  for (const fs::path& log : {service_log_, second_log}) {
+    const auto reported = lineTime(log, "ANOTHER WRITER of rt/irpos/fix");
+    ASSERT_TRUE(reported.has_value()) << readLog(log);
+    const double after = *reported - std::max(*first_up, *second_up);
+    std::printf("%s reported the other writer %.3f s after both were up\n", log.filename().c_str(),
+                after);
+    EXPECT_LE(after, 1.0) << readLog(log);
   }
 }
 
