@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <chrono>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
@@ -34,12 +35,16 @@ std::string writerName(const fdds::InstanceHandle_t& handle) {
 // Only the trusted writer's samples reach the slot (trusted_writer.hpp).
 class DdsLink::Listener : public dds::SampleListener<irpos_msgs::msg::FixPubSubType> {
  public:
-  Listener(FixSlot& slot, std::string topic) : slot_(slot), topic_(std::move(topic)) {}
+  Listener(FixSlot& slot, std::string topic, double lease_s)
+      : slot_(slot),
+        topic_(std::move(topic)),
+        trust_(std::chrono::duration_cast<std::chrono::nanoseconds>(
+            std::chrono::duration<double>(lease_s))) {}
 
   void onSample(const irpos_msgs::msg::Fix& msg, const fdds::SampleInfo& info) override {
     const std::string writer = writerName(info.publication_handle);
     TrustedWriter::Event event = TrustedWriter::Event::None;
-    const bool accepted = trust_.accept(writer, event);
+    const bool accepted = trust_.accept(writer, common::steadyNowNs(), event);
     report(writer, event);
     if (event != TrustedWriter::Event::None) updateForeign();
     if (accepted) slot_.put(dds::fromFixMsg(msg), common::steadyNowNs());
@@ -48,12 +53,12 @@ class DdsLink::Listener : public dds::SampleListener<irpos_msgs::msg::FixPubSubT
     // Only the trusted writer's liveliness counts: a live intruder must not hide a dead service.
     const std::string writer = writerName(s.last_publication_handle);
     if (s.alive_count_change > 0) {
-      report(writer, trust_.matched(writer));  // before its match
+      report(writer, trust_.matched(writer, common::steadyNowNs()));  // before its match
       updateForeign();
     }
     if (writer != trust_.snapshot().trusted) return;
     const bool alive = s.alive_count_change > 0;
-    trust_.livelinessChanged(writer, alive);
+    trust_.livelinessChanged(writer, alive, common::steadyNowNs());
     slot_.setPublisherAlive(alive);
     if (!alive && s.not_alive_count_change > 0) {
       spdlog::warn("fix publisher lost its DDS liveliness");
@@ -68,8 +73,8 @@ class DdsLink::Listener : public dds::SampleListener<irpos_msgs::msg::FixPubSubT
                                const fdds::SubscriptionMatchedStatus& s) override {
     const std::string writer = writerName(s.last_publication_handle);
     if (s.current_count_change > 0) {
-      report(writer, trust_.matched(writer));
-    } else if (s.current_count_change < 0 && trust_.unmatched(writer)) {
+      report(writer, trust_.matched(writer, common::steadyNowNs()));
+    } else if (s.current_count_change < 0 && trust_.unmatched(writer, common::steadyNowNs())) {
       spdlog::warn("trusted {} writer {} is gone; the next writer that matches is trusted", topic_,
                    writer);
       slot_.setPublisherAlive(false);
@@ -105,7 +110,7 @@ class DdsLink::Listener : public dds::SampleListener<irpos_msgs::msg::FixPubSubT
 
 DdsLink::DdsLink(const DdsLinkConfig& config, FixSlot& slot)
     : topics_(dds::topicNames(config.ns, config.vehicle)),
-      listener_(std::make_unique<Listener>(slot, topics_.fix)),
+      listener_(std::make_unique<Listener>(slot, topics_.fix, config.fix_lease_s)),
       participant_(dds::makeParticipant(config.participant)) {
   fdds::Subscriber* sub = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   fdds::Publisher* pub = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);

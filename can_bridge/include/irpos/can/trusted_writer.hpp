@@ -5,7 +5,9 @@
 // Security on, access control admits only the permitted service anyway.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
+#include <map>
 #include <mutex>
 #include <set>
 #include <string>
@@ -22,7 +24,8 @@ struct WriterTrust {
   std::string state() const;
 };
 
-// Writers are named by their GUID text. Thread-safe (DDS listener threads, the status thread).
+// Writers are named by their GUID text; `now_ns` is the caller's steady clock (pure: the tests
+// give the times). Thread-safe (DDS listener threads, the status thread).
 class TrustedWriter {
  public:
   // What a call changed, for the caller's log line (each said once per writer).
@@ -32,30 +35,49 @@ class TrustedWriter {
     Foreign,  // a writer other than the trusted one, seen for the first time
   };
 
+  // `lease`: the liveliness lease the reader requested. A writer's loss is reported up to one
+  // lease after it died, so that is how far back a loss reaches (livelinessChanged).
+  explicit TrustedWriter(std::chrono::nanoseconds lease) : lease_ns_(lease.count()) {}
+
   // A writer of the fix matched: locks onto it when none is locked and it was never refused.
-  Event matched(const std::string& writer);
+  Event matched(const std::string& writer, std::int64_t now_ns);
   // A writer went away. The trusted one releases the lock: the next writer that matches (a
-  // restarted service) is trusted; writers refused before stay refused.
+  // restarted service) is trusted; writers refused before stay refused, but for those first
+  // seen after the trusted one was last heard of (see livelinessChanged).
   // True when it was the trusted writer.
-  bool unmatched(const std::string& writer);
+  bool unmatched(const std::string& writer, std::int64_t now_ns);
   // The DDS liveliness of `writer` changed. While the trusted one is not alive, a writer never
-  // seen before that matches (or sends) takes its place, as after unmatched().
-  void livelinessChanged(const std::string& writer, bool alive);
+  // seen before that matches (or sends) takes its place, as after unmatched(). The loss is
+  // learnt up to a lease late: a writer first seen after both the trusted one's last sample and
+  // the start of that lease (a service restarted quickly, before its old writer's loss was
+  // reported) appeared when the trusted one was already silent, and may take its place too. A
+  // writer seen while the trusted one still sent stays refused.
+  void livelinessChanged(const std::string& writer, bool alive, std::int64_t now_ns);
   // A sample of `writer`: true to forward it. A sample before its match callback locks as
   // matched() would. `event` tells what changed.
-  bool accept(const std::string& writer, Event& event);
+  bool accept(const std::string& writer, std::int64_t now_ns, Event& event);
 
   WriterTrust snapshot() const;
 
  private:
-  Event see(const std::string& writer);  // under mutex_
+  struct Refusal {
+    std::int64_t first_seen_ns = 0;  // when the writer was first seen (steady clock, ns)
+    bool reprieved = false;          // appeared after the trusted one went silent: may lock
+  };
+
+  Event see(const std::string& writer, std::int64_t now_ns);  // under mutex_
+  void heardTrusted(std::int64_t now_ns);                     // under mutex_: it is alive
+  void reprieve(std::int64_t now_ns);  // under mutex_: the trusted one is gone
 
   mutable std::mutex mutex_;
+  const std::int64_t lease_ns_;
   std::string trusted_;
-  bool trusted_alive_ = true;      // the trusted writer's DDS liveliness
-  std::set<std::string> refused_;  // every foreign writer seen (they stay refused)
-  std::set<std::string> matched_;  // writers matched now, the trusted one included
+  bool trusted_alive_ = true;               // the trusted writer's DDS liveliness
+  std::int64_t trusted_heard_ns_ = 0;       // its last sample, match or liveliness (steady, ns)
+  std::map<std::string, Refusal> refused_;  // every foreign writer seen (they stay refused)
+  std::set<std::string> matched_;           // writers matched now, the trusted one included
   std::uint64_t refused_samples_ = 0;
+  std::uint64_t foreign_seen_ = 0;
 };
 
 }  // namespace irpos::can
