@@ -125,6 +125,8 @@ odometry:                     # ROS 2 odometry of the body (nav_msgs/Odometry, t
   tf: false                   # /tf: <dds.frame_id> -> <vehicle.body_frame_id> for every valid fix
   jerk_psd_m2ps5: 10.0        # velocity filter's jerk noise density (0..10000]; larger follows
                               # manoeuvres faster, smaller smooths more (docs/accuracy.md)
+  velocity_valid_sigma_mps: 0.5  # velocity valid only while its largest 1-sigma is at most
+                              # this, m/s (0..100]; else odom, PX4 and MAVLink say "unknown"
 
 px4:                          # PX4 over DDS (uXRCE-DDS): EKF2 external vision
   enable: false               # px4_msgs/VehicleOdometry on [<namespace>/]fmu/in/vehicle_visual_odometry

@@ -10,4 +10,5 @@ int8 quality                         # 0 (poor) .. 100 (best); -1 when invalid
 geometry_msgs/PoseWithCovariance pose  # body in the world frame (ENU), 6x6 covariance
 geometry_msgs/Vector3 velocity       # body origin's velocity in the world frame, m/s
 float64[9] velocity_covariance       # row-major 3x3, world frame, (m/s)^2
-bool velocity_valid                  # false until the filter has seen two fixes
+bool velocity_valid                  # false before two fixes of a track, and while its largest
+                                     # 1-sigma exceeds odometry.velocity_valid_sigma_mps

@@ -137,9 +137,11 @@ ServiceConfig parseConfig(const std::string& yaml, const std::string& name) {
       {"offset_m", vector3(c.vehicle.offset_m, errors)}};
   const Table vehicle{{"body_frame_id", scalar(c.vehicle.body_frame_id, errors)},
                       {"body_from_camera", section(body_from_camera, errors)}};
-  const Table odometry{{"enable", scalar(c.odometry.enable, errors)},
-                       {"tf", scalar(c.odometry.tf, errors)},
-                       {"jerk_psd_m2ps5", scalar(c.odometry.jerk_psd_m2ps5, errors)}};
+  const Table odometry{
+      {"enable", scalar(c.odometry.enable, errors)},
+      {"tf", scalar(c.odometry.tf, errors)},
+      {"jerk_psd_m2ps5", scalar(c.odometry.jerk_psd_m2ps5, errors)},
+      {"velocity_valid_sigma_mps", scalar(c.odometry.velocity_valid_sigma_mps, errors)}};
   const Table px4{{"enable", scalar(c.px4.enable, errors)},
                   {"namespace", scalar(c.px4.ns, errors)},
                   {"pose_frame", scalar(c.px4.pose_frame, errors)}};
@@ -232,6 +234,7 @@ body::EstimatorParams bodyEstimatorParams(const ServiceConfig& c) {
   }
   p.mounting.body_from_camera = {rotation, v.offset_m};
   p.filter.jerk_psd_m2ps5 = c.odometry.jerk_psd_m2ps5;
+  p.filter.valid_sigma_mps = c.odometry.velocity_valid_sigma_mps;
   p.filter.stale_timeout_s = c.vision.loss_timeout_s;
   return p;
 }

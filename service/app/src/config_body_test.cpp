@@ -40,6 +40,7 @@ TEST(ConfigBody, DefaultsAndTheExampleFileAgree) {
   EXPECT_EQ(c.odometry.enable, d.odometry.enable);
   EXPECT_EQ(c.odometry.tf, d.odometry.tf);
   EXPECT_EQ(c.odometry.jerk_psd_m2ps5, d.odometry.jerk_psd_m2ps5);
+  EXPECT_EQ(c.odometry.velocity_valid_sigma_mps, d.odometry.velocity_valid_sigma_mps);
   EXPECT_EQ(c.px4.enable, d.px4.enable);
   EXPECT_EQ(c.px4.ns, d.px4.ns);
   EXPECT_EQ(c.px4.pose_frame, d.px4.pose_frame);
@@ -52,7 +53,7 @@ TEST(ConfigBody, KeysAreRead) {
 vehicle:
   body_frame_id: uav1/base_link
   body_from_camera: {rpy_deg: [0, 30, -90], offset_m: [0.1, 0, -0.05]}
-odometry: {enable: false, tf: true, jerk_psd_m2ps5: 3}
+odometry: {enable: false, tf: true, jerk_psd_m2ps5: 3, velocity_valid_sigma_mps: 0.25}
 px4: {enable: true, namespace: px4_1, pose_frame: ned}
 vision: {loss_timeout_s: 0.2}
 )");
@@ -71,6 +72,7 @@ vision: {loss_timeout_s: 0.2}
       1e-12);
   EXPECT_EQ(p.mounting.body_from_camera.translation, Eigen::Vector3d(0.1, 0, -0.05));
   EXPECT_EQ(p.filter.jerk_psd_m2ps5, 3.0);
+  EXPECT_EQ(p.filter.valid_sigma_mps, 0.25);
   EXPECT_EQ(p.filter.stale_timeout_s, 0.2) << "the vision core's loss timeout";
 }
 
@@ -108,6 +110,7 @@ TEST(ConfigBody, EachBadValueIsNamed) {
   c.vehicle.quaternion_xyzw = Eigen::Vector4d(0, 0, 0, 2);
   c.vehicle.offset_m = {0, std::numeric_limits<double>::quiet_NaN(), 0};
   c.odometry.jerk_psd_m2ps5 = 0;
+  c.odometry.velocity_valid_sigma_mps = -1;
   c.px4.ns = "/px4_1";
   c.px4.pose_frame = "enu";
   const auto e = validate(c);
@@ -119,9 +122,10 @@ TEST(ConfigBody, EachBadValueIsNamed) {
       << join(e);
   EXPECT_TRUE(mentions(e, "vehicle.body_from_camera.offset_m: [0, nan, 0] must be")) << join(e);
   EXPECT_TRUE(mentions(e, "odometry.jerk_psd_m2ps5: 0 must be in (0, 10000]")) << join(e);
+  EXPECT_TRUE(mentions(e, "odometry.velocity_valid_sigma_mps: -1 must be in (0, 100]")) << join(e);
   EXPECT_TRUE(mentions(e, "px4.namespace: '/px4_1' is not a ROS name")) << join(e);
   EXPECT_TRUE(mentions(e, "px4.pose_frame: 'enu' must be frd or ned")) << join(e);
-  EXPECT_EQ(e.size(), 8u) << join(e);
+  EXPECT_EQ(e.size(), 9u) << join(e);
 }
 
 TEST(ConfigBody, TheBodyFrameMustNotBeTheWorldFrame) {

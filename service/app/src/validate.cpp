@@ -141,6 +141,11 @@ std::vector<std::string> validateBody(const ServiceConfig& c) {
   if (!(jerk > 0 && jerk <= 1e4)) {
     e.push_back("odometry.jerk_psd_m2ps5: " + fmt(jerk) + " must be in (0, 10000] m^2/s^5");
   }
+  const double valid_sigma = c.odometry.velocity_valid_sigma_mps;
+  if (!(valid_sigma > 0 && valid_sigma <= 100)) {
+    e.push_back("odometry.velocity_valid_sigma_mps: " + fmt(valid_sigma) +
+                " must be in (0, 100] m/s");
+  }
   if (!c.px4.ns.empty() && !common::isValidRosName(c.px4.ns)) {
     e.push_back(common::rosNameError("px4.namespace:", c.px4.ns) +
                 "; expected a PX4 namespace such as px4_1, or empty");

@@ -44,7 +44,9 @@ TEST(BodyEstimator, ThePublishedPositionIsTheRawFixNotSmoothed) {
     const BodyEstimate b = e.update(fixAt(p, noisy, i));
     ASSERT_LT((b.pose.position_m - noisy).norm(), 1e-12) << i;
     EXPECT_EQ(b.frame_sequence, static_cast<std::uint64_t>(i));
-    EXPECT_EQ(b.velocity_valid, i >= 1);
+    if (i == 0 || i >= 20) {
+      EXPECT_EQ(b.velocity_valid, i >= 20) << i;  // once its sigma is small
+    }
     EXPECT_GE(b.quality, 0);
   }
 }
@@ -67,13 +69,13 @@ TEST(BodyEstimator, VelocityIsInTheWorldAndTurnedIntoTheBodyOnRequest) {
 TEST(BodyEstimator, InvalidFramesHaveNoQualityNorVelocityAndDoNotRestart) {
   const EstimatorParams p = offsetMounting();
   BodyEstimator e(p);
-  e.update(fixAt(p, {1, 1, 1}, 0));
-  e.update(fixAt(p, {1, 1, 1}, 1));
-  const BodyEstimate lost = e.update(fixAt(p, {1, 1, 1}, 2, vision::FixStatus::NoTriplet));
+  for (int i = 0; i < 29; ++i) e.update(fixAt(p, {1, 1, 1}, i));
+  ASSERT_TRUE(e.update(fixAt(p, {1, 1, 1}, 29)).velocity_valid);  // its sigma is small by now
+  const BodyEstimate lost = e.update(fixAt(p, {1, 1, 1}, 30, vision::FixStatus::NoTriplet));
   EXPECT_FALSE(lost.valid());
   EXPECT_EQ(lost.quality, kInvalidQuality);
   EXPECT_FALSE(lost.velocity_valid);
-  const BodyEstimate back = e.update(fixAt(p, {1, 1, 1}, 3));  // 50 ms later: the same track
+  const BodyEstimate back = e.update(fixAt(p, {1, 1, 1}, 31));  // 33 ms later: the same track
   EXPECT_TRUE(back.velocity_valid);
   EXPECT_EQ(back.reset_counter, 0);
 }

@@ -1,10 +1,20 @@
 #include "irpos/body/velocity_filter.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 
 namespace irpos::body {
 
 VelocityFilter::VelocityFilter(VelocityFilterParams params) : params_(params) {}
+
+bool VelocityFilter::velocityValid() const {
+  if (fixes_in_track_ < 2) return false;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(velocityCovariance(),
+                                                           Eigen::EigenvaluesOnly);
+  const double largest = eig.eigenvalues().maxCoeff();  // ascending; NaN fails below
+  const double limit = params_.valid_sigma_mps;
+  return largest <= limit * limit;
+}
 
 void VelocityFilter::reset() {
   told_reset_ = started_;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <random>
 
@@ -33,7 +34,9 @@ TEST(VelocityFilter, ConstantVelocityIsFoundWithAnHonestCovariance) {
   for (int i = 1; i <= 240; ++i) {
     const double ts = i * kFrameNs * 1e-9;
     ASSERT_EQ(f.update(t.measure(v * ts), t.cov, i * kFrameNs), Restart::None) << i;
-    EXPECT_TRUE(f.velocityValid());
+    if (i >= 10) {
+      EXPECT_TRUE(f.velocityValid()) << i;  // 1-sigma 0.1 m/s by then
+    }
     if (i > 60) {  // after 1 s
       const Eigen::Vector3d err = f.velocity() - v;
       sq += err.squaredNorm();
@@ -47,6 +50,59 @@ TEST(VelocityFilter, ConstantVelocityIsFoundWithAnHonestCovariance) {
   EXPECT_LT(std::sqrt(sq / n), 0.1);
   EXPECT_LT(worst_ratio, 4.0);  // errors within 4 sigma: the covariance is not over-confident
   EXPECT_EQ(f.restarts(), 0u);
+}
+
+// Largest 1-sigma of the filter's velocity, m/s.
+double largestSigma(const VelocityFilter& f) {
+  return std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(f.velocityCovariance())
+                       .eigenvalues()
+                       .maxCoeff());
+}
+
+TEST(VelocityFilter, TheVelocityIsValidOnlyOnceItsSigmaIsSmall) {
+  // 2 cm per axis, as the sim's fixes say at 8-10 m: the first fixes of a track know the
+  // velocity to about 1 m/s only, the steady state to 0.15 m/s.
+  VelocityFilter f;
+  std::mt19937 rng{3};
+  std::normal_distribution<double> noise{0.0, 0.02};
+  const Eigen::Matrix3d cov = Eigen::Matrix3d::Identity() * 4e-4;
+  const Eigen::Vector3d v(2.0, 0, 0);
+  int first_valid = -1;
+  for (int i = 0; i < 120; ++i) {
+    const Eigen::Vector3d p = v * (i * kFrameNs * 1e-9);
+    f.update(p + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)), cov, i * kFrameNs);
+    const bool small = largestSigma(f) <= VelocityFilterParams{}.valid_sigma_mps;
+    EXPECT_EQ(f.velocityValid(), i >= 1 && small) << i << ": sigma " << largestSigma(f);
+    if (f.velocityValid() && first_valid < 0) first_valid = i;
+    if (first_valid >= 0) {
+      EXPECT_TRUE(f.velocityValid()) << i << ": valid stays valid";
+    }
+  }
+  EXPECT_GE(first_valid, 3) << "not from the second fix: its 1-sigma is ~1 m/s";
+  EXPECT_LE(first_valid, 15);
+  EXPECT_LT(largestSigma(f), 0.2);
+}
+
+TEST(VelocityFilter, APoorlySeenTrackNeverHasAValidVelocity) {
+  // 30 cm per axis: the steady-state 1-sigma stays near 0.6 m/s, above the 0.5 m/s asked.
+  VelocityFilter f;
+  const Eigen::Matrix3d cov = Eigen::Matrix3d::Identity() * 0.09;
+  for (int i = 0; i < 600; ++i) {
+    f.update({0, 0, 0}, cov, i * kFrameNs);
+    ASSERT_FALSE(f.velocityValid()) << i << ": sigma " << largestSigma(f);
+  }
+  EXPECT_GT(largestSigma(f), 0.5);
+}
+
+TEST(VelocityFilter, AWiderLimitMakesTheSecondFixValid) {
+  VelocityFilterParams p;
+  p.valid_sigma_mps = 10;  // above the 3 m/s prior: two fixes are enough
+  VelocityFilter f(p);
+  const Eigen::Matrix3d cov = Eigen::Matrix3d::Identity() * 0.09;
+  f.update({0, 0, 0}, cov, 0);
+  EXPECT_FALSE(f.velocityValid());
+  f.update({0, 0, 0}, cov, kFrameNs);
+  EXPECT_TRUE(f.velocityValid());
 }
 
 TEST(VelocityFilter, TwoFixesMakeTheVelocityValid) {

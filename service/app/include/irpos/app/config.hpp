@@ -143,6 +143,9 @@ struct OdometrySettings {
   // The velocity filter's jerk noise density, m^2/s^5 (body::VelocityFilterParams); its stale
   // timeout is vision.loss_timeout_s.
   double jerk_psd_m2ps5 = body::VelocityFilterParams{}.jerk_psd_m2ps5;
+  // The velocity counts as valid only while its largest 1-sigma is at most this, m/s
+  // (body::VelocityFilterParams::valid_sigma_mps); otherwise every output marks it unknown.
+  double velocity_valid_sigma_mps = body::VelocityFilterParams{}.valid_sigma_mps;
 };
 
 // PX4 over DDS: px4_msgs/VehicleOdometry on [<namespace>/]fmu/in/vehicle_visual_odometry, the

@@ -33,6 +33,16 @@ struct VelocityFilterParams {
   // Innovation gate: a fix whose squared Mahalanobis distance to the prediction exceeds this (chi^2
   // with 3 degrees of freedom; 30 is p < 2e-6 for a consistent filter) is a scene jump: restart.
   double gate_chi2 = 30.0;
+  // The velocity is called valid (velocityValid()) only once the 1-sigma of its least certain
+  // direction (the square root of the velocity covariance's largest eigenvalue) is at most this,
+  // m/s. A track's first fixes know little about the velocity (it starts from rest, 1-sigma
+  // initial_speed_sigma_mps): the covariance says so, but a flight controller that weighs vision
+  // velocity by a fixed noise (ArduPilot's VISO_VEL_M_NSE) or only looks at a valid flag would
+  // fuse those first estimates as good ones. 0.5 m/s is a quarter of a lab MAV's 2 m/s and
+  // above the steady state of the farthest fixes (0.21-0.27 m/s at 14 m): it drops a track's
+  // first frames and the far, poorly seen stretches, not the ordinary flight
+  // (docs/accuracy.md, "Body velocity").
+  double valid_sigma_mps = 0.5;
   // A gap between valid fixes longer than this restarts the filter (seconds): the vision core's
   // loss timeout, after which its next fix starts a new track anyway. irpos-service passes
   // vision.loss_timeout_s.
@@ -60,10 +70,13 @@ class VelocityFilter {
   // Forget the track: the next update() restarts it (Restart::Told).
   void reset();
 
-  // Velocity after the last update, world frame, m/s; valid once two fixes of one track are in.
+  // Velocity after the last update, world frame, m/s, and its covariance, (m/s)^2: always the
+  // filter's, valid or not.
   Eigen::Vector3d velocity() const { return x_.segment<3>(3); }
   Eigen::Matrix3d velocityCovariance() const { return p_.block<3, 3>(3, 3); }
-  bool velocityValid() const { return fixes_in_track_ >= 2; }
+  // Valid once two fixes of one track are in and the velocity's largest 1-sigma is at most
+  // valid_sigma_mps.
+  bool velocityValid() const;
   // How many times the filter restarted (not counting the first start).
   std::uint64_t restarts() const { return restarts_; }
 
