@@ -87,6 +87,19 @@ bool rightSet(const vision::Fix& fix, const vision::Pose& world_from_camera,
   return true;
 }
 
+// The true range of a frame: camera to the tripod, or with a site map to the nearest LED set.
+std::optional<double> trueRange(const FrameSample& s, const Options& opt) {
+  if (!s.world_from_camera) return std::nullopt;
+  const Eigen::Vector3d& c = s.world_from_camera->translation;
+  if (!opt.site) return (c - opt.world_from_tripod.translation).norm();
+  std::optional<double> nearest;
+  for (const auto& set : opt.site->sets) {
+    const double r = (c - set.world_from_set.translation).norm();
+    if (!nearest || r < *nearest) nearest = r;
+  }
+  return nearest;
+}
+
 struct Group {
   Row row;
   double sq_m = 0, sq_pct = 0;
@@ -153,7 +166,7 @@ std::vector<Row> evaluate(const FrameSource& source, const Processor& process, c
     g.times_us.push_back(
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
     ++g.row.statuses[std::string(vision::toString(fix.status))];
-    if (body) body->add(i, s, fix);
+    if (body) body->add(i, s, fix, trueRange(s, opt));
     if (s.fix_expected && !fix.valid()) {
       ++g.row.missed[std::string(vision::toString(fix.status)) + ": " + std::string(fix.detail)];
       if (opt.on_missed) opt.on_missed(i, s, fix);
@@ -189,7 +202,8 @@ std::vector<Row> evaluate(const FrameSource& source, const Processor& process, c
   }
   if (opt.progress) opt.progress(n, n);
   const std::map<double, BodyFigures> body_figures =
-      body ? body->figures() : decltype(body_figures){};
+      body ? body->figures(opt.body_max_range_m) : decltype(body_figures){};
+  if (body && opt.body_csv != nullptr) body->writeCsv(opt.body_csv, source.name());
   std::vector<Row> rows;
   for (auto& [distance, g] : groups) {
     Row r = g.row;
@@ -237,16 +251,20 @@ std::string formatTable(const std::vector<Row>& rows) {
   if (std::none_of(rows.begin(), rows.end(), [](const Row& r) { return r.body.has_value(); })) {
     return out;
   }
-  std::snprintf(line, sizeof line,
-                "\nbody (vehicle frame through the mounting):\n%-16s %7s %8s %10s %10s %10s %8s\n",
-                "scenario", "dist_m", "v_frames", "v_rms_mps", "v_max_mps", "pos_rms_m", "resets");
+  std::snprintf(
+      line, sizeof line,
+      "\nbody (vehicle frame through the mounting):\n%-16s %7s %8s %10s %10s %8s %9s %10s "
+      "%8s\n",
+      "scenario", "dist_m", "v_frames", "v_rms_mps", "v_max_mps", "v_nees", "v_invalid",
+      "pos_rms_m", "resets");
   out += line;
   for (const Row& r : rows) {
     if (!r.body) continue;
     const BodyFigures& b = *r.body;
-    std::snprintf(line, sizeof line, "%-16s %7.1f %8zu %10.4f %10.4f %10.4f %8zu\n", r.name.c_str(),
-                  r.distance_m, b.velocity_frames, b.velocity_rms_mps, b.velocity_max_mps,
-                  b.position_rms_m, b.restarts);
+    std::snprintf(line, sizeof line, "%-16s %7.1f %8zu %10.4f %10.4f %8.2f %9zu %10.4f %8zu\n",
+                  r.name.c_str(), r.distance_m, b.velocity_frames, b.velocity_rms_mps,
+                  b.velocity_max_mps, b.velocity_nees, b.velocity_invalid_frames, b.position_rms_m,
+                  b.restarts);
     out += line;
   }
   return out;
@@ -279,8 +297,11 @@ std::string formatJson(const std::vector<Row>& rows, const std::string& pipeline
       j["scenarios"].back()["body"] = {{"velocity_frames", r.body->velocity_frames},
                                        {"velocity_rms_mps", r.body->velocity_rms_mps},
                                        {"velocity_max_mps", r.body->velocity_max_mps},
+                                       {"velocity_nees", r.body->velocity_nees},
+                                       {"velocity_invalid_frames", r.body->velocity_invalid_frames},
                                        {"position_rms_m", r.body->position_rms_m},
-                                       {"restarts", r.body->restarts}};
+                                       {"restarts", r.body->restarts},
+                                       {"max_range_m", r.body->max_range_m}};
     }
   }
   return j.dump(2);

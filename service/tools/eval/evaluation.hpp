@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdio>
 #include <functional>
 #include <map>
 #include <memory>
@@ -59,12 +60,21 @@ using Processor =
 // Options::body is set. The truth body pose is the true camera pose through the same mounting;
 // the truth velocity is the central difference of the truth body positions of the neighbouring
 // frames (error ~dt^2/6 * jerk, below 1e-4 m/s on the sim's paths).
+// Only frames whose true range (camera to the tripod, or to the nearest LED set) is at most
+// Options::body_max_range_m count in the velocity and position figures, when that is set.
 struct BodyFigures {
   std::size_t velocity_frames = 0;  // frames with a valid velocity and both neighbours' truth
   double velocity_rms_mps = 0;      // RMS of |v - v_true| over those, m/s
   double velocity_max_mps = 0;      // largest |v - v_true|, m/s
-  double position_rms_m = 0;        // RMS body position error of the valid fixes, metres
-  std::size_t restarts = 0;         // filter restarts (reset_counter steps) in this row
+  // Mean normalised estimation error squared, e^T P^-1 e with P the published velocity
+  // covariance, over the same frames: 3 when the covariance is honest, larger when it claims
+  // more than the filter achieves, smaller when it is too cautious.
+  double velocity_nees = 0;
+  // Frames with a valid fix whose velocity the estimator did not (yet) call valid.
+  std::size_t velocity_invalid_frames = 0;
+  double position_rms_m = 0;  // RMS body position error of the valid fixes, metres
+  std::size_t restarts = 0;   // filter restarts (reset_counter steps) in this row, any range
+  double max_range_m = 0;     // the range limit of these figures, metres (0: none)
 };
 
 // One row of the report: a scenario, or one distance group of it.
@@ -110,6 +120,12 @@ struct Options {
   // The vehicle: mounting and filter of a body::BodyEstimator run over the fixes (reset where a
   // frame does not continue the previous one); unset: no body figures.
   std::optional<body::EstimatorParams> body;
+  // > 0: the body figures count only frames whose true range is at most this, metres (the
+  // issue's velocity target is stated for <= 8 m); the filter still runs on every frame.
+  double body_max_range_m = 0;
+  // Set: every frame's body estimate and truth appended as CSV rows (BodyTrack::writeCsv,
+  // header kBodyCsvHeader); borrowed, the caller opens and closes it.
+  std::FILE* body_csv = nullptr;
   // Called now and then with (frames done, frames total), for progress output.
   std::function<void(std::size_t, std::size_t)> progress;
   // Called for every wrong fix with (frame index, the frame, the fix), for diagnosis.

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <memory>
 
+#include "body_track.hpp"
 #include "evaluation.hpp"
 #include "irpos/baseline/paper_chain.hpp"
 #include "irpos/replay/replay.hpp"
@@ -247,6 +248,21 @@ int main(int argc, char** argv) {
                  "velocity filter jerk noise density, m^2/s^5 (odometry.jerk_psd_m2ps5)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app.add_option("--body-velocity-valid-sigma", filter.valid_sigma_mps,
+                 "velocity valid only while its largest 1-sigma is at most this, m/s "
+                 "(odometry.velocity_valid_sigma_mps)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  double body_max_range_m = 0;
+  app.add_option("--body-max-range-m", body_max_range_m,
+                 "body figures only over frames whose true range is at most this, metres (the "
+                 "filter still runs on every frame); 0: every frame")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  std::string body_csv;
+  app.add_option("--body-csv", body_csv,
+                 "write every frame's body estimate, true velocity and velocity sigma as CSV "
+                 "(with --body)");
   app.add_flag("--json", json, "print JSON instead of a table");
   app.add_flag("--progress", progress,
                "progress lines on stderr even when it is not a terminal (on a terminal: always)");
@@ -279,6 +295,19 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> body_csv_file(nullptr, &std::fclose);
+  if (!body_csv.empty()) {
+    if (!body) {
+      std::cerr << "irpos-eval: --body-csv needs --body\n";
+      return 2;
+    }
+    body_csv_file.reset(std::fopen(body_csv.c_str(), "w"));
+    if (!body_csv_file) {
+      std::cerr << "irpos-eval: cannot write --body-csv file " << body_csv << "\n";
+      return 2;
+    }
+    std::fputs(eval::kBodyCsvHeader, body_csv_file.get());
+  }
   std::vector<eval::Row> rows;
   vision::PhotometricModel photometry;
   eval::Options options;
@@ -291,6 +320,8 @@ int main(int argc, char** argv) {
         {body_offset_m[0], body_offset_m[1], body_offset_m[2]}};
     p.filter = filter;
     options.body = p;
+    options.body_max_range_m = body_max_range_m;
+    options.body_csv = body_csv_file.get();
   }
   // Frames, percent, frames/s and time left on stderr, once a second; stdout keeps the report.
   tools::Progress reporter(tools::progressMode(progress, quiet));
