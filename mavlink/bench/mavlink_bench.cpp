@@ -1,12 +1,17 @@
 // irpos-mavlink-bench: the latency irpos-mavlink adds, fix -> bytes on the wire. This process
 // writes BodyState on rt/irpos/body (UDPv4 on loopback) and reads the other end of the MAVLink
-// link: a UDP socket on 127.0.0.1, or the master side of a pseudo-terminal for the serial
-// transport. Each sample's stamp is unique, so each ODOMETRY received is matched to the
-// steady-clock time its BodyState was written. irpos-mavlink runs as a child process with
+// link: a UDP socket on 127.0.0.1, the master side of a pseudo-terminal for the serial
+// transport, or a CAN_RAW socket on the DroneCAN transport's interface (a vcan needs a kernel
+// with AF_CAN: tests/system/can_uml/run.sh), whose Targetted broadcasts it reassembles. Each
+// sample's stamp is unique, so each ODOMETRY received is matched to the steady-clock time its
+// BodyState was written. irpos-mavlink runs as a child process with
 // --latency-report (DDS listener take -> write() returned), reported beside. One JSON line per
 // transport, µs.
 #include <arpa/inet.h>
 #include <fcntl.h>
+#include <linux/can.h>
+#include <linux/can/raw.h>
+#include <net/if.h>
 #include <poll.h>
 #include <pty.h>
 #include <signal.h>
@@ -33,6 +38,7 @@
 #include "irpos/dds/participant.hpp"
 #include "irpos/dds/qos.hpp"
 #include "irpos/dds/topic.hpp"
+#include "irpos/mavlink/dronecan.hpp"
 #include "irpos/mavlink/frame.hpp"
 #include "irpos/mavlink/messages.hpp"
 #include "irpos_msgs/msg/BodyStatePubSubTypes.h"
@@ -46,18 +52,20 @@ namespace fdds = eprosima::fastdds::dds;
 using namespace irpos;
 
 struct Options {
-  std::string exe;      // irpos-mavlink
-  int samples = 1000;   // per transport
-  double rate_hz = 50;  // BodyState rate
-  int domain = 0;       // 0: from the pid
-  std::string transports = "both";
+  std::string exe;                      // irpos-mavlink
+  int samples = 1000;                   // per transport
+  double rate_hz = 50;                  // BodyState rate
+  int domain = 0;                       // 0: from the pid
+  std::string transports = "both";      // udp, serial, both (udp and serial) or dronecan
+  std::string can_interface = "vcan0";  // dronecan: the interface both ends use
 };
 
 // The far end of the link: where the bench reads MAVLink bytes.
 struct Wire {
-  int fd = -1;       // UDP socket or pty master
+  int fd = -1;       // UDP socket, pty master or CAN_RAW socket
   std::string link;  // serial: the symlink irpos-mavlink opens
   int udp_port = 0;  // UDP: our port
+  bool can = false;  // fd reads CAN frames (DroneCAN), not bytes
 };
 
 Wire udpWire() {
@@ -86,6 +94,25 @@ Wire ptyWire(const fs::path& dir) {
   w.link = (dir / "ttyFC").string();
   fs::remove(w.link);
   fs::create_symlink(name, w.link);
+  return w;
+}
+
+// The bus side of the DroneCAN transport: every frame on `interface` (extended identifiers only).
+Wire canWire(const std::string& interface) {
+  Wire w;
+  w.can = true;
+  w.fd = ::socket(PF_CAN, SOCK_RAW | SOCK_CLOEXEC, CAN_RAW);
+  if (w.fd < 0) throw std::runtime_error(std::string("CAN_RAW socket: ") + std::strerror(errno));
+  const unsigned index = ::if_nametoindex(interface.c_str());
+  if (index == 0) throw std::runtime_error("no CAN interface " + interface);
+  sockaddr_can a{};
+  a.can_family = AF_CAN;
+  a.can_ifindex = static_cast<int>(index);
+  if (::bind(w.fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+    throw std::runtime_error("bind " + interface + ": " + std::strerror(errno));
+  }
+  int rcvbuf = 4 << 20;  // a descheduled bench must not lose frames of a transfer
+  ::setsockopt(w.fd, SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf);
   return w;
 }
 
@@ -123,7 +150,9 @@ nlohmann::json percentiles(std::vector<double> us) {
 }
 
 nlohmann::json run(const Options& o, const std::string& transport, const fs::path& dir) {
-  Wire wire = transport == "udp" ? udpWire() : ptyWire(dir);
+  Wire wire = transport == "udp"      ? udpWire()
+              : transport == "serial" ? ptyWire(dir)
+                                      : canWire(o.can_interface);
   const std::string report = (dir / (transport + "_report.json")).string();
   std::vector<std::string> argv{o.exe,
                                 "--domain-id",
@@ -139,8 +168,13 @@ nlohmann::json run(const Options& o, const std::string& transport, const fs::pat
   if (transport == "udp") {
     argv.insert(argv.end(), {"--udp-bind", "127.0.0.1:0", "--udp-remote",
                              "127.0.0.1:" + std::to_string(wire.udp_port)});
-  } else {
+  } else if (transport == "serial") {
     argv.insert(argv.end(), {"--transport", "serial", "--serial", wire.link, "--baud", "921600"});
+  } else {
+    const std::string yaml = (dir / "dronecan.yaml").string();
+    std::ofstream(yaml) << "transport:\n  type: dronecan\n  dronecan:\n    interface: "
+                        << o.can_interface << "\n";
+    argv.insert(argv.end(), {"-c", yaml});
   }
   const pid_t child = spawn(argv, (dir / (transport + ".log")).string());
 
@@ -163,6 +197,9 @@ nlohmann::json run(const Options& o, const std::string& transport, const fs::pat
   std::map<std::uint64_t, std::int64_t> written;  // time_usec -> steady write time
   std::vector<double> latencies_us;
   mavlink::Parser parser;
+  mavlink::dronecan::Reassembler tunnel(mavlink::dronecan::kTargettedId,
+                                        mavlink::dronecan::kTargettedSignature);
+  std::size_t can_frames = 0;
   const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / o.rate_hz));
   const std::int64_t t0 = common::systemNowNs();
   auto next = std::chrono::steady_clock::now();
@@ -174,10 +211,32 @@ nlohmann::json run(const Options& o, const std::string& transport, const fs::pat
       pollfd p{wire.fd, POLLIN, 0};
       if (::poll(&p, 1, ms) <= 0) return;
       std::uint8_t buffer[4096];
-      const ssize_t n = ::read(wire.fd, buffer, sizeof buffer);
+      ssize_t n = 0;
+      std::vector<std::uint8_t> tunnelled;
+      if (wire.can) {
+        // One CAN frame; MAVLink bytes only when it ends a Targetted transfer.
+        can_frame frame{};
+        if (::read(wire.fd, &frame, sizeof frame) != static_cast<ssize_t>(sizeof frame)) return;
+        ++can_frames;
+        if ((frame.can_id & CAN_EFF_FLAG) == 0 || frame.can_dlc == 0) continue;
+        mavlink::dronecan::CanFrame c;
+        c.id = frame.can_id & CAN_EFF_MASK;
+        c.length = frame.can_dlc;
+        std::memcpy(c.data.data(), frame.data, frame.can_dlc);
+        const auto t = tunnel.feed(c);
+        if (!t) continue;
+        const auto m = mavlink::dronecan::readTargetted(t->payload);
+        if (!m) continue;
+        tunnelled = m->buffer;
+      } else {
+        n = ::read(wire.fd, buffer, sizeof buffer);
+        if (n <= 0) return;
+      }
       const std::int64_t now = common::steadyNowNs();
-      if (n <= 0) return;
-      for (const mavlink::Frame& f : parser.feed(std::span(buffer, static_cast<std::size_t>(n)))) {
+      const std::span<const std::uint8_t> bytes =
+          wire.can ? std::span<const std::uint8_t>(tunnelled)
+                   : std::span<const std::uint8_t>(buffer, static_cast<std::size_t>(n));
+      for (const mavlink::Frame& f : parser.feed(bytes)) {
         if (f.message_id != mavlink::kOdometry.id) continue;
         std::uint64_t usec = 0;
         std::memcpy(&usec, f.payload.data(), sizeof usec);
@@ -208,6 +267,10 @@ nlohmann::json run(const Options& o, const std::string& transport, const fs::pat
                          "far end of the link"},
                         {"written", o.samples},
                         {"samples", latencies_us.size()}};
+  if (wire.can) {
+    out["can_frames"] = can_frames;
+    out["broken_transfer_frames"] = tunnel.dropped();
+  }
   out["fix_to_wire"] = percentiles(latencies_us);
   std::ifstream in(report);
   if (in) out["link_only"] = nlohmann::json::parse(in);  // listener take -> write() returned
@@ -226,8 +289,12 @@ int main(int argc, char** argv) {
   cli.add_option("--rate-hz", o.rate_hz, "BodyState rate")->check(CLI::Range(1.0, 1000.0));
   cli.add_option("--domain-id", o.domain, "DDS domain (0: one from the pid)")
       ->check(CLI::Range(0, 232));
-  cli.add_option("--transport", o.transports, "udp, serial or both")
-      ->check(CLI::IsMember({"udp", "serial", "both"}));
+  cli.add_option("--transport", o.transports,
+                 "udp, serial, both (udp and serial) or dronecan (needs AF_CAN: run it in "
+                 "user-mode-linux, docs/benchmarks.md)")
+      ->check(CLI::IsMember({"udp", "serial", "both", "dronecan"}));
+  cli.add_option("--can-interface", o.can_interface, "dronecan: the SocketCAN interface")
+      ->capture_default_str();
   CLI11_PARSE(cli, argc, argv);
   if (o.domain == 0) o.domain = 1 + static_cast<int>(getpid() % 200);
   const fs::path dir =
@@ -235,8 +302,9 @@ int main(int argc, char** argv) {
   fs::create_directories(dir);
   int rc = 0;
   try {
-    for (const std::string t : {"udp", "serial"}) {
-      if (o.transports != "both" && o.transports != t) continue;
+    for (const std::string t : {"udp", "serial", "dronecan"}) {
+      const bool both = o.transports == "both" && t != "dronecan";  // both: udp and serial
+      if (o.transports != t && !both) continue;
       std::printf("%s\n", run(o, t, dir).dump().c_str());
       std::fflush(stdout);
     }
