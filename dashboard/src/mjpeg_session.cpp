@@ -1,8 +1,5 @@
 #include "mjpeg_session.hpp"
 
-#include <linux/sockios.h>
-#include <sys/ioctl.h>
-
 #include <algorithm>
 #include <array>
 
@@ -77,11 +74,6 @@ void MjpegSession<Stream>::onJpeg() {
   asio::post(stream_.get_executor(), [self = shared_from_this()] { self->maybeSend(); });
 }
 
-namespace {
-// How often a socket that has not drained is looked at again: small against a frame interval.
-constexpr std::chrono::milliseconds kDrainPoll{10};
-}  // namespace
-
 template <class Stream>
 void MjpegSession<Stream>::maybeSend() {
   if (closed_ || !started_ || writing_ || pacing_) return;
@@ -89,15 +81,15 @@ void MjpegSession<Stream>::maybeSend() {
   if (!jpeg || jpeg == last_) return;  // nothing new: onJpeg will call again
   const auto now = Clock::now();
   if (now < next_due_) return retryAt(next_due_);
-  if (!socketDrained()) {
-    if (undrained_since_ == Clock::time_point{}) undrained_since_ = now;
-    if (now - undrained_since_ > state_->options.write_timeout) {
+  switch (gate_.check(tcp().socket().native_handle(), 0, state_->options.write_timeout, now)) {
+    case SendGate::Verdict::kTimedOut:
       state_->metrics.clients_timed_out.fetch_add(1);
       return close();
-    }
-    return retryAt(now + kDrainPoll);
+    case SendGate::Verdict::kWait:
+      return retryAt(now + SendGate::kPoll);
+    case SendGate::Verdict::kWrite:
+      break;
   }
-  undrained_since_ = {};
   next_due_ = now - next_due_ > interval_ ? now + interval_ : next_due_ + interval_;
   writePart(std::move(jpeg));
 }
@@ -110,13 +102,6 @@ void MjpegSession<Stream>::retryAt(Clock::time_point when) {
     self->pacing_ = false;
     self->maybeSend();
   });
-}
-
-template <class Stream>
-bool MjpegSession<Stream>::socketDrained() {
-  int unacknowledged = 0;
-  if (::ioctl(tcp().socket().native_handle(), SIOCOUTQ, &unacknowledged) != 0) return true;
-  return unacknowledged == 0;
 }
 
 template <class Stream>

@@ -17,6 +17,7 @@
 
 #include "frame_hub.hpp"
 #include "net.hpp"
+#include "send_gate.hpp"
 
 namespace irpos::dashboard {
 
@@ -44,7 +45,6 @@ class MjpegSession : public FrameListener,
   void watchPeer();  // notices the client closing while no part is due
   void maybeSend();  // on the strand: a part now, or a timer for when it is due
   void retryAt(Clock::time_point when);
-  bool socketDrained();  // no byte of this socket unacknowledged (true if it cannot tell)
   void writePart(std::shared_ptr<const Jpeg> jpeg);
   void onPartWritten(beast::error_code ec);
   void close();
@@ -63,7 +63,7 @@ class MjpegSession : public FrameListener,
   bool pacing_ = false;  // pace_timer_ armed
   bool closed_ = false;
   Clock::time_point next_due_{};
-  Clock::time_point undrained_since_{};  // first check that found the socket not drained; 0: none
+  SendGate gate_;  // a part only once every byte of the last one is acknowledged (limit 0)
 };
 
 }  // namespace irpos::dashboard

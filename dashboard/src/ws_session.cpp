@@ -1,13 +1,6 @@
 #include "ws_session.hpp"
 
-#include <linux/sockios.h>
-#include <sys/ioctl.h>
-
 namespace irpos::dashboard {
-namespace {
-// How often a socket without room is looked at again: small against a fix interval.
-constexpr std::chrono::milliseconds kDrainPoll{10};
-}  // namespace
 
 template <class Stream>
 WsSession<Stream>::WsSession(Stream&& stream, ConnectionGuard guard)
@@ -74,43 +67,33 @@ void WsSession<Stream>::send(std::shared_ptr<const std::string> message, bool is
 template <class Stream>
 void WsSession<Stream>::queue(std::shared_ptr<const std::string> message, bool is_fix) {
   if (!open_) return;
-  if (is_fix) {
-    if (pending_fix_) state_->metrics.ws_fixes_decimated.fetch_add(1);
-    pending_fix_ = std::move(message);
-  } else {
-    pending_status_ = std::move(message);  // a newer status replaces an older one
+  // A newer status replaces an older one; a fix replaced unsent counts as decimated.
+  if (pending_.put(is_fix ? kFixSlot : kStatusSlot, std::move(message)) && is_fix) {
+    state_->metrics.ws_fixes_decimated.fetch_add(1);
   }
   maybeWrite();
 }
 
 template <class Stream>
-bool WsSession<Stream>::socketHasRoom() {
-  int unacknowledged = 0;
-  const int fd = beast::get_lowest_layer(ws_).socket().native_handle();
-  if (::ioctl(fd, SIOCOUTQ, &unacknowledged) != 0) return true;
-  return unacknowledged <= state_->options.ws_unacked_limit;
-}
-
-template <class Stream>
 void WsSession<Stream>::maybeWrite() {
-  if (!open_ || writing_ || polling_ || (!pending_status_ && !pending_fix_)) return;
-  const auto now = Clock::now();
-  if (!socketHasRoom()) {
-    if (full_since_ == Clock::time_point{}) full_since_ = now;
-    if (now - full_since_ > state_->options.write_timeout) {
+  if (!open_ || writing_ || polling_ || pending_.empty()) return;
+  const int fd = beast::get_lowest_layer(ws_).socket().native_handle();
+  switch (gate_.check(fd, state_->options.ws_unacked_limit, state_->options.write_timeout)) {
+    case SendGate::Verdict::kTimedOut:
       state_->metrics.clients_timed_out.fetch_add(1);
       return fail();
-    }
-    polling_ = true;
-    poll_timer_.expires_after(kDrainPoll);
-    poll_timer_.async_wait([self = shared_from_this()](beast::error_code) {
-      self->polling_ = false;
-      self->maybeWrite();
-    });
-    return;
+    case SendGate::Verdict::kWait:
+      polling_ = true;
+      poll_timer_.expires_after(SendGate::kPoll);
+      poll_timer_.async_wait([self = shared_from_this()](beast::error_code) {
+        self->polling_ = false;
+        self->maybeWrite();
+      });
+      return;
+    case SendGate::Verdict::kWrite:
+      break;
   }
-  full_since_ = {};
-  current_ = pending_status_ ? std::move(pending_status_) : std::move(pending_fix_);
+  current_ = pending_.take()->second;
   writeNext();
 }
 

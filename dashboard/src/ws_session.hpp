@@ -14,6 +14,7 @@
 
 #include "net.hpp"
 #include "responses.hpp"
+#include "send_gate.hpp"
 
 namespace irpos::dashboard {
 
@@ -37,8 +38,7 @@ class WsSession : public WsClient, public std::enable_shared_from_this<WsSession
   void onAccept(beast::error_code ec);
   void doRead();
   void queue(std::shared_ptr<const std::string> message, bool is_fix);
-  void maybeWrite();     // the next pending message if the socket has room, else a poll
-  bool socketHasRoom();  // SIOCOUTQ <= ws_unacked_limit (true if it cannot tell)
+  void maybeWrite();  // the next pending message if the socket has room, else a poll
   void writeNext();
   void onWrite(beast::error_code ec);
   void fail();  // closes the socket; every handler ends
@@ -51,11 +51,13 @@ class WsSession : public WsClient, public std::enable_shared_from_this<WsSession
   bool open_ = false;              // accepted and not failed
   bool counted_ = false;           // in Metrics::ws_clients
   bool writing_ = false;
-  bool polling_ = false;                               // poll_timer_ armed
-  Clock::time_point full_since_{};                     // first poll finding no room; 0: none
-  std::shared_ptr<const std::string> current_;         // being written
-  std::shared_ptr<const std::string> pending_status_;  // next status, if any
-  std::shared_ptr<const std::string> pending_fix_;     // next fix, if any
+  bool polling_ = false;                        // poll_timer_ armed
+  SendGate gate_;                               // SIOCOUTQ <= ws_unacked_limit, write timeout
+  std::shared_ptr<const std::string> current_;  // being written
+  // What waits: slot kStatusSlot the next status, kFixSlot the next fix.
+  static constexpr std::size_t kStatusSlot = 0;
+  static constexpr std::size_t kFixSlot = 1;
+  LatestSlots<std::shared_ptr<const std::string>> pending_{2};
 };
 
 }  // namespace irpos::dashboard
