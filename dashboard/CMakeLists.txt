@@ -12,6 +12,8 @@ add_library(irpos_dashboard
   src/listener.cpp
   src/http_session.cpp
   src/ws_session.cpp
+  src/foxglove_session.cpp
+  src/foxglove_protocol.cpp
   src/mjpeg_session.cpp
   src/responses.cpp
   src/request_check.cpp
@@ -26,7 +28,7 @@ add_library(irpos_dashboard
 add_library(irpos::dashboard ALIAS irpos_dashboard)
 target_include_directories(irpos_dashboard PUBLIC include)
 target_link_libraries(irpos_dashboard
-  PUBLIC irpos_service_core irpos_vision opencv_core Eigen3::Eigen
+  PUBLIC irpos_service_core irpos_vision irpos_channels opencv_core Eigen3::Eigen
   Boost::headers  # request_check.hpp: Beast's request type
   PRIVATE OpenSSL::SSL OpenSSL::Crypto Threads::Threads spdlog::spdlog nlohmann_json::nlohmann_json
   opencv_imgproc opencv_imgcodecs irpos_warnings)
@@ -47,6 +49,8 @@ if(IRPOS_BUILD_TESTS)
   add_executable(irpos_dashboard_tests
     src/static_files_test.cpp
     src/messages_test.cpp
+    src/foxglove_protocol_test.cpp
+    src/server_foxglove_test.cpp
     src/metrics_test.cpp
     src/annotator_test.cpp
     src/server_test.cpp
@@ -59,8 +63,8 @@ if(IRPOS_BUILD_TESTS)
     src/server_tls_test.cpp
     src/connection_table_test.cpp)
   target_link_libraries(irpos_dashboard_tests PRIVATE
-    irpos_dashboard Boost::headers Threads::Threads nlohmann_json::nlohmann_json
-    opencv_imgcodecs opencv_imgproc OpenSSL::SSL OpenSSL::Crypto GTest::gtest_main irpos_warnings)
+    irpos_dashboard irpos_dds_msgs fastcdr Boost::headers Threads::Threads
+    nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc OpenSSL::SSL OpenSSL::Crypto GTest::gtest_main irpos_warnings)
   target_compile_definitions(irpos_dashboard_tests PRIVATE
     IRPOS_KEYSTORE_TOOL="${PROJECT_SOURCE_DIR}/scripts/irpos-keystore")
   gtest_discover_tests(irpos_dashboard_tests PROPERTIES LABELS unit TIMEOUT 60)

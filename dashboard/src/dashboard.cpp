@@ -110,10 +110,11 @@ void Dashboard::publish(const FrameView& frame) {
   if (impl_->stopped.load(std::memory_order_relaxed)) return;
   State& s = *impl_->state;
   s.metrics.countFix(frame.fix.status, frame.fix.timings.total_us * 1e-6);
-  if (s.metrics.ws_clients.load(std::memory_order_relaxed) > 0) {
+  if (s.wantsFixes()) {
     const auto now = std::chrono::system_clock::now().time_since_epoch();
     s.publishFix(
-        toFixRecord(frame, std::chrono::duration_cast<std::chrono::nanoseconds>(now).count()));
+        toFixRecord(frame, std::chrono::duration_cast<std::chrono::nanoseconds>(now).count()),
+        frame.fix);
   }
   if (s.hub.watchers() > 0) s.hub.offer(frame, app::steadyNowNs(), s.fpsOut());
 }

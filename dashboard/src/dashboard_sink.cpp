@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "irpos/app/config.hpp"
+#include "irpos/app/site_map.hpp"
 
 namespace irpos::dashboard {
 
@@ -30,6 +31,12 @@ SceneInfo sceneInfo(const app::ServiceConfig& config, const vision::CameraModel&
   for (std::size_t i = 0; i < 3; ++i) s.leds_m[i] = world_from_tripod * leds[i];
   s.volume_min_m = config.vision.volume_min_m;
   s.volume_max_m = config.vision.volume_max_m;
+  // The site map's LED sets for the Foxglove site map channel. validate() has read the file
+  // already; if it changed since and no longer reads, the channel shows the one tripod (the
+  // service itself then stops on it with the problem named).
+  vision::SiteMap site;
+  if (!config.site.empty() && !app::loadSiteMap(config.site, site).empty()) site = {};
+  s.channels = channels::contextFor(config, std::move(site));
   return s;
 }
 

@@ -6,6 +6,7 @@
 #include <array>
 #include <string>
 
+#include "foxglove_session.hpp"
 #include "host_check.hpp"
 #include "irpos/dashboard/request_check.hpp"
 #include "mjpeg_session.hpp"
@@ -217,6 +218,12 @@ void HttpSession<Stream>::handle(Request&& req) {
     case Route::kWebSocket:
       handed_over_ = true;
       std::make_shared<WsSession<Stream>>(std::move(stream_), std::move(*guard_))
+          ->run(std::move(req));
+      return;
+    case Route::kFoxglove:
+      handed_over_ = true;
+      std::make_shared<FoxgloveSession<Stream>>(std::move(stream_), std::move(*guard_),
+                                                d.subprotocol)
           ->run(std::move(req));
       return;
     case Route::kMjpeg:

@@ -116,17 +116,19 @@ std::string statusJson(const StatusFigures& s) {
                       {"frames_dropped", rec.dropped},
                       {"frames_unrecorded", rec.unrecorded},
                       {"failed", rec.failed}};
-  const json j{{"type", "status"},
-               {"fps_in", s.stats.fps_in},
-               {"fps_out", s.stats.fps_out},
-               {"dropped", s.stats.dropped},
-               {"camera_state", app::toString(s.source.state)},
-               {"last_error", s.source.last_error},
-               {"fix_counts", s.fix_counts},
-               {"uptime_s", s.stats.uptime_s},
-               {"clients", {{"mjpeg", s.mjpeg_clients}, {"ws", s.ws_clients}}},
-               {"can", can},
-               {"recorder", recorder}};
+  const json j{
+      {"type", "status"},
+      {"fps_in", s.stats.fps_in},
+      {"fps_out", s.stats.fps_out},
+      {"dropped", s.stats.dropped},
+      {"camera_state", app::toString(s.source.state)},
+      {"last_error", s.source.last_error},
+      {"fix_counts", s.fix_counts},
+      {"uptime_s", s.stats.uptime_s},
+      {"clients",
+       {{"mjpeg", s.mjpeg_clients}, {"ws", s.ws_clients}, {"foxglove", s.foxglove_clients}}},
+      {"can", can},
+      {"recorder", recorder}};
   return j.dump(-1, ' ', false, json::error_handler_t::replace);
 }
 

@@ -43,6 +43,7 @@ struct StatusFigures {
   std::map<std::string, std::uint64_t> fix_counts;  // status name -> fixes seen
   int mjpeg_clients = 0;                            // MJPEG streams open
   int ws_clients = 0;                               // WebSocket clients open
+  int foxglove_clients = 0;                         // Foxglove clients open (/foxglove)
   std::optional<CanStatus> can;                     // nullopt: "can": null
   double can_age_s = 0;                             // since the CAN status was set, s
 };

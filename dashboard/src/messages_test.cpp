@@ -79,11 +79,13 @@ TEST(Messages, HelloAndStatus) {
   f.source.last_error = "bad \xff byte";  // not UTF-8: replaced, never a throw
   f.fix_counts = {{"ok", 5}, {"no_leds", 1}};
   f.ws_clients = 2;
+  f.foxglove_clients = 3;
   json st = json::parse(statusJson(f));
   EXPECT_EQ(st["type"], "status");
   EXPECT_EQ(st["camera_state"], "streaming");
   EXPECT_EQ(st["fix_counts"]["ok"], 5);
   EXPECT_EQ(st["clients"]["ws"], 2);
+  EXPECT_EQ(st["clients"]["foxglove"], 3);
   EXPECT_TRUE(st["can"].is_null());
   f.can = CanStatus{"ok", 10, 1, 0, 2, "can0", "", "conflict", 12, 1};
   f.can_age_s = 0.5;

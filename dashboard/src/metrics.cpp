@@ -81,6 +81,7 @@ std::string prometheusText(const Metrics& m, const StatusFigures& s) {
   family(out, "irpos_dashboard_clients", "gauge", "Dashboard clients connected now, by kind.");
   out << "irpos_dashboard_clients{kind=\"mjpeg\"} " << m.mjpeg_clients.load(r) << '\n';
   out << "irpos_dashboard_clients{kind=\"ws\"} " << m.ws_clients.load(r) << '\n';
+  out << "irpos_dashboard_clients{kind=\"foxglove\"} " << m.foxglove_clients.load(r) << '\n';
   out << "irpos_dashboard_clients{kind=\"tcp\"} " << m.connections.load(r) << '\n';
   sample(out, "irpos_dashboard_frames_copied_total", "counter",
          "Frames copied for the JPEG encoder.", m.frames_copied.load(r));
@@ -93,6 +94,15 @@ std::string prometheusText(const Metrics& m, const StatusFigures& s) {
   sample(out, "irpos_dashboard_ws_fixes_dropped_total", "counter",
          "Fix messages replaced by a newer one before a slow client took them.",
          m.ws_fixes_decimated.load(r));
+  sample(out, "irpos_dashboard_foxglove_messages_sent_total", "counter",
+         "Foxglove messages written (data and control), all clients.",
+         m.foxglove_messages_sent.load(r));
+  sample(out, "irpos_dashboard_foxglove_messages_dropped_total", "counter",
+         "Foxglove channel messages replaced by a newer one before a slow client took them.",
+         m.foxglove_messages_dropped.load(r));
+  sample(out, "irpos_dashboard_foxglove_requests_rejected_total", "counter",
+         "Foxglove client messages answered with an error or warning status.",
+         m.foxglove_requests_rejected.load(r));
   sample(out, "irpos_dashboard_http_requests_total", "counter", "HTTP requests read.",
          m.http_requests.load(r));
   sample(out, "irpos_dashboard_http_rejected_total", "counter", "HTTP requests answered 4xx.",

@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 
+#include "foxglove_protocol.hpp"
 #include "host_check.hpp"
 #include "responses.hpp"
 #include "static_files.hpp"
@@ -16,8 +17,8 @@ namespace {
 namespace http = boost::beast::http;
 
 bool isApiPath(std::string_view p) {
-  return p == "/stream.mjpg" || p == "/snapshot.jpg" || p == "/ws" || p == "/api/status" ||
-         p == "/metrics";
+  return p == "/stream.mjpg" || p == "/snapshot.jpg" || p == "/ws" || p == "/foxglove" ||
+         p == "/api/status" || p == "/metrics";
 }
 
 std::string_view trim(std::string_view s) {
@@ -132,15 +133,27 @@ Decision decide(const Request& req, const RequestPolicy& policy) {
   Decision d;
   d.auth = auth;
   d.path = t.path;
-  if (t.path == "/ws") {
+  if (t.path == "/ws" || t.path == "/foxglove") {
     if (!get || !boost::beast::websocket::is_upgrade(req)) {
-      return error(http::status::upgrade_required, "/ws is a WebSocket");
+      return error(http::status::upgrade_required, std::string(t.path) + " is a WebSocket");
     }
     if (!isWebSocketKey(sv(req[http::field::sec_websocket_key]))) {
       return error(http::status::bad_request,
                    "Sec-WebSocket-Key: must be the base64 encoding of 16 bytes");
     }
     d.route = Route::kWebSocket;
+    if (t.path == "/foxglove") {
+      const auto chosen = foxglove::chooseSubprotocol(sv(req[http::field::sec_websocket_protocol]));
+      if (!chosen) {
+        const std::string_view offered = sv(req[http::field::sec_websocket_protocol]);
+        return error(http::status::bad_request,
+                     "Sec-WebSocket-Protocol: /foxglove speaks foxglove.websocket.v1 or "
+                     "foxglove.sdk.v1; the request offers '" +
+                         std::string(offered.substr(0, 80)) + (offered.size() > 80 ? "...'" : "'"));
+      }
+      d.route = Route::kFoxglove;
+      d.subprotocol = *chosen;
+    }
   } else if (t.path == "/stream.mjpg") {
     d.fps = policy.max_fps;
     if (const auto q = queryParam(t.query, "fps")) {

@@ -40,6 +40,40 @@ TEST(RequestCheck, RoutesAndTheirErrors) {
   EXPECT_EQ(decide(get("/", "Authorization: Bearer secret\r\n"), guarded).route, Route::kStatic);
 }
 
+TEST(RequestCheck, FoxgloveNeedsAnUpgradeOfferingItsSubprotocol) {
+  const RequestPolicy open{"", 15};
+  const std::string upgrade =
+      "Connection: Upgrade\r\nUpgrade: websocket\r\nSec-WebSocket-Version: 13\r\n"
+      "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n";
+  EXPECT_EQ(decide(get("/foxglove"), open).status, http::status::upgrade_required);
+  const Decision none = decide(get("/foxglove", upgrade), open);
+  EXPECT_EQ(none.status, http::status::bad_request);
+  EXPECT_NE(none.message.find("foxglove.websocket.v1"), std::string::npos) << none.message;
+  const Decision other =
+      decide(get("/foxglove", upgrade + "Sec-WebSocket-Protocol: mqtt\r\n"), open);
+  EXPECT_EQ(other.status, http::status::bad_request);
+  EXPECT_NE(other.message.find("'mqtt'"), std::string::npos) << other.message;
+  const Decision v1 = decide(
+      get("/foxglove", upgrade + "Sec-WebSocket-Protocol: x, foxglove.websocket.v1\r\n"), open);
+  EXPECT_EQ(v1.route, Route::kFoxglove);
+  EXPECT_EQ(v1.subprotocol, "foxglove.websocket.v1");
+  // Newer clients offer foxglove.sdk.v1 first; v1 is what this server is written to.
+  const Decision sdk =
+      decide(get("/foxglove", upgrade + "Sec-WebSocket-Protocol: foxglove.sdk.v1\r\n"), open);
+  EXPECT_EQ(sdk.route, Route::kFoxglove);
+  EXPECT_EQ(sdk.subprotocol, "foxglove.sdk.v1");
+  EXPECT_EQ(decide(get("/foxglove", upgrade + "Sec-WebSocket-Protocol: foxglove.sdk.v1, "
+                                              "foxglove.websocket.v1\r\n"),
+                   open)
+                .subprotocol,
+            "foxglove.websocket.v1");
+  // The token rule of /ws: ?token= (what Foxglove's URL can carry) or the header.
+  const RequestPolicy guarded{"secret", 15};
+  const std::string fox = upgrade + "Sec-WebSocket-Protocol: foxglove.websocket.v1\r\n";
+  EXPECT_EQ(decide(get("/foxglove", fox), guarded).status, http::status::unauthorized);
+  EXPECT_EQ(decide(get("/foxglove?token=secret", fox), guarded).route, Route::kFoxglove);
+}
+
 TEST(RequestCheck, TransferEncodingOtherThanChunkedIsRefused) {
   const RequestPolicy open{"", 15};
   EXPECT_EQ(decide(get("/", "Transfer-Encoding: gzip\r\n"), open).status,

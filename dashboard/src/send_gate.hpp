@@ -42,6 +42,23 @@ class SendGate {
     return now - full_since_ > timeout ? Verdict::kTimedOut : Verdict::kWait;
   }
 
+  // check(); on kWait also arms `timer` for kPoll, with `polling` true until it fires and calls
+  // `retry` (which holds the session). The caller writes on kWrite and closes on kTimedOut.
+  template <class Timer, class Retry>
+  Verdict checkOrPoll(int fd, int limit, Clock::duration timeout, Timer& timer, bool& polling,
+                      Retry retry) {
+    const Verdict verdict = check(fd, limit, timeout);
+    if (verdict == Verdict::kWait) {
+      polling = true;
+      timer.expires_after(kPoll);
+      timer.async_wait([&polling, retry = std::move(retry)](const auto& /*ec*/) mutable {
+        polling = false;
+        retry();
+      });
+    }
+    return verdict;
+  }
+
  private:
   Clock::time_point full_since_{};  // first check that found no room; 0: none since the last write
 };

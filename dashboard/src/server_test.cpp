@@ -10,14 +10,6 @@
 namespace irpos::dashboard::test {
 namespace {
 
-DashboardOptions fastOptions() {
-  DashboardOptions o;
-  o.io_threads = 2;
-  o.max_fps = 30;
-  o.status_period = 200ms;
-  return o;
-}
-
 TEST(DashboardServer, ServesStaticFilesWithMimeTypes) {
   Server server(fastOptions());
   auto res = get(server.port(), "/");

@@ -2,11 +2,49 @@
 
 #include <boost/asio/post.hpp>
 #include <boost/asio/ssl/context.hpp>
+#include <chrono>
 #include <vector>
 
+#include "foxglove_protocol.hpp"
 #include "irpos/app/clock.hpp"
 
 namespace irpos::dashboard {
+namespace {
+
+std::int64_t systemNowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+// The clients of `clients` still alive, taken under `mutex` (sent to after it is released).
+template <class Client>
+std::vector<std::shared_ptr<Client>> alive(
+    std::mutex& mutex, const std::map<Client*, std::weak_ptr<Client>>& clients) {
+  std::vector<std::shared_ptr<Client>> out;
+  std::lock_guard lock(mutex);
+  for (const auto& [key, weak] : clients) {
+    if (auto c = weak.lock()) out.push_back(std::move(c));
+  }
+  return out;
+}
+
+// Every latched channel's message (the site map), made once at start.
+std::vector<std::optional<ChannelMessage>> latchedMessages(const channels::Context& context) {
+  const auto table = channels::channels();
+  std::vector<std::optional<ChannelMessage>> out(table.size());
+  const std::int64_t now = systemNowNs();
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    if (table[i].input != channels::Input::kSiteMap) continue;
+    channels::Bytes bytes;
+    if (table[i].encode(context, channels::siteMapSample(now), bytes)) {
+      out[i] = ChannelMessage{std::make_shared<const channels::Bytes>(std::move(bytes)), now};
+    }
+  }
+  return out;
+}
+
+}  // namespace
 
 State::State(boost::asio::io_context::executor_type executor, DashboardOptions opts, SceneInfo s,
              std::shared_ptr<boost::asio::ssl::context> tls_context)
@@ -18,13 +56,24 @@ State::State(boost::asio::io_context::executor_type executor, DashboardOptions o
       connections({options.max_clients, options.max_pending, options.max_pending_per_address}),
       hub(metrics, options.max_fps, options.jpeg_quality),
       files(options.web_root),
-      executor_(std::move(executor)) {}
+      foxglove_server_info(
+          foxglove::serverInfoJson("irpos " + scene.version, std::to_string(systemNowNs()))),
+      foxglove_advertise(foxglove::advertiseJson(channels::channels())),
+      executor_(std::move(executor)),
+      subscribers_(channels::channels().size()),
+      latched_(latchedMessages(scene.channels)) {}
 
-void State::publishFix(const FixRecord& fix) {
-  if (metrics.ws_clients.load(std::memory_order_relaxed) == 0) return;
+bool State::wantsFixes() const {
+  return metrics.ws_clients.load(std::memory_order_relaxed) > 0 ||
+         subscribed(channels::Input::kFix) || subscribed(channels::Input::kFixJson);
+}
+
+void State::publishFix(const FixRecord& record, const vision::Fix& fix) {
+  if (!wantsFixes()) return;
   {
     std::lock_guard lock(fix_mutex_);
-    latest_fix_ = fix;
+    latest_fix_ = record;
+    latest_vision_fix_ = fix;
     if (fix_posted_) return;
     fix_posted_ = true;
   }
@@ -33,28 +82,96 @@ void State::publishFix(const FixRecord& fix) {
 
 void State::broadcastFix() {
   std::lock_guard order(fix_order_mutex_);
-  FixRecord fix;
+  FixRecord record;
+  vision::Fix fix;
   {
     std::lock_guard lock(fix_mutex_);
-    fix = latest_fix_;
+    record = latest_fix_;
+    fix = latest_vision_fix_;
     fix_posted_ = false;
   }
-  broadcast(std::make_shared<const std::string>(fixJson(fix)), true);
+  const bool ws = metrics.ws_clients.load(std::memory_order_relaxed) > 0;
+  const bool fox_json = subscribed(channels::Input::kFixJson);
+  if (ws || fox_json) {
+    // One text for /ws and the Foxglove fix channel: the same message in both.
+    const auto json = std::make_shared<const std::string>(fixJson(record));
+    if (ws) broadcast(json, true);
+    if (fox_json) {
+      broadcastFoxglove(channels::textSample(channels::Input::kFixJson, *json, record.stamp_ns));
+    }
+  }
+  if (subscribed(channels::Input::kFix)) {
+    broadcastFoxglove(channels::fixSample(fix, record.stamp_ns));
+  }
 }
 
 void State::broadcastStatus() {
-  broadcast(std::make_shared<const std::string>(statusJson(figures())), false);
+  const auto json = std::make_shared<const std::string>(statusJson(figures()));
+  broadcast(json, false);
+  if (subscribed(channels::Input::kStatusJson)) {
+    broadcastFoxglove(channels::textSample(channels::Input::kStatusJson, *json, systemNowNs()));
+  }
+}
+
+bool State::subscribed(channels::Input input) const {
+  const auto table = channels::channels();
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    if (table[i].input == input && subscribers_[i].load(std::memory_order_relaxed) > 0) {
+      return true;
+    }
+  }
+  return false;
+}
+
+void State::broadcastFoxglove(const channels::Sample& sample) {
+  const auto clients = alive(foxglove_mutex_, foxglove_clients_);
+  const auto table = channels::channels();
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    if (table[i].input != sample.input || subscribers_[i].load(std::memory_order_relaxed) <= 0) {
+      continue;
+    }
+    channels::Bytes bytes;
+    if (!table[i].encode(scene.channels, sample, bytes)) continue;  // e.g. no pose: invalid fix
+    const auto payload = std::make_shared<const channels::Bytes>(std::move(bytes));
+    for (const auto& c : clients) c->sendData(i, payload, sample.stamp_ns);
+  }
+}
+
+void State::addFoxglove(FoxgloveClient* key, std::weak_ptr<FoxgloveClient> client) {
+  std::lock_guard lock(foxglove_mutex_);
+  foxglove_clients_[key] = std::move(client);
+}
+
+void State::removeFoxglove(FoxgloveClient* key) {
+  std::lock_guard lock(foxglove_mutex_);
+  foxglove_clients_.erase(key);
+}
+
+void State::countSubscriber(std::size_t channel, int delta) {
+  subscribers_[channel].fetch_add(delta, std::memory_order_relaxed);
+}
+
+std::optional<ChannelMessage> State::latched(std::size_t channel) const {
+  return latched_[channel];
+}
+
+std::shared_ptr<const channels::Bytes> State::imageMessage(
+    std::size_t channel, const std::shared_ptr<const Jpeg>& jpeg) {
+  std::lock_guard lock(image_mutex_);
+  if (image_jpeg_ == jpeg && image_channel_ == channel) return image_message_;
+  channels::Bytes bytes;
+  const channels::Channel& c = channels::channels()[channel];
+  if (!c.encode(scene.channels, channels::imageSample(jpeg->bytes, jpeg->stamp_ns), bytes)) {
+    return nullptr;
+  }
+  image_jpeg_ = jpeg;
+  image_channel_ = channel;
+  image_message_ = std::make_shared<const channels::Bytes>(std::move(bytes));
+  return image_message_;
 }
 
 void State::broadcast(std::shared_ptr<const std::string> message, bool is_fix) {
-  std::vector<std::shared_ptr<WsClient>> clients;
-  {
-    std::lock_guard lock(ws_mutex_);
-    for (const auto& [key, weak] : ws_clients_) {
-      if (auto c = weak.lock()) clients.push_back(std::move(c));
-    }
-  }
-  for (const auto& c : clients) c->send(message, is_fix);
+  for (const auto& c : alive(ws_mutex_, ws_clients_)) c->send(message, is_fix);
 }
 
 void State::setReport(const app::StatsSnapshot& stats, const app::SourceStatus& source) {
@@ -89,6 +206,7 @@ StatusFigures State::figures() const {
   }
   f.mjpeg_clients = metrics.mjpeg_clients.load();
   f.ws_clients = metrics.ws_clients.load();
+  f.foxglove_clients = metrics.foxglove_clients.load();
   return f;
 }
 

@@ -311,6 +311,83 @@ class WsReader {
   beast::error_code ec_;
 };
 
+// A Foxglove WebSocket client (subprotocol offered in the handshake): text messages as JSON,
+// binary ones as bytes.
+class FoxgloveReader {
+ public:
+  struct Message {
+    bool text = false;
+    nlohmann::json json;             // text: the parsed message
+    std::vector<std::uint8_t> data;  // binary: the frame's bytes
+  };
+
+  explicit FoxgloveReader(std::uint16_t port, const std::string& target = "/foxglove",
+                          const std::string& subprotocol = "foxglove.websocket.v1",
+                          int receive_buffer = 0)
+      : c_(port, receive_buffer), ws_(std::move(c_.socket())) {
+    ws_.set_option(websocket::stream_base::decorator([subprotocol](websocket::request_type& req) {
+      req.set(http::field::sec_websocket_protocol, subprotocol);
+    }));
+    ec_ = runFor(
+        c_.ioc(), 5s, [&](auto done) { ws_.async_handshake(response_, "127.0.0.1", target, done); },
+        ws_.next_layer());
+  }
+  beast::error_code handshakeError() const { return ec_; }
+  std::string subprotocol() const {
+    return std::string(response_[http::field::sec_websocket_protocol]);
+  }
+  beast::error_code send(const std::string& text, bool binary = false) {
+    ws_.binary(binary);
+    return runFor(
+        c_.ioc(), 5s,
+        [&](auto done) {
+          ws_.async_write(asio::buffer(text),
+                          [done](beast::error_code e, std::size_t) { done(e); });
+        },
+        ws_.next_layer());
+  }
+  // The next message; nullopt on timeout or error (error() then says which).
+  std::optional<Message> next(std::chrono::milliseconds timeout = 5s) {
+    beast::flat_buffer buffer;
+    read_ec_ = runFor(
+        c_.ioc(), timeout,
+        [&](auto done) {
+          ws_.async_read(buffer, [done](beast::error_code e, std::size_t) { done(e); });
+        },
+        ws_.next_layer());
+    if (read_ec_) return std::nullopt;
+    Message m;
+    m.text = ws_.got_text();
+    const std::string bytes = beast::buffers_to_string(buffer.data());
+    if (m.text) {
+      m.json = nlohmann::json::parse(bytes);
+    } else {
+      m.data.assign(bytes.begin(), bytes.end());
+    }
+    return m;
+  }
+  // The next text message with op `op`, skipping others.
+  std::optional<nlohmann::json> nextOp(const std::string& op,
+                                       std::chrono::milliseconds timeout = 5s) {
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < until) {
+      auto m = next(timeout);
+      if (!m) return std::nullopt;
+      if (m->text && m->json["op"] == op) return m->json;
+    }
+    return std::nullopt;
+  }
+  beast::error_code error() const { return read_ec_; }
+  websocket::close_reason closeReason() const { return ws_.reason(); }
+
+ private:
+  Connection c_;
+  websocket::stream<tcp::socket> ws_;
+  websocket::response_type response_;
+  beast::error_code ec_;
+  beast::error_code read_ec_;
+};
+
 // A sample value from Prometheus text, -1 if absent.
 inline double metric(const std::string& text, const std::string& series) {
   std::size_t at = 0;

@@ -40,6 +40,15 @@ inline Eigen::Vector3d positionOf(std::uint64_t seq) {
   return {static_cast<double>(seq) / 100.0, 1.0, 2.0};
 }
 
+// Options of the server tests: two io threads, 30 fps, status every 200 ms.
+inline DashboardOptions fastOptions() {
+  DashboardOptions o;
+  o.io_threads = 2;
+  o.max_fps = 30;
+  o.status_period = 200ms;
+  return o;
+}
+
 // A Dashboard on an ephemeral port and a thread publishing a 752x480 frame every `period`.
 class Server {
  public:
@@ -60,6 +69,7 @@ class Server {
     scene.simulator = true;
     scene.width_px = 752;
     scene.height_px = 480;
+    scene.channels = channels::contextFor(app::ServiceConfig{}, {});
     dashboard_ = std::make_unique<Dashboard>(options, scene);
     period_ = period;
   }

@@ -78,17 +78,13 @@ template <class Stream>
 void WsSession<Stream>::maybeWrite() {
   if (!open_ || writing_ || polling_ || pending_.empty()) return;
   const int fd = beast::get_lowest_layer(ws_).socket().native_handle();
-  switch (gate_.check(fd, state_->options.ws_unacked_limit, state_->options.write_timeout)) {
+  switch (gate_.checkOrPoll(fd, state_->options.ws_unacked_limit, state_->options.write_timeout,
+                            poll_timer_, polling_,
+                            [self = shared_from_this()] { self->maybeWrite(); })) {
     case SendGate::Verdict::kTimedOut:
       state_->metrics.clients_timed_out.fetch_add(1);
       return fail();
     case SendGate::Verdict::kWait:
-      polling_ = true;
-      poll_timer_.expires_after(SendGate::kPoll);
-      poll_timer_.async_wait([self = shared_from_this()](beast::error_code) {
-        self->polling_ = false;
-        self->maybeWrite();
-      });
       return;
     case SendGate::Verdict::kWrite:
       break;

@@ -3,11 +3,13 @@
 //   GET /stream.mjpg    annotated frames as multipart/x-mixed-replace (?fps= caps the rate)
 //   GET /snapshot.jpg   one annotated frame
 //   GET /ws             WebSocket: hello, every fix (decimated per client), status at 1 Hz
+//   GET /foxglove       WebSocket, Foxglove protocol: the channels of irpos/channels
+//                       (foxglove_session.hpp, docs/foxglove.md)
 //   GET /api/status     the status message as JSON
 //   GET /metrics        Prometheus text
-// No DDS here: the service hands frames and status in through publish()/publishStatus() (see
-// DashboardSink), and the CAN bridge's health through setCanStatus(). dashboard/README.md has
-// the message formats and limits.
+// No DDS participant here (the Foxglove channels use the DDS types' CDR only): the service hands
+// frames and status in through publish()/publishStatus() (see DashboardSink), and the CAN bridge's
+// health through setCanStatus(). dashboard/README.md has the message formats and limits.
 #pragma once
 
 #include <Eigen/Core>
@@ -25,6 +27,7 @@
 #include "irpos/app/config.hpp"
 #include "irpos/app/source.hpp"
 #include "irpos/app/stats.hpp"
+#include "irpos/channels/channels.hpp"
 #include "irpos/vision/blobs.hpp"
 #include "irpos/vision/fix.hpp"
 
@@ -86,6 +89,8 @@ struct SceneInfo {
                                             // (right, front, left), metres
   Eigen::Vector3d volume_min_m = Eigen::Vector3d::Zero();  // flight volume, world frame, metres
   Eigen::Vector3d volume_max_m = Eigen::Vector3d::Zero();
+  // The Foxglove channels' frames, mounting and LED sets (channels::contextFor).
+  channels::Context channels;
 };
 
 // One processed frame, borrowed for the publish() call only.

@@ -21,7 +21,8 @@ class DashboardSink final : public runtime::FixSink {
   Dashboard& dashboard_;
 };
 
-// The hello message's scene from the service's configuration and camera.
+// The hello message's scene from the service's configuration and camera, with the Foxglove
+// channels' context (its site map read from config.site).
 SceneInfo sceneInfo(const app::ServiceConfig& config, const vision::CameraModel& camera,
                     const std::string& version);
 // DashboardOptions from the config's dashboard section.

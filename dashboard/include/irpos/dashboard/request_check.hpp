@@ -23,6 +23,7 @@ enum class Auth { kRefused, kNotNeeded, kQuery, kHeaderOrCookie };
 enum class Route {
   kError,      // answer `status` with `message`, then close
   kWebSocket,  // GET /ws with a valid upgrade
+  kFoxglove,   // GET /foxglove with a valid upgrade offering a Foxglove subprotocol
   kMjpeg,      // GET/HEAD /stream.mjpg at `fps`
   kSnapshot,   // GET/HEAD /snapshot.jpg
   kStatus,     // GET/HEAD /api/status
@@ -45,6 +46,7 @@ struct Decision {
   Auth auth = Auth::kNotNeeded;  // how the token was proven (kRefused: 401)
   double fps = 0;                // kMjpeg: the client's rate, in [kMinFps, max_fps]
   std::string_view path;         // the target's path, still percent-encoded (into req)
+  std::string_view subprotocol;  // kFoxglove: the subprotocol to answer with (static text)
 };
 
 // The slowest MJPEG rate a client may ask for (one part per 10 s), frames/s.
