@@ -10,7 +10,7 @@ if(NOT IRPOS_NODE OR NOT IRPOS_NPM)
 endif()
 
 set(js_dir ${CMAKE_CURRENT_BINARY_DIR}/node)
-foreach(f package.json package-lock.json browser.test.mjs service.mjs)
+foreach(f package.json package-lock.json browser.test.mjs foxglove.test.mjs service.mjs)
   configure_file(${f} ${js_dir}/${f} COPYONLY)
 endforeach()
 
@@ -26,9 +26,18 @@ set_tests_properties(dashboard_browser PROPERTIES LABELS system FIXTURES_REQUIRE
   TIMEOUT 180 RUN_SERIAL TRUE
   ENVIRONMENT "IRPOS_SERVICE=$<TARGET_FILE:irpos-service>;IRPOS_KEYSTORE=${PROJECT_SOURCE_DIR}/scripts/irpos-keystore;IRPOS_XML_PROFILES=${PROJECT_SOURCE_DIR}/service/dds/profiles/loopback.xml;IRPOS_ARTIFACTS=${CMAKE_CURRENT_BINARY_DIR}/artifacts;IRPOS_WEB_VENDOR=${PROJECT_SOURCE_DIR}/dashboard/web/vendor")
 
+# The Foxglove endpoint read by npm @foxglove/ws-protocol's client (pinned in package.json) over
+# Node 20's WebSocket (--experimental-websocket): channels, image, pose against /ws, unsubscribe,
+# token (foxglove.test.mjs; docs/foxglove.md).
+add_test(NAME dashboard_foxglove COMMAND ${IRPOS_NODE} --experimental-websocket --test
+  foxglove.test.mjs WORKING_DIRECTORY ${js_dir})
+set_tests_properties(dashboard_foxglove PROPERTIES LABELS system FIXTURES_REQUIRED dashboard_npm
+  TIMEOUT 120
+  ENVIRONMENT "IRPOS_SERVICE=$<TARGET_FILE:irpos-service>;IRPOS_XML_PROFILES=${PROJECT_SOURCE_DIR}/service/dds/profiles/loopback.xml")
+
 # The load bench over HTTPS/WSS, short (dashboard/bench/load.mjs --check): 16 MJPEG viewers,
-# 4 WebSocket clients and a slow reader through TLS for 20 s; every client served without an
-# error. The certificate comes from scripts/irpos-keystore (fixture), Node trusts it through
+# 4 WebSocket clients, 4 Foxglove clients (every channel) and a slow reader through TLS for
+# 20 s; every client served without an error. The certificate comes from scripts/irpos-keystore (fixture), Node trusts it through
 # NODE_EXTRA_CA_CERTS. RUN_SERIAL: the service's frame rate is measured.
 set(tls_dir ${CMAKE_CURRENT_BINARY_DIR}/tls)
 add_test(NAME dashboard_tls_cert
@@ -39,7 +48,7 @@ add_test(NAME dashboard_load_tls
     --service $<TARGET_FILE:irpos-service>
     --xml-profiles ${PROJECT_SOURCE_DIR}/service/dds/profiles/loopback.xml
     --tls-cert ${tls_dir}/dashboard.crt --tls-key ${tls_dir}/dashboard.key
-    --load-s 20 --baseline-s 5 --check)
+    --load-s 20 --baseline-s 5 --foxglove 4 --check)
 set_tests_properties(dashboard_load_tls PROPERTIES LABELS system FIXTURES_REQUIRED dashboard_tls
   TIMEOUT 120 RUN_SERIAL TRUE ENVIRONMENT NODE_EXTRA_CA_CERTS=${tls_dir}/dashboard.crt)
 

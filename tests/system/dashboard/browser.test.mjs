@@ -150,6 +150,61 @@ test('dashboard in Chromium against irpos-service on sim:', { timeout: 150000 },
     assert.deepEqual(problems, [], 'no console errors or warnings while the service runs');
   });
 
+  await t.test('the page and a Foxglove client side by side', async () => {
+    // A second tab of the same origin speaks the Foxglove protocol on /foxglove (what Foxglove's
+    // web app does) while the dashboard page keeps running: the image channel's JPEG decodes in
+    // Chromium to the camera's size, and the page's video and fixes go on meanwhile.
+    const fixesBefore = await page.evaluate(() => window.irposDashboard.counts.fix);
+    const fox = await browser.newPage();
+    await fox.goto(new URL('api/status', service.url).href);
+    const seen = await fox.evaluate(async () => {
+      const ws = new WebSocket(`ws://${location.host}/foxglove`, ['foxglove.websocket.v1']);
+      ws.binaryType = 'arraybuffer';
+      return await new Promise((resolve, reject) => {
+        const out = { protocol: '', topics: [], images: 0 };
+        setTimeout(() => reject(new Error(`timeout: ${JSON.stringify(out)}`)), 15000);
+        let imageSub = -1;
+        ws.onmessage = async (e) => {
+          if (typeof e.data === 'string') {
+            const m = JSON.parse(e.data);
+            if (m.op !== 'advertise') return;
+            out.protocol = ws.protocol;
+            out.topics = m.channels.map((c) => c.topic);
+            const image = m.channels.find((c) => c.topic === '/irpos/camera/image/compressed');
+            imageSub = 7;
+            ws.send(JSON.stringify({ op: 'subscribe',
+              subscriptions: [{ id: imageSub, channelId: image.id }] }));
+            return;
+          }
+          const bytes = new Uint8Array(e.data);
+          if (bytes[0] !== 1 || new DataView(e.data).getUint32(1, true) !== imageSub) return;
+          // CDR (little-endian) of sensor_msgs/CompressedImage after the 4-byte encapsulation:
+          // stamp (8), frame_id and format (u32 length + text, 4-aligned), data (u32 + bytes).
+          const cdr = new DataView(e.data, 13 + 4);
+          let at = 8;
+          for (let k = 0; k < 2; ++k) at = (at + 4 + cdr.getUint32(at, true) + 3) & ~3;
+          const length = cdr.getUint32(at, true);
+          const jpeg = bytes.subarray(13 + 4 + at + 4, 13 + 4 + at + 4 + length);
+          const bitmap = await createImageBitmap(new Blob([jpeg], { type: 'image/jpeg' }));
+          out.width = bitmap.width;
+          out.height = bitmap.height;
+          out.images += 1;
+          if (out.images >= 3) { ws.close(); resolve(out); }
+        };
+        ws.onerror = () => reject(new Error('foxglove socket error'));
+      });
+    });
+    await fox.close();
+    assert.equal(seen.protocol, 'foxglove.websocket.v1');
+    assert.ok(seen.topics.includes('/irpos/pose_cov'), JSON.stringify(seen.topics));
+    assert.equal(seen.width, 752);
+    assert.equal(seen.height, 480);
+    const fixesAfter = await page.evaluate(() => window.irposDashboard.counts.fix);
+    assert.ok(fixesAfter > fixesBefore, 'the page got fixes while the Foxglove client ran');
+    await expectChangingVideo(page, await page.evaluate(() => window.irposDashboard.hello.camera));
+    assert.deepEqual(problems, [], 'no console errors or warnings on the page');
+  });
+
   await t.test('page recovers when the service restarts', async () => {
     const { port } = service;
     const fixesBefore = await page.evaluate(() => window.irposDashboard.counts.fix);
