@@ -1,14 +1,15 @@
 #!/usr/bin/env node
 // Dashboard load bench: irpos-service on the simulator, its pipeline frame rate without viewers,
-// with 16 MJPEG viewers + 4 WebSocket clients + 1 MJPEG client reading one part a second, and
-// without viewers again, all in one run. Prints JSON (docs/benchmarks.md "Dashboard under load").
+// with 16 MJPEG viewers + 4 WebSocket clients + 1 MJPEG client reading one part a second (and
+// --foxglove N Foxglove clients on /foxglove, each subscribed to every channel), and without
+// viewers again, all in one run. Prints JSON (docs/benchmarks.md "Dashboard under load").
 //   node --experimental-websocket dashboard/bench/load.mjs --service build/bin/irpos-service \
 //     --xml-profiles service/dds/profiles/loopback.xml > load.json
 // Over HTTPS/WSS: --tls-cert F --tls-key K (scripts/irpos-keystore create-tls-cert), with
 // NODE_EXTRA_CA_CERTS=F so that Node trusts the certificate. --check: exit 1 unless every
 // client was served without an error and the service exited 0 (the ctest dashboard_load_tls).
 // Node built-ins only (Node 22 has WebSocket without the flag).
-import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
+import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
 import { parseArgs } from 'node:util';
@@ -26,6 +27,7 @@ const { values: opt } = parseArgs({
     mjpeg: { type: 'string', default: '16' },          // MJPEG viewers reading as fast as sent
     ws: { type: 'string', default: '4' },              // WebSocket clients
     slow: { type: 'string', default: '1' },            // MJPEG clients reading 1 part/s
+    foxglove: { type: 'string', default: '0' },        // Foxglove clients, every channel
     fps: { type: 'string', default: '15' },            // ?fps= the viewers ask for
     'service-arg': { type: 'string', multiple: true, default: [] },  // passed on as they are
     'tls-cert': { type: 'string' },  // dashboard.tls_cert (HTTPS, WSS)
@@ -72,6 +74,13 @@ const slope = (xs, ys) => {
   return sxy / sxx;
 };
 
+// CPU time the process has used (user + system), seconds (/proc/PID/stat, clock ticks of 100 Hz).
+function cpuSeconds(pid) {
+  const stat = readFileSync(`/proc/${pid}/stat`, 'utf8');
+  const fields = stat.slice(stat.lastIndexOf(')') + 2).split(' ');
+  return (Number(fields[11]) + Number(fields[12])) / 100;  // utime, stime (fields 14, 15)
+}
+
 // Samples /api/status and the service's RSS once a second into `samples` until stopped.
 function sampler(service, phaseRef) {
   const samples = [];
@@ -82,7 +91,8 @@ function sampler(service, phaseRef) {
       try {
         const status = await (await fetch(new URL('api/status', service.url))).json();
         samples.push({ t, phase: phaseRef.phase, fps_out: status.fps_out, fps_in: status.fps_in,
-          dropped: status.dropped, clients: status.clients, rss: rssBytes(service.child.pid) });
+          dropped: status.dropped, clients: status.clients, rss: rssBytes(service.child.pid),
+          cpu_s: cpuSeconds(service.child.pid) });
       } catch (e) {
         samples.push({ t, phase: phaseRef.phase, error: String(e) });
       }
@@ -134,10 +144,43 @@ function wsClient(url, stats) {
   return { close: () => { stats.closing = true; socket.close(); } };
 }
 
+// A Foxglove client (foxglove.websocket.v1, written from the spec as the server is): subscribes
+// to every advertised channel and counts the messages of each, with the age of the image frames.
+function foxgloveClient(url, stats) {
+  const socket = new WebSocket(url, ['foxglove.websocket.v1']);
+  socket.binaryType = 'arraybuffer';
+  const topics = new Map();  // subscription id -> topic
+  socket.addEventListener('message', (event) => {
+    if (typeof event.data === 'string') {
+      const m = JSON.parse(event.data);
+      if (m.op === 'advertise') {
+        const subscriptions = m.channels.map((c, i) => ({ id: i, channelId: c.id }));
+        m.channels.forEach((c, i) => topics.set(i, c.topic));
+        socket.send(JSON.stringify({ op: 'subscribe', subscriptions }));
+      } else if (m.op === 'status' && m.level >= 1) {
+        stats.errors.push(`status: ${m.message}`);
+      }
+      return;
+    }
+    const view = new DataView(event.data);
+    if (view.getUint8(0) !== 1) return;
+    const topic = topics.get(view.getUint32(1, true));
+    stats.messages[topic] = (stats.messages[topic] ?? 0) + 1;
+    if (topic === '/irpos/camera/image/compressed') {
+      stats.image_ages.push(Date.now() - Number(view.getBigUint64(5, true) / 1000000n));
+      stats.image_bytes += event.data.byteLength;
+    }
+  });
+  socket.addEventListener('error', () => { if (!stats.closing) stats.errors.push('error'); });
+  return { close: () => { stats.closing = true; socket.close(); } };
+}
+
 const summaryOf = (samples, phase) => {
   const s = samples.filter((x) => x.phase === phase && x.fps_out != null);
+  // The service's CPU use in the phase: CPU seconds over wall seconds, first to last sample.
+  const cpu = s.length > 1 ? (s.at(-1).cpu_s - s[0].cpu_s) / (s.at(-1).t - s[0].t) : null;
   return { samples: s.length, fps_out_median: round(median(s.map((x) => x.fps_out))),
-    fps_in_median: round(median(s.map((x) => x.fps_in))) };
+    fps_in_median: round(median(s.map((x) => x.fps_in))), cpu_pct: round(cpu * 100, 1) };
 };
 
 async function main() {
@@ -147,7 +190,7 @@ async function main() {
   // More clients than the default connection limit (16): a config file raises it.
   const configDir = mkdtempSync(path.join(tmpdir(), 'irpos-load-'));
   const config = path.join(configDir, 'irpos.yaml');
-  const connections = num('mjpeg') + num('ws') + num('slow') + 8;
+  const connections = num('mjpeg') + num('ws') + num('slow') + num('foxglove') + 8;
   const tls = opt['tls-cert'] ? `  tls_cert: ${opt['tls-cert']}\n  tls_key: ${opt['tls-key']}\n` : '';
   writeFileSync(config, `dashboard:\n  max_clients: ${connections}\n${tls}`);
   const service = await startService({ exe: opt.service, xmlProfiles: opt['xml-profiles'],
@@ -163,15 +206,20 @@ async function main() {
   await sleep(baselineS * 1000);
 
   phase.phase = 'load';
-  log(`${loadS} s with ${opt.mjpeg} MJPEG viewers, ${opt.ws} WebSocket clients, ${opt.slow} slow reader`);
+  log(`${loadS} s with ${opt.mjpeg} MJPEG viewers, ${opt.ws} WebSocket clients, ${opt.slow} slow ` +
+    `reader, ${opt.foxglove} Foxglove clients`);
   const fast = Array.from({ length: num('mjpeg') }, () => ({ parts: 0, bytes: 0, ages: [], errors: [] }));
   const slow = Array.from({ length: num('slow') }, () => ({ parts: 0, ages: [], errors: [] }));
   const ws = Array.from({ length: num('ws') }, () => ({ ages: [], errors: [] }));
+  const fox = Array.from({ length: num('foxglove') },
+    () => ({ messages: {}, image_ages: [], image_bytes: 0, errors: [] }));
   const wsUrl = new URL('ws', service.url.replace(/^http/, 'ws')).href;
+  const foxUrl = new URL('foxglove', service.url.replace(/^http/, 'ws')).href;
   const clients = [
     ...fast.map((s) => fastViewer(viewerUrl(service), s)),
     ...slow.map((s) => slowViewer(viewerUrl(service), s)),
     ...ws.map((s) => wsClient(wsUrl, s)),
+    ...fox.map((s) => foxgloveClient(foxUrl, s)),
   ];
   const loadStart = performance.now() / 1000;
   await sleep(loadS * 1000);
@@ -197,13 +245,15 @@ async function main() {
     bench: 'dashboard_load',
     source: opt.source,
     viewer_fps: num('fps'),
-    clients: { mjpeg: fast.length, ws: ws.length, slow: slow.length },
+    clients: { mjpeg: fast.length, ws: ws.length, slow: slow.length, foxglove: fox.length },
     seconds: { baseline_each: baselineS, load: round(loadElapsed, 1) },
     pipeline_fps_out: {
       before, load, after,
       baseline_median: round(baseline),
       drop_pct: baseline ? round((100 * (baseline - load.fps_out_median)) / baseline, 2) : null,
     },
+    // What the clients cost the whole service (pipeline, encoder, sessions), CPU % of one core.
+    service_cpu_pct: { before: before.cpu_pct, load: load.cpu_pct, after: after.cpu_pct },
     rss_mb: {
       before_load: mb(samples.filter((x) => x.phase === 'before' && x.rss).at(-1)?.rss),
       load_first: mb(rssLoad[0]?.rss),
@@ -238,9 +288,21 @@ async function main() {
       fix_age_ms_median: round(median(ws.flatMap((s) => s.ages)), 1),
       errors: ws.flatMap((s) => s.errors),
     },
+    foxglove_clients: {
+      // Per topic: the median over clients of its messages per second.
+      messages_per_s_median: Object.fromEntries([...new Set(fox.flatMap((s) =>
+        Object.keys(s.messages)))].sort().map((t) =>
+        [t, round(median(fox.map((s) => (s.messages[t] ?? 0) / loadElapsed)))])),
+      image_kbytes_median: round(median(fox.map((s) =>
+        s.image_bytes / (s.messages['/irpos/camera/image/compressed'] || 1) / 1000)), 1),
+      image_age_ms_median: round(median(fox.flatMap((s) => s.image_ages)), 1),
+      image_age_ms_max: fox.length ? Math.max(...fox.flatMap((s) => s.image_ages)) : null,
+      errors: fox.flatMap((s) => s.errors),
+    },
     clients_seen_by_service_max: samples.filter((x) => x.clients).reduce((m, x) => ({
-      mjpeg: Math.max(m.mjpeg, x.clients.mjpeg), ws: Math.max(m.ws, x.clients.ws) }),
-    { mjpeg: 0, ws: 0 }),
+      mjpeg: Math.max(m.mjpeg, x.clients.mjpeg), ws: Math.max(m.ws, x.clients.ws),
+      foxglove: Math.max(m.foxglove, x.clients.foxglove ?? 0) }),
+    { mjpeg: 0, ws: 0, foxglove: 0 }),
     status_errors: samples.filter((x) => x.error).map((x) => `${x.phase}: ${x.error}`),
     service_exit_code: exitCode,
   };
@@ -249,10 +311,19 @@ async function main() {
   if (opt.check) {
     const problems = [];
     if (opt['tls-cert'] && result.scheme !== 'https') problems.push(`served ${result.scheme}, not https`);
-    if (!(result.mjpeg_viewers.parts_per_s_min > 0)) problems.push('an MJPEG viewer got no part');
-    if (!(result.ws_clients.fix_per_s_median > 0)) problems.push('the WebSocket clients got no fix');
+    if (num('mjpeg') > 0 && !(result.mjpeg_viewers.parts_per_s_min > 0)) {
+      problems.push('an MJPEG viewer got no part');
+    }
+    if (num('ws') > 0 && !(result.ws_clients.fix_per_s_median > 0)) {
+      problems.push('the WebSocket clients got no fix');
+    }
+    if (num('foxglove') > 0 &&
+        !(result.foxglove_clients.messages_per_s_median['/irpos/pose_cov'] > 0)) {
+      problems.push('the Foxglove clients got no pose');
+    }
     for (const [what, errors] of [['mjpeg', result.mjpeg_viewers.errors],
       ['slow', result.slow_reader.flatMap((s) => s.errors)], ['ws', result.ws_clients.errors],
+      ['foxglove', result.foxglove_clients.errors],
       ['status', result.status_errors]]) {
       if (errors.length) problems.push(`${what} errors: ${errors.join('; ')}`);
     }
