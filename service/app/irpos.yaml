@@ -75,8 +75,10 @@ vision:
   same_pose_range_fraction: 0.05
   evidence_margin: 10         # a rival pose this close in evidence to the best: AMBIGUOUS (10: any)
 
-record:                       # recording into a replay folder (docs/replay-format.md)
+record:                       # recording into a replay folder (docs/replay-format.md), an MCAP file
   dir: ""                     # folder (created; a recording there is replaced); empty: off
+  mcap: ""                    # MCAP file for Foxglove/Lichtblick (fixes, poses, status, JPEG frames;
+                              # replaced if it exists; its folder must exist); empty: off
   queue_frames: 64            # frames waiting for the disk at most (1..10000); when the disk is
                               # slower, frames are dropped (counted, logged), the service never
                               # waits; a write error (disk full) stops the recording, not the service

@@ -33,6 +33,9 @@ void addConfigOptions(CLI::App& app, std::string& config_path, Overrides& o) {
   app.add_option("--record", o.record_dir,
                  "record frames, fixes and stamps into this replay folder (replaces a recording "
                  "there; replay it with --source dir:DIR)");
+  app.add_option("--record-mcap", o.record_mcap,
+                 "record fixes, poses, status and JPEG frames into this MCAP file (replaced if "
+                 "it exists; open it in Foxglove or Lichtblick)");
   app.add_flag_callback(
       "--no-dashboard", [&o] { o.dashboard_enabled = false; }, "no dashboard server");
   const DashboardSettings defaults;

@@ -107,6 +107,7 @@ ServiceConfig parseConfig(const std::string& yaml, const std::string& name) {
       {"security", section(dds::security::settingsTable(c.dds.security, errors), errors)}};
   const Table sim{{"loop", scalar(c.sim_loop, errors)}};
   const Table record{{"dir", scalar(c.record.dir, errors)},
+                     {"mcap", scalar(c.record.mcap, errors)},
                      {"queue_frames", scalar(c.record.queue_frames, errors)}};
   const Table dashboard{{"enabled", scalar(c.dashboard.enabled, errors)},
                         {"address", scalar(c.dashboard.address, errors)},
@@ -188,6 +189,7 @@ void applyOverrides(ServiceConfig& c, const Overrides& o) {
   set(c.status_period_s, o.status_period_s);
   set(c.vision.tracking, o.tracking);
   set(c.record.dir, o.record_dir);
+  set(c.record.mcap, o.record_mcap);
   set(c.dashboard.enabled, o.dashboard_enabled);
   set(c.dashboard.address, o.dashboard_address);
   set(c.dashboard.port, o.dashboard_port);

@@ -70,6 +70,7 @@ TEST(Config, ExampleFileIsTheDefaults) {
   EXPECT_EQ(c.vision.tracking, d.vision.tracking);
   EXPECT_EQ(c.vision.led_height_above_floor_m, d.vision.led_height_above_floor_m);
   EXPECT_EQ(c.record.dir, d.record.dir);
+  EXPECT_EQ(c.record.mcap, d.record.mcap);
   EXPECT_EQ(c.record.queue_frames, d.record.queue_frames);
   EXPECT_EQ(c.dashboard.enabled, d.dashboard.enabled);
   EXPECT_EQ(c.dashboard.address, d.dashboard.address);
@@ -281,6 +282,29 @@ TEST(Config, RecordKeysAndFlag) {
   app.parse(std::vector<std::string>{"/tmp/rec", "--record"});  // reversed, as CLI11 takes them
   applyOverrides(c, o);
   EXPECT_EQ(c.record.dir, "/tmp/rec");
+}
+
+TEST(Config, RecordMcapKeyFlagAndItsChecks) {
+  ServiceConfig c = parseConfig("record: {mcap: /tmp/flight.mcap}\n");
+  EXPECT_EQ(c.record.mcap, "/tmp/flight.mcap");
+  EXPECT_TRUE(validate(c).empty()) << join(validate(c));
+  c.record.mcap = "/no/such/folder/flight.mcap";
+  EXPECT_TRUE(mentions(validate(c),
+                       "record.mcap: '/no/such/folder/flight.mcap' is in "
+                       "'/no/such/folder', which is not a folder"))
+      << join(validate(c));
+  c.record.mcap = "/tmp";
+  EXPECT_TRUE(mentions(validate(c), "record.mcap: '/tmp' is a folder, not a file"))
+      << join(validate(c));
+  EXPECT_NE(loadError("record: {mcap: [a]}\n").find("record.mcap"), std::string::npos);
+
+  CLI::App app;
+  std::string path;
+  Overrides o;
+  addConfigOptions(app, path, o);
+  app.parse(std::vector<std::string>{"/tmp/f.mcap", "--record-mcap"});
+  applyOverrides(c, o);
+  EXPECT_EQ(c.record.mcap, "/tmp/f.mcap");
 }
 
 TEST(Config, ReadsValues) {

@@ -211,16 +211,21 @@ std::vector<std::string> validate(const ServiceConfig& c) {
   for (std::string& p : validateDashboard(c.dashboard)) e.push_back(std::move(p));
   for (std::string& p : validateAttitude(c.attitude)) e.push_back(std::move(p));
   range("photometry.save_period_s", c.photometry.save_period_s, 1, 86400);
-  if (!c.photometry.state_file.empty()) {
-    // Its folder must exist: a typo would otherwise only show at the first save, a minute in.
-    const std::filesystem::path folder =
-        std::filesystem::absolute(c.photometry.state_file).parent_path();
+  // A file's folder must exist: a typo would otherwise only show at the first save (a minute
+  // in) or the first recorded frame.
+  auto fileToWrite = [&](const std::string& key, const std::string& path) {
+    if (path.empty()) return;
+    const std::filesystem::path folder = std::filesystem::absolute(path).parent_path();
     std::error_code ec;
-    if (!std::filesystem::is_directory(folder, ec)) {
-      e.push_back("photometry.state_file: " + q(c.photometry.state_file) + " is in " +
-                  q(folder.string()) + ", which is not a folder");
+    if (std::filesystem::is_directory(path, ec)) {
+      e.push_back(key + ": " + q(path) + " is a folder, not a file");
+    } else if (!std::filesystem::is_directory(folder, ec)) {
+      e.push_back(key + ": " + q(path) + " is in " + q(folder.string()) +
+                  ", which is not a folder");
     }
-  }
+  };
+  fileToWrite("photometry.state_file", c.photometry.state_file);
+  fileToWrite("record.mcap", c.record.mcap);
   for (std::string& p : validateBody(c)) e.push_back(std::move(p));
   // One camera, one mounting: the attitude prior and the body outputs must not disagree on it.
   const bool vehicle_rotation =

@@ -12,7 +12,7 @@ namespace irpos::app {
 // Adds -c/--config (path into `config_path`) and one flag per Overrides field, e.g.
 // --source, --calibration, --no-loop, --exposure-us, --gain, --domain-id, --namespace,
 // --vehicle, --frame-id, --udp-only, --xml-profiles, --status-period, --no-tracking, --record,
-// --no-dashboard, --dashboard-{address,port,token,web-root,max-fps}.
+// --record-mcap, --no-dashboard, --dashboard-{address,port,token,web-root,max-fps}.
 void addConfigOptions(CLI::App& app, std::string& config_path, Overrides& overrides);
 
 }  // namespace irpos::app

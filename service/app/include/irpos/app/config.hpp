@@ -69,9 +69,11 @@ struct VisionSettings {
   double evidence_margin = vision::RivalParams{}.evidence_margin;
 };
 
-// Recording of the processed frames into a replay folder (runtime::RecorderSink).
+// Recording of the processed frames into a replay folder and/or an MCAP file
+// (runtime::RecorderSink, one per target).
 struct RecordSettings {
   std::string dir;        // replay folder to record into; empty: no recording
+  std::string mcap;       // MCAP file to record into (created or replaced); empty: none
   int queue_frames = 64;  // frames waiting for the disk at most (1..10000); more are dropped
 };
 
@@ -175,7 +177,7 @@ struct ServiceConfig {
   DdsSettings dds;                // DDS domain, topic names, transport
   double status_period_s = 1.0;   // period of the status topic, seconds (0.1..60)
   VisionSettings vision;          // tripod pose, LEDs, flight volume, speed, tracking, floor
-  RecordSettings record;          // --record: frames, fixes and stamps into a replay folder
+  RecordSettings record;          // --record, --record-mcap: a replay folder, an MCAP file
   DashboardSettings dashboard;    // the embedded HTTP/WebSocket dashboard
   AttitudeSettings attitude;      // the vehicle's IMU attitude in, for the orientation prior
   VehicleSettings vehicle;        // the camera's mounting on the vehicle, the body frame's name
@@ -215,6 +217,7 @@ struct Overrides {
   std::optional<double> status_period_s;
   std::optional<bool> tracking;
   std::optional<std::string> record_dir;
+  std::optional<std::string> record_mcap;
   std::optional<bool> dashboard_enabled;
   std::optional<std::string> dashboard_address;
   std::optional<int> dashboard_port;

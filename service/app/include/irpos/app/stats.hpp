@@ -10,8 +10,8 @@
 
 namespace irpos::app {
 
-// The recording's counters (--record), filled in by the recorder sink (runtime::RecorderSink);
-// all 0 without a recording.
+// The recordings' counters (--record, --record-mcap), filled in by the recorder sinks
+// (runtime::RecorderSink), summed over both when both record; all 0 without a recording.
 struct RecorderCounters {
   bool active = false;           // a recording was asked for
   std::uint64_t written = 0;     // frames recorded
