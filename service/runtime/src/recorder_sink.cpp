@@ -2,6 +2,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <chrono>
+
 #include "irpos/replay/fixes.hpp"
 #include "irpos/replay/replay.hpp"
 
@@ -45,6 +48,14 @@ RecorderSink::~RecorderSink() {
   close();
 }
 
+std::int64_t RecorderSink::nextLogTime() {
+  const std::int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                               std::chrono::system_clock::now().time_since_epoch())
+                               .count();
+  last_log_time_ns_ = std::max(last_log_time_ns_, now);
+  return last_log_time_ns_;
+}
+
 void RecorderSink::publish(const ProcessedFrame& frame) {
   std::unique_lock lock(mutex_);
   if (closing_) return;
@@ -61,21 +72,33 @@ void RecorderSink::publish(const ProcessedFrame& frame) {
     return;
   }
   lock.unlock();
-  // The copy happens outside the lock; only this thread adds to the queue, so the room checked
-  // above is still there.
-  RecordedFrame r{frame.image.clone(), frame.fix,
+  // The copy happens outside the lock; only this thread adds frames to the queue, and a status
+  // that took the room meanwhile makes the queue one longer than its bound at most.
+  RecordedFrame r{frame.image.clone(),
+                  frame.fix,
                   frame.truth ? std::optional<app::GroundTruth>(*frame.truth) : std::nullopt,
-                  frame.discontinuity};
+                  frame.discontinuity,
+                  frame.system_stamp_ns,
+                  options_.keep_blobs ? frame.blobs : std::vector<vision::Blob>{}};
   lock.lock();
-  queue_.push_back(std::move(r));
+  r.log_time_ns = nextLogTime();
+  queue_.emplace_back(std::move(r));
   wake_.notify_one();
 }
 
-void RecorderSink::publishStatus(const StatusReport&) {
+void RecorderSink::publishStatus(const StatusReport& report) {
   std::uint64_t dropped = 0;
   {
     std::lock_guard lock(mutex_);
     dropped = stats_.dropped;
+    if (options_.record_status && !closing_ && !stats_.failed) {
+      if (queue_.size() >= options_.queue_frames) {
+        ++stats_.statuses_dropped;
+      } else {
+        queue_.emplace_back(RecordedStatus{report, nextLogTime()});
+        wake_.notify_one();
+      }
+    }
   }
   if (dropped > dropped_logged_) {
     spdlog::warn(
@@ -87,46 +110,74 @@ void RecorderSink::publishStatus(const StatusReport&) {
 }
 
 void RecorderSink::addStatus(StatusReport& report) const {
+  // Added to what other recorders put there (--record and --record-mcap both run).
   const RecorderStats s = stats();
-  report.stats.recorder = {true, s.recorded, s.dropped, s.unrecorded, s.failed};
+  app::RecorderCounters& r = report.stats.recorder;
+  r.active = true;
+  r.written += s.recorded;
+  r.dropped += s.dropped;
+  r.unrecorded += s.unrecorded;
+  r.failed = r.failed || s.failed;
 }
 
 void RecorderSink::run() {
   std::unique_ptr<RecordingWriter> writer;
   std::unique_lock lock(mutex_);
+  // Records a failure (path and reason): everything queued and later is unrecorded.
+  auto fail = [&](const std::string& error) {
+    stats_.failed = true;
+    stats_.error = error;
+    for (const Item& item : queue_)
+      stats_.unrecorded += std::holds_alternative<RecordedFrame>(item);
+    queue_.clear();
+    spdlog::error(
+        "recorder: recording to '{}' stopped: {}; the service goes on without "
+        "recording",
+        name_, error);
+    idle_.notify_all();
+  };
   while (true) {
     wake_.wait(lock, [this] { return closing_ || !queue_.empty(); });
     if (queue_.empty()) break;  // closing, and everything is written
-    RecordedFrame frame = std::move(queue_.front());
+    Item item = std::move(queue_.front());
     queue_.pop_front();
     busy_ = true;
     lock.unlock();
+    const bool is_frame = std::holds_alternative<RecordedFrame>(item);
     std::optional<std::string> error;
     try {
       if (!writer) {
         writer = open_();
         spdlog::info("recorder: recording to '{}'", name_);
       }
-      writer->write(frame);
+      if (is_frame) {
+        writer->write(std::get<RecordedFrame>(item));
+      } else {
+        writer->writeStatus(std::get<RecordedStatus>(item));
+      }
     } catch (const std::exception& e) {
       error = e.what();
     }
     lock.lock();
     busy_ = false;
     if (error) {
-      stats_.failed = true;
-      stats_.error = *error;
-      stats_.unrecorded += 1 + queue_.size();
-      queue_.clear();
-      spdlog::error(
-          "recorder: recording to '{}' stopped: {}; the service goes on without "
-          "recording",
-          name_, *error);
-      idle_.notify_all();
-      break;  // publish() counts every later frame as unrecorded
+      stats_.unrecorded += is_frame ? 1 : 0;
+      fail(*error);
+      return;  // publish() counts every later frame as unrecorded
     }
-    ++stats_.recorded;
+    ++(is_frame ? stats_.recorded : stats_.statuses);
     if (queue_.empty()) idle_.notify_all();
+  }
+  if (writer) {
+    lock.unlock();
+    std::optional<std::string> error;
+    try {
+      writer->finish();
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+    lock.lock();
+    if (error) fail(*error);
   }
   idle_.notify_all();
 }
