@@ -25,6 +25,7 @@ set(irpos_idl_types
   nav_msgs/msg/Odometry
   tf2_msgs/msg/TFMessage
   sensor_msgs/msg/Imu
+  sensor_msgs/msg/CompressedImage
   irpos_msgs/msg/Fix
   irpos_msgs/msg/Status
   irpos_msgs/msg/CanStatus

@@ -98,6 +98,15 @@ nav_msgs::msg::Odometry toOdometryMsg(const body::BodyEstimate& e, const BodyFra
   return m;
 }
 
+geometry_msgs::msg::PoseWithCovarianceStamped toBodyPoseMsg(
+    const body::BodyEstimate& e, const BodyFrames& frames,
+    const builtin_interfaces::msg::Time& stamp) {
+  geometry_msgs::msg::PoseWithCovarianceStamped m;
+  m.header(header(frames.world, stamp));
+  m.pose(poseWithCovariance(e.pose));
+  return m;
+}
+
 tf2_msgs::msg::TFMessage toTfMessage(const body::BodyEstimate& e, const BodyFrames& frames,
                                      const builtin_interfaces::msg::Time& stamp) {
   geometry_msgs::msg::TransformStamped t;

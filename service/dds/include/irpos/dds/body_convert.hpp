@@ -14,6 +14,7 @@
 #include <string>
 
 #include "builtin_interfaces/msg/Time.h"
+#include "geometry_msgs/msg/PoseWithCovarianceStamped.h"
 #include "irpos/body/estimator.hpp"
 #include "irpos_msgs/msg/BodyState.h"
 #include "nav_msgs/msg/Odometry.h"
@@ -35,6 +36,12 @@ irpos_msgs::msg::BodyState toBodyStateMsg(const body::BodyEstimate& estimate,
 // For a valid fix. twist: zero with the "unknown" variance until the velocity is valid.
 nav_msgs::msg::Odometry toOdometryMsg(const body::BodyEstimate& estimate, const BodyFrames& frames,
                                       const builtin_interfaces::msg::Time& stamp);
+
+// For a valid fix: the body pose with its covariance (what Odometry's pose carries), for the
+// Foxglove channel and MCAP recordings (service/channels); no DDS topic of its own.
+geometry_msgs::msg::PoseWithCovarianceStamped toBodyPoseMsg(
+    const body::BodyEstimate& estimate, const BodyFrames& frames,
+    const builtin_interfaces::msg::Time& stamp);
 
 // For a valid fix: one transform world -> body.
 tf2_msgs::msg::TFMessage toTfMessage(const body::BodyEstimate& estimate, const BodyFrames& frames,
