@@ -8,7 +8,7 @@ add_library(irpos_channels src/channels.cpp src/schemas.cpp)
 add_library(irpos::channels ALIAS irpos_channels)
 target_include_directories(irpos_channels PUBLIC include)
 target_link_libraries(irpos_channels
-  PUBLIC irpos_vision irpos_body
+  PUBLIC irpos_vision irpos_body irpos_service_core
   PRIVATE irpos_dds irpos_dds_msgs fastcdr nlohmann_json::nlohmann_json irpos_warnings)
 
 if(IRPOS_BUILD_TESTS)

@@ -50,9 +50,9 @@ bool encodeCameraPose(const Context& c, const Sample& s, Bytes& out) {
 
 bool encodeBodyPose(const Context& c, const Sample& s, Bytes& out) {
   if (s.fix == nullptr || !s.fix->valid()) return false;
-  toCdr(dds::toBodyPoseMsg(bodyOf(c, *s.fix), {c.world_frame, c.body_frame},
-                           dds::toTime(s.stamp_ns)),
-        out);
+  toCdr(
+      dds::toBodyPoseMsg(bodyOf(c, *s.fix), {c.world_frame, c.body_frame}, dds::toTime(s.stamp_ns)),
+      out);
   return true;
 }
 
@@ -61,8 +61,8 @@ bool encodeBodyPose(const Context& c, const Sample& s, Bytes& out) {
 bool encodeTransforms(const Context& c, const Sample& s, Bytes& out) {
   if (s.fix == nullptr || !s.fix->valid()) return false;
   const builtin_interfaces::msg::Time stamp = dds::toTime(s.stamp_ns);
-  tf2_msgs::msg::TFMessage m = dds::toTfMessage(bodyOf(c, *s.fix), {c.world_frame, c.body_frame},
-                                                stamp);
+  tf2_msgs::msg::TFMessage m =
+      dds::toTfMessage(bodyOf(c, *s.fix), {c.world_frame, c.body_frame}, stamp);
   body::BodyEstimate camera;
   camera.status = s.fix->status;
   camera.pose.position_m = s.fix->position_m;
@@ -142,47 +142,69 @@ bool encodeSiteMap(const Context& c, const Sample& s, Bytes& out) {
 }
 
 Channel ros2Channel(std::string topic, std::string_view type, Input input, Encoder encode) {
-  return {std::move(topic), std::string(type), "ros2msg", detail::ros2msgSchema(type), "cdr",
-          input, encode};
-}
-
-Channel jsonChannel(std::string topic, std::string name, std::string_view schema, Input input,
-             Encoder encode) {
-  return {std::move(topic), std::move(name), "jsonschema", std::string(schema), "json", input,
+  return {std::move(topic),
+          std::string(type),
+          "ros2msg",
+          detail::ros2msgSchema(type),
+          "cdr",
+          input,
           encode};
 }
 
+Channel jsonChannel(std::string topic, std::string name, std::string_view schema, Input input,
+                    Encoder encode) {
+  return {std::move(topic), std::move(name), "jsonschema", std::string(schema),
+          "json",           input,           encode};
+}
+
 }  // namespace
+
+Context contextFor(const app::ServiceConfig& config, vision::SiteMap site) {
+  Context c;
+  c.world_frame = config.dds.frame_id;
+  c.body_frame = config.vehicle.body_frame_id;
+  c.mounting = app::bodyEstimatorParams(config).mounting;
+  if (site.sets.empty()) {
+    vision::LedSet tripod;
+    tripod.id = 0;
+    tripod.world_from_set = app::worldFromTripod(config.vision);
+    tripod.leds = config.vision.leds;
+    site.sets.push_back(tripod);
+  }
+  c.site = std::move(site);
+  return c;
+}
 
 std::span<const Channel> channels() {
   static const std::vector<Channel> table = {
       // The annotated frame. sensor_msgs/CompressedImage in CDR rather than foxglove's JSON
       // CompressedImage: JSON would carry the JPEG in base64 (a third more bytes, and an encode
       // per frame); Foxglove's Image panel shows this ROS type as it is, and ROS 2 bags carry it.
-      ros2Channel("/irpos/camera/image/compressed", "sensor_msgs/msg/CompressedImage", Input::kImage,
-           encodeImage),
+      ros2Channel("/irpos/camera/image/compressed", "sensor_msgs/msg/CompressedImage",
+                  Input::kImage, encodeImage),
       // The camera pose with its covariance: the bytes of DDS rt/irpos/pose_cov (same type, same
       // conversion), so Foxglove and ROS 2 see one message under one name.
       ros2Channel("/irpos/pose_cov", "geometry_msgs/msg/PoseWithCovarianceStamped", Input::kFix,
-           encodeCameraPose),
+                  encodeCameraPose),
       // The vehicle body's pose with covariance (what irpos/odom's pose holds), a ROS type.
-      ros2Channel("/irpos/body_pose_cov", "geometry_msgs/msg/PoseWithCovarianceStamped", Input::kFix,
-           encodeBodyPose),
+      ros2Channel("/irpos/body_pose_cov", "geometry_msgs/msg/PoseWithCovarianceStamped",
+                  Input::kFix, encodeBodyPose),
       // world -> body and world -> camera: tf2_msgs/TFMessage is what Foxglove's 3D panel builds
       // its frame tree from.
       ros2Channel("/tf", "tf2_msgs/msg/TFMessage", Input::kFix, encodeTransforms),
       // The fix as the dashboard sends it: every frame, valid or not, with the status, residual,
       // image points and latency, none of which a ROS pose type carries; already JSON (/ws).
-      jsonChannel("/irpos/fix_json", "irpos.Fix", detail::kFixJsonSchema, Input::kFixJson, encodeText),
+      jsonChannel("/irpos/fix_json", "irpos.Fix", detail::kFixJsonSchema, Input::kFixJson,
+                  encodeText),
       // The service's health as the dashboard sends it (rates, drops, camera, CAN, recorder):
       // JSON already, and readable in Foxglove's Raw Messages and Plot panels by field name.
-      jsonChannel("/irpos/status_json", "irpos.Status", detail::kStatusJsonSchema, Input::kStatusJson,
-           encodeText),
+      jsonChannel("/irpos/status_json", "irpos.Status", detail::kStatusJsonSchema,
+                  Input::kStatusJson, encodeText),
       // The LED sets as Foxglove scene entities: foxglove.SceneUpdate exists as JSON schema in
       // Foxglove (its protobuf/flatbuffer forms would need a library we do not have) and has no
       // ROS type; once per run.
-      jsonChannel("/irpos/site_map", "foxglove.SceneUpdate", detail::kSceneUpdateSchema, Input::kSiteMap,
-           encodeSiteMap),
+      jsonChannel("/irpos/site_map", "foxglove.SceneUpdate", detail::kSceneUpdateSchema,
+                  Input::kSiteMap, encodeSiteMap),
   };
   return table;
 }

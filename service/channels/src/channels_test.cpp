@@ -129,8 +129,8 @@ TEST(Channels, BodyPoseDecodesToTheMountedBody) {
   const vision::Fix f = validFix();
   const Context ctx = context();
   const body::BodyPose b = body::bodyPose(f, ctx.mounting);
-  const auto m = fromCdr<geometry_msgs::msg::PoseWithCovarianceStamped>(encode(
-      row("/irpos/body_pose_cov"), fixSample(f, kStamp), ctx));
+  const auto m = fromCdr<geometry_msgs::msg::PoseWithCovarianceStamped>(
+      encode(row("/irpos/body_pose_cov"), fixSample(f, kStamp), ctx));
   expectStamp(m.header(), "world");
   expectPose(m.pose().pose(), b.position_m, b.orientation.normalized());
   EXPECT_NE(b.position_m, f.position_m);  // the lever arm moved it: not the camera's pose
@@ -145,8 +145,7 @@ TEST(Channels, TransformsAreWorldToBodyAndWorldToCamera) {
   const vision::Fix f = validFix();
   const Context ctx = context();
   const body::BodyPose b = body::bodyPose(f, ctx.mounting);
-  const auto m = fromCdr<tf2_msgs::msg::TFMessage>(
-      encode(row("/tf"), fixSample(f, kStamp), ctx));
+  const auto m = fromCdr<tf2_msgs::msg::TFMessage>(encode(row("/tf"), fixSample(f, kStamp), ctx));
   ASSERT_EQ(m.transforms().size(), 2u);
   const auto& body = m.transforms()[0];
   const auto& cam = m.transforms()[1];
@@ -173,21 +172,20 @@ TEST(Channels, PoseChannelsGiveNothingForAnInvalidFix) {
   for (const Channel& c : channels()) {
     if (c.input != Input::kFix) continue;
     Bytes out;
-    EXPECT_FALSE(c.encode(context(), fixSample(f, kStamp), out))
-        << c.topic;
+    EXPECT_FALSE(c.encode(context(), fixSample(f, kStamp), out)) << c.topic;
   }
 }
 
 TEST(Channels, ImageCarriesTheJpegBytesAsTheyAre) {
   const Bytes jpeg = {0xff, 0xd8, 0xff, 0xe0, 1, 2, 3, 0xff, 0xd9};
-  const auto m = fromCdr<sensor_msgs::msg::CompressedImage>(encode(
-      row("/irpos/camera/image/compressed"), imageSample(jpeg, kStamp)));
+  const auto m = fromCdr<sensor_msgs::msg::CompressedImage>(
+      encode(row("/irpos/camera/image/compressed"), imageSample(jpeg, kStamp)));
   expectStamp(m.header(), "cam");
   EXPECT_EQ(m.format(), "jpeg");
   EXPECT_EQ(m.data(), jpeg);
   Bytes out;
-  EXPECT_FALSE(row("/irpos/camera/image/compressed")
-                   .encode(context(), imageSample({}, kStamp), out));
+  EXPECT_FALSE(
+      row("/irpos/camera/image/compressed").encode(context(), imageSample({}, kStamp), out));
 }
 
 TEST(Channels, JsonRowsCarryTheProducersText) {
@@ -210,8 +208,7 @@ TEST(Channels, SiteMapIsOneEntityPerLedSetWithItsLedsInTheWorld) {
   b.world_from_set.translation = {10, 0, 2.6};
   b.world_from_set.rotation = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ());
   ctx.site.sets = {a, b};
-  const Bytes out =
-      encode(row("/irpos/site_map"), siteMapSample(kStamp), ctx);
+  const Bytes out = encode(row("/irpos/site_map"), siteMapSample(kStamp), ctx);
   const auto j = nlohmann::json::parse(std::string(out.begin(), out.end()));
   ASSERT_EQ(j["entities"].size(), 2u);
   const auto& e = j["entities"][1];
@@ -258,13 +255,12 @@ std::vector<std::string> idlMembers(std::string_view type) {
 }
 
 TEST(Channels, Ros2msgDefinitionsNameTheIdlMembersInOrder) {
-  for (const char* type : {"builtin_interfaces/msg/Time", "std_msgs/msg/Header",
-                           "geometry_msgs/msg/Point", "geometry_msgs/msg/Vector3",
-                           "geometry_msgs/msg/Quaternion", "geometry_msgs/msg/Pose",
-                           "geometry_msgs/msg/PoseWithCovariance",
-                           "geometry_msgs/msg/PoseWithCovarianceStamped",
-                           "geometry_msgs/msg/Transform", "geometry_msgs/msg/TransformStamped",
-                           "tf2_msgs/msg/TFMessage", "sensor_msgs/msg/CompressedImage"}) {
+  for (const char* type :
+       {"builtin_interfaces/msg/Time", "std_msgs/msg/Header", "geometry_msgs/msg/Point",
+        "geometry_msgs/msg/Vector3", "geometry_msgs/msg/Quaternion", "geometry_msgs/msg/Pose",
+        "geometry_msgs/msg/PoseWithCovariance", "geometry_msgs/msg/PoseWithCovarianceStamped",
+        "geometry_msgs/msg/Transform", "geometry_msgs/msg/TransformStamped",
+        "tf2_msgs/msg/TFMessage", "sensor_msgs/msg/CompressedImage"}) {
     std::istringstream text{std::string(detail::msgDefinition(type))};
     std::vector<std::string> names;
     std::string field_type;
@@ -277,9 +273,9 @@ TEST(Channels, Ros2msgDefinitionsNameTheIdlMembersInOrder) {
 TEST(Channels, Ros2msgSchemaListsEveryUsedTypeOnce) {
   const std::string s = detail::ros2msgSchema("tf2_msgs/msg/TFMessage");
   EXPECT_EQ(s.rfind("geometry_msgs/TransformStamped[] transforms\n", 0), 0u) << s;
-  for (const char* dep : {"geometry_msgs/TransformStamped", "std_msgs/Header",
-                          "builtin_interfaces/Time", "geometry_msgs/Transform",
-                          "geometry_msgs/Vector3", "geometry_msgs/Quaternion"}) {
+  for (const char* dep :
+       {"geometry_msgs/TransformStamped", "std_msgs/Header", "builtin_interfaces/Time",
+        "geometry_msgs/Transform", "geometry_msgs/Vector3", "geometry_msgs/Quaternion"}) {
     const std::string line = "\nMSG: " + std::string(dep) + "\n";
     const std::size_t at = s.find(line);
     EXPECT_NE(at, std::string::npos) << dep;
@@ -287,6 +283,28 @@ TEST(Channels, Ros2msgSchemaListsEveryUsedTypeOnce) {
     EXPECT_EQ(s.substr(at - 80, 80), std::string(80, '=')) << dep;
   }
   EXPECT_THROW((void)detail::ros2msgSchema("nav_msgs/msg/Nothing"), std::invalid_argument);
+}
+
+TEST(Channels, ContextForTheServiceTakesItsFramesMountingAndSite) {
+  app::ServiceConfig config;
+  config.dds.frame_id = "hall";
+  config.vehicle.body_frame_id = "uav";
+  config.vision.tripod_translation_m = {1, 2, 3};
+  const Context c = contextFor(config, {});
+  EXPECT_EQ(c.world_frame, "hall");
+  EXPECT_EQ(c.body_frame, "uav");
+  EXPECT_TRUE(c.mounting.body_from_camera.rotation.isApprox(
+      app::bodyEstimatorParams(config).mounting.body_from_camera.rotation));
+  ASSERT_EQ(c.site.sets.size(), 1u);  // no site map: the one tripod, set 0
+  EXPECT_EQ(c.site.sets[0].id, 0);
+  EXPECT_EQ(c.site.sets[0].world_from_set.translation, Eigen::Vector3d(1, 2, 3));
+
+  vision::SiteMap site;
+  site.sets.resize(2);
+  site.sets[1].id = 9;
+  const Context s = contextFor(config, site);
+  ASSERT_EQ(s.site.sets.size(), 2u);
+  EXPECT_EQ(s.site.sets[1].id, 9);
 }
 
 }  // namespace

@@ -15,8 +15,8 @@ std::string ros2msgSchema(std::string_view type);
 // The .msg text of one type (no dependencies), fully qualified type names ("geometry_msgs/Pose").
 std::string_view msgDefinition(std::string_view type);
 
-extern const std::string_view kFixJsonSchema;       // the dashboard's fix message (fixJson)
-extern const std::string_view kStatusJsonSchema;    // its status message (statusJson)
-extern const std::string_view kSceneUpdateSchema;   // foxglove.SceneUpdate, the parts we fill
+extern const std::string_view kFixJsonSchema;      // the dashboard's fix message (fixJson)
+extern const std::string_view kStatusJsonSchema;   // its status message (statusJson)
+extern const std::string_view kSceneUpdateSchema;  // foxglove.SceneUpdate, the parts we fill
 
 }  // namespace irpos::channels::detail

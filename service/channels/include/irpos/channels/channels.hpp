@@ -18,6 +18,7 @@
 #include <string_view>
 #include <vector>
 
+#include "irpos/app/config.hpp"
 #include "irpos/body/mounting.hpp"
 #include "irpos/vision/fix.hpp"
 #include "irpos/vision/site.hpp"
@@ -42,6 +43,11 @@ struct Context {
   body::Mounting mounting;                    // body_from_camera (vehicle.*)
   vision::SiteMap site;                       // the LED sets of the site map channel
 };
+
+// The context of a service run: frames from dds.frame_id and vehicle.body_frame_id, the mounting
+// from vehicle.* (app::bodyEstimatorParams), the site map `site` as loaded (--site), or with no
+// sets the one tripod of vision.tripod / vision.leds as set 0 (what the pipeline then uses).
+Context contextFor(const app::ServiceConfig& config, vision::SiteMap site);
 
 // One thing the pipeline produced; only the member of `input` is read.
 struct Sample {
