@@ -7,37 +7,6 @@ namespace {
 
 constexpr std::uint8_t kMagic[8] = {0x89, 'M', 'C', 'A', 'P', '0', '\r', '\n'};
 
-// Little-endian fields of one record's content; reading past its end is an McapError.
-class Fields {
- public:
-  Fields(std::span<const std::uint8_t> b, std::size_t at, std::size_t end)
-      : b_(b), at_(at), end_(end) {}
-  std::uint64_t le(int n) {
-    need(static_cast<std::size_t>(n));
-    std::uint64_t v = 0;
-    for (int i = 0; i < n; ++i)
-      v |= std::uint64_t{b_[at_ + static_cast<std::size_t>(i)]} << (8 * i);
-    at_ += static_cast<std::size_t>(n);
-    return v;
-  }
-  std::string str() {
-    const auto n = static_cast<std::size_t>(le(4));
-    need(n);
-    std::string s(reinterpret_cast<const char*>(b_.data() + at_), n);
-    at_ += n;
-    return s;
-  }
-  std::size_t at() const { return at_; }
-  std::size_t left() const { return end_ - at_; }
-
- private:
-  void need(std::size_t n) const {
-    if (n > end_ - at_) throw McapError("malformed MCAP record at byte " + std::to_string(at_));
-  }
-  std::span<const std::uint8_t> b_;
-  std::size_t at_, end_;
-};
-
 Channel channelOf(std::span<const std::uint8_t> b, const Record& r, std::uint16_t& id) {
   Fields f(b, r.content, r.content + r.length);
   id = static_cast<std::uint16_t>(f.le(2));
@@ -66,6 +35,31 @@ MessageRecord messageOf(std::span<const std::uint8_t> b, const Record& r) {
 }
 
 }  // namespace
+
+std::uint64_t Fields::le(int n) {
+  need(static_cast<std::size_t>(n));
+  std::uint64_t v = 0;
+  for (int i = 0; i < n; ++i) v |= std::uint64_t{b_[at_ + static_cast<std::size_t>(i)]} << (8 * i);
+  at_ += static_cast<std::size_t>(n);
+  return v;
+}
+
+std::string Fields::str() {
+  const auto n = static_cast<std::size_t>(le(4));
+  need(n);
+  std::string s(reinterpret_cast<const char*>(b_.data() + at_), n);
+  at_ += n;
+  return s;
+}
+
+void Fields::skip(std::size_t n) {
+  need(n);
+  at_ += n;
+}
+
+void Fields::need(std::size_t n) const {
+  if (n > end_ - at_) throw McapError("malformed MCAP record at byte " + std::to_string(at_));
+}
 
 std::vector<Record> records(std::span<const std::uint8_t> bytes, std::size_t begin,
                             std::size_t end) {

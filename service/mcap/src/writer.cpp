@@ -50,6 +50,13 @@ class Bytes {
     const std::uint64_t n = out_.size() - at - static_cast<std::size_t>(width);
     for (int i = 0; i < width; ++i) out_[at + static_cast<std::size_t>(i)] = (n >> (8 * i)) & 0xff;
   }
+  // Map<K, V> (and Array): a uint32 byte length, then each(key, value) for every entry.
+  template <typename M, typename F>
+  void map(const M& entries, F&& each) {
+    const std::size_t at = begin(4);
+    for (const auto& [k, v] : entries) each(k, v);
+    end(at, 4);
+  }
   // <opcode><uint64 content length><content written by f>
   template <typename F>
   void record(std::uint8_t op, F&& f) {
@@ -82,12 +89,10 @@ void channelRecord(Bytes& b, std::uint16_t id, const Channel& c) {
     b.u16(c.schema_id);
     b.str(c.topic);
     b.str(c.message_encoding);
-    const std::size_t at = b.begin(4);
-    for (const auto& [k, v] : c.metadata) {
+    b.map(c.metadata, [&](const std::string& k, const std::string& v) {
       b.str(k);
       b.str(v);
-    }
-    b.end(at, 4);
+    });
   });
 }
 
@@ -245,12 +250,10 @@ void Writer::flushChunk() {
     ci.index_offsets[channel] = offset_ + buf.size();
     b.record(kMessageIndex, [&] {
       b.u16(channel);
-      const std::size_t at = b.begin(4);
-      for (const auto& [time, off] : entries) {
+      b.map(entries, [&](std::uint64_t time, std::uint64_t off) {
         b.u64(time);
         b.u64(off);
-      }
-      b.end(at, 4);
+      });
     });
   }
   ci.index_length = offset_ + buf.size() - ci.offset - ci.length;
@@ -304,12 +307,10 @@ void Writer::close() {
       b.u32(stats_.chunks);
       b.u64(start_ns_);
       b.u64(end_ns_);
-      const std::size_t at = b.begin(4);
-      for (const auto& [channel, n] : channel_counts_) {
+      b.map(channel_counts_, [&](std::uint16_t channel, std::uint64_t n) {
         b.u16(channel);
         b.u64(n);
-      }
-      b.end(at, 4);
+      });
     });
   });
   group(kChunkIndex, [&] {
@@ -319,12 +320,10 @@ void Writer::close() {
         b.u64(ci.end_time);
         b.u64(ci.offset);
         b.u64(ci.length);
-        const std::size_t at = b.begin(4);
-        for (const auto& [channel, off] : ci.index_offsets) {
+        b.map(ci.index_offsets, [&](std::uint16_t channel, std::uint64_t off) {
           b.u16(channel);
           b.u64(off);
-        }
-        b.end(at, 4);
+        });
         b.u64(ci.index_length);
         b.str("");
         b.u64(ci.records_size);  // compressed size: the same, uncompressed

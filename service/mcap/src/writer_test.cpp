@@ -28,34 +28,8 @@ class MemoryOutput final : public Output {
   std::size_t limit_;
 };
 
-// A reader of our own for the test, from the spec: every field is checked where it is parsed.
-class Cursor {
- public:
-  Cursor(const std::vector<std::uint8_t>& b, std::size_t at, std::size_t end)
-      : b_(b), at_(at), end_(end) {}
-  bool done() const { return at_ >= end_; }
-  std::size_t at() const { return at_; }
-  std::uint64_t le(int n) {
-    if (at_ + static_cast<std::size_t>(n) > end_) throw std::runtime_error("past the end");
-    std::uint64_t v = 0;
-    for (int i = 0; i < n; ++i)
-      v |= std::uint64_t{b_[at_ + static_cast<std::size_t>(i)]} << (8 * i);
-    at_ += static_cast<std::size_t>(n);
-    return v;
-  }
-  std::string str() {
-    const auto n = static_cast<std::size_t>(le(4));
-    if (at_ + n > end_) throw std::runtime_error("string past the end");
-    std::string s(b_.begin() + static_cast<long>(at_), b_.begin() + static_cast<long>(at_ + n));
-    at_ += n;
-    return s;
-  }
-  void skip(std::size_t n) { at_ += n; }
-
- private:
-  const std::vector<std::uint8_t>& b_;
-  std::size_t at_, end_;
-};
+// The library's field reader, as a cursor over the file.
+using Cursor = Fields;
 
 std::span<const std::uint8_t> span(const std::vector<std::uint8_t>& b, std::size_t at,
                                    std::size_t n) {

@@ -22,6 +22,24 @@ struct Record {
   std::size_t length = 0;   // content length, bytes
 };
 
+// Little-endian fields (spec, "Serialization") of bytes[at, end), read in order; reading past
+// `end` is an McapError naming the offset.
+class Fields {
+ public:
+  Fields(std::span<const std::uint8_t> bytes, std::size_t at, std::size_t end)
+      : b_(bytes), at_(at), end_(end) {}
+  std::uint64_t le(int n);  // an n-byte unsigned integer
+  std::string str();        // a String (uint32 length, bytes)
+  void skip(std::size_t n);
+  std::size_t at() const { return at_; }
+  std::size_t left() const { return end_ - at_; }
+
+ private:
+  void need(std::size_t n) const;
+  std::span<const std::uint8_t> b_;
+  std::size_t at_, end_;
+};
+
 // The records in bytes[begin, end), in order; stops before a record that does not fit (a file cut
 // in the middle of a record).
 std::vector<Record> records(std::span<const std::uint8_t> bytes, std::size_t begin,
