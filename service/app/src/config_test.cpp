@@ -279,12 +279,14 @@ TEST(Config, RecordKeysAndFlag) {
   std::string path;
   Overrides o;
   addConfigOptions(app, path, o);
-  app.parse(std::vector<std::string>{"/tmp/rec", "--record"});  // reversed, as CLI11 takes them
+  // reversed, as CLI11 takes them
+  app.parse(std::vector<std::string>{"/tmp/f.mcap", "--record-mcap", "/tmp/rec", "--record"});
   applyOverrides(c, o);
   EXPECT_EQ(c.record.dir, "/tmp/rec");
+  EXPECT_EQ(c.record.mcap, "/tmp/f.mcap");
 }
 
-TEST(Config, RecordMcapKeyFlagAndItsChecks) {
+TEST(Config, RecordMcapKeyAndItsChecks) {
   ServiceConfig c = parseConfig("record: {mcap: /tmp/flight.mcap}\n");
   EXPECT_EQ(c.record.mcap, "/tmp/flight.mcap");
   EXPECT_TRUE(validate(c).empty()) << join(validate(c));
@@ -297,14 +299,6 @@ TEST(Config, RecordMcapKeyFlagAndItsChecks) {
   EXPECT_TRUE(mentions(validate(c), "record.mcap: '/tmp' is a folder, not a file"))
       << join(validate(c));
   EXPECT_NE(loadError("record: {mcap: [a]}\n").find("record.mcap"), std::string::npos);
-
-  CLI::App app;
-  std::string path;
-  Overrides o;
-  addConfigOptions(app, path, o);
-  app.parse(std::vector<std::string>{"/tmp/f.mcap", "--record-mcap"});
-  applyOverrides(c, o);
-  EXPECT_EQ(c.record.mcap, "/tmp/f.mcap");
 }
 
 TEST(Config, ReadsValues) {
