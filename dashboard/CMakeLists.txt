@@ -35,10 +35,12 @@ target_compile_definitions(irpos_dashboard PRIVATE
   IRPOS_DASHBOARD_WEB_ROOT="${CMAKE_CURRENT_SOURCE_DIR}/web"
   BOOST_ASIO_NO_DEPRECATED)
 
-add_library(irpos_dashboard_sink src/dashboard_sink.cpp)
+# recording_channels.cpp: the MCAP recording's rows (--record-mcap) from the shared channel table,
+# with the dashboard's own JSON and annotated JPEG.
+add_library(irpos_dashboard_sink src/dashboard_sink.cpp src/recording_channels.cpp)
 target_link_libraries(irpos_dashboard_sink
-  PUBLIC irpos_dashboard irpos_service_runtime
-  PRIVATE irpos_warnings)
+  PUBLIC irpos_dashboard irpos_service_runtime irpos_channels
+  PRIVATE opencv_imgcodecs irpos_warnings)
 
 install(DIRECTORY web/ DESTINATION share/irpos/dashboard/web
   PATTERN "package*.json" EXCLUDE PATTERN "*.sh" EXCLUDE)

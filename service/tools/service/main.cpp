@@ -18,6 +18,7 @@
 #include "irpos/common/exit_codes.hpp"
 #include "irpos/common/stop_signals.hpp"
 #include "irpos/dashboard/dashboard_sink.hpp"
+#include "irpos/dashboard/recording_channels.hpp"
 #include "irpos/dds/can_status_reader.hpp"
 #include "irpos/dds/imu_reader.hpp"
 #include "irpos/dds/participant.hpp"
@@ -25,6 +26,7 @@
 #include "irpos/dds/security_config.hpp"
 #include "irpos/runtime/attitude_feed.hpp"
 #include "irpos/runtime/dds_sink.hpp"
+#include "irpos/runtime/mcap_recording.hpp"
 #include "irpos/runtime/photometry_store.hpp"
 #include "irpos/runtime/recorder_sink.hpp"
 #include "irpos/runtime/service.hpp"
@@ -197,6 +199,22 @@ int main(int argc, char** argv) {
     spdlog::info("site: {} LED sets from {}", site.sets.size(), config.site);
     service_options.site = std::move(site);
   }
+  // --record-mcap / record.mcap: the shared channel table's messages (the ones the Foxglove
+  // endpoint sends) into an MCAP file, on a recorder thread of its own with the same queue and
+  // error handling as --record.
+  std::unique_ptr<runtime::RecorderSink> mcap_recorder;
+  if (!config.record.mcap.empty()) {
+    mcap_recorder = std::make_unique<runtime::RecorderSink>(
+        config.record.mcap,
+        [path = config.record.mcap,
+         rows = dashboard::recordingChannels(
+             channels::contextFor(config, service_options.site.value_or(vision::SiteMap{})),
+             config.dashboard.jpeg_quality)] {
+          return runtime::openMcapRecording(path, rows, {"irpos-service " IRPOS_VERSION});
+        },
+        dashboard::mcapRecorderOptions(config.record.queue_frames));
+    sink.add(*mcap_recorder);
+  }
   std::unique_ptr<runtime::AttitudeFeed> attitude;
   std::unique_ptr<dds::ImuReader> imu_reader;
   if (config.attitude.enable) {
@@ -244,6 +262,8 @@ int main(int argc, char** argv) {
     spdlog::info("attitude: {} IMU samples, {} rejected, {} frames with a current attitude",
                  s.attitude.samples, s.attitude.rejected, s.attitude.frames);
   }
-  if (recorder) recorder->close();  // writes what is queued, logs what was recorded and dropped
+  // Each writes what is queued, logs what was recorded and dropped; the MCAP file gets its summary.
+  if (recorder) recorder->close();
+  if (mcap_recorder) mcap_recorder->close();
   return 0;
 }
