@@ -187,6 +187,8 @@ set_tests_properties(irpos_service_record_replay_bit_identical PROPERTIES LABELS
 
 # The dashboard page in Chromium against irpos-service (node + playwright-core).
 add_subdirectory(dashboard)
+# --record-mcap read back by @mcap/core (node): indexed, after a SIGKILL, on a full disk.
+add_subdirectory(mcap)
 
 # SocketCAN for real, in user-mode-linux (this host's kernel has no AF_CAN; UML boots Debian's
 # 6.1 kernel as a process): irpos-service -> DDS -> irpos-can-bridge -> vcan0 -> candump inside
