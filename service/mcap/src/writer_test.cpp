@@ -49,6 +49,14 @@ TEST(McapCrc32, IsTheIsoHdlcCrc) {
   const auto a = payload("1234"), b = payload("56789");
   EXPECT_EQ(crc32Update(crc32Update(0, a), b), 0xCBF43926u);
   EXPECT_EQ(crc32Update(0, {}), 0u);
+  // Long enough for the eight-byte steps, split at an odd place: zlib.crc32 gives 0xb0c0df2a.
+  std::vector<std::uint8_t> ramp;
+  for (int k = 0; k < 3; ++k) {
+    for (int i = 0; i < 256; ++i) ramp.push_back(static_cast<std::uint8_t>(i));
+  }
+  EXPECT_EQ(crc32Update(0, ramp), 0xb0c0df2au);
+  const std::span<const std::uint8_t> all(ramp);
+  EXPECT_EQ(crc32Update(crc32Update(0, all.first(333)), all.subspan(333)), 0xb0c0df2au);
 }
 
 // Writes two channels over several chunks and checks every record against the spec.
