@@ -4,10 +4,16 @@
 // pipeline_full_search_distractors: the first 240 frames of the distractors scenario (lamps,
 // windows, reflections, stray LEDs: the cost of resecting rivals).
 // floor_read_frame: every pixel of the same frames read once (the memory floor of a full search).
+// mcap_*: what --record-mcap costs per frame, on the same frames with their fixes and blobs:
+// the vision thread's hand-over (recorder_publish), the recorder thread's work (mcap_record_frame:
+// every channel's message of the frame, the annotated JPEG included, written to a file) and the
+// MCAP writer alone (mcap_writer_only: those messages' bytes into chunks, indexes and CRCs).
 // OpenCV runs single-threaded (cv::setNumThreads(1)); pin the process to one core with taskset.
 #include <benchmark/benchmark.h>
+#include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/core/hal/intrin.hpp>
@@ -17,6 +23,8 @@
 #include <vector>
 
 #include "irpos/baseline/paper_chain.hpp"
+#include "irpos/dashboard/recording_channels.hpp"
+#include "irpos/runtime/mcap_recording.hpp"
 #include "irpos/sim/scenario.hpp"
 #include "irpos/vision/pipeline.hpp"
 
@@ -32,6 +40,9 @@ struct Frames {
   // Per frame, from a full-pipeline pass: the LED bearings and the fix's tripod-frame position.
   std::vector<vision::Bearings> bearings;
   std::vector<Eigen::Vector3d> positions;
+  // Per frame: the full pipeline's fix and blobs (what the recorder gets).
+  std::vector<vision::Fix> fixes;
+  std::vector<std::vector<vision::Blob>> blobs;
 };
 
 Frames render(const std::string& name) {
@@ -42,6 +53,8 @@ Frames render(const std::string& name) {
   for (std::size_t i = 0; i < kFrames; ++i) {
     sim::SimFrame s = scenario->frame(i);
     const vision::Fix fix = pipeline.process(s.image, {s.sequence, s.stamp_ns});
+    out.fixes.push_back(fix);
+    out.blobs.push_back(pipeline.lastBlobs());
     if (fix.valid()) {
       vision::Bearings b;
       for (int k = 0; k < 3; ++k) {
@@ -272,6 +285,102 @@ void stage_blobs(benchmark::State& state) {
   }
 }
 
+// The frames as the recorder thread gets them; 60 fps capture stamps.
+std::vector<runtime::RecordedFrame> recordedFrames() {
+  const Frames& f = frames();
+  std::vector<runtime::RecordedFrame> out;
+  for (std::size_t i = 0; i < f.images.size(); ++i) {
+    const auto stamp = static_cast<std::int64_t>(1'700'000'000'000'000'000 + i * 16'666'667);
+    out.push_back(
+        {f.images[i], f.fixes[i], std::nullopt, false, stamp, f.blobs[i], stamp + 1'000'000});
+  }
+  return out;
+}
+
+std::string benchFile(const char* name) {
+  return "/tmp/irpos-bench-" + std::string(name) + ".mcap";
+}
+
+void mcap_record_frame(benchmark::State& state) {
+  const std::vector<runtime::RecordedFrame> recorded = recordedFrames();
+  const std::string path = benchFile("record");
+  auto writer = runtime::openMcapRecording(
+      path, dashboard::recordingChannels(channels::Context{}, 80), {"irpos-bench"});
+  std::size_t i = 0;
+  for (auto _ : state) {
+    writer->write(recorded[i]);
+    i = (i + 1) % recorded.size();
+  }
+  writer->finish();
+  std::remove(path.c_str());
+}
+
+// Discards the bytes (the writer's own cost, no disk).
+class NullOutput final : public mcap::Output {
+ public:
+  void write(std::span<const std::uint8_t> bytes) override {
+    benchmark::DoNotOptimize(bytes.data());
+  }
+};
+
+void mcap_writer_only(benchmark::State& state) {
+  // Every frame's messages, made once.
+  const std::vector<runtime::RecordedFrame> recorded = recordedFrames();
+  std::vector<runtime::McapChannelRow> rows = dashboard::recordingChannels(channels::Context{}, 80);
+  std::vector<std::vector<std::pair<std::uint16_t, runtime::McapBytes>>> messages(recorded.size());
+  for (std::size_t i = 0; i < recorded.size(); ++i) {
+    for (std::size_t r = 0; r < rows.size(); ++r) {
+      runtime::McapBytes bytes;
+      if (rows[r].from_frame && rows[r].from_frame(recorded[i], bytes)) {
+        messages[i].emplace_back(static_cast<std::uint16_t>(r + 1), std::move(bytes));
+      }
+    }
+  }
+  mcap::WriterOptions o;
+  o.chunk_bytes = runtime::McapRecordingOptions{}.chunk_bytes;
+  mcap::Writer writer(std::make_unique<NullOutput>(), o);
+  for (const auto& row : rows) {
+    writer.addChannel({writer.addSchema({row.schema_name, row.schema_encoding, row.schema}),
+                       row.topic,
+                       row.message_encoding,
+                       {}});
+  }
+  std::size_t i = 0;
+  std::uint32_t seq = 0;
+  std::uint64_t bytes = 0;
+  for (auto _ : state) {
+    const auto t = static_cast<std::uint64_t>(recorded[i].log_time_ns) + seq * 16'666'667ULL;
+    for (const auto& [channel, data] : messages[i]) {
+      writer.write(channel, ++seq, t, t, data);
+      bytes += data.size();
+    }
+    i = (i + 1) % recorded.size();
+  }
+  state.counters["bytes_per_frame"] =
+      static_cast<double>(bytes) / static_cast<double>(state.iterations());
+}
+
+// The recorder thread taking frames and doing nothing with them.
+class NullRecording final : public runtime::RecordingWriter {
+ public:
+  void write(const runtime::RecordedFrame& f) override { benchmark::DoNotOptimize(f.image.data); }
+};
+
+// The vision thread's part of --record-mcap: the frame and its blobs copied into the recorder's
+// queue (a recorder thread that keeps up takes them; `dropped` says whether it did).
+void recorder_publish(benchmark::State& state) {
+  const Frames& f = frames();
+  runtime::RecorderSink sink(
+      "null", [] { return std::make_unique<NullRecording>(); }, dashboard::mcapRecorderOptions(64));
+  std::size_t i = 0;
+  for (auto _ : state) {
+    sink.publish({f.images[i], f.fixes[i], f.blobs[i], 0, nullptr, false});
+    i = (i + 1) % f.images.size();
+  }
+  sink.close();
+  state.counters["dropped"] = static_cast<double>(sink.stats().dropped);
+}
+
 BENCHMARK(floor_read_frame);
 BENCHMARK(pipeline_full_search);
 BENCHMARK(pipeline_full_search_distractors);
@@ -285,12 +394,16 @@ BENCHMARK(stage_threshold);
 BENCHMARK(stage_threshold_distractors);
 BENCHMARK(stage_opencv_calchist);
 BENCHMARK(stage_blobs);
+BENCHMARK(mcap_record_frame);
+BENCHMARK(mcap_writer_only);
+BENCHMARK(recorder_publish);
 
 }  // namespace
 
 int main(int argc, char** argv) {
   cv::setNumThreads(1);
-  frames();  // render outside the timed region
+  spdlog::set_level(spdlog::level::warn);  // the recorder's info lines would go into the JSON
+  frames();                                // render outside the timed region
   distractorFrames();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
