@@ -6,11 +6,11 @@
 #   asan  build-asan/: ASan + UBSan over every test of the executables in asan_targets: the
 #         common helpers (input files, calibration pre-scan), the vision core, the service's
 #         config, sources and frame slot, the runtime (service threads, recorder, DDS sink), the
-#         recordings' readers, the CAN frames and the dashboard server.
+#         recordings' readers, the CAN frames, the dashboard server and the MCAP writer/reader.
 #   tsan  build-tsan/: TSan over the threaded parts' tests: the latest-frame slot (FrameSlot),
-#         the service's threads and the recorder (Service, FanoutSink, RecorderSink), the CAN
-#         bridge (Bridge), the dashboard's frame hub and sessions (DashboardServer,
-#         DashboardLimits).
+#         the service's threads and the recorders (Service, FanoutSink, RecorderSink,
+#         McapRecording), the CAN bridge (Bridge), the dashboard's frame hub and sessions
+#         (DashboardServer, DashboardLimits).
 # Environment: IRPOS_JOBS (default: nproc) for the build and ctest; IRPOS_CCACHE=0 without ccache.
 # Suppressions: tests/sanitizers/*.supp, each entry with its reason (none hides our own code).
 set -euo pipefail
@@ -21,7 +21,7 @@ runs=("$@")
 if [ ${#runs[@]} -eq 0 ]; then runs=(asan tsan); fi
 
 asan_targets=(irpos_common_tests irpos_vision_tests irpos_app_tests irpos_runtime_tests
-  irpos_replay_tests irpos_can_frames_tests irpos_dashboard_tests)
+  irpos_replay_tests irpos_can_frames_tests irpos_dashboard_tests irpos_mcap_tests)
 tsan_targets=(irpos_app_tests irpos_runtime_tests irpos_can_bridge_tests irpos_dashboard_tests)
 
 # Runs a step and prints its wall and CPU time (user + system, children included): CPU time is
@@ -57,7 +57,7 @@ for run in "${runs[@]}"; do
       timed "tsan build" cmake --build build-tsan -j "$jobs" --target "${tsan_targets[@]}"
       export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$root/tests/sanitizers/tsan.supp"
       timed "tsan tests" ctest --test-dir build-tsan --output-on-failure -j "$jobs" -E '_NOT_BUILT$' \
-        -R '^(FrameSlot|Service|FanoutSink|RecorderSink|Bridge|DashboardServer|DashboardLimits)\.'
+        -R '^(FrameSlot|Service|FanoutSink|RecorderSink|McapRecording|Bridge|DashboardServer|DashboardLimits)\.'
       ;;
     *) echo "sanitize: unknown run '$run' (asan, tsan)" >&2; exit 2 ;;
   esac
