@@ -42,9 +42,10 @@ async function fileReadable(path) {
   };
 }
 
-// Every record a streaming read gives (chunk contents included), without the summary.
+// Every record a streaming read gives (the Chunk records and their contents), without the
+// summary.
 function streamRecords(bytes) {
-  const reader = new McapStreamReader({ validateCrcs: true });
+  const reader = new McapStreamReader({ validateCrcs: true, includeChunks: true });
   reader.append(bytes);
   const records = [];
   for (let r; (r = reader.nextRecord()); ) records.push(r);
@@ -229,6 +230,12 @@ test('a recording killed with SIGKILL reads up to its last complete chunk', asyn
     `in ${records.filter((r) => r.type === 'MessageIndex').length} message indexes`);
   // Chunks close after 1 s of log time (not only at 4 MiB): what the kill lost is the open chunk,
   // about a second, plus what still waited in the queue.
+  const chunks = records.filter((r) => r.type === 'Chunk');
+  assert.ok(chunks.length >= 2, `${chunks.length} complete chunks`);
+  for (const c of chunks) {
+    assert.ok(c.messageEndTime - c.messageStartTime < 1000000000n,
+      `a chunk spans ${c.messageEndTime - c.messageStartTime} ns`);
+  }
   assert.ok(fixes.length >= 60, `${fixes.length} fixes`);
   const lostS = Number(killedAtNs - messages.at(-1).logTime) / 1e9;
   t.diagnostic(`the last complete chunk ends ${lostS.toFixed(2)} s before the kill`);
