@@ -147,7 +147,9 @@ set(cli_cases
   "domain_out_of_range|--domain-id|999|2|dds.domain_id: 999"
   "unknown_yaml_key|--config|${unknown_key_yaml}|2|dds.domian_id: unknown key"
   "attitude_topic_relative|--config|${bad_attitude_yaml}|2|attitude.topic: 'mavros/imu/data' is not a ROS name"
-  "namespace_double_slash|--namespace|loc//ir|2|dds.namespace: 'loc//ir' is not a ROS name")
+  "namespace_double_slash|--namespace|loc//ir|2|dds.namespace: 'loc//ir' is not a ROS name"
+  "record_mcap_no_folder|--record-mcap|/nonexistent/f.mcap|2|record.mcap: '/nonexistent/f.mcap' is in '/nonexistent', which is not a folder"
+  "record_mcap_folder|--record-mcap|${hostile_dir}/a_folder|2|record.mcap: '${hostile_dir}/a_folder' is a folder, not a file")
 add_cli_cases(irpos_service_cli ${service_exe} ${cli_cases})
 
 # A replay folder with one unreadable PNG: the frame is skipped with a warning, the replay ends
