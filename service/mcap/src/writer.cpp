@@ -73,6 +73,15 @@ class Bytes {
   std::vector<std::uint8_t>& out_;
 };
 
+// The bytes `f` writes into a fresh Bytes.
+template <typename F>
+std::vector<std::uint8_t> bytesOf(F&& f) {
+  std::vector<std::uint8_t> buf;
+  Bytes b(buf);
+  f(b);
+  return buf;
+}
+
 void schemaRecord(Bytes& b, std::uint16_t id, const Schema& s) {
   b.record(kSchema, [&] {
     b.u16(id);
@@ -185,10 +194,7 @@ std::uint16_t Writer::addSchema(const Schema& schema) {
   if (closed_) throw McapError("addSchema after close()");
   schemas_.push_back(schema);
   const auto id = static_cast<std::uint16_t>(schemas_.size());
-  std::vector<std::uint8_t> buf;
-  Bytes b(buf);
-  schemaRecord(b, id, schema);
-  emit(buf);
+  emit(bytesOf([&](Bytes& b) { schemaRecord(b, id, schema); }));
   return id;
 }
 
@@ -200,10 +206,7 @@ std::uint16_t Writer::addChannel(const Channel& channel) {
   }
   channels_.push_back(channel);
   const auto id = static_cast<std::uint16_t>(channels_.size());
-  std::vector<std::uint8_t> buf;
-  Bytes b(buf);
-  channelRecord(b, id, channel);
-  emit(buf);
+  emit(bytesOf([&](Bytes& b) { channelRecord(b, id, channel); }));
   return id;
 }
 
