@@ -110,8 +110,10 @@ StreamRead readStream(std::span<const std::uint8_t> file) {
       break;  // DataEnd: the summary repeats the channels
     }
   }
-  out.complete = file.size() >= 16 && std::equal(kMagic, kMagic + 8, file.end() - 8) &&
-                 file[file.size() - 8 - 29] == 0x02;
+  // Magic, Footer (opcode, length, 20 bytes), magic at the end.
+  constexpr std::size_t kTail = 1 + 8 + 20 + 8;
+  out.complete = file.size() >= 8 + kTail && std::equal(kMagic, kMagic + 8, file.end() - 8) &&
+                 file[file.size() - kTail] == 0x02;
   return out;
 }
 
