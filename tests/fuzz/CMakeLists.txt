@@ -1,8 +1,8 @@
 # libFuzzer targets for every parser that reads outside input (docs/fuzzing.md). With
-# IRPOS_FUZZ=ON (Clang; cmake/Sanitizers.cmake instruments the whole build), in a build folder of
-# their own: scripts/fuzz.sh configures build-fuzz/ and builds just these targets and the
-# libraries they need. Seed corpora: tests/fuzz/corpus/<target>/ (small, in the repo; every crash
-# found is kept there, minimised, as a regression input).
+# IRPOS_FUZZ=ON (Clang; cmake/Sanitizers.cmake instruments the whole build): scripts/fuzz.sh
+# builds just these targets and the libraries they need in build-asan/, the folder of the
+# ASan + UBSan test run (scripts/configure-clang.sh). Seed corpora: tests/fuzz/corpus/<target>/
+# (small, in the repo; every crash found is kept there, minimised, as a regression input).
 # In an ordinary test build (IRPOS_BUILD_TESTS, any compiler) the same sources are linked with
 # replay_main.cpp instead of libFuzzer, and the test fuzz_corpus.<target> replays the committed
 # corpus once: every CI run sees the regression inputs, with or without clang.
@@ -59,8 +59,26 @@ set_target_properties(fuzz_fc_decoder PROPERTIES C_STANDARD 99 C_STANDARD_REQUIR
 target_compile_options(fuzz_fc_decoder PRIVATE -Wall -Wextra -pedantic)
 target_include_directories(fuzz_fc_decoder PRIVATE ${PROJECT_SOURCE_DIR}/can_bridge/fc)
 
-add_custom_target(irpos_fuzz DEPENDS ${IRPOS_FUZZ_TARGETS})
-
 # irpos-mavlink's MAVLink parser and the link acting on what it parses.
 irpos_fuzz_target(fuzz_mavlink_parser fuzz_mavlink_parser.cpp)
 target_link_libraries(fuzz_mavlink_parser PRIVATE irpos_mavlink irpos_warnings)
+
+# irpos-mavlink's DroneCAN receive path: service identifiers, the Targetted reassembler and
+# message (what DroneCanTransport::read does with each frame).
+irpos_fuzz_target(fuzz_dronecan fuzz_dronecan.cpp)
+target_link_libraries(fuzz_dronecan PRIVATE irpos_mavlink irpos_warnings)
+
+# The site map (--site FILE): app::parseSiteMap.
+irpos_fuzz_target(fuzz_site_map fuzz_site_map.cpp)
+target_link_libraries(fuzz_site_map PRIVATE irpos_service_core irpos_warnings)
+
+# irpos-mavlink's config, compiled from its source (as the bridge's: no Fast DDS needed).
+irpos_fuzz_target(fuzz_mavlink_config fuzz_mavlink_config.cpp
+  ${PROJECT_SOURCE_DIR}/mavlink/app/config.cpp)
+target_include_directories(fuzz_mavlink_config PRIVATE ${PROJECT_SOURCE_DIR}/mavlink/app
+  ${PROJECT_SOURCE_DIR}/service/dds/include)
+target_link_libraries(fuzz_mavlink_config PRIVATE irpos_mavlink irpos_yaml irpos_common
+  irpos_dds_security CLI11::CLI11 irpos_warnings)
+
+# Every target above (scripts/fuzz.sh builds them by name; this is for building all at once).
+add_custom_target(irpos_fuzz DEPENDS ${IRPOS_FUZZ_TARGETS})
