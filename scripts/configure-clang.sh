@@ -7,9 +7,11 @@
 #         UBSan only, the fuzz targets libFuzzer too. The coverage hooks cost the unit tests a
 #         little speed and save a second build of the same libraries (DEVELOPERS.md).
 #   tsan  build-tsan/: TSan.
-# Both: Debian's clang 14 at -O1 -g, tests on, benchmarks and system tests off, warnings not
-# errors (-Werror is the GCC build's job: clang 14 warns where GCC does not, e.g. a float NAN
-# promoted to double in the vision tests, and warnings are not what these builds look for).
+# Both: Debian's clang 14 at -O1 with line tables only (-gline-tables-only: a sanitizer's stack
+# still names file and line, without the full debug info that costs compile and link time),
+# tests on, benchmarks and system tests off, warnings as errors (as the GCC build: clang 14
+# warns where GCC does not, and a warning of one compiler is as much a defect as one of the
+# other).
 # Environment: IRPOS_CCACHE=0 without ccache.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -22,8 +24,9 @@ launcher=()
 if [ "${IRPOS_CCACHE:-1}" != 0 ] && command -v ccache >/dev/null 2>&1; then
   launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 fi
-cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DIRPOS_WERROR=OFF "${launcher[@]}" \
+cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DIRPOS_WERROR=ON "${launcher[@]}" \
   -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 "${instrument[@]}" \
   -DIRPOS_BUILD_TESTS=ON -DIRPOS_BUILD_BENCH=OFF -DIRPOS_BUILD_SYSTEM_TESTS=OFF \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" \
+  -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" \
   >"$dir.configure.log" 2>&1 || { cat "$dir.configure.log" >&2; exit 1; }

@@ -121,9 +121,9 @@ DdsLink::DdsLink(const DdsLinkConfig& config, FixSlot& slot)
   // service stops delivering or dies.
   fdds::DataReaderQos rq = dds::rosDefaultReaderQos(*sub, 1);
   rq.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
-  rq.deadline().period = eprosima::fastrtps::Duration_t(config.fix_deadline_s);
+  rq.deadline().period = irpos::dds::qosDuration(config.fix_deadline_s);
   rq.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
-  rq.liveliness().lease_duration = eprosima::fastrtps::Duration_t(config.fix_lease_s);
+  rq.liveliness().lease_duration = irpos::dds::qosDuration(config.fix_lease_s);
   dds::makeReader<irpos_msgs::msg::FixPubSubType>(*participant_, *sub, topics_.fix, rq,
                                                   listener_.get());
   status_writer_.emplace(*participant_, *pub, topics_.can_status, dds::rosDefaultWriterQos(*pub));

@@ -129,10 +129,10 @@ class Intruder {
     fdds::Publisher* pub = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
     if (pub == nullptr) throw std::runtime_error("cannot create the intruder's publisher");
     fdds::DataWriterQos q = dds::rosDefaultWriterQos(*pub);
-    q.deadline().period = eprosima::fastrtps::Duration_t(0.1);
+    q.deadline().period = irpos::dds::qosDuration(0.1);
     q.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
-    q.liveliness().lease_duration = eprosima::fastrtps::Duration_t(0.1);
-    q.liveliness().announcement_period = eprosima::fastrtps::Duration_t(0.05);
+    q.liveliness().lease_duration = irpos::dds::qosDuration(0.1);
+    q.liveliness().announcement_period = irpos::dds::qosDuration(0.05);
     writer_.emplace(*participant_, *pub, topic, q);
   }
   // True once a reader of the fix (the bridge's) is matched with the intruder's writer.

@@ -1,5 +1,7 @@
 // The fix topic's QoS seen from another process: a killed irpos-service (no goodbye on the wire)
 // is noticed through liveliness or the deadline, and a late joiner gets fresh samples only.
+#include "irpos/dds/qos.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -43,8 +45,8 @@ TEST(Qos, KilledServiceNoticedByLivelinessOrDeadline) {
   Reader reader(testDomain());
   fdds::DataReaderQos q = Reader::rosQos();
   q.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
-  q.liveliness().lease_duration = eprosima::fastrtps::Duration_t(0.1);
-  q.deadline().period = eprosima::fastrtps::Duration_t(0.1);
+  q.liveliness().lease_duration = irpos::dds::qosDuration(0.1);
+  q.deadline().period = irpos::dds::qosDuration(0.1);
   reader.subscribe(new irpos_msgs::msg::FixPubSubType(), "rt/irpos/fix", &fixes, q);
   ChildProcess service(serviceArgs(xml));
   ASSERT_TRUE(fixes.waitFor([&] { return fixes.alive >= 1 && fixes.samples.size() >= 30; }, 15s))

@@ -16,6 +16,7 @@
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
 #include "geometry_msgs/msg/PoseWithCovarianceStampedPubSubTypes.h"
 #include "irpos/dds/publisher.hpp"
+#include "irpos/dds/qos.hpp"
 #include "irpos/testing/dds_reader.hpp"
 #include "irpos_msgs/msg/FixPubSubTypes.h"
 #include "irpos_msgs/msg/StatusPubSubTypes.h"
@@ -176,7 +177,7 @@ TEST(Loopback, LivelinessLostSoonAfterPublisherIsKilled) {
     testing::Reader reader(testDomain());
     fdds::DataReaderQos q = testing::Reader::rosQos();
     q.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
-    q.liveliness().lease_duration = eprosima::fastrtps::Duration_t(0.1);
+    q.liveliness().lease_duration = irpos::dds::qosDuration(0.1);
     reader.subscribeAs(new irpos_msgs::msg::FixPubSubType(), "irpos_msgs::msg::dds_::Fix_",
                        topicNames("irpos", testVehicle()).fix, &fixes, q);
     const bool alive =

@@ -29,14 +29,11 @@ ServicePublisher::ServicePublisher(const PublisherConfig& config)
 
   const fdds::DataWriterQos ros = rosDefaultWriterQos(*publisher_);
   fdds::DataWriterQos fix_qos = ros;
-  if (config.fix_deadline_s > 0)
-    fix_qos.deadline().period = eprosima::fastrtps::Duration_t(config.fix_deadline_s);
+  if (config.fix_deadline_s > 0) fix_qos.deadline().period = qosDuration(config.fix_deadline_s);
   fix_qos.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
-  fix_qos.liveliness().lease_duration =
-      eprosima::fastrtps::Duration_t(config.fix_liveliness_lease_s);
+  fix_qos.liveliness().lease_duration = qosDuration(config.fix_liveliness_lease_s);
   // Asserted at half the lease so one late announcement does not lose liveliness.
-  fix_qos.liveliness().announcement_period =
-      eprosima::fastrtps::Duration_t(config.fix_liveliness_lease_s / 2);
+  fix_qos.liveliness().announcement_period = qosDuration(config.fix_liveliness_lease_s / 2);
 
   fix_writer_.emplace(*participant_, *publisher_, topics_.fix, fix_qos);
   pose_writer_.emplace(*participant_, *publisher_, topics_.pose, ros);

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 namespace irpos::vision {
 namespace {
 
@@ -18,7 +20,8 @@ TEST(Plausibility, InsideTheVolumeIsPlausible) {
 TEST(Plausibility, OutsideTheVolume) {
   EXPECT_TRUE(checkPlausibility(at(-1, 0, 0), std::nullopt, {}));  // behind the tripod
   EXPECT_TRUE(checkPlausibility(at(5, 0, 9), std::nullopt, {}));   // above the ceiling
-  EXPECT_TRUE(checkPlausibility(at(NAN, 0, 0), std::nullopt, {}));
+  EXPECT_TRUE(
+      checkPlausibility(at(std::numeric_limits<double>::quiet_NaN(), 0, 0), std::nullopt, {}));
 }
 
 TEST(Plausibility, SpeedAgainstARecentFix) {

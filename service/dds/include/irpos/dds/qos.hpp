@@ -35,4 +35,10 @@ inline eprosima::fastdds::dds::DataReaderQos rosDefaultReaderQos(
   return q;
 }
 
+// A QoS duration of `seconds`. Fast DDS's Duration_t takes seconds as a long double; the
+// promotion from double is spelled out once here (clang warns about the implicit one).
+inline eprosima::fastrtps::Duration_t qosDuration(double seconds) {
+  return eprosima::fastrtps::Duration_t(static_cast<long double>(seconds));
+}
+
 }  // namespace irpos::dds
