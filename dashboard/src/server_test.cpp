@@ -143,11 +143,18 @@ TEST(DashboardServer, MjpegPartsAreJpegsOfTheFrameAtTheCappedRate) {
   EXPECT_LT(encoded, static_cast<double>(server.published()) / 2);
 }
 
+// A snapshot waits up to snapshot_wait (2 s) for a frame to be encoded, then answers 503: the
+// first request, before any frame, must be 503; once frames come, one is 200. The second request
+// is repeated while it is 503 (at most 30 times): under a sanitizer on a loaded machine the
+// first JPEG may take longer than 2 s, and the test is about the answer, not the encoder's speed.
 TEST(DashboardServer, SnapshotIsAJpegOfTheFrame) {
   Server server(fastOptions());
   EXPECT_EQ(get(server.port(), "/snapshot.jpg").result_int(), 503);  // no frame at all yet
   server.startPublishing();
-  const auto res = get(server.port(), "/snapshot.jpg");
+  auto res = get(server.port(), "/snapshot.jpg");
+  for (int retry = 0; retry < 30 && res.result_int() == 503; ++retry) {
+    res = get(server.port(), "/snapshot.jpg");
+  }
   ASSERT_EQ(res.result_int(), 200);
   EXPECT_EQ(res[http::field::content_type], "image/jpeg");
   const std::vector<unsigned char> bytes(res.body().begin(), res.body().end());

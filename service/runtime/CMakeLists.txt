@@ -19,7 +19,7 @@ if(IRPOS_BUILD_TESTS)
   add_executable(irpos_runtime_tests src/service_test.cpp src/attitude_feed_test.cpp
     src/recorder_sink_test.cpp src/photometry_store_test.cpp)
   target_link_libraries(irpos_runtime_tests
-    PRIVATE irpos_service_runtime irpos_replay irpos_sim spdlog::spdlog GTest::gtest_main
+    PRIVATE irpos_service_runtime irpos_replay irpos_sim irpos_test_support spdlog::spdlog GTest::gtest_main
     irpos_warnings)
   target_compile_definitions(irpos_runtime_tests PRIVATE
     IRPOS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")

@@ -6,6 +6,7 @@
 #include <condition_variable>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <mutex>
 #include <thread>
 
@@ -174,6 +175,35 @@ class FakeWriter final : public RecordingWriter {
   std::size_t writes_ = 0;
 };
 
+// A stalled disk: wait() blocks until open().
+class Gate {
+ public:
+  void open() {
+    std::lock_guard lock(mutex_);
+    open_ = true;
+    opened_.notify_all();
+  }
+  void wait() {
+    std::unique_lock lock(mutex_);
+    opened_.wait(lock, [&] { return open_; });
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable opened_;
+  bool open_ = false;
+};
+
+// A writer whose every write waits for `gate`.
+class GatedWriter final : public RecordingWriter {
+ public:
+  explicit GatedWriter(std::shared_ptr<Gate> gate) : gate_(std::move(gate)) {}
+  void write(const RecordedFrame&) override { gate_->wait(); }
+
+ private:
+  std::shared_ptr<Gate> gate_;
+};
+
 // Publishes `n` frames straight into the sink, as the vision thread would.
 void feed(FixSink& sink, std::size_t n) {
   const cv::Mat image(48, 64, CV_8UC1, cv::Scalar(9));
@@ -219,11 +249,19 @@ TEST(RecorderSink, SlowDiskDropsFramesInsteadOfWaiting) {
 
 // Issue 17, finding 13: the recorder's drops reach the status report, so irpos/status (and the
 // dashboard's /metrics, which reads the same report) carry them, not only the log.
+// The disk is stalled (every write waits for `disk`) until the service has run its 30 frames,
+// so the queue of 4 fills and the rest is dropped whatever the speed of the vision thread (a
+// 20 ms write was outrun by nothing under TSan: no drop).
 TEST(RecorderSink, DropsShowInTheStatusReportAndTheStatusTopic) {
   RecorderOptions o;
   o.queue_frames = 4;
+  auto disk = std::make_shared<Gate>();
   RecorderSink recorder(
-      "/slow", [] { return std::make_unique<FakeWriter>(1000, std::chrono::milliseconds(20)); }, o);
+      "/slow", [disk] { return std::make_unique<GatedWriter>(disk); }, o);
+  struct Release {  // the recorder's destructor waits for the writes: never leave it stalled
+    std::shared_ptr<Gate> gate;
+    ~Release() { gate->open(); }
+  } release{disk};
   FixCollector other;
   FanoutSink sink;
   sink.add(other);
@@ -232,9 +270,11 @@ TEST(RecorderSink, DropsShowInTheStatusReportAndTheStatusTopic) {
       vision::VisionConfig{},
       std::make_unique<LockstepFrames>(app::openSource("sim:roll", unpaced()), 30, other), sink};
   service.run();
+  disk->open();
   recorder.waitIdle();
   const RecorderStats rs = recorder.stats();
   ASSERT_GT(rs.dropped, 0U);
+  EXPECT_EQ(rs.recorded + rs.dropped, 30U);
   const StatusReport report = service.status();
   EXPECT_TRUE(report.stats.recorder.active);
   EXPECT_EQ(report.stats.recorder.dropped, rs.dropped);

@@ -15,6 +15,7 @@
 
 #include "irpos/app/config.hpp"
 #include "irpos/runtime/dds_sink.hpp"
+#include "irpos/testing/sanitizers.hpp"
 
 namespace irpos::runtime {
 namespace {
@@ -95,6 +96,10 @@ TEST(Service, EveryFrameIsPublishedOrCountedAsDropped) {
   EXPECT_GE(sink.blobs_seen, 3 * sink.fixes);
 }
 
+// Runs until the service has published more than 10 fixes and 3 status messages (a condition,
+// not a time: under a sanitizer on a loaded machine 0.5 s gave 2 fixes), then stops it. Stopping
+// must take less than a second (times the sanitizer's slowdown): one frame interval of the source
+// and one frame's vision.
 TEST(Service, StopEndsAnEndlessSourceQuickly) {
   RecordingSink sink;
   app::SourceOptions options;  // real time, looping: never ends by itself
@@ -103,16 +108,25 @@ TEST(Service, StopEndsAnEndlessSourceQuickly) {
   so.status_period = std::chrono::milliseconds(100);
   Service service{vision::VisionConfig{}, std::move(source), sink, so};
   std::thread runner([&] { service.run(); });
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  const auto started = std::chrono::steady_clock::now();
+  const auto enough = [&] {
+    std::lock_guard lock(sink.mutex);
+    return sink.fixes > 10u && sink.statuses >= 3u;
+  };
+  // 60 fps: 0.2 s in an ordinary build; 60 s is for a starved, instrumented one.
+  while (!enough() && std::chrono::steady_clock::now() - started < std::chrono::seconds(60)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  const bool reached = enough();
   const auto t0 = std::chrono::steady_clock::now();
   service.stop();
   runner.join();
   const double stop_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("stop took %.3f s; %zu fixes, %zu status messages in 0.5 s\n", stop_s, sink.fixes,
-              sink.statuses);
-  EXPECT_LT(stop_s, 1.0);
-  EXPECT_GT(sink.fixes, 10u);  // 60 fps for 0.5 s
+  std::printf("stop took %.3f s; %zu fixes, %zu status messages in %.3f s\n", stop_s, sink.fixes,
+              sink.statuses, std::chrono::duration<double>(t0 - started).count());
+  ASSERT_TRUE(reached) << "no 11 fixes and 3 status messages in 60 s";
+  EXPECT_LT(stop_s, 1.0 * irpos::testing::kSlowdown);
   EXPECT_EQ(sink.valid, sink.fixes);
   EXPECT_GE(sink.statuses, 3u);
   // A live source's capture stamp, moved to the system clock: a fraction of a second ago.
