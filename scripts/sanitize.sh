@@ -1,16 +1,17 @@
 #!/usr/bin/env bash
-# Sanitizer runs (scripts/test.sh runs both). Debian's clang 14, a build folder each, and only the
-# unit-test executables of the code that parses outside input or runs threads of ours (not the
-# whole tree: DEVELOPERS.md has what that costs and buys).
+# Sanitizer runs (scripts/test.sh runs both with IRPOS_SANITIZE=1). Debian's clang 14, a build folder each, and only the
+# test executables each run needs (not the tree: DEVELOPERS.md has what that costs and buys).
 # Usage: scripts/sanitize.sh [asan|tsan]... (default both)
-#   asan  build-asan/: ASan + UBSan over every test of the executables in asan_targets: the
-#         common helpers (input files, calibration pre-scan), the vision core, the service's
-#         config, sources and frame slot, the runtime (service threads, recorder, DDS sink), the
-#         recordings' readers, the CAN frames and the dashboard server.
+#   asan  build-asan/: ASan + UBSan over every GoogleTest case of every unit-test executable and
+#         of the integration tests (irpos_integration_tests, the DDS loopback and Cyclone
+#         interop tests): everything ctest labels unit or integration except the command-line
+#         tests of executables, and nothing of tests/system (several processes, browsers, UML).
 #   tsan  build-tsan/: TSan over the threaded parts' tests: the latest-frame slot (FrameSlot),
 #         the service's threads and the recorder (Service, FanoutSink, RecorderSink), the CAN
-#         bridge (Bridge), the dashboard's frame hub and sessions (DashboardServer,
-#         DashboardLimits).
+#         bridge (Bridge), the IMU feed (AttitudeFeed), a camera's reopening
+#         (ReconnectingSource), the dashboard's frame hub and sessions over HTTP, WebSocket
+#         and TLS (DashboardServer, DashboardLimits, DashboardHostile, DashboardHosts,
+#         DashboardTls, DashboardFdLimit).
 # Environment: IRPOS_JOBS (default: nproc) for the build and ctest; IRPOS_CCACHE=0 without ccache.
 # Suppressions: tests/sanitizers/*.supp, each entry with its reason (none hides our own code).
 set -euo pipefail
@@ -20,9 +21,17 @@ jobs=${IRPOS_JOBS:-$(nproc)}
 runs=("$@")
 if [ ${#runs[@]} -eq 0 ]; then runs=(asan tsan); fi
 
-asan_targets=(irpos_common_tests irpos_vision_tests irpos_app_tests irpos_runtime_tests
-  irpos_replay_tests irpos_can_frames_tests irpos_dashboard_tests)
+asan_targets=(irpos_common_tests irpos_yaml_tests irpos_vision_tests irpos_body_tests
+  irpos_sim_tests irpos_replay_tests irpos_calib_tests irpos_tool_progress_tests irpos_app_tests
+  irpos_runtime_tests irpos_dds_unit_tests irpos_dds_security_unit_tests irpos_can_frames_tests
+  irpos_can_bridge_tests irpos_mavlink_tests irpos_mavlink_config_tests irpos_dashboard_tests
+  irpos_integration_tests irpos_dds_loopback_tests irpos_dds_interop_tests)
 tsan_targets=(irpos_app_tests irpos_runtime_tests irpos_can_bridge_tests irpos_dashboard_tests)
+# The suites of those executables that run threads of ours (the rest are pure functions, which
+# the asan run covers).
+tsan_tests='^(FrameSlot|Service|FanoutSink|RecorderSink|AttitudeFeed|ReconnectingSource|Bridge'
+tsan_tests+='|DashboardServer|DashboardLimits|DashboardHostile|DashboardHosts|DashboardTls'
+tsan_tests+='|DashboardFdLimit)\.'
 
 # Runs a step and prints its wall and CPU time (user + system, children included): CPU time is
 # what predicts the time on an idle machine when this one is shared (DEVELOPERS.md).
@@ -49,15 +58,15 @@ for run in "${runs[@]}"; do
       export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
       # tests/sanitizers/lsan.supp says why leaks need whole stacks (fast_unwind_on_malloc=0).
       export LSAN_OPTIONS=suppressions=$root/tests/sanitizers/lsan.supp
-      timed "asan tests" ctest --test-dir build-asan --output-on-failure -j "$jobs" -L unit -R '\.' \
-        -E '_NOT_BUILT$'
+      timed "asan tests" ctest --test-dir build-asan --output-on-failure -j "$jobs" \
+        -L 'unit|integration' -R '\.' -E '_NOT_BUILT$'
       ;;
     tsan)
       scripts/configure-clang.sh tsan
       timed "tsan build" cmake --build build-tsan -j "$jobs" --target "${tsan_targets[@]}"
       export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$root/tests/sanitizers/tsan.supp"
       timed "tsan tests" ctest --test-dir build-tsan --output-on-failure -j "$jobs" -E '_NOT_BUILT$' \
-        -R '^(FrameSlot|Service|FanoutSink|RecorderSink|Bridge|DashboardServer|DashboardLimits)\.'
+        -R "$tsan_tests"
       ;;
     *) echo "sanitize: unknown run '$run' (asan, tsan)" >&2; exit 2 ;;
   esac
