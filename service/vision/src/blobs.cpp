@@ -31,14 +31,20 @@ double sumOfSquares(int k) {
   return n * (n + 1) * (2 * n + 1) / 6.0;
 }
 
-// sqrt(l_max / l_min) of the area covariance; a pixel is a unit square (+1/12 on each axis).
-double elongationOf(const BlobWorkspace::Moments& m) {
+// The covariance of the blob's pixel area: xx, yy, xy; a pixel is a unit square (+1/12 on each
+// axis).
+std::array<double, 3> areaCovarianceOf(const BlobWorkspace::Moments& m) {
   const double n = m.area;
   const double mx = m.sx / n;
   const double my = m.sy / n;
-  const double cxx = m.sxx / n - mx * mx + 1.0 / 12.0;
-  const double cyy = m.syy / n - my * my + 1.0 / 12.0;
-  const double cxy = m.sxy / n - mx * my;
+  return {m.sxx / n - mx * mx + 1.0 / 12.0, m.syy / n - my * my + 1.0 / 12.0, m.sxy / n - mx * my};
+}
+
+// sqrt(l_max / l_min) of the area covariance.
+double elongationOf(const std::array<double, 3>& c) {
+  const double cxx = c[0];
+  const double cyy = c[1];
+  const double cxy = c[2];
   const double half_trace = 0.5 * (cxx + cyy);
   const double root = std::sqrt(std::max(0.0, 0.25 * (cxx - cyy) * (cxx - cyy) + cxy * cxy));
   const double l_min = std::max(half_trace - root, 1e-12);
@@ -188,7 +194,8 @@ BlobStatus findBlobs(const cv::Mat& gray, const cv::Rect& roi_in, int threshold_
     b.peak_dn = m.peak;
     b.flux_dn = m.flux;
     b.bbox = cv::Rect(m.x0, m.y0, m.x1 - m.x0 + 1, m.y1 - m.y0 + 1);
-    b.elongation = elongationOf(m);
+    b.area_cov_px2 = areaCovarianceOf(m);
+    b.elongation = elongationOf(b.area_cov_px2);
     out.push_back(b);
   }
   return BlobStatus::Ok;

@@ -200,12 +200,19 @@ TEST(Blobs, ElongationOfDiscPairAndPane) {
   for (const Blob& b : blobs) {
     if (b.bbox.contains({100, 100})) {
       EXPECT_NEAR(b.elongation, 1.0, 0.05);
+      // A disc's area variance is r^2 / 4 on each axis (radius 6 drawn: ~6.5 px of pixel area).
+      EXPECT_NEAR(b.area_cov_px2[0], b.radius_px * b.radius_px / 4, 0.3);
+      EXPECT_NEAR(b.area_cov_px2[1], b.radius_px * b.radius_px / 4, 0.3);
+      EXPECT_NEAR(b.area_cov_px2[2], 0, 1e-9);
     }
     if (b.bbox.contains({304, 100})) {
       EXPECT_NEAR(b.elongation, 2.1, 0.2);
     }
     if (b.bbox.contains({515, 105})) {
       EXPECT_NEAR(b.elongation, 3.0, 0.05);
+      // A 30 x 10 rectangle: w^2 / 12 and h^2 / 12.
+      EXPECT_NEAR(b.area_cov_px2[0], 900.0 / 12, 1e-9);
+      EXPECT_NEAR(b.area_cov_px2[1], 100.0 / 12, 1e-9);
     }
     if (b.bbox.contains({100, 300})) {
       EXPECT_NEAR(b.elongation, 1.5, 0.1);

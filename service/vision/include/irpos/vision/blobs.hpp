@@ -3,6 +3,7 @@
 // pixels become runs, runs are joined with union-find, moments are summed per component.
 #pragma once
 
+#include <array>
 #include <opencv2/core.hpp>
 #include <span>
 #include <vector>
@@ -23,6 +24,9 @@ struct Blob {
   // unit square): 1 for a disc, 2.2 for two touching equal discs (a merged LED pair), 3 for a
   // 3:1 window pane. >= 1.
   double elongation = 1;
+  // Covariance of the blob's pixel area (each pixel a unit square): xx, yy, xy, pixels^2. A disc
+  // of radius r gives r^2/4 on both axes; elongation is sqrt of the ratio of its eigenvalues.
+  std::array<double, 3> area_cov_px2{0, 0, 0};
 };
 
 struct BlobParams {
