@@ -4,6 +4,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <system_error>
+#include <utility>
+#include <vector>
 
 namespace irpos::runtime {
 
@@ -64,6 +66,35 @@ Model::Sums sumsFromJson(const json& j, const std::string& path) {
   return s;
 }
 
+json shapeToJson(const Model::ShapeSums& s) {
+  const auto arr = [](const auto& a) { return json(std::vector<double>(a.begin(), a.end())); };
+  return {{"blobs", s.blobs},
+          {"min_radius_px", s.min_radius_px},
+          {"max_radius_px", s.max_radius_px},
+          {"weight", arr(s.weight)},
+          {"ax", arr(s.ax)},
+          {"ay", arr(s.ay)},
+          {"aa", arr(s.aa)}};
+}
+
+// Absent (a file written before the shape was learned): an empty shape, learned anew.
+Model::ShapeSums shapeFromJson(const json& j) {
+  Model::ShapeSums s;
+  if (!j.contains("shape")) return s;
+  const json& shape = j.at("shape");
+  const double blobs = number(shape, "blobs", "shape.");
+  if (!(blobs >= 0 && blobs <= 1e12)) throw BadKey{"shape.blobs", "out of range"};
+  s.blobs = static_cast<int>(blobs);
+  s.min_radius_px = number(shape, "min_radius_px", "shape.");
+  s.max_radius_px = number(shape, "max_radius_px", "shape.");
+  for (const auto& [key, a] : {std::pair{"weight", &s.weight}, std::pair{"ax", &s.ax},
+                               std::pair{"ay", &s.ay}, std::pair{"aa", &s.aa}}) {
+    Eigen::Map<Eigen::Matrix<double, Model::kShapeKnots, 1>> m(a->data());
+    readNumbers(shape, key, "shape.", m);
+  }
+  return s;
+}
+
 }  // namespace
 
 PhotometryLoad loadPhotometry(const std::filesystem::path& file) {
@@ -104,6 +135,7 @@ PhotometryLoad loadPhotometry(const std::filesystem::path& file) {
     for (std::size_t k = 0; k < s.knots.size(); ++k) {
       s.knots[k] = sumsFromJson(knots[k], "knots[" + std::to_string(k) + "].");
     }
+    s.shape = shapeFromJson(j);
     out.model = Model::fromState(s);
     if (!out.model) {
       out.error = "photometry state " + file.string() +
@@ -127,7 +159,8 @@ std::string savePhotometry(const vision::PhotometricModel& model,
                   {"max_range_m", s.max_range_m},
                   {"min_cos", s.min_cos},
                   {"all", sumsToJson(s.all)},
-                  {"knots", knots}};
+                  {"knots", knots},
+                  {"shape", shapeToJson(s.shape)}};
   std::filesystem::path tmp = file;
   tmp += ".tmp";
   {

@@ -32,6 +32,9 @@ vision::PhotometricModel learnedModel() {
     const double range = 1.0 + 7.0 * (i % 97) / 96.0;
     const double cos = 0.8 + 0.2 * ((i * 7) % 11) / 10.0;
     m.add({range, cos, 40.0 * std::pow(range, -0.7) * (1.0 + 0.01 * ((i % 5) - 2))});
+    // Its blobs' shape: discs of 3-13 px stretched along the columns as they grow.
+    const double r = 3.0 + 10.0 * (i % 13) / 12.0;
+    m.addShape({r, {r * r / 4, r * r / 4 * (1.0 + 0.05 * r), 0.01 * ((i % 3) - 1)}});
   }
   return m;
 }
@@ -56,6 +59,23 @@ TEST(PhotometryStore, SavedAndLoadedModelPredictsTheSame) {
     EXPECT_EQ(load.model->predictRadiusPx(range, 0.9), model.predictRadiusPx(range, 0.9));
     EXPECT_EQ(load.model->sigmaLn(range, params), model.sigmaLn(range, params));
   }
+  // The learned shape too.
+  for (const double radius : {3.0, 6.5, 12.0}) {
+    const auto loaded = load.model->predictShape(radius, params);
+    const auto saved = model.predictShape(radius, params);
+    ASSERT_TRUE(loaded && saved);
+    EXPECT_EQ(loaded->anisotropy, saved->anisotropy);
+    EXPECT_EQ(loaded->sigma, saved->sigma);
+  }
+  // A file written before the shape was learned: loaded, the shape learned anew.
+  nlohmann::json j;
+  std::ifstream(file) >> j;
+  j.erase("shape");
+  write(file, j.dump());
+  const PhotometryLoad old = loadPhotometry(file);
+  ASSERT_TRUE(old.model) << old.error;
+  EXPECT_EQ(old.model->state().shape.blobs, 0);
+  EXPECT_EQ(old.model->predictRadiusPx(4.0, 0.9), model.predictRadiusPx(4.0, 0.9));
 }
 
 TEST(PhotometryStore, AMissingFileIsAFirstStartNotAnError) {
@@ -96,6 +116,12 @@ TEST(PhotometryStore, ADamagedFileIsNamedWithItsKey) {
   j = good;
   j["min_range_m"] = 9;
   j["max_range_m"] = 2;
+  expectError(j, "not a usable model");
+  j = good;
+  j["shape"]["ax"].erase(2);
+  expectError(j, "shape.ax must be an array of 18 numbers");
+  j = good;
+  j["shape"]["aa"][4] = -1;
   expectError(j, "not a usable model");
   j = good;
   j["format"] = "something else";

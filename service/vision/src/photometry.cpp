@@ -21,6 +21,28 @@ constexpr double kMinKnotWeight = 30;
 constexpr double kFirstKnotM = 0.5;
 constexpr double kKnotRatio = 1.5;
 
+// Shape knot k sits at kFirstShapeKnotPx * kShapeKnotRatio^k pixels of radius (1 to 44 px).
+constexpr double kFirstShapeKnotPx = 1.0;
+constexpr double kShapeKnotRatio = 1.25;
+// A shape knot needs this much hat weight (blobs near it) to say what an LED looks like there:
+// the spread is mostly the floor min_sigma_shape, and the mean of 4 blobs is known to a third of
+// it.
+constexpr double kMinShapeKnotWeight = 4;
+
+// The two shape knots about radius r and their hat weights.
+struct ShapeHat {
+  int k;      // lower knot
+  double w1;  // weight of knot k + 1 (knot k has 1 - w1)
+};
+ShapeHat shapeHat(double radius_px) {
+  constexpr int n = PhotometricModel::kShapeKnots;
+  const double u = std::clamp(
+      std::log(std::max(radius_px, 1e-3) / kFirstShapeKnotPx) / std::log(kShapeKnotRatio), 0.0,
+      static_cast<double>(n - 1));
+  const int k = std::min(static_cast<int>(u), n - 2);
+  return {k, u - k};
+}
+
 Eigen::Matrix<double, PhotometricModel::kTerms, 1> features(double range_m, double cos_emission) {
   constexpr int kKnots = PhotometricModel::kKnots;
   Eigen::Matrix<double, PhotometricModel::kTerms, 1> x;
@@ -137,6 +159,57 @@ double PhotometricModel::sigmaLn(double range_m, const PhotometricParams& p) con
   return std::max(sigma, p.min_sigma_ln);
 }
 
+Eigen::Vector2d anisotropyOf(const std::array<double, 3>& c) {
+  const double trace = c[0] + c[1];
+  if (!(trace > 0)) return Eigen::Vector2d::Zero();
+  return {(c[0] - c[1]) / trace, 2 * c[2] / trace};
+}
+
+void PhotometricModel::addShape(const BlobShape& b) {
+  const Eigen::Vector2d a = anisotropyOf(b.area_cov_px2);
+  if (!(b.radius_px > 0) || !std::isfinite(b.radius_px) || !a.allFinite()) return;
+  ShapeSums& sh = acc_.shape;
+  const ShapeHat h = shapeHat(b.radius_px);
+  for (const auto& [k, w] : {std::pair{h.k, 1 - h.w1}, std::pair{h.k + 1, h.w1}}) {
+    const auto i = static_cast<std::size_t>(k);
+    sh.weight[i] += w;
+    sh.ax[i] += w * a.x();
+    sh.ay[i] += w * a.y();
+    sh.aa[i] += w * a.squaredNorm();
+  }
+  sh.min_radius_px = sh.blobs == 0 ? b.radius_px : std::min(sh.min_radius_px, b.radius_px);
+  sh.max_radius_px = std::max(sh.max_radius_px, b.radius_px);
+  ++sh.blobs;
+}
+
+std::optional<PhotometricModel::ShapePrediction> PhotometricModel::predictShape(
+    double radius_px, const PhotometricParams& p) const {
+  const ShapeSums& sh = acc_.shape;
+  if (sh.blobs < 3 * p.min_fixes) return std::nullopt;
+  // Within a knot's step of the learned radii only: how a larger or smaller LED blooms is not
+  // known.
+  if (!(radius_px >= sh.min_radius_px / kShapeKnotRatio &&
+        radius_px <= sh.max_radius_px * kShapeKnotRatio)) {
+    return std::nullopt;
+  }
+  const ShapeHat h = shapeHat(std::clamp(radius_px, sh.min_radius_px, sh.max_radius_px));
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  double var = 0;
+  double used = 0;
+  for (const auto& [k, w] : {std::pair{h.k, 1 - h.w1}, std::pair{h.k + 1, h.w1}}) {
+    const auto i = static_cast<std::size_t>(k);
+    if (sh.weight[i] < kMinShapeKnotWeight || w <= 0) continue;
+    const Eigen::Vector2d m{sh.ax[i] / sh.weight[i], sh.ay[i] / sh.weight[i]};
+    // Per component: half the mean squared distance from the knot's mean.
+    const double v = std::max(0.0, 0.5 * (sh.aa[i] / sh.weight[i] - m.squaredNorm()));
+    mean += w * m;
+    var += w * v;
+    used += w;
+  }
+  if (used <= 0) return std::nullopt;
+  return ShapePrediction{mean / used, std::max(std::sqrt(var / used), p.min_sigma_shape)};
+}
+
 std::optional<PhotometricModel> PhotometricModel::fromState(const State& s) {
   bool finite =
       std::isfinite(s.min_range_m) && std::isfinite(s.max_range_m) && std::isfinite(s.min_cos);
@@ -147,6 +220,18 @@ std::optional<PhotometricModel> PhotometricModel::fromState(const State& s) {
   finite = finite && usable(s.all);
   for (const Sums& k : s.knots) finite = finite && usable(k);
   if (!finite || s.sightings < 0) return std::nullopt;
+  const ShapeSums& sh = s.shape;
+  for (std::size_t i = 0; i < sh.weight.size(); ++i) {
+    if (!(sh.weight[i] >= 0 && std::isfinite(sh.weight[i]) && std::isfinite(sh.ax[i]) &&
+          std::isfinite(sh.ay[i]) && sh.aa[i] >= 0 && std::isfinite(sh.aa[i]))) {
+      return std::nullopt;
+    }
+  }
+  if (sh.blobs < 0 ||
+      (sh.blobs > 0 && !(sh.min_radius_px > 0 && sh.max_radius_px >= sh.min_radius_px &&
+                         std::isfinite(sh.max_radius_px)))) {
+    return std::nullopt;
+  }
   if (s.sightings > 0 && !(s.min_range_m > 0 && s.max_range_m >= s.min_range_m &&
                            s.min_cos >= kMinCos && s.min_cos <= 1.0)) {
     return std::nullopt;
@@ -211,6 +296,45 @@ std::optional<double> photometricChi2(const std::array<LedSighting, 3>& sighting
     chi2 += (e.ln / e.sigma) * (e.ln / e.sigma);
   }
   return chi2;
+}
+
+std::optional<std::string_view> checkShape(const std::array<BlobShape, 3>& blobs,
+                                           const PhotometricModel& model,
+                                           const PhotometricParams& params, double blur_px) {
+  if (!params.enabled || !params.shape) return std::nullopt;
+  // Each blob's excess over the learned shape in pixels^2 (deviatoric part of the area
+  // covariance less the learned one), and its 1-sigma.
+  std::array<Eigen::Vector2d, 3> excess;
+  std::array<double, 3> sigma{};
+  std::array<bool, 3> judged{};
+  Eigen::Vector2d shared = Eigen::Vector2d::Zero();
+  double weights = 0;
+  for (std::size_t i = 0; i < 3; ++i) {
+    const auto predicted = model.predictShape(blobs[i].radius_px, params);
+    if (!predicted) continue;
+    const auto& c = blobs[i].area_cov_px2;
+    const double half_trace = 0.5 * (c[0] + c[1]);
+    if (!(half_trace > 0)) continue;
+    excess[i] = (anisotropyOf(c) - predicted->anisotropy) * half_trace;
+    sigma[i] = predicted->sigma * half_trace;
+    judged[i] = true;
+    const double w = 1.0 / (sigma[i] * sigma[i]);
+    shared += w * excess[i];
+    weights += w;
+  }
+  if (weights <= 0) return std::nullopt;
+  shared /= weights;
+  const double g = params.gate_sigmas;
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (judged[i] && (excess[i] - shared).norm() > g * sigma[i]) {
+      return "a blob's shape is not an LED's of its size";
+    }
+  }
+  const double blur_allowance_px2 = blur_px * blur_px / 24.0;
+  if (shared.norm() > g / std::sqrt(weights) + blur_allowance_px2) {
+    return "the blobs are stretched alike beyond the track's motion blur";
+  }
+  return std::nullopt;
 }
 
 }  // namespace irpos::vision

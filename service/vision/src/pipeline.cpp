@@ -121,8 +121,19 @@ void Pipeline::admitToTrack(Fix& fix) {
   }
   if (fix.valid()) {
     // new_track_ is false for a pose that continues the last fix (and for the first fix).
-    const int track_frames = last_ && !new_track_ ? last_->track_frames + 1 : 1;
-    last_ = Last{fix, tripod_from_world_ * fix.position_m, 0, track_frames};
+    const bool continues = last_ && !new_track_;
+    const int track_frames = continues ? last_->track_frames + 1 : 1;
+    // The image motion per frame since the last fix of the track: the longest motion blur the
+    // shape check allows (an exposure is never longer than the frame interval).
+    double image_step_px = 0;
+    if (continues) {
+      for (std::size_t i = 0; i < 3; ++i) {
+        image_step_px = std::max(image_step_px,
+                                 cv::norm(fix.image_points_px[i] - last_->fix.image_points_px[i]));
+      }
+      image_step_px /= static_cast<double>(last_->frames_since + 1);
+    }
+    last_ = Last{fix, tripod_from_world_ * fix.position_m, 0, track_frames, image_step_px};
     candidate_.reset();
     learnPhotometry(*last_);
   } else if (last_) {
@@ -195,6 +206,7 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
     Fix x = f;
     for (int i = 0; i < 3; ++i) {
       x.blob_radius_px[i] = blobs_[abc[i]].radius_px;
+      x.blob_area_cov_px2[i] = blobs_[abc[i]].area_cov_px2;
       x.image_points_px[i] = cfg.centroid_halo_fraction > 0
                                  ? refineCentroid(gray, blobs_, abc[i], halo_level, kHaloPadPx)
                                  : blobs_[abc[i]].centroid_px;
@@ -312,6 +324,9 @@ void Pipeline::learnPhotometry(const Last& last) {
   for (const LedSighting& s : sightingsOf(last.tripod_position_m, config_.leds.imageOrder(),
                                           last.fix.blob_radius_px, p.led_axis_tripod)) {
     photometry_.add(s);
+  }
+  for (std::size_t i = 0; i < 3; ++i) {
+    photometry_.addShape({last.fix.blob_radius_px[i], last.fix.blob_area_cov_px2[i]});
   }
 }
 

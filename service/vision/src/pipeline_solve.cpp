@@ -200,6 +200,13 @@ bool Pipeline::solveTriple(Fix& f, bool recent,
         photometry_, cfg.photometry);
     photometric = why.has_value();
   }
+  // Not a photometric rival: a blob of another shape than an LED's is no LED at all.
+  if (!why) {
+    std::array<BlobShape, 3> shapes;
+    for (std::size_t i = 0; i < 3; ++i) shapes[i] = {f.blob_radius_px[i], f.blob_area_cov_px2[i]};
+    const double blur_px = recent && last_ ? last_->image_step_px : 0.0;
+    why = checkShape(shapes, photometry_, cfg.photometry, blur_px);
+  }
   f.timings.plausibility_us = clock.lap();
   if (why) {
     f = rejected(f, FixStatus::Implausible, *why);

@@ -62,11 +62,13 @@ struct Fix {
   // Detector output (valid from NoTriplet on):
   std::array<cv::Point2d, 3> image_points_px{};  // centroids of A, B, C, distorted pixels
   std::array<double, 3> blob_radius_px{};        // radii of the blobs taken for A, B, C, pixels
-  int threshold_dn = 0;                          // binarisation threshold used
-  int background_dn = 0;                         // background level found
-  int blob_count = 0;                            // bright regions found
-  bool tracking = false;                         // found by the tracking search near the last fix
-  int newton_iterations = 0;                     // Newton steps of the final resection
+  // Covariance of each of those blobs' pixel area (Blob::area_cov_px2: xx, yy, xy), pixels^2.
+  std::array<std::array<double, 3>, 3> blob_area_cov_px2{};
+  int threshold_dn = 0;            // binarisation threshold used
+  int background_dn = 0;           // background level found
+  int blob_count = 0;              // bright regions found
+  bool tracking = false;           // found by the tracking search near the last fix
+  int newton_iterations = 0;       // Newton steps of the final resection
   double p3p_disagreement_m = -1;  // |Newton - matching AP3P solution|, -1 if not checked
   StageTimings timings;
 

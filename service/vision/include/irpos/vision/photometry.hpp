@@ -38,6 +38,14 @@ struct PhotometricParams {
   double decisive_chi2 = 9.0;
   // Direction of the LEDs' beam axis in the tripod frame (all three point into the flight area).
   Eigen::Vector3d led_axis_tripod = Eigen::Vector3d::UnitX();
+  // Shape (checkShape): check each blob's shape against the learned shape of an LED's blob of
+  // its radius, once ready (3 * min_fixes blobs learned).
+  bool shape = true;
+  // Floor of the learned spread of a blob's anisotropy (per component; anisotropy: see
+  // checkShape). One calibration flight does not see every view: at 1 m and 45 deg off the axis
+  // the simulator's LEDs bloom up to 0.25 more or less than its calibration flight's of the same
+  // radius (5 sigma of 0.05), while a window pane is 0.3-0.6 away from an LED's shape.
+  double min_sigma_shape = 0.05;
 };
 
 std::string validate(const PhotometricParams& params);
@@ -55,6 +63,18 @@ std::array<LedSighting, 3> sightingsOf(const Eigen::Vector3d& camera_tripod_m,
                                        const std::array<double, 3>& radius_px,
                                        const Eigen::Vector3d& led_axis_tripod);
 
+// One blob as the shape check sees it: its radius and the covariance of its pixel area.
+struct BlobShape {
+  double radius_px = 0;                         // Blob::radius_px, pixels
+  std::array<double, 3> area_cov_px2{0, 0, 0};  // Blob::area_cov_px2: xx, yy, xy, pixels^2
+};
+
+// The anisotropy of a blob: ((cxx - cyy) / (cxx + cyy), 2 cxy / (cxx + cyy)) of its area
+// covariance; 0 for a disc, (-0.5, 0) for an ellipse twice as tall as wide (a blooming streak
+// along the columns), its length sqrt(1 - 4 det / trace^2) = (e^2 - 1) / (e^2 + 1) for
+// elongation e. Scale-free, so it can be learned against the radius.
+Eigen::Vector2d anisotropyOf(const std::array<double, 3>& area_cov_px2);
+
 // The learned relation ln(blob radius) = f(ln range) + (a + b ln range) ln cos_emission: f is
 // piecewise linear in ln range (knots every factor 1.5 from 0.5 m to 29 m), fitted by linear
 // least squares. A saturated core's radius grows with the log of its brightness, which falls
@@ -68,6 +88,18 @@ class PhotometricModel {
   static constexpr int kTerms = kKnots + 2;
 
   void add(const LedSighting& s);
+  // Learns the shape of one LED's blob (checkShape).
+  void addShape(const BlobShape& blob);
+  // What an LED's blob of this radius looks like: the mean anisotropy of the learned blobs of
+  // about that radius and its spread (per component, floored by params.min_sigma_shape).
+  // nullopt: the shape is not learned yet (fewer than 3 * min_fixes blobs) or not near this
+  // radius (more than a knot outside the learned radii).
+  struct ShapePrediction {
+    Eigen::Vector2d anisotropy = Eigen::Vector2d::Zero();  // mean, see anisotropyOf
+    double sigma = 0;                                      // 1-sigma per component
+  };
+  std::optional<ShapePrediction> predictShape(double radius_px,
+                                              const PhotometricParams& params) const;
   // Fixes (triples) added so far, sightings / 3.
   int fixes() const { return acc_.sightings / 3; }
   bool ready(const PhotometricParams& params) const;
@@ -89,6 +121,18 @@ class PhotometricModel {
     double yy = 0;      // sum of ln(radius)^2
     double weight = 0;  // sum of weights (sightings)
   };
+  // Shape sums per knot of ln radius (knot k at kFirstShapeKnotPx * 1.25^k), each blob weighted
+  // by its hat function: weight, sums of the anisotropy's components and of its squared length.
+  static constexpr int kShapeKnots = 18;
+  struct ShapeSums {
+    std::array<double, kShapeKnots> weight{};
+    std::array<double, kShapeKnots> ax{};
+    std::array<double, kShapeKnots> ay{};
+    std::array<double, kShapeKnots> aa{};
+    int blobs = 0;             // blobs learned
+    double min_radius_px = 0;  // learned radius span, pixels
+    double max_radius_px = 0;
+  };
   // The accumulated state, for saving and loading a calibration (plain numbers, no format).
   struct State {
     Sums all;                        // every sighting, weight 1
@@ -97,6 +141,7 @@ class PhotometricModel {
     double min_range_m = 0;          // learned range span, metres
     double max_range_m = 0;
     double min_cos = 1;  // most oblique view learned
+    ShapeSums shape;     // the LED blobs' shape (checkShape)
   };
   const State& state() const { return acc_; }
   // nullopt and the model unchanged if the state is not usable (negative counts, NaN, bad span).
@@ -118,6 +163,21 @@ class PhotometricModel {
 std::optional<std::string_view> checkPhotometry(const std::array<LedSighting, 3>& sightings,
                                                 const PhotometricModel& model,
                                                 const PhotometricParams& params);
+
+// Whether the three blobs of a triple have an LED's shape. An LED's blob is the saturated core of
+// a point's image: round, or stretched along the columns by blooming by as much as the learned
+// blobs of its radius are, plus what all three share: the motion blur and the rolling shutter's
+// shear of the frame (the image moves alike at the three LEDs). So each blob's excess over the
+// learned shape, in pixels^2 ((anisotropy - mean) * trace / 2), is split into a part the three
+// share (their weighted mean) and the rest; the rest must be within params.gate_sigmas of the
+// learned spread, and the shared part within it too, plus what a motion blur of blur_px pixels
+// gives (a streak of length L adds L^2 / 24 there): blur_px is the track's image motion per
+// frame, which the exposure cannot exceed. A window pane is a rectangle, mostly wider than tall
+// (while blooming makes an LED taller than wide) and of another aspect than its neighbours.
+// Blobs of a radius the shape was not learned at are not judged. nullopt: they agree.
+std::optional<std::string_view> checkShape(const std::array<BlobShape, 3>& blobs,
+                                           const PhotometricModel& model,
+                                           const PhotometricParams& params, double blur_px);
 
 // Sum over the three sightings of (ln(radius / model radius) / gate sigma)^2, where gate sigma
 // is the one checkPhotometry uses (without gate_sigmas); sightings outside the learned range

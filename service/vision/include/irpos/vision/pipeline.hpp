@@ -140,6 +140,9 @@ class Pipeline {
     Eigen::Vector3d tripod_position_m;  // its position in the tripod frame
     std::uint64_t frames_since = 0;     // frames processed since it
     int track_frames = 1;               // consecutive fixes of its track, itself included
+    // Largest image motion of an LED per frame from the track's fix before it, pixels (0 for a
+    // track's first fix): the longest motion blur checkShape allows.
+    double image_step_px = 0;
   };
   std::optional<Last> last_;
   int tracked_since_audit_ = 0;  // tracked fixes since the last full-frame audit
