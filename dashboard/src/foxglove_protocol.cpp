@@ -43,11 +43,17 @@ std::optional<std::uint64_t> idOf(const json& v, std::uint64_t max) {
 constexpr std::uint64_t kMaxU32 = std::numeric_limits<std::uint32_t>::max();
 
 // The ops of the spec's client that need a capability this server does not announce.
-constexpr std::array<std::string_view, 11> kUnsupportedOps = {
-    "advertise",        "unadvertise",                 "getParameters",
-    "setParameters",    "subscribeParameterUpdates",   "unsubscribeParameterUpdates",
-    "callService",      "subscribeConnectionGraph",    "unsubscribeConnectionGraph",
-    "fetchAsset",       "clientMessageData"};
+constexpr std::array<std::string_view, 11> kUnsupportedOps = {"advertise",
+                                                              "unadvertise",
+                                                              "getParameters",
+                                                              "setParameters",
+                                                              "subscribeParameterUpdates",
+                                                              "unsubscribeParameterUpdates",
+                                                              "callService",
+                                                              "subscribeConnectionGraph",
+                                                              "unsubscribeConnectionGraph",
+                                                              "fetchAsset",
+                                                              "clientMessageData"};
 
 ClientMessage parseSubscribe(const json& j) {
   const auto it = j.find("subscriptions");
@@ -68,8 +74,8 @@ ClientMessage parseSubscribe(const json& j) {
     const auto id = s.find("id");
     const auto channel = s.find("channelId");
     const auto sid = id == s.end() ? std::nullopt : idOf(*id, kMaxU32);
-    const auto cid =
-        channel == s.end() ? std::nullopt : idOf(*channel, std::numeric_limits<std::uint64_t>::max());
+    const auto cid = channel == s.end() ? std::nullopt
+                                        : idOf(*channel, std::numeric_limits<std::uint64_t>::max());
     if (!sid) return rejected(Level::kError, where + ".id must be an integer in 0..4294967295");
     if (!cid) return rejected(Level::kError, where + ".channelId must be a non-negative integer");
     m.subscriptions.emplace_back(static_cast<std::uint32_t>(*sid), *cid);

@@ -40,7 +40,9 @@ std::string statusJson(Level level, std::string_view message);
 std::string advertiseJson(std::span<const channels::Channel> table);
 
 // The channel id of table row `index`, and back (nullopt: no such row).
-inline std::uint32_t channelId(std::size_t index) { return static_cast<std::uint32_t>(index + 1); }
+inline std::uint32_t channelId(std::size_t index) {
+  return static_cast<std::uint32_t>(index + 1);
+}
 std::optional<std::size_t> channelIndex(std::uint64_t id, std::size_t table_size);
 
 // The 13 bytes in front of a Message Data payload.

@@ -124,7 +124,8 @@ TEST(FoxgloveProtocol, HostileMessagesAreRejectedByName) {
 
 TEST(FoxgloveProtocol, TooManyIdsInOneMessageAreRefused) {
   json subs = json::array();
-  for (std::size_t i = 0; i <= kMaxIdsPerMessage; ++i) subs.push_back({{"id", i}, {"channelId", 1}});
+  for (std::size_t i = 0; i <= kMaxIdsPerMessage; ++i)
+    subs.push_back({{"id", i}, {"channelId", 1}});
   const ClientMessage m =
       parseClientMessage(json{{"op", "subscribe"}, {"subscriptions", subs}}.dump());
   EXPECT_EQ(m.kind, Kind::kRejected);
@@ -157,18 +158,18 @@ TEST(FoxgloveProtocol, SubscriptionsRefuseUnknownChannelsAndReusedIds) {
   EXPECT_EQ(subs.size(), 2u);
 
   changed.clear();
-  problems = subs.apply(parseClientMessage(R"({"op":"unsubscribe","subscriptionIds":[7,7,42]})"),
-                        changed);
+  problems =
+      subs.apply(parseClientMessage(R"({"op":"unsubscribe","subscriptionIds":[7,7,42]})"), changed);
   EXPECT_EQ(changed, (std::vector<std::size_t>{0}));
   EXPECT_EQ(problems, (std::vector<std::string>{"unsubscribe: no subscription 7",
                                                 "unsubscribe: no subscription 42"}));
   EXPECT_EQ(subs.subscription(0), std::nullopt);
   // After unsubscribing the id may be used again (the spec allows it).
   changed.clear();
-  EXPECT_TRUE(
-      subs.apply(parseClientMessage(R"({"op":"subscribe","subscriptions":[{"id":7,"channelId":2}]})"),
-                 changed)
-          .empty());
+  EXPECT_TRUE(subs.apply(parseClientMessage(
+                             R"({"op":"subscribe","subscriptions":[{"id":7,"channelId":2}]})"),
+                         changed)
+                  .empty());
   EXPECT_EQ(subs.subscription(1), 7u);
 }
 

@@ -201,9 +201,7 @@ void FoxgloveSession<Stream>::maybeWrite() {
       break;
   }
   writing_ = true;
-  auto done = [self = shared_from_this()](beast::error_code ec, std::size_t) {
-    self->onWrite(ec);
-  };
+  auto done = [self = shared_from_this()](beast::error_code ec, std::size_t) { self->onWrite(ec); };
   if (!control_.empty()) {
     current_text_ = std::move(control_.front());
     control_.pop_front();

@@ -78,9 +78,9 @@ class FoxgloveSession : public FoxgloveClient,
   bool open_ = false;              // accepted and not failed
   bool counted_ = false;           // in Metrics::foxglove_clients
   bool writing_ = false;
-  bool polling_ = false;           // poll_timer_ armed
-  bool watching_frames_ = false;   // in the frame hub (an image channel is subscribed)
-  SendGate gate_;                  // SIOCOUTQ <= ws_unacked_limit, write timeout
+  bool polling_ = false;             // poll_timer_ armed
+  bool watching_frames_ = false;     // in the frame hub (an image channel is subscribed)
+  SendGate gate_;                    // SIOCOUTQ <= ws_unacked_limit, write timeout
   std::deque<std::string> control_;  // text messages waiting, in order
   LatestSlots<Data> pending_;        // per channel: the newest message not sent yet
   foxglove::Subscriptions subscriptions_;

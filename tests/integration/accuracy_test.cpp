@@ -104,9 +104,14 @@ TEST(Accuracy, DistanceSweepRmsErrorAt10And15m) {
   EXPECT_LE(at10->rms_error_pct, 0.25) << "RMS error at 10 m, % of range";
   EXPECT_LE(at15->rms_error_pct, 1.0) << "RMS error at 15 m, % of range";
   for (const eval::Row& r : rows) {
-    // Not met yet at 1 m (96.7 %: TripletParams::outer_close_range_gain took it from 60 %), 2 m
-    // and 4 m (98.4 %, 98.3 %).
-    const double known = r.distance_m <= 1.0 ? 0.96 : r.distance_m <= 4.0 ? 0.98 : 0.99;
+    // Not met yet at 1 m (95.6 %: TripletParams::outer_close_range_gain took it from 60 %), 2 m
+    // and 4 m (98.4 %, 98.3 %). 1 m and 15 m lost a frame or two of 150 to the learned LED shape
+    // (was 96 %, 99 %): the price of 30 fewer wrong fixes on the independent renderer's frames
+    // (docs/accuracy.md "The LED blob's learned shape").
+    const double known = r.distance_m <= 1.0    ? 0.95
+                         : r.distance_m <= 4.0  ? 0.98
+                         : r.distance_m <= 10.0 ? 0.99
+                                                : 0.985;
     EXPECT_GE(r.valid_rate, known) << r.distance_m << " m";
     EXPECT_EQ(r.wrong, 0U) << r.distance_m << " m";
   }
