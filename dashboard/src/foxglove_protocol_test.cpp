@@ -1,6 +1,6 @@
 // The Foxglove protocol's pure parts: what the server sends, and every kind of bad client message
 // named (no socket; server_foxglove_test.cpp has the sessions).
-#include "foxglove_protocol.hpp"
+#include "irpos/dashboard/foxglove_protocol.hpp"
 
 #include <gtest/gtest.h>
 

@@ -21,8 +21,8 @@
 #include <memory>
 #include <string>
 
-#include "foxglove_protocol.hpp"
 #include "frame_hub.hpp"
+#include "irpos/dashboard/foxglove_protocol.hpp"
 #include "net.hpp"
 #include "responses.hpp"
 #include "send_gate.hpp"

@@ -6,8 +6,8 @@
 #include <charconv>
 #include <cmath>
 
-#include "foxglove_protocol.hpp"
 #include "host_check.hpp"
+#include "irpos/dashboard/foxglove_protocol.hpp"
 #include "responses.hpp"
 #include "static_files.hpp"
 

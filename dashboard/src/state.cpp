@@ -5,8 +5,8 @@
 #include <chrono>
 #include <vector>
 
-#include "foxglove_protocol.hpp"
 #include "irpos/app/clock.hpp"
+#include "irpos/dashboard/foxglove_protocol.hpp"
 
 namespace irpos::dashboard {
 namespace {

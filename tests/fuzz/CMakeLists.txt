@@ -51,6 +51,10 @@ irpos_fuzz_target(fuzz_dashboard_request fuzz_dashboard_request.cpp)
 target_link_libraries(fuzz_dashboard_request PRIVATE irpos_dashboard irpos_warnings)
 irpos_fuzz_target(fuzz_dashboard_server fuzz_dashboard_server.cpp)
 target_link_libraries(fuzz_dashboard_server PRIVATE irpos_dashboard irpos_warnings)
+# What a Foxglove client sends /foxglove: the subprotocol offer and the subscribe/unsubscribe
+# messages applied to one client's subscription table (irpos/dashboard/foxglove_protocol.hpp).
+irpos_fuzz_target(fuzz_foxglove_protocol fuzz_foxglove_protocol.cpp)
+target_link_libraries(fuzz_foxglove_protocol PRIVATE irpos_dashboard irpos_warnings)
 
 # The flight controller's C99 decoder, as C99.
 irpos_fuzz_target(fuzz_fc_decoder fuzz_fc_decoder.c)
