@@ -47,20 +47,26 @@ class DdsLink::Listener : public dds::SampleListener<irpos_msgs::msg::FixPubSubT
     const bool accepted = trust_.accept(writer, common::steadyNowNs(), event);
     report(writer, event);
     if (event != TrustedWriter::Event::None) updateForeign();
-    if (accepted) slot_.put(dds::fromFixMsg(msg), common::steadyNowNs());
+    if (!accepted) return;
+    slot_.setPublisherAlive(true);  // a sample names its writer exactly; liveliness may not
+    slot_.put(dds::fromFixMsg(msg), common::steadyNowNs());
   }
   void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& s) override {
     // Only the trusted writer's liveliness counts: a live intruder must not hide a dead service.
     const std::string writer = writerName(s.last_publication_handle);
+    // Every event is logged: they are rare, and the handle is not always the writer that changed
+    // (trusted_writer.hpp), which only these lines show.
+    spdlog::info("fix writer liveliness: {} alive {} ({:+}), not alive {} ({:+})", writer,
+                 s.alive_count, s.alive_count_change, s.not_alive_count, s.not_alive_count_change);
     if (s.alive_count_change > 0) {
       report(writer, trust_.matched(writer, common::steadyNowNs()));  // before its match
       updateForeign();
+      return;  // alive again counts only at the writer's own next sample
     }
     if (writer != trust_.snapshot().trusted) return;
-    const bool alive = s.alive_count_change > 0;
-    trust_.livelinessChanged(writer, alive, common::steadyNowNs());
-    slot_.setPublisherAlive(alive);
-    if (!alive && s.not_alive_count_change > 0) {
+    trust_.livelinessChanged(writer, false, common::steadyNowNs());
+    slot_.setPublisherAlive(false);
+    if (s.not_alive_count_change > 0) {
       spdlog::warn("fix publisher lost its DDS liveliness");
       slot_.publisherLost();
     }

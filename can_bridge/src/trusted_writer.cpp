@@ -9,9 +9,10 @@ std::string WriterTrust::state() const {
   return foreign_writers > 0 ? "conflict" : "trusted";
 }
 
-TrustedWriter::Event TrustedWriter::see(const std::string& writer, std::int64_t now_ns) {
+TrustedWriter::Event TrustedWriter::see(const std::string& writer, bool sample,
+                                        std::int64_t now_ns) {
   if (writer == trusted_) {
-    heardTrusted(now_ns);
+    if (sample) heardTrusted(now_ns);
     return Event::None;
   }
   // A writer first seen after the trusted one lost its liveliness (a service killed without a
@@ -33,9 +34,12 @@ TrustedWriter::Event TrustedWriter::see(const std::string& writer, std::int64_t 
 }
 
 void TrustedWriter::heardTrusted(std::int64_t now_ns) {
+  trusted_alive_ = true;
   trusted_heard_ns_ = std::max(trusted_heard_ns_, now_ns);
+  if (!any_reprieved_) return;  // the walk below would run on every sample
   // A loss under load is not a death: alive again, it was alive after every reprieved writer.
   for (auto& [writer, refusal] : refused_) refusal.reprieved = false;
+  any_reprieved_ = false;
 }
 
 void TrustedWriter::reprieve(std::int64_t now_ns) {
@@ -43,24 +47,21 @@ void TrustedWriter::reprieve(std::int64_t now_ns) {
   // lease after its last liveliness assertion: writers first seen after both may be its restart.
   const std::int64_t silent_since = std::max(trusted_heard_ns_, now_ns - lease_ns_);
   for (auto& [writer, refusal] : refused_) {
-    if (refusal.first_seen_ns > silent_since) refusal.reprieved = true;
+    if (refusal.first_seen_ns <= silent_since) continue;
+    refusal.reprieved = true;
+    any_reprieved_ = true;
   }
 }
 
 TrustedWriter::Event TrustedWriter::matched(const std::string& writer, std::int64_t now_ns) {
   std::lock_guard lock(mutex_);
   matched_.insert(writer);
-  return see(writer, now_ns);
+  return see(writer, false, now_ns);
 }
 
 void TrustedWriter::livelinessChanged(const std::string& writer, bool alive, std::int64_t now_ns) {
   std::lock_guard lock(mutex_);
-  if (writer != trusted_) return;
-  if (alive) {
-    trusted_alive_ = true;
-    heardTrusted(now_ns);
-    return;
-  }
+  if (writer != trusted_ || alive) return;  // alive again only at its next sample (the header)
   if (trusted_alive_) reprieve(now_ns);
   trusted_alive_ = false;
 }
@@ -76,7 +77,7 @@ bool TrustedWriter::unmatched(const std::string& writer, std::int64_t now_ns) {
 
 bool TrustedWriter::accept(const std::string& writer, std::int64_t now_ns, Event& event) {
   std::lock_guard lock(mutex_);
-  event = see(writer, now_ns);
+  event = see(writer, true, now_ns);
   if (writer == trusted_) return true;
   ++refused_samples_;
   return false;

@@ -154,5 +154,35 @@ TEST(TrustedWriter, ALossThatEndsWithoutAHandOverTakesTheReprieveBack) {
   EXPECT_EQ(t.snapshot().trusted, "service");
 }
 
+// The order seen in a fresh-clone CI run of can_uml_bridge_run: the service is killed, its
+// writer's loss is reported 87 ms later, and 4.6 s later the restart appears. Fast DDS 2.9 named
+// the old writer in the restart's "alive" event, which once made the old writer alive again:
+// the restart was refused, and no fix reached CAN.
+TEST(TrustedWriter, AnAliveEventNamingTheLostWriterDoesNotReviveIt) {
+  TrustedWriter t(kLease);
+  Event e = Event::None;
+  t.matched("service", ms(0));
+  EXPECT_TRUE(t.accept("service", ms(1000), e));  // its last sample before the kill
+  t.livelinessChanged("service", false, ms(1087));
+  EXPECT_EQ(t.matched("service", ms(5600)), Event::None);  // the handle of the restart's event
+  t.livelinessChanged("service", true, ms(5600));
+  EXPECT_TRUE(t.accept("restarted_service", ms(5636), e));
+  EXPECT_EQ(e, Event::Locked);
+  EXPECT_EQ(t.snapshot().trusted, "restarted_service");
+}
+
+// A loss under load that is only a loss: the trusted writer's own next sample is what makes it
+// alive again, so a writer that appears after that sample is refused.
+TEST(TrustedWriter, TheTrustedWritersOwnSampleMakesItAliveAgain) {
+  TrustedWriter t(kLease);
+  Event e = Event::None;
+  t.accept("service", ms(0), e);
+  t.livelinessChanged("service", false, ms(200));
+  EXPECT_TRUE(t.accept("service", ms(250), e));
+  EXPECT_FALSE(t.accept("intruder", ms(260), e));
+  EXPECT_EQ(e, Event::Foreign);
+  EXPECT_EQ(t.snapshot().trusted, "service");
+}
+
 }  // namespace
 }  // namespace irpos::can

@@ -52,6 +52,10 @@ class TrustedWriter {
   // the start of that lease (a service restarted quickly, before its old writer's loss was
   // reported) appeared when the trusted one was already silent, and may take its place too. A
   // writer seen while the trusted one still sent stays refused.
+  // Only a loss counts. An "alive" event is not evidence: Fast DDS 2.9 can name the old writer
+  // in the status of its successor's event (its handle and counts are those of the reader, not of
+  // the writer that changed; Fast-DDS #4610). The trusted writer is alive again at its next
+  // sample, which names its writer exactly.
   void livelinessChanged(const std::string& writer, bool alive, std::int64_t now_ns);
   // A sample of `writer`: true to forward it. A sample before its match callback locks as
   // matched() would. `event` tells what changed.
@@ -65,16 +69,18 @@ class TrustedWriter {
     bool reprieved = false;          // appeared after the trusted one went silent: may lock
   };
 
-  Event see(const std::string& writer, std::int64_t now_ns);  // under mutex_
-  void heardTrusted(std::int64_t now_ns);                     // under mutex_: it is alive
+  // Under mutex_. `sample`: a sample of the writer, the only proof that the trusted one lives.
+  Event see(const std::string& writer, bool sample, std::int64_t now_ns);
+  void heardTrusted(std::int64_t now_ns);  // under mutex_: a sample of the trusted one
   void reprieve(std::int64_t now_ns);  // under mutex_: the trusted one is gone
 
   mutable std::mutex mutex_;
   const std::int64_t lease_ns_;
   std::string trusted_;
   bool trusted_alive_ = true;               // the trusted writer's DDS liveliness
-  std::int64_t trusted_heard_ns_ = 0;       // its last sample, match or liveliness (steady, ns)
+  std::int64_t trusted_heard_ns_ = 0;       // its last sample, or its lock (steady, ns)
   std::map<std::string, Refusal> refused_;  // every foreign writer seen (they stay refused)
+  bool any_reprieved_ = false;              // some refusal is reprieved (heardTrusted's walk)
   std::set<std::string> matched_;           // writers matched now, the trusted one included
   std::uint64_t refused_samples_ = 0;
   std::uint64_t foreign_seen_ = 0;
