@@ -72,7 +72,7 @@ class TrustedWriter {
   // Under mutex_. `sample`: a sample of the writer, the only proof that the trusted one lives.
   Event see(const std::string& writer, bool sample, std::int64_t now_ns);
   void heardTrusted(std::int64_t now_ns);  // under mutex_: a sample of the trusted one
-  void reprieve(std::int64_t now_ns);  // under mutex_: the trusted one is gone
+  void reprieve(std::int64_t now_ns);      // under mutex_: the trusted one is gone
 
   mutable std::mutex mutex_;
   const std::int64_t lease_ns_;
