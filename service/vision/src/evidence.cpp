@@ -82,7 +82,18 @@ std::string validate(const RivalParams& p) {
     why << "same_pose_m and same_pose_range_fraction must be >= 0; ";
   }
   if (!(p.evidence_margin >= 0)) why << "evidence_margin must be >= 0; ";
+  if (!(p.ambiguity_memory_s >= 0 && p.ambiguity_memory_s <= 10)) {
+    why << "ambiguity_memory_s must be in [0, 10] s; ";
+  }
   return why.str();
+}
+
+bool ambiguityRemembered(const std::optional<std::int64_t>& last_ambiguous_ns,
+                         std::int64_t stamp_ns, const RivalParams& p) {
+  if (!last_ambiguous_ns || p.ambiguity_memory_s <= 0) return false;
+  const double dt = static_cast<double>(stamp_ns - *last_ambiguous_ns) * 1e-9;
+  // A clock step back (a replay restarting) is another flight: nothing remembered.
+  return dt >= 0 && dt <= p.ambiguity_memory_s;
 }
 
 bool samePose(const Eigen::Vector3d& a_m, const Eigen::Vector3d& b_m, double range_m,

@@ -111,6 +111,19 @@ TEST(Evidence, RivalsResolvedByEvidence) {
   EXPECT_TRUE(resolveRivals({}, p).index < 0);
 }
 
+TEST(Evidence, AmbiguityIsRememberedForItsMemory) {
+  RivalParams p;
+  p.ambiguity_memory_s = 1.0;
+  constexpr std::int64_t kS = 1'000'000'000;
+  EXPECT_FALSE(ambiguityRemembered(std::nullopt, 5 * kS, p));
+  EXPECT_TRUE(ambiguityRemembered(5 * kS, 5 * kS + kS / 30, p));
+  EXPECT_TRUE(ambiguityRemembered(5 * kS, 6 * kS, p));
+  EXPECT_FALSE(ambiguityRemembered(5 * kS, 6 * kS + 1, p));
+  EXPECT_FALSE(ambiguityRemembered(5 * kS, 4 * kS, p)) << "a clock step back is another flight";
+  p.ambiguity_memory_s = 0;
+  EXPECT_FALSE(ambiguityRemembered(5 * kS, 5 * kS + kS / 30, p));
+}
+
 TEST(Evidence, ValidateNamesBadParameters) {
   OrientationPrior prior;
   prior.max_abs_pitch_deg = 120;
@@ -118,6 +131,9 @@ TEST(Evidence, ValidateNamesBadParameters) {
   RivalParams rivals;
   rivals.evidence_margin = -1;
   EXPECT_NE(validate(rivals).find("evidence_margin"), std::string::npos);
+  rivals = RivalParams{};
+  rivals.ambiguity_memory_s = -1;
+  EXPECT_NE(validate(rivals).find("ambiguity_memory_s"), std::string::npos);
 }
 
 }  // namespace

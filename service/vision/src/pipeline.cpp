@@ -20,6 +20,13 @@ using detail::rejected;
 // How far around a blob's box the centroid refinement looks, pixels.
 constexpr int kHaloPadPx = 3;
 
+// Whether two triples are the same three blobs, in any order.
+bool sameBlobs(std::array<int, 3> a, std::array<int, 3> b) {
+  std::sort(a.begin(), a.end());
+  std::sort(b.begin(), b.end());
+  return a == b;
+}
+
 }  // namespace
 
 Pipeline::Pipeline(VisionConfig config) : config_(std::move(config)) {
@@ -33,6 +40,7 @@ void Pipeline::reset() {
   last_.reset();
   candidate_.reset();
   tracked_since_audit_ = 0;
+  last_ambiguous_ns_.reset();
 }
 
 std::optional<AttitudeObservation> Pipeline::currentAttitude(const FrameInfo& info) const {
@@ -74,10 +82,24 @@ Fix Pipeline::process(const cv::Mat& frame, const FrameInfo& info) {
       if (tracked.valid()) found = auditTrack(*gray, tracked, info);
     }
     fix = found ? *found : locate(*gray, cv::Rect(0, 0, gray->cols, gray->rows), false, info);
+    holdAmbiguity(fix);
   }
   admitToTrack(fix);
   fix.timings.total_us = microsSince(t0);
   return fix;
+}
+
+void Pipeline::holdAmbiguity(Fix& fix) {
+  if (fix.status == FixStatus::Ambiguous && rival_ambiguous_) {
+    last_ambiguous_ns_ = fix.stamp_ns;
+  } else if (fix.valid() && ambiguityRemembered(last_ambiguous_ns_, fix.stamp_ns, config_.rivals)) {
+    // Two explanations of the scene a moment ago, one left: an LED of the true triple may be
+    // hidden now (the look-alike then stands in for it), or the look-alike may be. The frame
+    // cannot tell which, so no fix until the memory lapses (FINDINGS.md F7).
+    fix = rejected(fix, FixStatus::Ambiguous,
+                   "a rival pose of a recent ambiguous frame is out of view: which was right "
+                   "cannot be known");
+  }
 }
 
 std::optional<Fix> Pipeline::auditTrack(const cv::Mat& gray, const Fix& tracked,
@@ -149,6 +171,7 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
   f.tracking = tracking;
   new_track_ = false;
   attitude_confirmed_ = false;
+  rival_ambiguous_ = false;
   const auto& cfg = config_;
 
   detail::StageClock clock;
@@ -194,6 +217,8 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
   const std::optional<AttitudeObservation> attitude = currentAttitude(info);
   std::array<Fix, kMax> plausible;
   std::array<RivalEvidence, kMax> evidence;
+  // The blobs each plausible pose was resected from.
+  std::array<std::array<int, 3>, kMax> blobs_of{};
   int n_plausible = 0;
   std::optional<Fix> first_failure;
   std::optional<int> mirrored;
@@ -239,6 +264,7 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
           recent && relateToTrack(x.position_m, x.stamp_ns, x.position_sigma_m,
                                   PreviousFix{last_->fix.position_m, last_->fix.stamp_ns},
                                   cfg.plausibility) == TrackRelation::Continues;
+      blobs_of[n_plausible] = abc;
       plausible[n_plausible++] = x;
       if (mirrorConfirmed(x, abc)) mirrored = n_plausible - 1;
       return mirrored.has_value() || n_plausible == kMax;
@@ -283,6 +309,16 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
     const RivalChoice choice = resolveRivals(
         std::span(evidence.data(), static_cast<std::size_t>(n_plausible)), cfg.rivals);
     if (choice.ambiguous) {
+      // Remembered only when a rival explains the frame with other blobs: the same blobs in the
+      // other image order stop being a rival by geometry alone (B moves away from A or C), not
+      // because a blob vanished. (A look-alike rejected for its sizes, below, is not remembered:
+      // its pose failed a check, so the two were not equally supported.)
+      for (int i = 0; i < n_plausible; ++i) {
+        rival_ambiguous_ = rival_ambiguous_ ||
+                           (!samePose(plausible[i].position_m, plausible[choice.index].position_m,
+                                      plausible[choice.index].range_m, cfg.rivals) &&
+                            !sameBlobs(blobs_of[i], blobs_of[choice.index]));
+      }
       plausible[choice.index].timings = spent;
       return rejected(plausible[choice.index], FixStatus::Ambiguous,
                       "two triples of blobs give plausible poses");

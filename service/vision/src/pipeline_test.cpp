@@ -119,6 +119,51 @@ TEST(Pipeline, TrackOnlyConfirmedByItsWindowIsAudited) {
   EXPECT_LT(tracked_valid, VisionConfig{}.tracking.audit_every_frames);
 }
 
+// Issue #11 mechanism 3 (tests/external_render/FINDINGS.md F7): two explanations of the frame
+// (here the LEDs and a second LED image, standing for a stray that completes a look-alike
+// triple) make it AMBIGUOUS; when an LED of the true triple is then hidden, the look-alike's pose
+// is the only plausible one left. Being the survivor says nothing about being right: no fix while
+// the ambiguity is remembered (RivalParams::ambiguity_memory_s), fixes again after it.
+TEST(Pipeline, SurvivorOfAnAmbiguousFrameIsNoFix) {
+  Pipeline pipeline{VisionConfig{}};
+  const CameraModel cam = CameraModel::reference();
+  constexpr std::int64_t kFrame = 33'333'333;
+  const Pose a = lookingAtTripod({4, 0.5, 0.2});
+  const cv::Mat other = render(cam, lookingAtTripod({8, 2.5, 0.2}, 0, -0.5));
+  cv::Mat both;
+  cv::max(render(cam, a), other, both);
+  cv::Mat hidden;
+  cv::max(render(cam, a, 1), other, hidden);  // the front LED of the true image hidden
+  // Alone, the other image is a plausible pose.
+  const Fix alone = Pipeline{VisionConfig{}}.process(hidden, {0, 0});
+  ASSERT_TRUE(alone.valid()) << alone.detail;
+  std::int64_t t = 0;
+  for (int i = 0; i < 3; ++i, t += kFrame) {
+    EXPECT_EQ(pipeline.process(both, {0, t}).status, FixStatus::Ambiguous);
+  }
+  const std::int64_t last_ambiguous = t - kFrame;
+  // F7: LED C hidden by a walking person for 0.33 s; here half a second.
+  for (; t <= last_ambiguous + 500'000'000; t += kFrame) {
+    const Fix f = pipeline.process(hidden, {0, t});
+    EXPECT_EQ(f.status, FixStatus::Ambiguous) << f.detail << " at " << t * 1e-9 << " s";
+  }
+  // Until the memory lapses; then the survivor is a fix again (a stray is not always there).
+  const auto memory_ns = static_cast<std::int64_t>(VisionConfig{}.rivals.ambiguity_memory_s * 1e9);
+  for (; t <= last_ambiguous + memory_ns; t += kFrame) {
+    EXPECT_FALSE(pipeline.process(hidden, {0, t}).valid()) << t * 1e-9 << " s";
+  }
+  bool back = false;
+  for (int i = 0; i < 3 && !back; ++i, t += kFrame) back = pipeline.process(hidden, {0, t}).valid();
+  EXPECT_TRUE(back) << "no fix after the memory lapsed";
+
+  // Off (0 s), the survivor is published at once: what the memory prevents.
+  VisionConfig off;
+  off.rivals.ambiguity_memory_s = 0;
+  Pipeline forgetful{off};
+  EXPECT_EQ(forgetful.process(both, {0, 0}).status, FixStatus::Ambiguous);
+  EXPECT_TRUE(forgetful.process(hidden, {0, kFrame}).valid());
+}
+
 TEST(Pipeline, FloorReflectionsAreNotTakenForTheLeds) {
   const CameraModel cam = CameraModel::reference();
   // Low enough that the reflection's pose (2.4 m higher) is still inside the flight volume, so

@@ -70,9 +70,19 @@ struct RivalParams {
   // Rivals that continue the recent track win over those that do not. Off by default: on
   // occlusion_flight it locked onto a wrong track (42 % wrong fixes instead of 5 %).
   bool prefer_track = false;
+  // After a frame that two plausible poses explained (AMBIGUOUS), no fix for this long, seconds:
+  // one of the two explanations vanishing (a person hides an LED of the true triple, or the
+  // look-alike leaves the view) does not say which was right. 0: off.
+  double ambiguity_memory_s = 1.0;
 };
 
 std::string validate(const RivalParams& params);
+
+// Whether a frame at stamp_ns still falls under the ambiguity of the frame at last_ambiguous_ns
+// (RivalParams::ambiguity_memory_s): any pose it gives may be the survivor of two explanations
+// only one of which is the LEDs (issue #11 mechanism 3; tests/external_render/FINDINGS.md F7).
+bool ambiguityRemembered(const std::optional<std::int64_t>& last_ambiguous_ns,
+                         std::int64_t stamp_ns, const RivalParams& params);
 
 bool samePose(const Eigen::Vector3d& a_m, const Eigen::Vector3d& b_m, double range_m,
               const RivalParams& params);

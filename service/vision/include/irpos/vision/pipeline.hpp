@@ -114,6 +114,10 @@ class Pipeline {
   // Publishes a valid fix that starts a new track only once confirmed (else Implausible), and
   // keeps the last fix.
   void admitToTrack(Fix& fix);
+  // Remembers a frame that two plausible poses explained; a fix within
+  // RivalParams::ambiguity_memory_s after it becomes AMBIGUOUS (one explanation left proves
+  // nothing).
+  void holdAmbiguity(Fix& fix);
   // A valid tracked fix, or (every TrackingParams::audit_every_frames) the verdict of a
   // full-frame search on it: the same pose keeps it, anything else drops the track.
   std::optional<Fix> auditTrack(const cv::Mat& gray, const Fix& tracked, const FrameInfo& info);
@@ -153,7 +157,10 @@ class Pipeline {
   // The frame's attitude agreed with the chosen pose.
   bool attitude_confirmed_ = false;
   std::optional<AttitudeObservation> attitude_;  // from setAttitude
-  PhotometricModel photometry_;                  // learned from confirmed fixes
+  // Stamp of the last frame two plausible poses explained (RivalParams::ambiguity_memory_s).
+  std::optional<std::int64_t> last_ambiguous_ns_;
+  bool rival_ambiguous_ = false;  // the last locate() found two plausible poses (AMBIGUOUS)
+  PhotometricModel photometry_;   // learned from confirmed fixes
 };
 
 }  // namespace irpos::vision
