@@ -88,7 +88,6 @@ std::size_t knownWrongWithImu(const std::string& scenario) {
   // add one such frame here and remove 99 wrong fixes on the independent renderer's frames and
   // 2 in occlusion_flight (docs/accuracy.md "Frames of an independent renderer").
   if (scenario == "window_panes") return 4;
-  if (scenario == "occlusion_flight") return 1;
   return 0;
 }
 
@@ -133,8 +132,7 @@ TEST(Accuracy, NoScenarioEverGivesAWrongFix) {
 // Without the attitude (no flight-controller link): the scenarios whose look-alikes only the
 // attitude tells apart still give wrong fixes (docs/accuracy.md); every other one gives none.
 TEST(Accuracy, WithoutTheAttitudeOnlyTheLookAlikeScenariosGiveWrongFixes) {
-  const std::map<std::string, std::size_t> known{
-      {"stray_leds", 2}, {"stray_leds_hidden", 86}, {"occlusion_flight", 1}};
+  const std::map<std::string, std::size_t> known{{"stray_leds", 2}, {"stray_leds_hidden", 83}};
   for (const std::string& name : sim::scenarioNames()) {
     const Totals t = total(evaluateScenario(name, 1, Attitude::None));
     const auto k = known.find(name);
