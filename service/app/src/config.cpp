@@ -96,7 +96,8 @@ ServiceConfig parseConfig(const std::string& yaml, const std::string& name) {
                      {"max_elongation", scalar(v.max_elongation, errors)},
                      {"same_pose_m", scalar(v.same_pose_m, errors)},
                      {"same_pose_range_fraction", scalar(v.same_pose_range_fraction, errors)},
-                     {"evidence_margin", scalar(v.evidence_margin, errors)}};
+                     {"evidence_margin", scalar(v.evidence_margin, errors)},
+                     {"ambiguity_memory_s", scalar(v.ambiguity_memory_s, errors)}};
   const Table dds{
       {"domain_id", scalar(c.dds.domain_id, errors)},
       {"namespace", scalar(c.dds.ns, errors)},
@@ -259,6 +260,7 @@ vision::VisionConfig toVisionConfig(const ServiceConfig& c, const vision::Camera
   vc.rivals.same_pose_m = c.vision.same_pose_m;
   vc.rivals.same_pose_range_fraction = c.vision.same_pose_range_fraction;
   vc.rivals.evidence_margin = c.vision.evidence_margin;
+  vc.rivals.ambiguity_memory_s = c.vision.ambiguity_memory_s;
   return vc;
 }
 

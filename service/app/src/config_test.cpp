@@ -69,6 +69,8 @@ TEST(Config, ExampleFileIsTheDefaults) {
   EXPECT_EQ(c.vision.max_speed_mps, d.vision.max_speed_mps);
   EXPECT_EQ(c.vision.tracking, d.vision.tracking);
   EXPECT_EQ(c.vision.led_height_above_floor_m, d.vision.led_height_above_floor_m);
+  EXPECT_EQ(c.vision.evidence_margin, d.vision.evidence_margin);
+  EXPECT_EQ(c.vision.ambiguity_memory_s, d.vision.ambiguity_memory_s);
   EXPECT_EQ(c.record.dir, d.record.dir);
   EXPECT_EQ(c.record.mcap, d.record.mcap);
   EXPECT_EQ(c.record.queue_frames, d.record.queue_frames);
@@ -394,6 +396,7 @@ TEST(Config, EachBadEvidenceKeyIsNamed) {
   c.vision.same_pose_m = -1;
   c.vision.same_pose_range_fraction = 2;
   c.vision.evidence_margin = std::numeric_limits<double>::quiet_NaN();
+  c.vision.ambiguity_memory_s = -0.5;
   const auto e = validate(c);
   EXPECT_TRUE(mentions(e, "vision.loss_timeout_s: 0 ")) << join(e);
   EXPECT_TRUE(mentions(e, "vision.confirm_frames: 4 ")) << join(e);
@@ -403,14 +406,15 @@ TEST(Config, EachBadEvidenceKeyIsNamed) {
   EXPECT_TRUE(mentions(e, "vision.same_pose_m: -1 ")) << join(e);
   EXPECT_TRUE(mentions(e, "vision.same_pose_range_fraction: 2 ")) << join(e);
   EXPECT_TRUE(mentions(e, "vision.evidence_margin: nan ")) << join(e);
-  EXPECT_EQ(e.size(), 8u) << join(e);
+  EXPECT_TRUE(mentions(e, "vision.ambiguity_memory_s: -0.5 ")) << join(e);
+  EXPECT_EQ(e.size(), 9u) << join(e);
 }
 
 TEST(Config, EvidenceKeysReachTheVisionConfig) {
   const ServiceConfig c = parseConfig(
       "vision:\n  loss_timeout_s: 0.2\n  confirm_frames: 3\n  max_abs_roll_deg: 40\n"
       "  max_abs_pitch_deg: 30\n  max_elongation: 2.5\n  same_pose_m: 0.2\n"
-      "  same_pose_range_fraction: 0.03\n  evidence_margin: 0.2\n",
+      "  same_pose_range_fraction: 0.03\n  evidence_margin: 0.2\n  ambiguity_memory_s: 0.25\n",
       "test.yaml");
   const vision::VisionConfig vc = toVisionConfig(c, vision::CameraModel::reference());
   EXPECT_EQ(vc.plausibility.loss_timeout_s, 0.2);
@@ -421,6 +425,7 @@ TEST(Config, EvidenceKeysReachTheVisionConfig) {
   EXPECT_EQ(vc.rivals.same_pose_m, 0.2);
   EXPECT_EQ(vc.rivals.same_pose_range_fraction, 0.03);
   EXPECT_EQ(vc.rivals.evidence_margin, 0.2);
+  EXPECT_EQ(vc.rivals.ambiguity_memory_s, 0.25);
 }
 
 TEST(Config, BadSourcesAreNamed) {

@@ -67,6 +67,9 @@ struct VisionSettings {
   double same_pose_m = vision::RivalParams{}.same_pose_m;
   double same_pose_range_fraction = vision::RivalParams{}.same_pose_range_fraction;
   double evidence_margin = vision::RivalParams{}.evidence_margin;
+  // After a frame two plausible poses explained, no fix for this long, seconds (0: off): the
+  // survivor of the two may be the look-alike (vision::RivalParams::ambiguity_memory_s).
+  double ambiguity_memory_s = vision::RivalParams{}.ambiguity_memory_s;
 };
 
 // Recording of the processed frames into a replay folder and/or an MCAP file
