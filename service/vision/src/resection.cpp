@@ -21,24 +21,23 @@ constexpr double kAngleMatchedRad = 1e-12;
 // ~1e-15 at a true root, this only rejects stalls at a non-root).
 constexpr double kAngleAcceptRad = 1e-8;
 // |det J| / (|j0| |j1| |j2|) below this: the Jacobian's columns are numerically dependent.
-// Scale-free (a far camera has tiny but well-conditioned derivatives). Finite-difference noise
-// leaves ~1e-9 in a truly singular J, so the bound must sit well above that; a healthy J is > 1e-2.
+// Scale-free (a far camera has tiny but well-conditioned derivatives). Rounding leaves far less
+// than this in a truly singular J (the finite differences it was set for left ~1e-9); a healthy
+// J is > 1e-2.
 constexpr double kMinHadamardRatio = 1e-7;
 
-// Finite-difference steps of the covariance: metres for the position, normalised image units for
-// the image points (1e-6 ~ 3e-4 px at f = 345 px, well inside the linear range).
-constexpr double kCovPositionStepM = 1e-6;
-constexpr double kCovImageStep = 1e-6;
-
-// The paper's angles for three rays of any non-zero length. Non-finite angles when a and c are
-// parallel (the plane, hence X, is undefined) or a ray is zero.
+// The paper's angles for three rays of any non-zero length and, with d_rays, their derivatives
+// by the rays (columns 0-2: d phi / d a, 3-5: by b, 6-8: by c; analytic, issue #15: before,
+// central differences cost six more angle evaluations per Jacobian). Non-finite angles (and
+// derivatives) when a and c are parallel (the plane, hence X, is undefined) or a ray is zero.
 ResectionAngles anglesFromRays(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                               const Eigen::Vector3d& c) {
+                               const Eigen::Vector3d& c, AngleRayJacobian* d_rays = nullptr) {
   // atan2 forms throughout: accurate near 0 and pi, unlike acos.
   const Eigen::Vector3d ac = a.cross(c);
   const double ac_norm = ac.norm();
   const double scale = a.norm() * c.norm();
   if (!(ac_norm > 1e-14 * scale) || !(b.squaredNorm() > 0)) {
+    if (d_rays) d_rays->setConstant(kNaN);
     return {kNaN, kNaN, kNaN};
   }
   const Eigen::Vector3d m = ac / ac_norm;
@@ -50,26 +49,44 @@ ResectionAngles anglesFromRays(const Eigen::Vector3d& a, const Eigen::Vector3d& 
   out.phi2_rad = std::atan2(a.cross(x).dot(m), a.dot(x));
   // x is the foot of b in the plane, so angle(x, b) = atan2(b.m, |x|), already signed by b.m.
   out.phi3_rad = std::atan2(b_m, x.norm());
-  return out;
-}
-
-Eigen::Vector3d residual(const Eigen::Vector3d& n, const LedPoints& leds,
-                         const Eigen::Vector3d& measured) {
-  return anglesAtPosition(n, leds).vector() - measured;
-}
-
-// d phi / d n by central differences.
-Eigen::Matrix3d positionJacobian(const Eigen::Vector3d& n, const LedPoints& leds, double step) {
-  Eigen::Matrix3d j;
-  for (int k = 0; k < 3; ++k) {
-    Eigen::Vector3d lo = n;
-    Eigen::Vector3d hi = n;
-    lo[k] -= step;
-    hi[k] += step;
-    j.col(k) =
-        (anglesAtPosition(hi, leds).vector() - anglesAtPosition(lo, leds).vector()) / (2.0 * step);
+  if (d_rays) {
+    // In the orthonormal frame (a^, m x a^, m): b = |x| (cos phi2, sin phi2, 0) + (b.m) m, so
+    // phi2 = atan2(q, p) with p = b.a^, q = b.(m x a^) = N / (|a| K), N = (a x b).(a x c)
+    // = (a.a)(b.c) - (a.b)(a.c), K = |a x c|; phi3 = asin(b.m / |b|), m moving with a and c.
+    const double a_n = a.norm();
+    const double c_n = c.norm();
+    const Eigen::Vector3d a_hat = a / a_n;
+    const Eigen::Vector3d c_hat = c / c_n;
+    const double k = ac_norm;
+    const double h = x.norm();
+    const double h2 = h * h;
+    const double ab = a.dot(b), a_c = a.dot(c), bc = b.dot(c), aa = a_n * a_n;
+    const double p = b.dot(a_hat);
+    const double q = (aa * bc - ab * a_c) / (a_n * k);
+    // phi1 = angle(a, c): each ray's derivative is the unit direction away from the other ray,
+    // perpendicular to it, over its length.
+    const Eigen::Vector3d d1_da = -m.cross(a_hat) / a_n;
+    const Eigen::Vector3d d1_dc = -c_hat.cross(m) / c_n;
+    // dK / da, dK / dc and dN / da, dN / dc.
+    const Eigen::Vector3d dk_da = (c_n * c_n * a - a_c * c) / k;
+    const Eigen::Vector3d dk_dc = (aa * c - a_c * a) / k;
+    const Eigen::Vector3d dn_da = 2.0 * bc * a - a_c * b - ab * c;
+    const Eigen::Vector3d dn_dc = aa * b - ab * a;
+    const Eigen::Vector3d dq_da = dn_da / (a_n * k) - q * (a_hat / a_n + dk_da / k);
+    const Eigen::Vector3d dq_dc = dn_dc / (a_n * k) - q * dk_dc / k;
+    const Eigen::Vector3d dp_da = (b - p * a_hat) / a_n;
+    const Eigen::Vector3d d2_da = (p * dq_da - q * dp_da) / h2;
+    const Eigen::Vector3d d2_db = (p * m.cross(a_hat) - q * a_hat) / h2;
+    const Eigen::Vector3d d2_dc = p * dq_dc / h2;
+    // phi3: d(b.m) / |x|, with dm = (I - m m^T) d(a x c) / K.
+    const Eigen::Vector3d d3_da = c.cross(x) / (h * k);
+    const Eigen::Vector3d d3_db = (h2 * m - b_m * x) / (h * b.squaredNorm());
+    const Eigen::Vector3d d3_dc = x.cross(a) / (h * k);
+    d_rays->row(0) << d1_da.transpose(), 0.0, 0.0, 0.0, d1_dc.transpose();
+    d_rays->row(1) << d2_da.transpose(), d2_db.transpose(), d2_dc.transpose();
+    d_rays->row(2) << d3_da.transpose(), d3_db.transpose(), d3_dc.transpose();
   }
-  return j;
+  return out;
 }
 
 bool wellConditioned(const Eigen::Matrix3d& j) {
@@ -100,9 +117,23 @@ ResectionAngles anglesFromBearings(const Bearings& abc) {
   return anglesFromRays(abc[0], abc[1], abc[2]);
 }
 
+ResectionAngles anglesFromRaysWithJacobian(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                           const Eigen::Vector3d& c, AngleRayJacobian& d_rays) {
+  return anglesFromRays(a, b, c, &d_rays);
+}
+
 ResectionAngles anglesAtPosition(const Eigen::Vector3d& n, const LedPoints& leds) {
   // The angles do not depend on the rays' lengths, so unnormalised directions suffice.
   return anglesFromRays(leds[0] - n, leds[1] - n, leds[2] - n);
+}
+
+ResectionAngles anglesAtPositionWithJacobian(const Eigen::Vector3d& n, const LedPoints& leds,
+                                             Eigen::Matrix3d& d_n) {
+  AngleRayJacobian d_rays;
+  const ResectionAngles out = anglesFromRays(leds[0] - n, leds[1] - n, leds[2] - n, &d_rays);
+  // Every ray is LED - n: d ray / d n = -I.
+  d_n = -(d_rays.block<3, 3>(0, 0) + d_rays.block<3, 3>(0, 3) + d_rays.block<3, 3>(0, 6));
+  return out;
 }
 
 NewtonResult resectNewton(const ResectionAngles& measured, const LedPoints& leds,
@@ -111,15 +142,12 @@ NewtonResult resectNewton(const ResectionAngles& measured, const LedPoints& leds
   result.position_m = start_m;
   result.angle_error_rad = kInf;
   const Eigen::Vector3d target = measured.vector();
-  const double h = params.jacobian_step_m;
-  if (!target.allFinite() || !start_m.allFinite() || !allFinite(leds) || !(h > 0) ||
-      !std::isfinite(h)) {
-    return result;
-  }
+  if (!target.allFinite() || !start_m.allFinite() || !allFinite(leds)) return result;
 
   Eigen::Vector3d n = start_m;
-  Eigen::Vector3d f = residual(n, leds, target);
-  Eigen::Matrix3d j = positionJacobian(n, leds, h);
+  Eigen::Matrix3d j;
+  // One angle evaluation per step gives the residual and the Jacobian.
+  Eigen::Vector3d f = anglesAtPositionWithJacobian(n, leds, j).vector() - target;
   bool small_step = false;
   while (f.allFinite() && j.allFinite()) {
     // Record the last finite state, so a later failure still reports a sane position.
@@ -139,8 +167,7 @@ NewtonResult resectNewton(const ResectionAngles& measured, const LedPoints& leds
     n -= step;
     ++result.iterations;
     small_step = step.norm() < params.tolerance_m;
-    f = residual(n, leds, target);
-    j = positionJacobian(n, leds, h);
+    f = anglesAtPositionWithJacobian(n, leds, j).vector() - target;
   }
   return result;
 }
@@ -265,27 +292,21 @@ std::optional<Eigen::Matrix3d> positionCovariance(const std::array<Eigen::Vector
                                                   const Eigen::Vector3d& position_m,
                                                   const LedPoints& leds) {
   if (!cov_xy.allFinite() || !position_m.allFinite() || !allFinite(leds)) return std::nullopt;
-  Bearings base;
   for (std::size_t i = 0; i < 3; ++i) {
     if (!normalized[i].allFinite()) return std::nullopt;
-    base[i] = bearingFromNormalized(normalized[i]);
   }
-  // G = d phi / d(x_A, y_A, x_B, y_B, x_C, y_C).
+  // G = d phi / d(x_A, y_A, x_B, y_B, x_C, y_C). The angles do not depend on the rays' lengths,
+  // so the rays (x, y, 1) stand for the bearings, and d ray / d(x, y) is the identity's first two
+  // columns: G is the x and y columns of each ray's derivative.
+  const auto ray = [&](std::size_t i) {
+    return Eigen::Vector3d(normalized[i].x(), normalized[i].y(), 1.0);
+  };
+  AngleRayJacobian d_rays;
+  anglesFromRays(ray(0), ray(1), ray(2), &d_rays);
   Eigen::Matrix<double, 3, 6> g;
-  for (int k = 0; k < 6; ++k) {
-    const auto point = static_cast<std::size_t>(k / 2);
-    const int axis = k % 2;
-    Bearings lo = base;
-    Bearings hi = base;
-    Eigen::Vector2d xy = normalized[point];
-    xy[axis] -= kCovImageStep;
-    lo[point] = bearingFromNormalized(xy);
-    xy[axis] += 2.0 * kCovImageStep;
-    hi[point] = bearingFromNormalized(xy);
-    g.col(k) =
-        (anglesFromBearings(hi).vector() - anglesFromBearings(lo).vector()) / (2.0 * kCovImageStep);
-  }
-  const Eigen::Matrix3d j = positionJacobian(position_m, leds, kCovPositionStepM);
+  for (int i = 0; i < 3; ++i) g.block<3, 2>(0, 2 * i) = d_rays.block<3, 2>(0, 3 * i);
+  Eigen::Matrix3d j;
+  anglesAtPositionWithJacobian(position_m, leds, j);
   if (!g.allFinite() || !j.allFinite() || !wellConditioned(j)) return std::nullopt;
   const Eigen::Matrix<double, 3, 6> a = j.partialPivLu().solve(g);  // J^-1 G
   Eigen::Matrix3d cov = a * cov_xy * a.transpose();

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -99,6 +101,92 @@ TEST(ResectionAngles, OnAxisLevelCameraHasZeroPhi3) {
     EXPECT_NEAR(from.phi2_rad, at.phi2_rad, 1e-15);
     EXPECT_NEAR(from.phi3_rad, 0.0, 1e-15);
   }
+}
+
+// Central differences of the angles by each ray component: the reference the analytic
+// derivatives are checked against (step relative to the ray's length).
+AngleRayJacobian numericRayJacobian(const Bearings& rays) {
+  AngleRayJacobian d;
+  for (int r = 0; r < 3; ++r) {
+    const double h = 1e-6 * rays[r].norm();
+    for (int k = 0; k < 3; ++k) {
+      Bearings lo = rays;
+      Bearings hi = rays;
+      lo[r][k] -= h;
+      hi[r][k] += h;
+      d.col(3 * r + k) =
+          (anglesFromBearings(hi).vector() - anglesFromBearings(lo).vector()) / (2 * h);
+    }
+  }
+  return d;
+}
+
+Eigen::Matrix3d numericPositionJacobian(const Eigen::Vector3d& n, const LedPoints& leds) {
+  const double h = 1e-6;
+  Eigen::Matrix3d j;
+  for (int k = 0; k < 3; ++k) {
+    Eigen::Vector3d dn = Eigen::Vector3d::Zero();
+    dn[k] = h;
+    j.col(k) = (anglesAtPosition(n + dn, leds).vector() - anglesAtPosition(n - dn, leds).vector()) /
+               (2 * h);
+  }
+  return j;
+}
+
+TEST(ResectionAngles, AnalyticRayJacobianMatchesCentralDifferences) {
+  // Bearings of admissible poses, each ray scaled by its own factor (the angles do not depend on
+  // the lengths, their derivatives do, as 1 / length), and B far off the plane as well.
+  PoseSampler sample(11);
+  double worst = 0;
+  for (int i = 0; i < 500; ++i) {
+    Bearings rays = bearingsAt(sample(), defaultLeds());
+    for (auto& r : rays) r *= sample.uniform(0.2, 5.0);
+    if (i % 5 == 0)
+      rays[1] += rays[1].norm() * sample.uniform(-0.8, 0.8) * rays[0].cross(rays[2]).normalized();
+    AngleRayJacobian analytic;
+    const ResectionAngles angles = anglesFromRaysWithJacobian(rays[0], rays[1], rays[2], analytic);
+    // The same angles as anglesFromBearings, bit for bit: Newton's iterates depend on them.
+    EXPECT_EQ(angles.vector(), anglesFromBearings(rays).vector()) << i;
+    const AngleRayJacobian numeric = numericRayJacobian(rays);
+    const double error = (analytic - numeric).norm() / numeric.norm();
+    worst = std::max(worst, error);
+    EXPECT_LT(error, 1e-6) << i << "\nanalytic\n" << analytic << "\nnumeric\n" << numeric;
+  }
+  std::printf("[ ray jacobian ] worst relative difference to central differences %.2g\n", worst);
+}
+
+TEST(ResectionAngles, AnalyticPositionJacobianMatchesCentralDifferences) {
+  const LedPoints leds = defaultLeds();
+  PoseSampler sample(12);
+  double worst = 0;
+  for (int i = 0; i < 500; ++i) {
+    // Anywhere in front, also close to the tripod and far above or below it.
+    const Eigen::Vector3d n(sample.uniform(0.3, 20.0), sample.uniform(-10.0, 10.0),
+                            sample.uniform(-4.0, 4.0));
+    Eigen::Matrix3d analytic;
+    const ResectionAngles angles = anglesAtPositionWithJacobian(n, leds, analytic);
+    EXPECT_EQ(angles.vector(), anglesAtPosition(n, leds).vector()) << i;
+    const Eigen::Matrix3d numeric = numericPositionJacobian(n, leds);
+    const double error = (analytic - numeric).norm() / numeric.norm();
+    worst = std::max(worst, error);
+    EXPECT_LT(error, 1e-6) << i << " at " << n.transpose() << "\nanalytic\n"
+                           << analytic << "\nnumeric\n"
+                           << numeric;
+  }
+  std::printf("[ position jacobian ] worst relative difference to central differences %.2g\n",
+              worst);
+}
+
+TEST(ResectionAngles, JacobiansAreNanWhereTheAnglesAreUndefined) {
+  const LedPoints leds = defaultLeds();
+  Eigen::Matrix3d d_n;
+  // On the line through A and C.
+  EXPECT_FALSE(anglesAtPositionWithJacobian({0, 2, 0}, leds, d_n).vector().allFinite());
+  EXPECT_FALSE(d_n.allFinite());
+  AngleRayJacobian d_rays;
+  const Eigen::Vector3d a = Eigen::Vector3d::UnitZ();
+  EXPECT_FALSE(anglesFromRaysWithJacobian(a, a, a, d_rays).vector().allFinite());
+  EXPECT_FALSE(d_rays.allFinite());
 }
 
 TEST(ResectionAngles, Phi3SignAboveAndBelowKnownAnswer) {
@@ -256,7 +344,8 @@ TEST(ResectionNewton, ExactStartConvergesImmediately) {
     const Eigen::Vector3d col =
         (anglesAtPosition(n + dn, leds).vector() - anglesAtPosition(n - dn, leds).vector()) /
         (2 * h);
-    EXPECT_LT((r.jacobian.col(k) - col).norm(), 1e-12);
+    // Analytic against central differences: the differences' rounding, ~1e-16 / h of the angles.
+    EXPECT_LT((r.jacobian.col(k) - col).norm(), 1e-9 * col.norm());
   }
 }
 
@@ -460,6 +549,55 @@ TEST(ResectionCovariance, SymmetricPositiveDefinite) {
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(*cov);
     EXPECT_GT(eig.eigenvalues().minCoeff(), 0) << i;
   }
+}
+
+// The covariance with both Jacobians by central differences, as positionCovariance computed it
+// before the analytic derivatives (issue #15).
+Eigen::Matrix3d numericCovariance(const std::array<Eigen::Vector2d, 3>& xy,
+                                  const Eigen::Matrix<double, 6, 6>& cov_xy,
+                                  const Eigen::Vector3d& n, const LedPoints& leds) {
+  const double h = 1e-6;
+  Eigen::Matrix<double, 3, 6> g;
+  for (int k = 0; k < 6; ++k) {
+    std::array<Eigen::Vector2d, 3> lo = xy;
+    std::array<Eigen::Vector2d, 3> hi = xy;
+    lo[k / 2][k % 2] -= h;
+    hi[k / 2][k % 2] += h;
+    Bearings b_lo;
+    Bearings b_hi;
+    for (std::size_t i = 0; i < 3; ++i) {
+      b_lo[i] = bearingFromNormalized(lo[i]);
+      b_hi[i] = bearingFromNormalized(hi[i]);
+    }
+    g.col(k) = (anglesFromBearings(b_hi).vector() - anglesFromBearings(b_lo).vector()) / (2 * h);
+  }
+  const Eigen::Matrix<double, 3, 6> a = numericPositionJacobian(n, leds).partialPivLu().solve(g);
+  return a * cov_xy * a.transpose();
+}
+
+TEST(ResectionCovariance, MatchesTheCentralDifferenceCovariance) {
+  PoseSampler sample(13);
+  const LedPoints leds = defaultLeds();
+  double worst = 0;
+  for (int i = 0; i < 300; ++i) {
+    const Pose pose = sample();
+    const std::array<Eigen::Vector2d, 3> xy = normalizedPoints(bearingsAt(pose, leds));
+    // Anisotropic and correlated image noise, as the undistortion's Jacobian makes it.
+    Eigen::Matrix<double, 6, 6> l = Eigen::Matrix<double, 6, 6>::Zero();
+    for (int r = 0; r < 6; ++r) {
+      for (int c = 0; c <= r; ++c) l(r, c) = sample.uniform(-1.0, 1.0) * kSigmaNormalized;
+      l(r, r) = sample.uniform(0.5, 2.0) * kSigmaNormalized;
+    }
+    const Eigen::Matrix<double, 6, 6> cov_xy = l * l.transpose();
+    const std::optional<Eigen::Matrix3d> analytic =
+        positionCovariance(xy, cov_xy, pose.translation, leds);
+    ASSERT_TRUE(analytic.has_value()) << i;
+    const Eigen::Matrix3d numeric = numericCovariance(xy, cov_xy, pose.translation, leds);
+    const double error = (*analytic - numeric).norm() / numeric.norm();
+    worst = std::max(worst, error);
+    EXPECT_LT(error, 1e-6) << i << " at " << pose.translation.transpose();
+  }
+  std::printf("[ covariance ] worst relative difference to central differences %.2g\n", worst);
 }
 
 TEST(ResectionCovariance, GrowsWithRange) {

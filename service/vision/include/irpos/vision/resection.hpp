@@ -42,12 +42,23 @@ ResectionAngles anglesFromBearings(const Bearings& abc);
 // The angles the LEDs would subtend seen from camera position n (tripod frame).
 ResectionAngles anglesAtPosition(const Eigen::Vector3d& n, const LedPoints& leds);
 
+// d (phi1, phi2, phi3) / d (a, b, c) for three rays a, b, c: columns 0-2 by a, 3-5 by b, 6-8 by
+// c (rad per unit of ray length).
+using AngleRayJacobian = Eigen::Matrix<double, 3, 9>;
+
+// The angles of three rays of any non-zero length (as anglesFromBearings, bit for bit) and their
+// analytic derivatives by the rays; NaN derivatives where the angles are undefined.
+ResectionAngles anglesFromRaysWithJacobian(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                           const Eigen::Vector3d& c, AngleRayJacobian& d_rays);
+// anglesAtPosition and d phi / d n (rad/m), analytic: what Newton and the covariance use.
+ResectionAngles anglesAtPositionWithJacobian(const Eigen::Vector3d& n, const LedPoints& leds,
+                                             Eigen::Matrix3d& d_n);
+
 struct NewtonParams {
-  int max_iterations = 10;        // the paper stops after 10
-  int damped_iterations = 4;      // the first iterations are scaled by `damping` (the paper's p)
-  double damping = 0.5;           // p, 0 < p <= 1
-  double tolerance_m = 1e-10;     // stop when the step is shorter than this
-  double jacobian_step_m = 1e-6;  // finite-difference step for the Jacobian
+  int max_iterations = 10;     // the paper stops after 10
+  int damped_iterations = 4;   // the first iterations are scaled by `damping` (the paper's p)
+  double damping = 0.5;        // p, 0 < p <= 1
+  double tolerance_m = 1e-10;  // stop when the step is shorter than this
   // The paper starts "some metres in front of the LEDs": tripod-frame start without a prior fix.
   Eigen::Vector3d default_start_m{3.0, 0.0, 0.0};
 };
