@@ -116,8 +116,12 @@ TripletResult selectTriplet(std::span<const Blob> blobs, const TripletParams& p,
   // Candidates: LED-sized blobs, the brightest max_candidates of them.
   std::array<int, 64> cand{};
   int n = 0;
-  std::vector<int> sized;
-  sized.reserve(blobs.size());
+  // Scratch that keeps its capacity from frame to frame (one per thread, as each pipeline runs on
+  // one): no allocation per frame once the largest frame so far has been seen.
+  thread_local std::vector<int> sized;
+  thread_local std::vector<Scored> passed;
+  sized.clear();
+  passed.clear();
   for (int i = 0; i < static_cast<int>(blobs.size()); ++i) {
     if (ledShaped(blobs[i], p)) sized.push_back(i);
   }
@@ -143,7 +147,6 @@ TripletResult selectTriplet(std::span<const Blob> blobs, const TripletParams& p,
     return brightest;
   };
 
-  std::vector<Scored> passed;
   for (int x = 0; x < n; ++x) {
     for (int y = x + 1; y < n; ++y) {
       for (int z = y + 1; z < n; ++z) {
