@@ -32,19 +32,30 @@ def main(path: str) -> int:
     print("|---|---:|---:|---:|")
     for name, m in median.items():
         print(f"| {name} | {m:.1f} | {statistics.median(cpu[name]):.1f} | {len(times[name])} |")
+    # Each ratio from the wall times and, in brackets, from the CPU times: on a loaded machine the
+    # wall time is mostly waiting for the core, and the CPU ratio is what an idle core would show.
+    median_cpu = {name: statistics.median(v) for name, v in cpu.items()}
     base = median.get("baseline_paper_opencv")
     pipelines = ("pipeline_full_search", "pipeline_tracking", "pipeline_full_search_distractors")
     if base:
         print()
         for name in pipelines:
             if name in median:
-                print(f"{name}: {base / median[name]:.2f}x faster than baseline_paper_opencv")
+                print(f"{name}: {base / median[name]:.2f}x faster than baseline_paper_opencv "
+                      f"(CPU: {median_cpu['baseline_paper_opencv'] / median_cpu[name]:.2f}x)")
     floor = median.get("floor_read_frame")
     if floor:
         print()
         for name in pipelines + ("stage_threshold", "stage_threshold_distractors"):
             if name in median:
-                print(f"{name} / floor_read_frame: {median[name] / floor:.2f}x")
+                print(f"{name} / floor_read_frame: {median[name] / floor:.2f}x "
+                      f"(CPU: {median_cpu[name] / median_cpu['floor_read_frame']:.2f}x)")
+    full = median.get("pipeline_full_search")
+    if full and "pipeline_full_search_distractors" in median:
+        print()
+        print("pipeline_full_search_distractors / pipeline_full_search: "
+              f"{median['pipeline_full_search_distractors'] / full:.2f}x (CPU: "
+              f"{median_cpu['pipeline_full_search_distractors'] / median_cpu['pipeline_full_search']:.2f}x)")
     return 0
 
 
