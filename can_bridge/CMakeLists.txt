@@ -18,7 +18,7 @@ add_library(irpos_can_bridge
   src/trusted_writer.cpp)
 add_library(irpos::can_bridge ALIAS irpos_can_bridge)
 target_link_libraries(irpos_can_bridge
-  PUBLIC irpos_can_frames irpos_dds irpos_common
+  PUBLIC irpos_can_frames irpos_dds irpos_dds_settings irpos_common
   PRIVATE CLI11::CLI11 irpos_yaml spdlog::spdlog irpos_warnings)
 
 add_executable(irpos-can-bridge tools/bridge_main.cpp)

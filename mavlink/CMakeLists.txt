@@ -24,7 +24,7 @@ target_link_libraries(irpos_mavlink
 add_library(irpos_mavlink_app STATIC app/config.cpp app/dds_body.cpp)
 target_include_directories(irpos_mavlink_app PUBLIC app)
 target_link_libraries(irpos_mavlink_app
-  PUBLIC irpos_mavlink irpos_dds irpos_dds_security
+  PUBLIC irpos_mavlink irpos_dds irpos_dds_settings
   PRIVATE CLI11::CLI11 irpos_yaml spdlog::spdlog irpos_warnings)
 
 add_executable(irpos-mavlink tools/mavlink_main.cpp)

@@ -9,11 +9,7 @@
 #include <set>
 #include <sstream>
 
-#include "irpos/common/dds_domain.hpp"
 #include "irpos/common/excerpt.hpp"
-#include "irpos/common/input_file.hpp"
-#include "irpos/common/ros_name.hpp"
-#include "irpos/dds/security_config.hpp"
 #include "irpos/dds/topics.hpp"
 #include "irpos/yaml/table.hpp"
 
@@ -71,16 +67,9 @@ BridgeConfig parseBridgeConfig(const std::string& yaml, const std::string& name)
   const Table bridge{{"max_rate_hz", scalar(c.bridge.max_rate_hz, errors)},
                      {"stale_timeout_ms", scalar(c.bridge.stale_timeout_ms, errors)},
                      {"heartbeat_hz", scalar(c.bridge.heartbeat_hz, errors)}};
-  const Table dds{
-      {"domain_id", scalar(c.dds.domain_id, errors)},
-      {"namespace", scalar(c.dds.ns, errors)},
-      {"vehicle", scalar(c.dds.vehicle, errors)},
-      {"udp_only", scalar(c.dds.udp_only, errors)},
-      {"xml_profiles", scalar(c.dds.xml_profiles, errors)},
-      {"security", section(dds::security::settingsTable(c.dds.security, errors), errors)}};
   const Table top{{"can", section(can, errors)},
                   {"bridge", section(bridge, errors)},
-                  {"dds", section(dds, errors)},
+                  {"dds", section(dds::ddsSettingsRows(c.dds, errors), errors)},
                   {"log_level", scalar(c.log_level, errors)}};
   const std::string problems = yaml::readDocument(yaml, name, top, errors);
   if (!problems.empty()) throw ConfigError(problems);
@@ -102,11 +91,7 @@ void applyOverrides(BridgeConfig& c, const BridgeOverrides& o) {
   set(c.bridge.max_rate_hz, o.max_rate_hz);
   set(c.bridge.stale_timeout_ms, o.stale_timeout_ms);
   set(c.bridge.heartbeat_hz, o.heartbeat_hz);
-  set(c.dds.domain_id, o.domain_id);
-  set(c.dds.ns, o.ns);
-  set(c.dds.vehicle, o.vehicle);
-  set(c.dds.udp_only, o.udp_only);
-  set(c.dds.xml_profiles, o.xml_profiles);
+  dds::applyDdsOverrides(c.dds, o.dds);
   set(c.log_level, o.log_level);
 }
 
@@ -134,12 +119,7 @@ void addBridgeOptions(CLI::App& app, std::string& config_path, BridgeOverrides& 
   app.add_option("--stale-timeout-ms", o.stale_timeout_ms,
                  "no fix for longer: STALE (bridge.stale_timeout_ms)");
   app.add_option("--heartbeat-hz", o.heartbeat_hz, "status frame rate (bridge.heartbeat_hz)");
-  app.add_option("--domain-id", o.domain_id, "DDS domain, 0..232 (dds.domain_id)");
-  app.add_option("--namespace", o.ns, "topic namespace (dds.namespace)");
-  app.add_option("--vehicle", o.vehicle, "vehicle name in the topic names (dds.vehicle)");
-  app.add_flag_callback(
-      "--udp-only", [&o] { o.udp_only = true; }, "UDPv4 transport only (dds.udp_only)");
-  app.add_option("--xml-profiles", o.xml_profiles, "Fast DDS XML profiles file (dds.xml_profiles)");
+  dds::addDdsOptions(app, o.dds);
   app.add_option("--log-level", o.log_level, "trace, debug, info, warn, error (log_level)");
 }
 
@@ -173,19 +153,7 @@ std::vector<std::string> validate(const BridgeConfig& c) {
   // timeout for both, and DDS matches a reader only if it requests no less than is offered.
   range("bridge.stale_timeout_ms", c.bridge.stale_timeout_ms, 100, 10000);
   range("bridge.heartbeat_hz", c.bridge.heartbeat_hz, 1, 100);
-  range("dds.domain_id", c.dds.domain_id, 0, static_cast<int>(common::kMaxDdsDomainId));
-  if (!common::isValidRosName(c.dds.ns)) {
-    e.push_back(common::rosNameError("dds.namespace:", c.dds.ns));
-  }
-  if (!c.dds.vehicle.empty() && !common::isValidRosName(c.dds.vehicle)) {
-    e.push_back(common::rosNameError("dds.vehicle:", c.dds.vehicle));
-  }
-  // Fast DDS reads the file itself: check here that it is a regular file of sane size.
-  if (!c.dds.xml_profiles.empty()) {
-    if (const auto why = common::inputFileProblem(c.dds.xml_profiles, common::kMaxConfigBytes)) {
-      e.push_back("dds.xml_profiles: " + common::quoteValue(c.dds.xml_profiles) + " " + *why);
-    }
-  }
+  for (std::string& p : dds::validateDdsSettings(c.dds)) e.push_back(std::move(p));
   if (!kLogLevels.count(c.log_level)) {
     e.push_back("log_level: " + common::quoteValue(c.log_level) +
                 " is not one of trace, debug, info, warn, error");

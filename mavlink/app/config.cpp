@@ -9,11 +9,7 @@
 #include <set>
 #include <sstream>
 
-#include "irpos/common/dds_domain.hpp"
 #include "irpos/common/excerpt.hpp"
-#include "irpos/common/input_file.hpp"
-#include "irpos/common/ros_name.hpp"
-#include "irpos/dds/security_config.hpp"
 #include "irpos/yaml/table.hpp"
 
 namespace irpos::mavlink {
@@ -70,16 +66,9 @@ MavlinkConfig parseMavlinkConfig(const std::string& yaml, const std::string& nam
                         {"serial", section(serial, errors)},
                         {"reopen_min_ms", scalar(t.reopen_min_ms, errors)},
                         {"reopen_max_ms", scalar(t.reopen_max_ms, errors)}};
-  const Table dds{
-      {"domain_id", scalar(c.dds.domain_id, errors)},
-      {"namespace", scalar(c.dds.ns, errors)},
-      {"vehicle", scalar(c.dds.vehicle, errors)},
-      {"udp_only", scalar(c.dds.udp_only, errors)},
-      {"xml_profiles", scalar(c.dds.xml_profiles, errors)},
-      {"security", section(dds::security::settingsTable(c.dds.security, errors), errors)}};
   const Table top{{"mavlink", section(mavlink, errors)},
                   {"transport", section(transport, errors)},
-                  {"dds", section(dds, errors)},
+                  {"dds", section(dds::ddsSettingsRows(c.dds, errors), errors)},
                   {"log_level", scalar(c.log_level, errors)}};
   const std::string problems = yaml::readDocument(yaml, name, top, errors);
   if (!problems.empty()) throw ConfigError(problems);
@@ -102,11 +91,7 @@ void applyOverrides(MavlinkConfig& c, const MavlinkOverrides& o) {
   set(c.mavlink.message, o.message);
   set(c.mavlink.max_rate_hz, o.max_rate_hz);
   set(c.mavlink.stale_timeout_ms, o.stale_timeout_ms);
-  set(c.dds.domain_id, o.domain_id);
-  set(c.dds.ns, o.ns);
-  set(c.dds.vehicle, o.vehicle);
-  set(c.dds.udp_only, o.udp_only);
-  set(c.dds.xml_profiles, o.xml_profiles);
+  dds::applyDdsOverrides(c.dds, o.dds);
   set(c.log_level, o.log_level);
 }
 
@@ -123,12 +108,7 @@ void addMavlinkOptions(CLI::App& app, std::string& config_path, MavlinkOverrides
                  "(mavlink.max_rate_hz)");
   app.add_option("--stale-timeout-ms", o.stale_timeout_ms,
                  "no estimate for longer: positions stop (mavlink.stale_timeout_ms)");
-  app.add_option("--domain-id", o.domain_id, "DDS domain, 0..232 (dds.domain_id)");
-  app.add_option("--namespace", o.ns, "topic namespace (dds.namespace)");
-  app.add_option("--vehicle", o.vehicle, "vehicle name in the topic names (dds.vehicle)");
-  app.add_flag_callback(
-      "--udp-only", [&o] { o.udp_only = true; }, "UDPv4 transport only (dds.udp_only)");
-  app.add_option("--xml-profiles", o.xml_profiles, "Fast DDS XML profiles file (dds.xml_profiles)");
+  dds::addDdsOptions(app, o.dds);
   app.add_option("--log-level", o.log_level, "trace, debug, info, warn, error (log_level)");
 }
 
@@ -219,18 +199,7 @@ std::vector<std::string> validate(const MavlinkConfig& c) {
   range("transport.reopen_min_ms", t.reopen_min_ms, 10, 60000);
   range("transport.reopen_max_ms", t.reopen_max_ms, t.reopen_min_ms, 60000);
 
-  range("dds.domain_id", c.dds.domain_id, 0, static_cast<int>(common::kMaxDdsDomainId));
-  if (!common::isValidRosName(c.dds.ns)) {
-    e.push_back(common::rosNameError("dds.namespace:", c.dds.ns));
-  }
-  if (!c.dds.vehicle.empty() && !common::isValidRosName(c.dds.vehicle)) {
-    e.push_back(common::rosNameError("dds.vehicle:", c.dds.vehicle));
-  }
-  if (!c.dds.xml_profiles.empty()) {
-    if (const auto why2 = common::inputFileProblem(c.dds.xml_profiles, common::kMaxConfigBytes)) {
-      e.push_back("dds.xml_profiles: " + common::quoteValue(c.dds.xml_profiles) + " " + *why2);
-    }
-  }
+  for (std::string& p : dds::validateDdsSettings(c.dds)) e.push_back(std::move(p));
   if (!kLogLevels.count(c.log_level)) {
     e.push_back("log_level: " + common::quoteValue(c.log_level) +
                 " is not one of trace, debug, info, warn, error");

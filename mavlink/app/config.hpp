@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "irpos/dds/security.hpp"
+#include "irpos/dds/dds_settings.hpp"
 #include "irpos/mavlink/dronecan_transport.hpp"
 #include "irpos/mavlink/link.hpp"
 #include "irpos/mavlink/serial.hpp"
@@ -49,20 +49,10 @@ struct TransportSettings {
   int reopen_max_ms = 2000;  // backoff doubles up to this
 };
 
-// Same keys and meaning as irpos-service's `dds` section (service/app/irpos.yaml).
-struct MavlinkDdsSettings {
-  int domain_id = 0;                 // DDS domain, 0..232
-  std::string ns = "irpos";          // YAML `namespace`
-  std::string vehicle;               // vehicle name prefixed to the namespace; empty: none
-  bool udp_only = false;             // UDPv4 transport only (no shared memory)
-  std::string xml_profiles;          // Fast DDS XML profiles file; empty: built-in QoS
-  dds::security::Settings security;  // dds.security.* (docs/security.md)
-};
-
 struct MavlinkConfig {
   MavlinkSettings mavlink;
   TransportSettings transport;
-  MavlinkDdsSettings dds;
+  dds::DdsSettings dds;            // the same `dds` keys as irpos-service's
   std::string log_level = "info";  // trace, debug, info, warn, error
 };
 
@@ -84,11 +74,7 @@ struct MavlinkOverrides {
   std::optional<std::string> message;
   std::optional<double> max_rate_hz;
   std::optional<int> stale_timeout_ms;
-  std::optional<int> domain_id;
-  std::optional<std::string> ns;
-  std::optional<std::string> vehicle;
-  std::optional<bool> udp_only;
-  std::optional<std::string> xml_profiles;
+  dds::DdsOverrides dds;
   std::optional<std::string> log_level;
 };
 void applyOverrides(MavlinkConfig& config, const MavlinkOverrides& overrides);

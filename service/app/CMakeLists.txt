@@ -21,7 +21,7 @@ add_library(irpos_service_core
 add_library(irpos::service_core ALIAS irpos_service_core)
 target_include_directories(irpos_service_core PUBLIC include)
 target_link_libraries(irpos_service_core
-  PUBLIC irpos_vision irpos_body irpos_replay irpos_common irpos_dds_security opencv_core
+  PUBLIC irpos_vision irpos_body irpos_replay irpos_common irpos_dds_settings opencv_core
   Eigen3::Eigen
   PRIVATE irpos_sim irpos_yaml opencv_imgproc opencv_imgcodecs opencv_videoio spdlog::spdlog
   CLI11::CLI11 irpos_warnings)

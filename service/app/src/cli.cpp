@@ -20,13 +20,8 @@ void addConfigOptions(CLI::App& app, std::string& config_path, Overrides& o) {
       "every frame is processed)");
   app.add_option("--exposure-us", o.exposure_us, "v4l2 manual exposure, microseconds");
   app.add_option("--gain", o.gain, "v4l2 manual gain, device units");
-  app.add_option("--domain-id", o.domain_id, "DDS domain, 0..232");
-  app.add_option("--namespace", o.ns, "topic namespace");
-  app.add_option("--vehicle", o.vehicle, "vehicle name in the topic names");
-  app.add_option("--frame-id", o.frame_id, "header.frame_id of the poses");
-  app.add_flag_callback(
-      "--udp-only", [&o] { o.udp_only = true; }, "UDPv4 transport only");
-  app.add_option("--xml-profiles", o.xml_profiles, "Fast DDS XML profiles file");
+  dds::addDdsOptions(app, o.dds);
+  app.add_option("--frame-id", o.frame_id, "header.frame_id of the poses (dds.frame_id)");
   app.add_option("--status-period", o.status_period_s, "status topic period, seconds");
   app.add_flag_callback(
       "--no-tracking", [&o] { o.tracking = false; }, "full search every frame");

@@ -1,7 +1,6 @@
 // Table-driven YAML reading (irpos/yaml/table.hpp): every section lists its keys.
 #include "irpos/app/config.hpp"
 
-#include "irpos/dds/security_config.hpp"
 #include "irpos/yaml/table.hpp"
 
 namespace irpos::app {
@@ -97,14 +96,8 @@ ServiceConfig parseConfig(const std::string& yaml, const std::string& name) {
                      {"same_pose_m", scalar(v.same_pose_m, errors)},
                      {"same_pose_range_fraction", scalar(v.same_pose_range_fraction, errors)},
                      {"evidence_margin", scalar(v.evidence_margin, errors)}};
-  const Table dds{
-      {"domain_id", scalar(c.dds.domain_id, errors)},
-      {"namespace", scalar(c.dds.ns, errors)},
-      {"vehicle", scalar(c.dds.vehicle, errors)},
-      {"frame_id", scalar(c.dds.frame_id, errors)},
-      {"udp_only", scalar(c.dds.udp_only, errors)},
-      {"xml_profiles", scalar(c.dds.xml_profiles, errors)},
-      {"security", section(dds::security::settingsTable(c.dds.security, errors), errors)}};
+  Table dds = dds::ddsSettingsRows(c.dds, errors);
+  dds.emplace("frame_id", scalar(c.dds.frame_id, errors));
   const Table sim{{"loop", scalar(c.sim_loop, errors)}};
   const Table record{{"dir", scalar(c.record.dir, errors)},
                      {"mcap", scalar(c.record.mcap, errors)},
@@ -182,12 +175,8 @@ void applyOverrides(ServiceConfig& c, const Overrides& o) {
   set(c.drop_late_frames, o.drop_late_frames);
   set(c.v4l2.exposure_us, o.exposure_us);
   set(c.v4l2.gain, o.gain);
-  set(c.dds.domain_id, o.domain_id);
-  set(c.dds.ns, o.ns);
-  set(c.dds.vehicle, o.vehicle);
+  dds::applyDdsOverrides(c.dds, o.dds);
   set(c.dds.frame_id, o.frame_id);
-  set(c.dds.udp_only, o.udp_only);
-  set(c.dds.xml_profiles, o.xml_profiles);
   set(c.status_period_s, o.status_period_s);
   set(c.vision.tracking, o.tracking);
   set(c.record.dir, o.record_dir);

@@ -446,7 +446,7 @@ TEST(Config, OverridesReplaceOnlyWhatIsSet) {
   ServiceConfig c = parseConfig("dds: {domain_id: 5, vehicle: a}");
   Overrides o;
   o.source = "v4l2:/dev/video3";
-  o.domain_id = 9;
+  o.dds.domain_id = 9;
   o.tracking = false;
   applyOverrides(c, o);
   EXPECT_EQ(c.source, "v4l2:/dev/video3");
@@ -466,10 +466,10 @@ TEST(Config, CliFlagsFillOverrides) {
   std::reverse(args.begin(), args.end());  // CLI11 takes them in reverse
   app.parse(args);
   EXPECT_EQ(path, "my.yaml");
-  EXPECT_EQ(o.domain_id, 42);
+  EXPECT_EQ(o.dds.domain_id, 42);
   EXPECT_EQ(o.source, "sim:roll");
   EXPECT_EQ(o.tracking, false);
-  EXPECT_FALSE(o.vehicle.has_value());
+  EXPECT_FALSE(o.dds.vehicle.has_value());
   EXPECT_FALSE(o.sim_loop.has_value());
 }
 

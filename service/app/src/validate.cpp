@@ -12,9 +12,7 @@
 #include "irpos/app/site_map.hpp"
 #include "irpos/app/source.hpp"
 #include "irpos/body/mounting.hpp"
-#include "irpos/common/dds_domain.hpp"
 #include "irpos/common/excerpt.hpp"
-#include "irpos/common/input_file.hpp"
 #include "irpos/common/ros_name.hpp"
 
 namespace irpos::app {
@@ -195,21 +193,9 @@ std::vector<std::string> validate(const ServiceConfig& c) {
   }
   range("v4l2.exposure_us", c.v4l2.exposure_us, 1, 1000000);
   range("v4l2.gain", c.v4l2.gain, 0, 1000000);
-  range("dds.domain_id", c.dds.domain_id, 0, static_cast<int>(common::kMaxDdsDomainId));
-  if (!common::isValidRosName(c.dds.ns)) {
-    e.push_back(common::rosNameError("dds.namespace:", c.dds.ns));
-  }
-  if (!c.dds.vehicle.empty() && !common::isValidRosName(c.dds.vehicle)) {
-    e.push_back(common::rosNameError("dds.vehicle:", c.dds.vehicle));
-  }
+  for (std::string& p : dds::validateDdsSettings(c.dds)) e.push_back(std::move(p));
   if (c.dds.frame_id.empty() || c.dds.frame_id.find_first_of(" \t\r\n") != std::string::npos) {
     e.push_back("dds.frame_id: " + q(c.dds.frame_id) + " must be non-empty without spaces");
-  }
-  // Fast DDS reads the file itself: check here that it is a regular file of sane size.
-  if (!c.dds.xml_profiles.empty()) {
-    if (const auto why = common::inputFileProblem(c.dds.xml_profiles, common::kMaxConfigBytes)) {
-      e.push_back("dds.xml_profiles: " + q(c.dds.xml_profiles) + " " + *why);
-    }
   }
   range("status_period_s", c.status_period_s, 0.1, 60);
   range("record.queue_frames", c.record.queue_frames, 1, 10000);

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "irpos/can/bridge.hpp"
-#include "irpos/dds/security.hpp"
+#include "irpos/dds/dds_settings.hpp"
 
 namespace CLI {
 class App;
@@ -29,21 +29,10 @@ struct BridgeSettings {
   double heartbeat_hz = 10;    // status frame rate, also without fixes
 };
 
-// Same keys and meaning as irpos-service's `dds` section (service/app/irpos.yaml).
-struct BridgeDdsSettings {
-  int domain_id = 0;         // DDS domain, 0..232 (ROS_DOMAIN_ID)
-  std::string ns = "irpos";  // YAML `namespace`
-  std::string vehicle;       // vehicle name prefixed to the namespace; empty: none
-  bool udp_only = false;     // UDPv4 transport only (no shared memory)
-  std::string xml_profiles;  // Fast DDS XML profiles file; empty: built-in QoS
-  // dds.security.*: DDS Security (docs/security.md); unset keys: ROS_SECURITY_* decide.
-  dds::security::Settings security;
-};
-
 struct BridgeConfig {
   CanSettings can;                 // the CAN side
   BridgeSettings bridge;           // rates and failsafe
-  BridgeDdsSettings dds;           // the DDS side
+  dds::DdsSettings dds;            // the DDS side: the same `dds` keys as irpos-service's
   std::string log_level = "info";  // trace, debug, info, warn, error
 };
 
@@ -68,11 +57,7 @@ struct BridgeOverrides {
   std::optional<double> max_rate_hz;
   std::optional<int> stale_timeout_ms;
   std::optional<double> heartbeat_hz;
-  std::optional<int> domain_id;
-  std::optional<std::string> ns;
-  std::optional<std::string> vehicle;
-  std::optional<bool> udp_only;
-  std::optional<std::string> xml_profiles;
+  dds::DdsOverrides dds;
   std::optional<std::string> log_level;
 };
 void applyOverrides(BridgeConfig& config, const BridgeOverrides& overrides);

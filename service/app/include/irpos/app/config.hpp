@@ -10,21 +10,15 @@
 
 #include "irpos/app/source.hpp"
 #include "irpos/body/estimator.hpp"
-#include "irpos/dds/security.hpp"
+#include "irpos/dds/dds_settings.hpp"
 #include "irpos/vision/pipeline.hpp"
 
 namespace irpos::app {
 
-// DDS participant and topic settings (used by the DDS side; plain data here).
-struct DdsSettings {
-  int domain_id = 0;                      // DDS domain, 0..232 (ROS_DOMAIN_ID)
-  std::string ns = "irpos";               // YAML `namespace`: first topic name component
-  std::string vehicle;                    // vehicle name, second topic component; empty: none
+// The `dds` section: what every irpos binary on the domain reads (dds::DdsSettings), plus the
+// service's own key.
+struct DdsSettings : dds::DdsSettings {
   std::string frame_id = "irpos_tripod";  // header.frame_id of the published poses
-  bool udp_only = false;                  // UDPv4 transport only (no shared memory)
-  std::string xml_profiles;               // Fast DDS XML profiles file; empty: built-in QoS
-  // dds.security.*: DDS Security (docs/security.md); unset keys: ROS_SECURITY_* decide.
-  dds::security::Settings security;
 };
 
 // Defaults: a setting that a library also has takes the library's default (from its option
@@ -211,12 +205,8 @@ struct Overrides {
   std::optional<bool> drop_late_frames;
   std::optional<int> exposure_us;
   std::optional<int> gain;
-  std::optional<int> domain_id;
-  std::optional<std::string> ns;
-  std::optional<std::string> vehicle;
+  dds::DdsOverrides dds;  // --domain-id, --namespace, --vehicle, --udp-only, --xml-profiles
   std::optional<std::string> frame_id;
-  std::optional<bool> udp_only;
-  std::optional<std::string> xml_profiles;
   std::optional<double> status_period_s;
   std::optional<bool> tracking;
   std::optional<std::string> record_dir;
