@@ -80,8 +80,7 @@ int main(int argc, char** argv) {
 
   // The XML profiles and DDS Security: every enclave file checked now, so a bad one is a named
   // config error.
-  const dds::security::PlanResult security =
-      dds::prepareDds(config.dds.xml_profiles, config.dds.security, config.dds.vehicle, "bridge");
+  const dds::security::PlanResult security = dds::prepareDds(config.dds, "bridge");
   if (!security.plan) {
     spdlog::error("config: {}", security.error);
     return kExitBadConfig;
@@ -108,15 +107,11 @@ int main(int argc, char** argv) {
   can::Bridge bridge(options, std::move(socket), slot, common::steadyNowNs);
 
   can::DdsLinkConfig dc;
-  dc.participant.domain_id = static_cast<std::uint32_t>(config.dds.domain_id);
+  dc.participant = dds::participantConfig(config.dds, *security.plan, dc.participant.name);
   dc.ns = config.dds.ns;
   dc.vehicle = config.dds.vehicle;
-  dc.participant.udp_only = config.dds.udp_only;
-  dc.participant.xml_profiles_file = config.dds.xml_profiles;
-  dc.participant.security = *security.plan;
   dc.fix_deadline_s = config.bridge.stale_timeout_ms * 1e-3;
   dc.fix_lease_s = config.bridge.stale_timeout_ms * 1e-3;
-  if (!config.dds.vehicle.empty()) dc.participant.name += "_" + config.dds.vehicle;
   std::unique_ptr<can::DdsLink> link;
   try {
     link = std::make_unique<can::DdsLink>(dc, slot);

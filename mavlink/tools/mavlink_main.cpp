@@ -100,8 +100,7 @@ int main(int argc, char** argv) {
   spdlog::set_level(spdlog::level::from_str(config.log_level));
   // The XML profiles and DDS Security: every enclave file checked now, so a bad one is a named
   // config error.
-  const dds::security::PlanResult security =
-      dds::prepareDds(config.dds.xml_profiles, config.dds.security, config.dds.vehicle, "mavlink");
+  const dds::security::PlanResult security = dds::prepareDds(config.dds, "mavlink");
   if (!security.plan) {
     spdlog::error("config: {}", security.error);
     return kExitBadConfig;
@@ -125,13 +124,8 @@ int main(int argc, char** argv) {
   mavlink::BodySlot slot;
   mavlink::Link link(options, std::move(transport), slot, common::steadyNowNs, common::systemNowNs);
 
-  dds::ParticipantConfig pc;
-  pc.name = "irpos_mavlink";
-  if (!config.dds.vehicle.empty()) pc.name += "_" + config.dds.vehicle;
-  pc.domain_id = static_cast<std::uint32_t>(config.dds.domain_id);
-  pc.udp_only = config.dds.udp_only;
-  pc.xml_profiles_file = config.dds.xml_profiles;
-  pc.security = *security.plan;
+  const dds::ParticipantConfig pc =
+      dds::participantConfig(config.dds, *security.plan, "irpos_mavlink");
   const std::string topic = mavlink::bodyTopic(config);
   std::unique_ptr<mavlink::DdsBodyReader> reader;
   try {

@@ -86,7 +86,7 @@ add_library(irpos_dds
 add_library(irpos::dds ALIAS irpos_dds)
 target_include_directories(irpos_dds PUBLIC include)
 target_link_libraries(irpos_dds
-  PUBLIC irpos_dds_msgs irpos_vision irpos_body irpos_common irpos_dds_security fastrtps fastcdr
+  PUBLIC irpos_dds_msgs irpos_vision irpos_body irpos_common irpos_dds_settings fastrtps fastcdr
   PRIVATE spdlog::spdlog irpos_warnings)
 
 if(IRPOS_BUILD_TESTS)
@@ -95,6 +95,7 @@ if(IRPOS_BUILD_TESTS)
     src/can_status_reader_test.cpp
     src/convert_test.cpp
     src/imu_reader_test.cpp
+    src/participant_config_test.cpp
     src/topics_test.cpp
     src/wire_test.cpp)
   target_link_libraries(irpos_dds_unit_tests PRIVATE irpos_dds GTest::gtest_main irpos_warnings)

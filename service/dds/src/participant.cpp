@@ -88,13 +88,23 @@ std::optional<std::string> loadXmlProfiles(const std::string& path) {
          "why)";
 }
 
-security::PlanResult prepareDds(const std::string& xml_profiles, const security::Settings& security,
-                                std::string_view vehicle, std::string_view role) {
-  if (!xml_profiles.empty()) {
-    if (auto why = loadXmlProfiles(xml_profiles)) return {std::nullopt, std::move(*why)};
+security::PlanResult prepareDds(const DdsSettings& settings, std::string_view role) {
+  if (!settings.xml_profiles.empty()) {
+    if (auto why = loadXmlProfiles(settings.xml_profiles)) return {std::nullopt, std::move(*why)};
   }
-  return security::planSecurity(security, security::processEnvironment(),
-                                security::defaultEnclave(vehicle, role));
+  return security::planSecurity(settings.security, security::processEnvironment(),
+                                security::defaultEnclave(settings.vehicle, role));
+}
+
+ParticipantConfig participantConfig(const DdsSettings& settings, const security::Plan& plan,
+                                    std::string name) {
+  ParticipantConfig c;
+  c.domain_id = static_cast<std::uint32_t>(settings.domain_id);  // validated: 0..232
+  c.name = settings.vehicle.empty() ? std::move(name) : name + "_" + settings.vehicle;
+  c.xml_profiles_file = settings.xml_profiles;
+  c.udp_only = settings.udp_only;
+  c.security = plan;
+  return c;
 }
 
 void checkDomainId(std::uint32_t domain_id) {

@@ -100,8 +100,7 @@ int main(int argc, char** argv) {
 
   // The XML profiles and DDS Security: every enclave file checked now, so a bad one is a named
   // config error.
-  const dds::security::PlanResult security =
-      dds::prepareDds(config.dds.xml_profiles, config.dds.security, config.dds.vehicle, "service");
+  const dds::security::PlanResult security = dds::prepareDds(config.dds, "service");
   if (!security.plan) {
     spdlog::error("config: {}", security.error);
     return kExitBadConfig;
@@ -117,15 +116,11 @@ int main(int argc, char** argv) {
   }
 
   dds::PublisherConfig pc;
-  pc.participant.domain_id = static_cast<std::uint32_t>(config.dds.domain_id);
+  pc.participant = dds::participantConfig(config.dds, *security.plan, "irpos");
   pc.ns = config.dds.ns;
   pc.vehicle = config.dds.vehicle;
   pc.frame_id = config.dds.frame_id;
   pc.body = runtime::bodyOutputs(config);
-  pc.participant.udp_only = config.dds.udp_only;
-  pc.participant.xml_profiles_file = config.dds.xml_profiles;
-  pc.participant.security = *security.plan;
-  pc.participant.name = config.dds.vehicle.empty() ? "irpos" : "irpos_" + config.dds.vehicle;
   std::unique_ptr<dds::ServicePublisher> publisher;
   try {
     publisher = std::make_unique<dds::ServicePublisher>(pc);

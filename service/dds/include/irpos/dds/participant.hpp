@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "irpos/dds/dds_settings.hpp"
 #include "irpos/dds/security.hpp"
 
 namespace eprosima::fastdds::dds {
@@ -34,8 +35,7 @@ std::optional<std::string> loadXmlProfiles(const std::string& path);
 // ROS_SECURITY_* environment and the binary's default enclave "/irpos/[<vehicle>/]<role>"
 // (security::planSecurity). The plan, whose notice (if any) the caller logs, or the error: a
 // configuration error, exit 2.
-security::PlanResult prepareDds(const std::string& xml_profiles, const security::Settings& security,
-                                std::string_view vehicle, std::string_view role);
+security::PlanResult prepareDds(const DdsSettings& settings, std::string_view role);
 
 struct ParticipantConfig {
   std::uint32_t domain_id = 0;  // DDS domain (ROS_DOMAIN_ID), 0..common::kMaxDdsDomainId
@@ -60,6 +60,12 @@ struct ParticipantConfig {
   // security::planSecurity(); empty properties: an unsecured participant.
   security::Plan security;
 };
+
+// The participant a binary's `dds` settings ask for: their domain, UDP-only switch and XML
+// profiles, the security plan prepareDds() made, and the name "<name>[_<vehicle>]" (what
+// discovery tools show).
+ParticipantConfig participantConfig(const DdsSettings& settings, const security::Plan& plan,
+                                    std::string name);
 
 // Deletes the participant's contained entities (publishers, subscribers, topics), then it.
 struct ParticipantDeleter {
