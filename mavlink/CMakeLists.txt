@@ -21,7 +21,8 @@ target_link_libraries(irpos_mavlink
   PRIVATE spdlog::spdlog irpos_warnings)
 
 # The binary's side: config (YAML, CLI, DDS settings) and the DDS body reader.
-add_library(irpos_mavlink_app STATIC app/config.cpp app/dds_body.cpp)
+add_library(irpos_mavlink_app STATIC app/config.cpp app/dds_body.cpp app/transports.cpp
+  app/udp_link.cpp app/serial_link.cpp app/dronecan_link.cpp)
 target_include_directories(irpos_mavlink_app PUBLIC app)
 target_link_libraries(irpos_mavlink_app
   PUBLIC irpos_mavlink irpos_dds irpos_dds_settings
@@ -45,7 +46,7 @@ if(IRPOS_BUILD_TESTS)
     irpos_warnings)
   gtest_discover_tests(irpos_mavlink_tests PROPERTIES LABELS unit TIMEOUT 60)
 
-  add_executable(irpos_mavlink_config_tests app/config_test.cpp)
+  add_executable(irpos_mavlink_config_tests app/config_test.cpp app/transports_test.cpp)
   target_link_libraries(irpos_mavlink_config_tests PRIVATE irpos_mavlink_app GTest::gtest_main
     irpos_warnings)
   target_compile_definitions(irpos_mavlink_config_tests PRIVATE

@@ -11,6 +11,7 @@
 
 #include "irpos/common/excerpt.hpp"
 #include "irpos/yaml/table.hpp"
+#include "transports.hpp"
 
 namespace irpos::mavlink {
 namespace {
@@ -97,7 +98,7 @@ void applyOverrides(MavlinkConfig& c, const MavlinkOverrides& o) {
 
 void addMavlinkOptions(CLI::App& app, std::string& config_path, MavlinkOverrides& o) {
   app.add_option("-c,--config", config_path, "YAML config file (see mavlink/irpos-mavlink.yaml)");
-  app.add_option("--transport", o.transport, "udp or serial (transport.type)");
+  app.add_option("--transport", o.transport, transportNames() + " (transport.type)");
   app.add_option("--udp-bind", o.udp_bind, "local address:port (transport.udp.bind)");
   app.add_option("--udp-remote", o.udp_remote, "host:port to send to (transport.udp.remote)");
   app.add_option("--serial", o.serial_device, "serial device (transport.serial.device)");
@@ -152,49 +153,11 @@ std::vector<std::string> validate(const MavlinkConfig& c) {
   }
 
   const TransportSettings& t = c.transport;
-  std::string why;
-  if (t.type == "udp") {
-    if (!parseUdpEndpoint(t.udp_bind, why)) {
-      // Port 0 (any) is allowed for bind; parseUdpEndpoint wants 1..65535, so try it as :1.
-      const std::size_t colon = t.udp_bind.rfind(':');
-      std::string why0;
-      if (colon == std::string::npos || t.udp_bind.substr(colon + 1) != "0" ||
-          !parseUdpEndpoint(t.udp_bind.substr(0, colon) + ":1", why0)) {
-        e.push_back("transport.udp.bind: " + common::quoteValue(t.udp_bind) + ": " + why);
-      }
-    }
-    if (!t.udp_remote.empty() && !parseUdpEndpoint(t.udp_remote, why)) {
-      e.push_back("transport.udp.remote: " + common::quoteValue(t.udp_remote) + ": " + why);
-    }
-    if (t.udp_remote.empty() && t.udp_bind.ends_with(":0")) {
-      e.push_back(
-          "transport.udp: with no remote and bind port 0 nobody can reach us "
-          "(set transport.udp.remote or a bind port)");
-    }
-  } else if (t.type == "serial") {
-    if (t.serial_device.empty()) e.push_back("transport.serial.device: empty");
-    if (!baudConstant(t.serial_baud)) {
-      e.push_back("transport.serial.baud: " + std::to_string(t.serial_baud) +
-                  " is not a baud rate the kernel has (9600 .. 3000000, e.g. 57600, 115200, "
-                  "921600)");
-    }
-  } else if (t.type == "dronecan") {
-    if (t.can_interface.empty() || t.can_interface.size() >= IFNAMSIZ ||
-        t.can_interface.find_first_of("/ \t\r\n:") != std::string::npos) {
-      e.push_back("transport.dronecan.interface: " + common::quoteValue(t.can_interface) +
-                  " is not an interface name");
-    }
-    // 126 and 127 are left to maintenance tools (the DroneCAN GUI tool takes 127).
-    range("transport.dronecan.node_id", t.can_node_id, 1, dronecan::kMaxNodeId);
-    range("transport.dronecan.target_node", t.can_target_node, 1, 127);
-    range("transport.dronecan.serial_id", t.can_serial_id, 0, 15);
-    if (t.can_node_id == t.can_target_node) {
-      e.push_back("transport.dronecan.node_id: " + std::to_string(t.can_node_id) +
-                  " is the flight controller's (target_node): node ids must differ");
-    }
+  // Each link checks its own keys (transports.hpp); the others' keys are not used.
+  if (const TransportKind* kind = findTransport(t.type)) {
+    kind->check(t, e);
   } else {
-    e.push_back("transport.type: " + common::quoteValue(t.type) +
-                " is not udp, serial or dronecan");
+    e.push_back("transport.type: " + common::quoteValue(t.type) + " is not " + transportNames());
   }
   range("transport.reopen_min_ms", t.reopen_min_ms, 10, 60000);
   range("transport.reopen_max_ms", t.reopen_max_ms, t.reopen_min_ms, 60000);

@@ -36,7 +36,7 @@ struct MavlinkSettings {
 };
 
 struct TransportSettings {
-  std::string type = "udp";                    // udp | serial
+  std::string type = "udp";                    // a row of transports.hpp: udp | serial | dronecan
   std::string udp_bind = "0.0.0.0:14540";      // local address:port ("0.0.0.0:0": any port)
   std::string udp_remote;                      // host:port every frame goes to; empty: only answer
   std::string serial_device = "/dev/ttyAMA0";  // serial device path

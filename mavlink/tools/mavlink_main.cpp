@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <thread>
 
 #include "config.hpp"
@@ -20,6 +19,7 @@
 #include "irpos/common/latency_report.hpp"
 #include "irpos/common/stop_signals.hpp"
 #include "irpos/dds/security_config.hpp"
+#include "transports.hpp"
 
 #ifndef IRPOS_VERSION
 #define IRPOS_VERSION "unknown"
@@ -33,24 +33,6 @@ using namespace irpos;
 constexpr const char* kLatencyWhat =
     "DDS sample taken in the listener -> write() of its MAVLink frame returned";
 using common::kExitBadConfig;
-
-// "MAJOR.MINOR.PATCH" -> major, minor (for DroneCAN's GetNodeInfo); 0.0 when not a version.
-void versionOf(const std::string& v, std::uint8_t& major, std::uint8_t& minor) {
-  unsigned a = 0, b = 0;
-  if (std::sscanf(v.c_str(), "%u.%u", &a, &b) == 2 && a < 256 && b < 256) {
-    major = static_cast<std::uint8_t>(a);
-    minor = static_cast<std::uint8_t>(b);
-  }
-}
-
-// This host's /etc/machine-id (systemd; empty when there is none: the unique id is then the
-// same on every such host, and GetNodeInfo still answers).
-std::string machineId() {
-  std::ifstream in("/etc/machine-id");
-  std::string line;
-  std::getline(in, line);
-  return line.substr(0, 64);
-}
 
 // Sleeps until `deadline_ns` (steady) or until the slot or the transport has something.
 void waitForWork(const mavlink::BodySlot& slot, const mavlink::Link& link,
@@ -109,17 +91,8 @@ int main(int argc, char** argv) {
 
   mavlink::LinkOptions options = mavlink::toLinkOptions(config);
   options.record_latency = !latency_report.empty();
-  std::unique_ptr<mavlink::Transport> transport;
-  if (config.transport.type == "dronecan") {
-    mavlink::DroneCanOptions can = mavlink::toDroneCanOptions(config);
-    versionOf(IRPOS_VERSION, can.info.software_major, can.info.software_minor);
-    can.info.unique_id = mavlink::dronecan::uniqueIdFrom(machineId(), can.node_id);
-    transport = std::make_unique<mavlink::DroneCanTransport>(std::move(can));
-  } else if (config.transport.type == "serial") {
-    transport = std::make_unique<mavlink::SerialTransport>(mavlink::toSerialOptions(config));
-  } else {
-    transport = std::make_unique<mavlink::UdpTransport>(mavlink::toUdpOptions(config));
-  }
+  std::unique_ptr<mavlink::Transport> transport =
+      mavlink::findTransport(config.transport.type)->make(config, {IRPOS_VERSION});  // validated
   const std::string where = transport->describe();
   mavlink::BodySlot slot;
   mavlink::Link link(options, std::move(transport), slot, common::steadyNowNs, common::systemNowNs);
