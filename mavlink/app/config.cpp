@@ -9,12 +9,9 @@
 #include <set>
 #include <sstream>
 
-#include "irpos/common/dds_domain.hpp"
 #include "irpos/common/excerpt.hpp"
-#include "irpos/common/input_file.hpp"
-#include "irpos/common/ros_name.hpp"
-#include "irpos/dds/security_config.hpp"
 #include "irpos/yaml/table.hpp"
+#include "transports.hpp"
 
 namespace irpos::mavlink {
 namespace {
@@ -70,16 +67,9 @@ MavlinkConfig parseMavlinkConfig(const std::string& yaml, const std::string& nam
                         {"serial", section(serial, errors)},
                         {"reopen_min_ms", scalar(t.reopen_min_ms, errors)},
                         {"reopen_max_ms", scalar(t.reopen_max_ms, errors)}};
-  const Table dds{
-      {"domain_id", scalar(c.dds.domain_id, errors)},
-      {"namespace", scalar(c.dds.ns, errors)},
-      {"vehicle", scalar(c.dds.vehicle, errors)},
-      {"udp_only", scalar(c.dds.udp_only, errors)},
-      {"xml_profiles", scalar(c.dds.xml_profiles, errors)},
-      {"security", section(dds::security::settingsTable(c.dds.security, errors), errors)}};
   const Table top{{"mavlink", section(mavlink, errors)},
                   {"transport", section(transport, errors)},
-                  {"dds", section(dds, errors)},
+                  {"dds", section(dds::ddsSettingsRows(c.dds, errors), errors)},
                   {"log_level", scalar(c.log_level, errors)}};
   const std::string problems = yaml::readDocument(yaml, name, top, errors);
   if (!problems.empty()) throw ConfigError(problems);
@@ -102,17 +92,13 @@ void applyOverrides(MavlinkConfig& c, const MavlinkOverrides& o) {
   set(c.mavlink.message, o.message);
   set(c.mavlink.max_rate_hz, o.max_rate_hz);
   set(c.mavlink.stale_timeout_ms, o.stale_timeout_ms);
-  set(c.dds.domain_id, o.domain_id);
-  set(c.dds.ns, o.ns);
-  set(c.dds.vehicle, o.vehicle);
-  set(c.dds.udp_only, o.udp_only);
-  set(c.dds.xml_profiles, o.xml_profiles);
+  dds::applyDdsOverrides(c.dds, o.dds);
   set(c.log_level, o.log_level);
 }
 
 void addMavlinkOptions(CLI::App& app, std::string& config_path, MavlinkOverrides& o) {
   app.add_option("-c,--config", config_path, "YAML config file (see mavlink/irpos-mavlink.yaml)");
-  app.add_option("--transport", o.transport, "udp or serial (transport.type)");
+  app.add_option("--transport", o.transport, transportNames() + " (transport.type)");
   app.add_option("--udp-bind", o.udp_bind, "local address:port (transport.udp.bind)");
   app.add_option("--udp-remote", o.udp_remote, "host:port to send to (transport.udp.remote)");
   app.add_option("--serial", o.serial_device, "serial device (transport.serial.device)");
@@ -123,12 +109,7 @@ void addMavlinkOptions(CLI::App& app, std::string& config_path, MavlinkOverrides
                  "(mavlink.max_rate_hz)");
   app.add_option("--stale-timeout-ms", o.stale_timeout_ms,
                  "no estimate for longer: positions stop (mavlink.stale_timeout_ms)");
-  app.add_option("--domain-id", o.domain_id, "DDS domain, 0..232 (dds.domain_id)");
-  app.add_option("--namespace", o.ns, "topic namespace (dds.namespace)");
-  app.add_option("--vehicle", o.vehicle, "vehicle name in the topic names (dds.vehicle)");
-  app.add_flag_callback(
-      "--udp-only", [&o] { o.udp_only = true; }, "UDPv4 transport only (dds.udp_only)");
-  app.add_option("--xml-profiles", o.xml_profiles, "Fast DDS XML profiles file (dds.xml_profiles)");
+  dds::addDdsOptions(app, o.dds);
   app.add_option("--log-level", o.log_level, "trace, debug, info, warn, error (log_level)");
 }
 
@@ -172,65 +153,16 @@ std::vector<std::string> validate(const MavlinkConfig& c) {
   }
 
   const TransportSettings& t = c.transport;
-  std::string why;
-  if (t.type == "udp") {
-    if (!parseUdpEndpoint(t.udp_bind, why)) {
-      // Port 0 (any) is allowed for bind; parseUdpEndpoint wants 1..65535, so try it as :1.
-      const std::size_t colon = t.udp_bind.rfind(':');
-      std::string why0;
-      if (colon == std::string::npos || t.udp_bind.substr(colon + 1) != "0" ||
-          !parseUdpEndpoint(t.udp_bind.substr(0, colon) + ":1", why0)) {
-        e.push_back("transport.udp.bind: " + common::quoteValue(t.udp_bind) + ": " + why);
-      }
-    }
-    if (!t.udp_remote.empty() && !parseUdpEndpoint(t.udp_remote, why)) {
-      e.push_back("transport.udp.remote: " + common::quoteValue(t.udp_remote) + ": " + why);
-    }
-    if (t.udp_remote.empty() && t.udp_bind.ends_with(":0")) {
-      e.push_back(
-          "transport.udp: with no remote and bind port 0 nobody can reach us "
-          "(set transport.udp.remote or a bind port)");
-    }
-  } else if (t.type == "serial") {
-    if (t.serial_device.empty()) e.push_back("transport.serial.device: empty");
-    if (!baudConstant(t.serial_baud)) {
-      e.push_back("transport.serial.baud: " + std::to_string(t.serial_baud) +
-                  " is not a baud rate the kernel has (9600 .. 3000000, e.g. 57600, 115200, "
-                  "921600)");
-    }
-  } else if (t.type == "dronecan") {
-    if (t.can_interface.empty() || t.can_interface.size() >= IFNAMSIZ ||
-        t.can_interface.find_first_of("/ \t\r\n:") != std::string::npos) {
-      e.push_back("transport.dronecan.interface: " + common::quoteValue(t.can_interface) +
-                  " is not an interface name");
-    }
-    // 126 and 127 are left to maintenance tools (the DroneCAN GUI tool takes 127).
-    range("transport.dronecan.node_id", t.can_node_id, 1, dronecan::kMaxNodeId);
-    range("transport.dronecan.target_node", t.can_target_node, 1, 127);
-    range("transport.dronecan.serial_id", t.can_serial_id, 0, 15);
-    if (t.can_node_id == t.can_target_node) {
-      e.push_back("transport.dronecan.node_id: " + std::to_string(t.can_node_id) +
-                  " is the flight controller's (target_node): node ids must differ");
-    }
+  // Each link checks its own keys (transports.hpp); the others' keys are not used.
+  if (const TransportKind* kind = findTransport(t.type)) {
+    kind->check(t, e);
   } else {
-    e.push_back("transport.type: " + common::quoteValue(t.type) +
-                " is not udp, serial or dronecan");
+    e.push_back("transport.type: " + common::quoteValue(t.type) + " is not " + transportNames());
   }
   range("transport.reopen_min_ms", t.reopen_min_ms, 10, 60000);
   range("transport.reopen_max_ms", t.reopen_max_ms, t.reopen_min_ms, 60000);
 
-  range("dds.domain_id", c.dds.domain_id, 0, static_cast<int>(common::kMaxDdsDomainId));
-  if (!common::isValidRosName(c.dds.ns)) {
-    e.push_back(common::rosNameError("dds.namespace:", c.dds.ns));
-  }
-  if (!c.dds.vehicle.empty() && !common::isValidRosName(c.dds.vehicle)) {
-    e.push_back(common::rosNameError("dds.vehicle:", c.dds.vehicle));
-  }
-  if (!c.dds.xml_profiles.empty()) {
-    if (const auto why2 = common::inputFileProblem(c.dds.xml_profiles, common::kMaxConfigBytes)) {
-      e.push_back("dds.xml_profiles: " + common::quoteValue(c.dds.xml_profiles) + " " + *why2);
-    }
-  }
+  for (std::string& p : dds::validateDdsSettings(c.dds)) e.push_back(std::move(p));
   if (!kLogLevels.count(c.log_level)) {
     e.push_back("log_level: " + common::quoteValue(c.log_level) +
                 " is not one of trace, debug, info, warn, error");
