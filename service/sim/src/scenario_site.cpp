@@ -67,6 +67,22 @@ SiteSpec lookAlikeSite() {
   return s;
 }
 
+// A 10 x 8 m room with a tripod low on the west wall (LEDs 0.5 m up) and a mast high on the south
+// wall (2.4 m), 70-81 deg apart as seen from the flight path: looking at one, the other is out of
+// view (the half-angle of view is 47.5 deg); turning from one to the other, the camera has both
+// in view for a while (the sets overlap). They differ in geometry and
+// height, so either taken for the other is outside the volume or the pitch bound.
+SiteSpec handoverSite() {
+  SiteSpec s;
+  s.map.sets = {ledSet(1, {0.3, 4, 0.5}, 0, vision::LedLayout{}),
+                ledSet(2, {6, 0.3, 2.4}, 90, mastLeds())};
+  s.volume_min_m = {0.3, 0.3, 0.3};
+  s.volume_max_m = {9.7, 7.7, 3.0};
+  s.max_abs_roll_deg = 15;
+  s.max_abs_pitch_deg = 35;
+  return s;
+}
+
 Eigen::Vector3d centroidOf(const vision::LedSet& s) {
   const auto l = s.leds.imageOrder();
   return s.world_from_set * ((l[0] + l[1] + l[2]) / 3.0);
@@ -165,6 +181,43 @@ std::vector<FrameSpec> buildLookAlike(const SiteSpec& site, double fps) {
   return frames;
 }
 
+// The handover flight: the camera drifts between (6.8, 5.3, 1.4) and (6.2, 4.7, 1.6) and back,
+// turning its heading from set 1 to set 2 and back six times (each turn 0.8 s, each
+// hold 1.2 s), so that every turn hands the fix over from one set to the other with both in view
+// half-way. 13.2 s.
+std::vector<FrameSpec> buildHandover(const SiteSpec& site, double fps) {
+  const Eigen::Vector3d c1 = centroidOf(site.map.sets[0]), c2 = centroidOf(site.map.sets[1]);
+  const Eigen::Vector3d a(6.8, 5.3, 1.4), b(6.2, 4.7, 1.6);
+  const double hold_s = 1.2, turn_s = 0.8, period_s = 2 * (hold_s + turn_s);
+  const double total_s = 3 * period_s + hold_s;
+  std::vector<FrameSpec> frames;
+  for (int i = 0, n = static_cast<int>(std::lround(total_s * fps)); i < n; ++i) {
+    const double t = i / fps;
+    // Out and back once over the flight, smoothly.
+    const double u = 0.5 - 0.5 * std::cos(2 * std::numbers::pi * t / total_s);
+    const Eigen::Vector3d eye = a + (b - a) * u;
+    // Weight of set 2 in the heading: 0 while holding on set 1, 1 on set 2, a smooth turn between.
+    const double phase = std::fmod(t, period_s);
+    double w = 0;
+    if (phase < hold_s) {
+      w = 0;
+    } else if (phase < hold_s + turn_s) {
+      w = 0.5 - 0.5 * std::cos(std::numbers::pi * (phase - hold_s) / turn_s);
+    } else if (phase < 2 * hold_s + turn_s) {
+      w = 1;
+    } else {
+      w = 0.5 + 0.5 * std::cos(std::numbers::pi * (phase - 2 * hold_s - turn_s) / turn_s);
+    }
+    const double h1 = std::atan2(c1.y() - eye.y(), c1.x() - eye.x());
+    const double h2 = std::atan2(c2.y() - eye.y(), c2.x() - eye.x());
+    const double yaw = h1 + w * std::remainder(h2 - h1, 2 * std::numbers::pi);
+    FrameSpec f;
+    f.world_from_camera = headingPose(eye, yaw, c1 + (c2 - c1) * w);
+    frames.push_back(f);
+  }
+  return frames;
+}
+
 class SiteScenario final : public Scenario {
  public:
   SiteScenario(std::string name, const SimConfig& config, SiteSpec site, Scene scene,
@@ -255,12 +308,13 @@ class SiteScenario final : public Scenario {
 }  // namespace
 
 std::vector<std::string> siteScenarioNames() {
-  return {"hall", "look_alike"};
+  return {"hall", "look_alike", "handover"};
 }
 
 std::optional<SiteSpec> scenarioSite(const std::string& name) {
   if (name == "hall") return hallSite();
   if (name == "look_alike") return lookAlikeSite();
+  if (name == "handover") return handoverSite();
   return std::nullopt;
 }
 
@@ -277,6 +331,11 @@ std::unique_ptr<Scenario> makeSiteScenario(const std::string& name, const SimCon
     scene.lamps.push_back({{22, 7.5, 3.9}, 3.0, 0.7, 320});
     scene.strays.push_back({{29.5, 12, 0.8}, 0.9, kLedEmitterM});
     frames = buildHall(*site, config.fps);
+  } else if (name == "handover") {
+    // A ceiling lamp and a stray IR LED on a shelf between the sets.
+    scene.lamps.push_back({{5, 4, 3.2}, 3.0, 0.7, 320});
+    scene.strays.push_back({{0.3, 1.5, 1.0}, 0.9, kLedEmitterM});
+    frames = buildHandover(*site, config.fps);
   } else {
     scene.lamps.push_back({{6, 4, 3.2}, 3.0, 0.7, 320});
     frames = buildLookAlike(*site, config.fps);

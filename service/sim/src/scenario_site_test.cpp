@@ -69,6 +69,28 @@ TEST(SiteScenarios, LookAlikeSeesOneTripodAtATimeAndBothInTurn) {
   EXPECT_GE(none, 30U);  // the second of turning away
 }
 
+TEST(SiteScenarios, HandoverTurnsBetweenTwoOverlappingSets) {
+  // Every turn has frames with both sets in view; the holds see one set. The fix is possible on
+  // (nearly) every frame, so a hand-over needs no gap.
+  const auto s = makeScenario("handover");
+  std::size_t both = 0, possible = 0, changes = 0;
+  int last = 0;
+  for (std::size_t i = 0; i < s->frameCount(); ++i) {
+    const GroundTruth t = s->truth(i);
+    possible += t.fix_expected;
+    both += t.led_sets_in_view.size() == 2;
+    if (t.led_sets_in_view.size() == 1) {
+      if (last != 0 && last != t.led_sets_in_view.front()) ++changes;
+      last = t.led_sets_in_view.front();
+    }
+  }
+  std::printf("handover: %zu frames, %zu with a fix possible, %zu with both sets in view\n",
+              s->frameCount(), possible, both);
+  EXPECT_EQ(changes, 6U) << "six turns from one set to the other";
+  EXPECT_GE(both, 6U * 5U) << "at least 5 frames with both in view per turn";
+  EXPECT_GE(possible, s->frameCount() * 95 / 100);
+}
+
 TEST(SiteScenarios, FramesShowTheOtherSetsLeds) {
   // Frame 0 of the hall looks at set 1; whatever else is in view is drawn too. The image has
   // saturated LED cores, and the truth's LED pixels are among them.

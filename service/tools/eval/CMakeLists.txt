@@ -1,6 +1,6 @@
 # irpos-eval: accuracy and reliability figures. The evaluation itself is a library so that the
 # accuracy tests run the same code.
-add_library(irpos_eval evaluation.cpp body_track.cpp)
+add_library(irpos_eval evaluation.cpp body_track.cpp handover.cpp)
 target_include_directories(irpos_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(irpos_eval
   PUBLIC irpos_vision irpos_body

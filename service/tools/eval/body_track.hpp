@@ -30,6 +30,10 @@ class BodyTrack {
   // range (camera to its LED set), if known.
   void add(std::size_t index, const FrameSample& sample, const vision::Fix& fix,
            std::optional<double> range_m);
+  // What the last add() did to the filter (Restart::None before the first).
+  body::Restart lastRestart() const {
+    return entries_.empty() ? body::Restart::None : entries_.back().estimate.restart;
+  }
   // Per distance group (FrameSample::group_distance_m), over the frames whose true range is at
   // most max_range_m (<= 0: every frame; a frame of unknown range then does not count).
   std::map<double, BodyFigures> figures(double max_range_m = 0) const;

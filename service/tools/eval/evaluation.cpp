@@ -105,6 +105,7 @@ struct Group {
   double sq_m = 0, sq_pct = 0;
   std::size_t with_truth = 0;
   std::vector<double> times_us;
+  HandoverTally handover;
 };
 
 }  // namespace
@@ -167,6 +168,10 @@ std::vector<Row> evaluate(const FrameSource& source, const Processor& process, c
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
     ++g.row.statuses[std::string(vision::toString(fix.status))];
     if (body) body->add(i, s, fix, trueRange(s, opt));
+    if (opt.site && g.handover.add(i, fix, s.world_from_camera, !s.continues_previous) && body &&
+        body->lastRestart() != body::Restart::None && body->lastRestart() != body::Restart::First) {
+      g.handover.bodyRestartedAtHandover();
+    }
     if (s.fix_expected && !fix.valid()) {
       ++g.row.missed[std::string(vision::toString(fix.status)) + ": " + std::string(fix.detail)];
       if (opt.on_missed) opt.on_missed(i, s, fix);
@@ -211,6 +216,10 @@ std::vector<Row> evaluate(const FrameSource& source, const Processor& process, c
       const auto it = body_figures.find(distance);
       r.body = it != body_figures.end() ? it->second : BodyFigures{};
     }
+    if (opt.site) {
+      r.handover = g.handover.figures();
+      if (body && !r.handover->resets) r.handover->resets = 0;
+    }
     r.valid_rate = r.expected ? static_cast<double>(r.valid) / static_cast<double>(r.expected) : 0;
     r.wrong_rate = r.frames ? static_cast<double>(r.wrong) / static_cast<double>(r.frames) : 0;
     if (g.with_truth) {
@@ -239,12 +248,16 @@ std::string formatTable(const std::vector<Row>& rows) {
   }
   if (std::any_of(rows.begin(), rows.end(),
                   [](const Row& r) { return r.identity_errors.has_value(); })) {
-    std::snprintf(line, sizeof line, "\nLED sets (a fix from a wrong set is wrong):\n%-16s %10s\n",
-                  "scenario", "id_errors");
+    std::snprintf(line, sizeof line,
+                  "\nLED sets (a fix from a wrong set is wrong):\n%-16s %10s %10s %8s %10s %8s\n",
+                  "scenario", "id_errors", "handovers", "max_gap", "max_jump_m", "resets");
     out += line;
     for (const Row& r : rows) {
       if (!r.identity_errors) continue;
-      std::snprintf(line, sizeof line, "%-16s %10zu\n", r.name.c_str(), *r.identity_errors);
+      const HandoverFigures h = r.handover.value_or(HandoverFigures{});
+      std::snprintf(line, sizeof line, "%-16s %10zu %10zu %8zu %10.4f %8s\n", r.name.c_str(),
+                    *r.identity_errors, h.handovers, h.max_gap_frames, h.max_jump_m,
+                    h.resets ? std::to_string(*h.resets).c_str() : "-");
       out += line;
     }
   }
@@ -293,6 +306,13 @@ std::string formatJson(const std::vector<Row>& rows, const std::string& pipeline
                               {"statuses", r.statuses},
                               {"missed", r.missed}});
     if (r.identity_errors) j["scenarios"].back()["identity_errors"] = *r.identity_errors;
+    if (r.handover) {
+      auto& h = j["scenarios"].back()["handover"];
+      h = {{"handovers", r.handover->handovers},
+           {"max_gap_frames", r.handover->max_gap_frames},
+           {"max_jump_m", r.handover->max_jump_m}};
+      if (r.handover->resets) h["resets"] = *r.handover->resets;
+    }
     if (r.body) {
       j["scenarios"].back()["body"] = {{"velocity_frames", r.body->velocity_frames},
                                        {"velocity_rms_mps", r.body->velocity_rms_mps},

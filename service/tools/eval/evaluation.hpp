@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "handover.hpp"
 #include "irpos/body/estimator.hpp"
 #include "irpos/vision/fix.hpp"
 #include "irpos/vision/geometry.hpp"
@@ -101,6 +102,7 @@ struct Row {
   // With Options::site: valid fixes whose set's LEDs, projected with the true pose, are not where
   // the fix found them (a wrong set, or no such set): each also counts as wrong.
   std::optional<std::size_t> identity_errors;
+  std::optional<HandoverFigures> handover;  // with Options::site: the hand-overs between sets
 };
 
 struct Options {

@@ -126,8 +126,9 @@ std::vector<std::string> scenarioNames();
 
 // Scenarios of several LED sets over one flight area (issue #16), with their own site map:
 // hall (30 x 15 m, four sets of two geometries at two heights, a lap past every set turning
-// through 360 deg) and look_alike (two identical tripods 4 m apart on one wall). SimConfig's leds
-// and world_from_tripod are not used by them.
+// through 360 deg), look_alike (two identical tripods 4 m apart on one wall) and handover (a
+// tripod and a mast 70-81 deg apart, the camera turning from one to the other and back six times).
+// SimConfig's leds and world_from_tripod are not used by them.
 std::vector<std::string> siteScenarioNames();
 
 // What a pipeline needs to know of a site scenario's flight area.
