@@ -152,8 +152,46 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
   const auto& cfg = config_;
 
   detail::StageClock clock;
-  const ThresholdResult th = histogramThreshold(gray, roi, cfg.threshold, &bright_blocks_);
-  f.timings.threshold_us = clock.lap();
+  const bool recent = lastFixRecent(info.stamp_ns);
+  // The whole frame without a tracking prediction: the same for every LED set of a site.
+  SharedSearch* const share = shared_ != nullptr && shared_->frame != 0 && !tracking &&
+                                      roi == cv::Rect(0, 0, gray.cols, gray.rows)
+                                  ? shared_
+                                  : nullptr;
+  ThresholdResult th;
+  BlobStatus bs = BlobStatus::Ok;
+  TripletResult tr;
+  if (share != nullptr && share->filled_for == share->frame) {
+    // Another set's Pipeline searched this frame already: its stages, at no cost.
+    th = share->threshold;
+    bs = share->blob_status;
+    if (share->searched_blobs) blobs_ = share->blobs;
+    tr = share->triplets;
+  } else {
+    th = histogramThreshold(gray, roi, cfg.threshold, &bright_blocks_);
+    f.timings.threshold_us = clock.lap();
+    const bool peak = th.status == ThresholdStatus::Ok;
+    if (peak) {
+      bs = findBlobs(gray, roi, th.threshold_dn, th.background_dn, cfg.blobs, workspace_, blobs_,
+                     &bright_blocks_);
+      f.timings.blobs_us = clock.lap();
+    }
+    const bool rank = peak && bs != BlobStatus::TooMany;
+    if (rank) {
+      std::optional<std::array<cv::Point2d, 3>> predicted;
+      if (recent && tracking) predicted = last_->fix.image_points_px;
+      tr = selectTriplet(blobs_, cfg.triplet, cfg.camera.fx_px, predicted);
+      f.timings.triplet_us = clock.lap();
+    }
+    if (share != nullptr) {
+      share->filled_for = share->frame;
+      share->threshold = th;
+      share->searched_blobs = peak;
+      share->blob_status = bs;
+      if (peak) share->blobs = blobs_;
+      share->triplets = tr;
+    }
+  }
   f.threshold_dn = th.threshold_dn;
   f.background_dn = th.background_dn;
   if (th.status == ThresholdStatus::Saturated) {
@@ -162,20 +200,10 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
   if (th.status == ThresholdStatus::NoBrightPeak) {
     return rejected(f, FixStatus::NoLeds, "no bright peak in the histogram");
   }
-
-  const BlobStatus bs = findBlobs(gray, roi, th.threshold_dn, th.background_dn, cfg.blobs,
-                                  workspace_, blobs_, &bright_blocks_);
-  f.timings.blobs_us = clock.lap();
   f.blob_count = static_cast<int>(blobs_.size());
   if (bs == BlobStatus::TooMany) {
     return rejected(f, FixStatus::TooManyBlobs, "too many bright regions");
   }
-
-  const bool recent = lastFixRecent(info.stamp_ns);
-  std::optional<std::array<cv::Point2d, 3>> predicted;
-  if (recent && tracking) predicted = last_->fix.image_points_px;
-  const TripletResult tr = selectTriplet(blobs_, cfg.triplet, cfg.camera.fx_px, predicted);
-  f.timings.triplet_us = clock.lap();
   if (tr.status == TripletStatus::TooFewBlobs) {
     return rejected(f, FixStatus::NoTriplet, "fewer than three LED-sized blobs");
   }

@@ -245,7 +245,8 @@ SiteChoice resolveSite(std::span<const Fix> per_set, const std::optional<SiteTra
   if (valid.empty()) {
     int best = -1;
     for (std::size_t k = 0; k < per_set.size(); ++k) {
-      if (per_set[k].valid()) continue;
+      // A set out of view says nothing about the frame.
+      if (per_set[k].valid() || per_set[k].detail == kOutOfViewDetail) continue;
       if (best < 0 || failureRank(per_set[k].status) <
                           failureRank(per_set[static_cast<std::size_t>(best)].status)) {
         best = static_cast<int>(k);
@@ -263,6 +264,36 @@ SiteChoice resolveSite(std::span<const Fix> per_set, const std::optional<SiteTra
   return {valid.front(), false};
 }
 
+double maxViewAngleRad(const CameraModel& camera) {
+  double widest = 0;
+  const double w = camera.width_px - 1.0, h = camera.height_px - 1.0;
+  for (const cv::Point2d& px : {cv::Point2d(0, 0), cv::Point2d(w, 0), cv::Point2d(0, h),
+                                cv::Point2d(w, h), cv::Point2d(w / 2, 0), cv::Point2d(w / 2, h),
+                                cv::Point2d(0, h / 2), cv::Point2d(w, h / 2)}) {
+    widest = std::max(widest, std::atan(undistortPoint(camera, px).normalized.norm()));
+  }
+  return widest;
+}
+
+bool setMayBeInView(const LedSet& set, const SiteTrack& track, double dt_s, double view_angle_rad,
+                    const PlausibilityParams& plausibility, const SiteParams& params) {
+  constexpr double kDegToRad = 1.0 / kRadToDeg;
+  const double reach_m =
+      plausibility.max_speed_mps * std::max(dt_s, 0.0) + 4.0 * track.position_sigma_m;
+  const double turn_rad =
+      (params.max_turn_rate_dps * std::max(dt_s, 0.0) + params.turn_margin_deg) * kDegToRad;
+  const Eigen::Vector3d axis = track.orientation * Eigen::Vector3d::UnitZ();
+  for (const Eigen::Vector3d& led : ledsOf(set.leds)) {
+    const Eigen::Vector3d to = set.world_from_set * led - track.position_m;
+    const double d = to.norm();
+    if (d <= reach_m) continue;  // the camera may be anywhere around it: no bound
+    const double parallax = std::asin(reach_m / d);
+    const double off_axis = std::acos(std::clamp(axis.dot(to) / d, -1.0, 1.0));
+    if (off_axis > view_angle_rad + turn_rad + parallax) return false;
+  }
+  return true;
+}
+
 SitePipeline::SitePipeline(const VisionConfig& base, SiteMap site, SiteParams params)
     : site_(std::move(site)), params_(params) {
   std::string why;
@@ -273,8 +304,16 @@ SitePipeline::SitePipeline(const VisionConfig& base, SiteMap site, SiteParams pa
     c.leds = s.leds;
     c.world_from_tripod = s.world_from_set;
     pipelines_.push_back(std::make_unique<Pipeline>(c));
+    pipelines_.back()->shareSearch(&shared_);
   }
   results_.resize(pipelines_.size());
+  ran_.assign(pipelines_.size(), 1);
+  view_angle_rad_ = maxViewAngleRad(base.camera);
+}
+
+const std::vector<Blob>& SitePipeline::lastBlobs() const {
+  static const std::vector<Blob> kNone;
+  return none_in_view_ ? kNone : pipelines_[last_index_]->lastBlobs();
 }
 
 SitePipeline::SitePipeline(const VisionConfig& config)
@@ -291,6 +330,7 @@ void SitePipeline::setAttitude(const AttitudeObservation& attitude) {
 void SitePipeline::reset() {
   for (auto& p : pipelines_) p->reset();
   track_.reset();
+  ran_.assign(pipelines_.size(), 1);
 }
 
 Fix SitePipeline::process(const cv::Mat& frame, const FrameInfo& info) {
@@ -301,8 +341,35 @@ Fix SitePipeline::process(const cv::Mat& frame, const FrameInfo& info) {
     f.led_set = hasPose(f) ? static_cast<std::uint8_t>(site_.sets.front().id) : kNoLedSet;
     return f;
   }
+  const VisionConfig& c = config();
+  // Continuity: while the last site fix is recent, a set whose LEDs cannot be in view since it
+  // gives no fix, and its Pipeline is not run (only a wrong assignment could come of it).
+  std::vector<char> run(pipelines_.size(), 1);
+  const double dt = track_ ? static_cast<double>(info.stamp_ns - track_->stamp_ns) * 1e-9 : 0.0;
+  const bool continuity = track_ && dt > 0 && dt <= params_.continuity_s;
+  if (continuity) {
+    for (std::size_t k = 0; k < pipelines_.size(); ++k) {
+      run[k] = setMayBeInView(site_.sets[k], *track_, dt, view_angle_rad_, c.plausibility, params_);
+    }
+  }
+  ++shared_.frame;
   StageTimings spent;
+  none_in_view_ = std::none_of(run.begin(), run.end(), [](char r) { return r != 0; });
   for (std::size_t k = 0; k < pipelines_.size(); ++k) {
+    if (!run[k]) {
+      results_[k] = Fix{};
+      results_[k].sequence = info.sequence;
+      results_[k].stamp_ns = info.stamp_ns;
+      results_[k].status = FixStatus::NoTriplet;
+      results_[k].detail = kOutOfViewDetail;
+      continue;
+    }
+    if (!ran_[k] && continuity) {
+      // Coming into view after frames out of it: the set's own track is stale, and its
+      // confirmation of a new track is the site's continuity now (resolveSite: the pose must
+      // continue the site fix), which is stronger. The learned photometry stays.
+      pipelines_[k]->reset();
+    }
     results_[k] = pipelines_[k]->process(frame, info);
     const StageTimings& t = results_[k].timings;
     spent.threshold_us += t.threshold_us;
@@ -314,7 +381,11 @@ Fix SitePipeline::process(const cv::Mat& frame, const FrameInfo& info) {
     spent.plausibility_us += t.plausibility_us;
     spent.total_us += t.total_us;
   }
-  const VisionConfig& c = config();
+  ran_ = run;
+  if (none_in_view_) {
+    last_index_ = 0;
+    return results_.front();
+  }
   const SiteChoice choice = resolveSite(results_, track_, c.plausibility, c.rivals, params_);
   last_index_ = static_cast<std::size_t>(choice.index);
   Fix f = results_[last_index_];
@@ -331,7 +402,8 @@ Fix SitePipeline::process(const cv::Mat& frame, const FrameInfo& info) {
   }
   f.led_set = hasPose(f) ? static_cast<std::uint8_t>(site_.sets[last_index_].id) : kNoLedSet;
   if (f.valid()) {
-    track_ = SiteTrack{f.position_m, f.orientation, f.stamp_ns, choice.index};
+    track_ = SiteTrack{f.position_m, f.orientation, f.stamp_ns, choice.index,
+                       maxSigmaOf(f.position_cov_m2)};
   }
   return f;
 }

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <numbers>
 
 #include "test_frames.hpp"
@@ -262,6 +263,95 @@ TEST(SitePipeline, IdenticalSetsNeedContinuityElseNoFix) {
   EXPECT_EQ(f.status, FixStatus::Ambiguous);
   EXPECT_EQ(f.detail, kUnknownSetDetail);
   EXPECT_EQ(f.led_set, kNoLedSet);
+}
+
+TEST(SiteView, OnlySetsWithinTheViewAndTheTurnSinceTheLastFixMayBeInView) {
+  // A camera at (5, 0, 0) looking along -x at the set at the origin; another set 10 m behind it.
+  SiteTrack track;
+  track.position_m = {5, 0, 0};
+  track.orientation = lookingAt({5, 0, 0}, {0, 0, 0}).rotation;
+  track.position_sigma_m = 0.01;
+  const LedSet ahead = setAt(1, {0, 0, 0});
+  const LedSet behind = setAt(2, {15, 0, 0}, 180);
+  const LedSet aside = setAt(3, {5, 6, 0}, -90);  // 90 deg off the axis
+  const double view = maxViewAngleRad(CameraModel::reference());
+  std::printf("reference camera: widest ray %.1f deg off the axis\n",
+              view * 180 / std::numbers::pi);
+  EXPECT_GT(view, 0.8);  // 47.5 deg to the image's side edge, more to the corners
+  EXPECT_LT(view, 1.3);
+  const PlausibilityParams plausibility;
+  const SiteParams params;
+  const double frame = 1.0 / 60;
+  EXPECT_TRUE(setMayBeInView(ahead, track, frame, view, plausibility, params));
+  EXPECT_FALSE(setMayBeInView(behind, track, frame, view, plausibility, params));
+  EXPECT_FALSE(setMayBeInView(aside, track, frame, view, plausibility, params));
+  // A quarter of a second later the vehicle may have turned 90 deg: the side set may be in view.
+  EXPECT_TRUE(setMayBeInView(aside, track, 0.25, view, plausibility, params));
+  // Within reach of the set the direction says nothing.
+  track.position_m = {15.5, 0, 0};
+  EXPECT_TRUE(setMayBeInView(behind, track, frame, view, plausibility, params));
+}
+
+TEST(SitePipeline, ASetOutOfViewOfTheLastFixIsNotRunAndGivesNoCandidate) {
+  // Set 2 stands 10 m behind a camera that looks at set 1: after the first fix its Pipeline does
+  // not run, and the fixes stay set 1's. (Taken for set 2's, set 1's LEDs put the camera at
+  // x = 10 m, outside the volume: the first fix is known without continuity.)
+  const SiteMap site{{setAt(1, {0, 0, 0}), setAt(2, {15, 0, 0}, 180)}};
+  SitePipeline p(volume({0.2, -10, -1.2}, {9.5, 10, 1.8}), site);
+  for (int i = 0; i < 5; ++i) {
+    const Eigen::Vector3d eye(5, 0.5 + 0.02 * i, 0.2);
+    const Fix f = p.process(render(site.sets[0], lookingAt(eye, {0, 0, 0})),
+                            {static_cast<std::uint64_t>(i), i * kFrameNs});
+    ASSERT_TRUE(f.valid()) << i << ": " << f.detail;
+    EXPECT_EQ(f.led_set, 1);
+    EXPECT_TRUE(p.ranSet(0));
+    EXPECT_EQ(p.ranSet(1), i == 0) << i << ": only without a last fix";
+  }
+  // After a loss longer than continuity_s every set runs again.
+  const Fix f = p.process(render(site.sets[0], lookingAt({5, 0.6, 0.2}, {0, 0, 0})),
+                          {9, 9 * kFrameNs + 600'000'000});
+  EXPECT_TRUE(f.valid()) << f.detail;
+  EXPECT_TRUE(p.ranSet(1));
+}
+
+TEST(SitePipeline, TheSetsShareOneFullFrameSearch) {
+  // Two sets in one frame, no tracking: the threshold, blob and triplet stages run once (the
+  // second set's Pipeline reads the first's), and the fix is what unshared Pipelines give.
+  // Set 2 is set 1 lifted 1.5 m: taken for it, set 1's LEDs put the camera above the volume.
+  VisionConfig config = volume({0.2, -10, -1.2}, {20, 10, 1.0});
+  config.tracking.enabled = false;
+  const SiteMap site{{setAt(1, {0, 0, 0}), setAt(2, {0, 0, 1.5})}};
+  SitePipeline p(config, site);
+  const cv::Mat frame = render(site.sets[0], lookingAt({5, 0.5, 0.2}, {0, 0, 0}));
+  const Fix f = p.process(frame, {1, kFrameNs});
+  ASSERT_TRUE(f.valid()) << f.detail;
+  ASSERT_TRUE(p.ranSet(0) && p.ranSet(1));
+  VisionConfig alone = config;
+  alone.leds = site.sets[0].leds;
+  alone.world_from_tripod = site.sets[0].world_from_set;
+  Pipeline one(alone);
+  const Fix g = one.process(frame, {1, kFrameNs});
+  ASSERT_TRUE(g.valid()) << g.detail;
+  EXPECT_EQ(f.position_m, g.position_m);
+  EXPECT_EQ(f.orientation.coeffs(), g.orientation.coeffs());
+  EXPECT_EQ(f.blob_count, g.blob_count);
+  // The threshold stage's clock of both sets together is that of one search: the second set
+  // spent nothing on it (a search costs microseconds, so this cannot pass by chance twice).
+  SharedSearch shared;
+  Pipeline a(alone), b(alone);
+  a.shareSearch(&shared);
+  b.shareSearch(&shared);
+  shared.frame = 1;
+  const Fix fa = a.process(frame, {1, kFrameNs});
+  const Fix fb = b.process(frame, {1, kFrameNs});
+  EXPECT_GT(fa.timings.threshold_us, 0);
+  EXPECT_EQ(fb.timings.threshold_us, 0);
+  EXPECT_EQ(fb.timings.blobs_us, 0);
+  EXPECT_EQ(fa.position_m, fb.position_m);
+  EXPECT_EQ(fb.position_m, g.position_m);
+  // The next frame is searched anew.
+  shared.frame = 2;
+  EXPECT_GT(b.process(frame, {2, 2 * kFrameNs}).timings.threshold_us, 0);
 }
 
 }  // namespace

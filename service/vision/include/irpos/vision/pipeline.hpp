@@ -78,6 +78,22 @@ struct FrameInfo {
   std::optional<AttitudeObservation> attitude;
 };
 
+// The first stages of a full-frame search (threshold, blobs, the ranked triples) depend on the
+// frame and on the camera, threshold, blob and triplet parameters only, not on the LEDs' geometry
+// or pose. Pipelines of one site (SitePipeline: one per LED set, one frame for all) share them:
+// the first that searches the whole frame fills this, the others read it (issue #16: four sets
+// must not cost four full searches).
+struct SharedSearch {
+  // The frame being processed, a counter the owner bumps before each frame (0: sharing off).
+  std::uint64_t frame = 0;
+  std::uint64_t filled_for = 0;  // the frame the results below belong to (0: none yet)
+  ThresholdResult threshold;     // the threshold stage's result
+  bool searched_blobs = false;   // the blob stage ran (the threshold found a peak)
+  BlobStatus blob_status = BlobStatus::Ok;
+  std::vector<Blob> blobs;  // its blobs
+  TripletResult triplets;   // its ranked triples (no tracking prediction; default: not ranked)
+};
+
 class Pipeline {
  public:
   // Throws std::invalid_argument with validate()'s text for an unusable configuration.
@@ -100,6 +116,10 @@ class Pipeline {
   // while it is within OrientationPrior::max_attitude_age_s of the frame). Not fed from DDS or
   // the flight-controller link yet.
   void setAttitude(const AttitudeObservation& attitude) { attitude_ = attitude; }
+
+  // Share the full-frame search stages with other Pipelines of the same camera, threshold, blob
+  // and triplet parameters (only their LEDs and pose differ); nullptr: no sharing. Borrowed.
+  void shareSearch(SharedSearch* shared) { shared_ = shared; }
 
   const VisionConfig& config() const { return config_; }
   // Blobs found in the last processed frame (full search or tracking window), for annotation.
@@ -154,6 +174,7 @@ class Pipeline {
   bool attitude_confirmed_ = false;
   std::optional<AttitudeObservation> attitude_;  // from setAttitude
   PhotometricModel photometry_;                  // learned from confirmed fixes
+  SharedSearch* shared_ = nullptr;               // from shareSearch
 };
 
 }  // namespace irpos::vision

@@ -68,12 +68,17 @@ SiteMap singleSetSite(const VisionConfig& config);
 inline constexpr std::string_view kUnknownSetDetail =
     "several LED sets explain the frame: which one is in view cannot be known";
 
+// The detail of a set's result when its LEDs cannot be in view after the last site fix (its
+// Pipeline did not run), and of the frame when no set's can.
+inline constexpr std::string_view kOutOfViewDetail = "no LED set can be in view after the last fix";
+
 // The last site fix, as continuity sees it.
 struct SiteTrack {
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();             // world frame
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // world_from_camera
   std::int64_t stamp_ns = 0;                                        // capture time
   int set_index = -1;                                               // its set (index into map)
+  double position_sigma_m = 0;  // its largest position 1-sigma, metres
 };
 
 // Whether `fix` continues `track` (SiteParams, motion bound of PlausibilityParams).
@@ -94,6 +99,19 @@ SiteChoice resolveSite(std::span<const Fix> per_set, const std::optional<SiteTra
                        const PlausibilityParams& plausibility, const RivalParams& rivals,
                        const SiteParams& params);
 
+// The largest angle between the optical axis and the ray of any pixel of the image (its corners,
+// through the distortion), radians: what a camera can see off its axis.
+double maxViewAngleRad(const CameraModel& camera);
+
+// Whether all three LEDs of `set` may be in view of a camera `dt_s` seconds after the site fix
+// `track` (camera with the half-angle of view `view_angle_rad`): each LED within that angle of
+// the track's optical axis plus the turn the vehicle can make in dt_s (SiteParams) and the
+// parallax of the distance it can fly (PlausibilityParams::max_speed_mps, 4 sigma of the track's
+// position). False: no fix from this set is possible, so the set's Pipeline need not run
+// (continuity: "the set predicted in view by the last fix and the motion").
+bool setMayBeInView(const LedSet& set, const SiteTrack& track, double dt_s, double view_angle_rad,
+                    const PlausibilityParams& plausibility, const SiteParams& params);
+
 class SitePipeline {
  public:
   // `base` gives everything but the LEDs and their pose, which come from each set. Throws
@@ -113,8 +131,15 @@ class SitePipeline {
 
   const VisionConfig& config() const { return pipelines_.front()->config(); }
   const SiteMap& site() const { return site_; }
-  // Blobs of the last frame, from the Pipeline whose result was published.
-  const std::vector<Blob>& lastBlobs() const { return pipelines_[last_index_]->lastBlobs(); }
+  // Blobs of the last frame, from the Pipeline whose result was published (none when no set could
+  // be in view).
+  const std::vector<Blob>& lastBlobs() const;
+  // Whether the Pipeline of set `index` (map order) ran on the last frame: false when its LEDs
+  // could not be in view after the last site fix (setMayBeInView).
+  bool ranSet(std::size_t index) const { return ran_.at(index) != 0; }
+  // What the Pipeline of set `index` gave on the last frame (before the site's decision), for
+  // diagnosis.
+  const Fix& setResult(std::size_t index) const { return results_.at(index); }
 
  private:
   SiteMap site_;
@@ -123,6 +148,10 @@ class SitePipeline {
   std::vector<Fix> results_;                          // this frame's result per set
   std::optional<SiteTrack> track_;                    // the last valid site fix
   std::size_t last_index_ = 0;                        // the set whose result was published
+  SharedSearch shared_;                               // the full-frame stages, shared by the sets
+  std::vector<char> ran_;      // per set: its Pipeline ran on this frame (else out of view)
+  double view_angle_rad_ = 0;  // maxViewAngleRad of the camera
+  bool none_in_view_ = false;  // the last frame: no set could be in view, no Pipeline ran
 };
 
 }  // namespace irpos::vision
