@@ -10,6 +10,7 @@ add_executable(irpos_integration_tests
   body_test.cpp
   body_track_test.cpp
   handover_test.cpp
+  site_test.cpp
   threshold_pass_test.cpp)
 target_link_libraries(irpos_integration_tests PRIVATE
   irpos_vision irpos_body irpos_sim irpos_replay irpos_eval irpos_photometry_store

@@ -24,16 +24,21 @@ vision::Pose truthAt(std::size_t i) {
 TEST(HandoverTally, CountsGapsAndJumpsBetweenSets) {
   HandoverTally t;
   std::size_t i = 0;
-  for (; i < 10; ++i) EXPECT_FALSE(t.add(i, fixAt(i, 1), truthAt(i), false));
-  EXPECT_TRUE(t.add(i, fixAt(i, 2), truthAt(i), false)) << "no gap, no jump";
+  for (; i < 10; ++i) EXPECT_FALSE(t.add(i, fixAt(i, 1), truthAt(i), true, false));
+  EXPECT_TRUE(t.add(i, fixAt(i, 2), truthAt(i), true, false)) << "no gap, no jump";
   ++i;
   EXPECT_EQ(t.figures().handovers, 1u);
   EXPECT_EQ(t.figures().max_gap_frames, 0u);
   EXPECT_NEAR(t.figures().max_jump_m, 0, 1e-12);
-  // Three frames without a fix (one of them "set unknown"), then set 1 again 2 cm off.
-  EXPECT_FALSE(t.add(i, fixAt(i, vision::kNoLedSet), truthAt(i), false));
-  i += 3;
-  EXPECT_TRUE(t.add(i, fixAt(i, 1, 0.02), truthAt(i), false));
+  // Three frames without a fix where one was possible (one of them "set unknown"), two where
+  // none was (no set in view: not the hand-over's loss), then set 1 again 2 cm off.
+  for (int k = 0; k < 3; ++k, ++i) {
+    EXPECT_FALSE(t.add(i, fixAt(i, vision::kNoLedSet), truthAt(i), true, false));
+  }
+  for (int k = 0; k < 2; ++k, ++i) {
+    EXPECT_FALSE(t.add(i, fixAt(i, vision::kNoLedSet), truthAt(i), false, false));
+  }
+  EXPECT_TRUE(t.add(i, fixAt(i, 1, 0.02), truthAt(i), true, false));
   EXPECT_EQ(t.figures().handovers, 2u);
   EXPECT_EQ(t.figures().max_gap_frames, 3u);
   EXPECT_NEAR(t.figures().max_jump_m, 0.02, 1e-12);
@@ -44,9 +49,9 @@ TEST(HandoverTally, CountsGapsAndJumpsBetweenSets) {
 
 TEST(HandoverTally, ANewFlightIsNoHandover) {
   HandoverTally t;
-  t.add(0, fixAt(0, 1), truthAt(0), false);
-  EXPECT_FALSE(t.add(1, fixAt(1, 2, 5.0), truthAt(1), true));
-  EXPECT_FALSE(t.add(2, fixAt(2, 2), truthAt(2), false));
+  t.add(0, fixAt(0, 1), truthAt(0), true, false);
+  EXPECT_FALSE(t.add(1, fixAt(1, 2, 5.0), truthAt(1), true, true));
+  EXPECT_FALSE(t.add(2, fixAt(2, 2), truthAt(2), true, false));
   EXPECT_EQ(t.figures().handovers, 0u);
   EXPECT_EQ(t.figures().max_jump_m, 0);
 }

@@ -182,13 +182,13 @@ std::vector<FrameSpec> buildLookAlike(const SiteSpec& site, double fps) {
 }
 
 // The handover flight: the camera drifts between (6.8, 5.3, 1.4) and (6.2, 4.7, 1.6) and back,
-// turning its heading from set 1 to set 2 and back six times (each turn 0.8 s, each
-// hold 1.2 s), so that every turn hands the fix over from one set to the other with both in view
-// half-way. 13.2 s.
+// turning its heading from set 1 to set 2 and back six times (each turn 1.5 s, up to 80 deg/s;
+// each hold 1.5 s), so that every turn hands the fix over from one set to the other with both in
+// view half-way. 19.5 s.
 std::vector<FrameSpec> buildHandover(const SiteSpec& site, double fps) {
   const Eigen::Vector3d c1 = centroidOf(site.map.sets[0]), c2 = centroidOf(site.map.sets[1]);
   const Eigen::Vector3d a(6.8, 5.3, 1.4), b(6.2, 4.7, 1.6);
-  const double hold_s = 1.2, turn_s = 0.8, period_s = 2 * (hold_s + turn_s);
+  const double hold_s = 1.5, turn_s = 1.5, period_s = 2 * (hold_s + turn_s);
   const double total_s = 3 * period_s + hold_s;
   std::vector<FrameSpec> frames;
   for (int i = 0, n = static_cast<int>(std::lround(total_s * fps)); i < n; ++i) {
@@ -332,9 +332,10 @@ std::unique_ptr<Scenario> makeSiteScenario(const std::string& name, const SimCon
     scene.strays.push_back({{29.5, 12, 0.8}, 0.9, kLedEmitterM});
     frames = buildHall(*site, config.fps);
   } else if (name == "handover") {
-    // A ceiling lamp and a stray IR LED on a shelf between the sets.
+    // A ceiling lamp, and another device's IR LED on the east wall (as in the hall: a stray next
+    // to a set's LEDs is stray_leds' subject, one the attitude is needed for).
     scene.lamps.push_back({{5, 4, 3.2}, 3.0, 0.7, 320});
-    scene.strays.push_back({{0.3, 1.5, 1.0}, 0.9, kLedEmitterM});
+    scene.strays.push_back({{9.6, 7.0, 1.0}, 0.9, kLedEmitterM});
     frames = buildHandover(*site, config.fps);
   } else {
     scene.lamps.push_back({{6, 4, 3.2}, 3.0, 0.7, 320});

@@ -168,8 +168,10 @@ std::vector<Row> evaluate(const FrameSource& source, const Processor& process, c
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
     ++g.row.statuses[std::string(vision::toString(fix.status))];
     if (body) body->add(i, s, fix, trueRange(s, opt));
-    if (opt.site && g.handover.add(i, fix, s.world_from_camera, !s.continues_previous) && body &&
-        body->lastRestart() != body::Restart::None && body->lastRestart() != body::Restart::First) {
+    if (opt.site &&
+        g.handover.add(i, fix, s.world_from_camera, s.fix_expected, !s.continues_previous) &&
+        body && body->lastRestart() != body::Restart::None &&
+        body->lastRestart() != body::Restart::First) {
       g.handover.bodyRestartedAtHandover();
     }
     if (s.fix_expected && !fix.valid()) {

@@ -12,8 +12,10 @@
 namespace irpos::eval {
 
 struct HandoverFigures {
-  std::size_t handovers = 0;       // valid fixes whose set differs from the previous valid fix's
-  std::size_t max_gap_frames = 0;  // most frames without a valid fix between such a pair
+  std::size_t handovers = 0;  // valid fixes whose set differs from the previous valid fix's
+  // Most frames between such a pair where a fix was possible (FrameSample::fix_expected) and none
+  // was valid: the frames the hand-over lost (frames with no set in view do not count).
+  std::size_t max_gap_frames = 0;
   // Largest |(p1 - p0) - (t1 - t0)| over the pairs, p the fixes' and t the true positions
   // (metres): how far the published position jumped beyond the camera's motion.
   double max_jump_m = 0;
@@ -24,11 +26,11 @@ struct HandoverFigures {
 
 class HandoverTally {
  public:
-  // Frame `index`, in order; `truth` the true camera pose if known; `restart`: the frame does not
-  // continue the previous one (a new flight: no hand-over across it). Returns whether the frame
-  // is a hand-over.
+  // Frame `index`, in order; `truth` the true camera pose if known; `fix_expected`: a fix was
+  // possible on it; `restart`: the frame does not continue the previous one (a new flight: no
+  // hand-over across it). Returns whether the frame is a hand-over.
   bool add(std::size_t index, const vision::Fix& fix, const std::optional<vision::Pose>& truth,
-           bool restart);
+           bool fix_expected, bool restart);
   // A body filter restart on the last frame that add() called a hand-over.
   void bodyRestartedAtHandover();
   const HandoverFigures& figures() const { return figures_; }
@@ -41,6 +43,7 @@ class HandoverTally {
     std::optional<Eigen::Vector3d> truth_m;  // the true camera position then
   };
   std::optional<Last> last_;
+  std::size_t missed_ = 0;  // frames since the last valid fix where one was possible
   HandoverFigures figures_;
 };
 

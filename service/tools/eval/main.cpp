@@ -140,6 +140,15 @@ void writeMissedFix(std::FILE* out, const std::string& scenario, std::size_t ind
       }
     }
   }
+  // With several LED sets: what each set's pipeline said (the published failure is one of them).
+  if (pipeline && pipeline->site().sets.size() > 1) {
+    std::fprintf(out, " | sets:");
+    for (std::size_t k = 0; k < pipeline->site().sets.size(); ++k) {
+      const vision::Fix& r = pipeline->setResult(k);
+      std::fprintf(out, " %d %s \"%s\";", pipeline->site().sets[k].id,
+                   std::string(vision::toString(r.status)).c_str(), std::string(r.detail).c_str());
+    }
+  }
   std::fprintf(out, "\n");
 }
 

@@ -1,0 +1,71 @@
+// Several LED sets (issue #16) measured the way irpos-eval measures them: the site scenarios
+// through vision::SitePipeline with the scenario's site map, flight volume and level-flight
+// prior, the installation's photometry, no attitude, the vehicle body's filter over the fixes.
+#include "irpos/vision/site.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <memory>
+
+#include "evaluation.hpp"
+#include "installation.hpp"
+#include "irpos/sim/scenario.hpp"
+
+namespace irpos::integration {
+namespace {
+
+eval::Row evaluateSite(const std::string& name, std::uint64_t seed) {
+  const sim::SiteSpec site = *sim::scenarioSite(name);
+  vision::VisionConfig config;
+  config.plausibility.volume_min_m = site.volume_min_m;
+  config.plausibility.volume_max_m = site.volume_max_m;
+  config.orientation.max_abs_roll_deg = site.max_abs_roll_deg;
+  config.orientation.max_abs_pitch_deg = site.max_abs_pitch_deg;
+  config.led_height_above_floor_m = 0;
+  sim::SimConfig sim_config;
+  sim_config.camera = config.camera;
+  sim_config.seed = seed;
+  const auto scenario = sim::makeScenario(name, sim_config);
+  auto pipeline = std::make_shared<vision::SitePipeline>(config, site.map);
+  pipeline->setPhotometry(installationPhotometry());
+  const eval::Processor process = [pipeline](const cv::Mat& m, const vision::FrameInfo& info,
+                                             bool restart) {
+    if (restart) pipeline->reset();
+    return pipeline->process(m, info);
+  };
+  eval::Options options;
+  options.site = site.map;
+  options.camera = config.camera;
+  options.body = body::EstimatorParams{};
+  const auto rows = eval::evaluate(*eval::simSource(*scenario), process, options);
+  EXPECT_EQ(rows.size(), 1U);
+  const eval::Row& r = rows.front();
+  std::printf(
+      "site seed %llu %-10s frames %zu expected %zu valid %zu wrong %zu identity %zu "
+      "handovers %zu max_gap %zu max_jump %.4f m resets %zu\n",
+      static_cast<unsigned long long>(seed), name.c_str(), r.frames, r.expected, r.valid, r.wrong,
+      r.identity_errors.value_or(999), r.handover->handovers, r.handover->max_gap_frames,
+      r.handover->max_jump_m, r.handover->resets.value_or(999));
+  std::fflush(stdout);
+  return r;
+}
+
+// Turning back and forth between a tripod and a mast whose views overlap: never a fix from the
+// wrong set, no jump at a hand-over. The issue's targets (no hand-over losing more than one
+// frame, no restart of the vehicle's filter) are not met yet: the figures reached are held here
+// as bounds, so that they can only get better (docs/accuracy.md, "Several LED sets").
+TEST(Sites, HandoverIsNeverWrongAndHeldToItsFigures) {
+  const eval::Row r = evaluateSite("handover", 1);
+  EXPECT_EQ(r.wrong, 0U);
+  EXPECT_EQ(r.identity_errors, 0U);
+  ASSERT_TRUE(r.handover);
+  EXPECT_GE(r.handover->handovers, 6U);
+  EXPECT_LT(r.handover->max_jump_m, 0.05);
+  EXPECT_LE(r.handover->max_gap_frames, 12U);  // target 1
+  EXPECT_LE(r.handover->resets, 3U);           // target 0
+  EXPECT_GE(r.valid_rate, 0.96);
+}
+
+}  // namespace
+}  // namespace irpos::integration
