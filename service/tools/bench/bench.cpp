@@ -3,6 +3,9 @@
 // The frames: the first 240 frames (4 s) of the simulator's figure_eight flight, rendered once;
 // pipeline_full_search_distractors: the first 240 frames of the distractors scenario (lamps,
 // windows, reflections, stray LEDs: the cost of resecting rivals).
+// pipeline_*_hall_*: 240 frames (4 s) of the simulator's hall (issue #16: four LED sets) from
+// kHallFirst on, where the camera turns from set 1 to set 2; one_set: today's pipeline with set
+// 1 alone (SitePipeline of a one-set map: the same code), site4: the four sets of the hall.
 // floor_read_frame: every pixel of the same frames read once (the memory floor of a full search).
 // mcap_*: what --record-mcap costs per frame, on the same frames with their fixes and blobs:
 // the vision thread's hand-over (recorder_publish), the recorder thread's work (mcap_record_frame:
@@ -27,6 +30,7 @@
 #include "irpos/runtime/mcap_recording.hpp"
 #include "irpos/sim/scenario.hpp"
 #include "irpos/vision/pipeline.hpp"
+#include "irpos/vision/site.hpp"
 
 namespace {
 
@@ -78,6 +82,43 @@ const Frames& frames() {
 const Frames& distractorFrames() {
   static const Frames f = render("distractors");
   return f;
+}
+
+// The hall's frames from kHallFirst: a stretch with a hand-over from set 1 to set 2.
+constexpr std::size_t kHallFirst = 60;
+
+const Frames& hallFrames() {
+  static const Frames f = [] {
+    Frames out;
+    const auto scenario = sim::makeScenario("hall");
+    for (std::size_t i = kHallFirst; i < kHallFirst + kFrames; ++i) {
+      sim::SimFrame s = scenario->frame(i);
+      out.images.push_back(std::move(s.image));
+      out.infos.push_back({s.sequence, s.stamp_ns});
+    }
+    return out;
+  }();
+  return f;
+}
+
+// The hall's flight volume and level-flight prior (as irpos-eval runs it), tracking on or off.
+vision::VisionConfig hallConfig(bool tracking) {
+  const sim::SiteSpec site = *sim::scenarioSite("hall");
+  vision::VisionConfig c;
+  c.tracking.enabled = tracking;
+  c.plausibility.volume_min_m = site.volume_min_m;
+  c.plausibility.volume_max_m = site.volume_max_m;
+  c.orientation.max_abs_roll_deg = site.max_abs_roll_deg;
+  c.orientation.max_abs_pitch_deg = site.max_abs_pitch_deg;
+  c.led_height_above_floor_m = 0;
+  return c;
+}
+
+// The hall's map, or its first set alone.
+vision::SiteMap hallMap(bool all_sets) {
+  vision::SiteMap m = sim::scenarioSite("hall")->map;
+  if (!all_sets) m.sets.resize(1);
+  return m;
 }
 
 template <typename Process>
@@ -170,6 +211,26 @@ void pipeline_full_search_distractors(benchmark::State& state) {
   runOverFrames(
       state, [&](const cv::Mat& m, const vision::FrameInfo& info) { return p.process(m, info); },
       distractorFrames());
+}
+
+void runHall(benchmark::State& state, bool tracking, bool all_sets) {
+  vision::SitePipeline p{hallConfig(tracking), hallMap(all_sets)};
+  runOverFrames(
+      state, [&](const cv::Mat& m, const vision::FrameInfo& info) { return p.process(m, info); },
+      hallFrames());
+}
+
+void pipeline_full_search_hall_one_set(benchmark::State& state) {
+  runHall(state, false, false);
+}
+void pipeline_full_search_site4(benchmark::State& state) {
+  runHall(state, false, true);
+}
+void pipeline_tracking_hall_one_set(benchmark::State& state) {
+  runHall(state, true, false);
+}
+void pipeline_tracking_site4(benchmark::State& state) {
+  runHall(state, true, true);
 }
 
 void pipeline_tracking(benchmark::State& state) {
@@ -385,6 +446,10 @@ BENCHMARK(floor_read_frame);
 BENCHMARK(pipeline_full_search);
 BENCHMARK(pipeline_full_search_distractors);
 BENCHMARK(pipeline_tracking);
+BENCHMARK(pipeline_full_search_hall_one_set);
+BENCHMARK(pipeline_full_search_site4);
+BENCHMARK(pipeline_tracking_hall_one_set);
+BENCHMARK(pipeline_tracking_site4);
 BENCHMARK(baseline_paper_opencv);
 BENCHMARK(baseline_simpleblob);
 BENCHMARK(resection_newton);
