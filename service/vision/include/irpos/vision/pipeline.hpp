@@ -179,8 +179,8 @@ class Pipeline {
   std::optional<AttitudeObservation> attitude_;  // from setAttitude
   // Stamp of the last frame two plausible poses explained (RivalParams::ambiguity_memory_s).
   std::optional<std::int64_t> last_ambiguous_ns_;
-  bool rival_ambiguous_ = false;  // the last locate() found two plausible poses (AMBIGUOUS)
-  PhotometricModel photometry_;   // learned from confirmed fixes
+  bool rival_ambiguous_ = false;    // the last locate() found two plausible poses (AMBIGUOUS)
+  PhotometricModel photometry_;     // learned from confirmed fixes
   SharedSearch* shared_ = nullptr;  // from shareSearch
 };
 
