@@ -11,6 +11,18 @@
 #include <thread>
 
 #include "irpos/app/config.hpp"
+#include "sources_detail.hpp"
+
+// libgphoto2's camera autodetection, as OpenCV's gphoto2 backend calls it (libopencv_videoio
+// links libgphoto2): this definition in the test executable comes first in the dynamic linker's
+// search, so it stands in for the library's and counts the calls. It finds no camera.
+namespace {
+int gphoto2_autodetect_calls = 0;
+}
+extern "C" int gp_camera_autodetect(void* /*list*/, void* /*context*/) {
+  ++gphoto2_autodetect_calls;
+  return 0;  // GP_OK with an empty list
+}
 
 namespace irpos::app {
 namespace {
@@ -228,6 +240,34 @@ TEST(FileSource, VideoIsReadAsMono) {
   }
   EXPECT_EQ(n, 5u);
   EXPECT_EQ(src->state(), SourceState::kEnded);
+}
+
+// A file that no file reader takes is refused without asking a camera driver: OpenCV's catch-all
+// would hand the name to gphoto2, which autodetects USB cameras (port plugins, a bus
+// enumeration, and what libusb hands it leaked) for a file that is no camera.
+TEST(FileSource, AFileThatIsNoVideoAsksNoCameraDriver) {
+  TempDir tmp("nocamera");
+  const auto bad = (tmp.path() / "bad.avi").string();
+  std::ofstream(bad) << "garbage";
+  const int before = gphoto2_autodetect_calls;
+  EXPECT_NE(openError("file:" + bad).find("cannot be opened as a video"), std::string::npos);
+  EXPECT_EQ(gphoto2_autodetect_calls, before);
+}
+
+TEST(FileSource, BackendsAreFileReadersWithFfmpegFirst) {
+  using detail::fileBackends;
+  // OpenCV 4.6's list on Debian 12, in its order.
+  const std::vector<cv::VideoCaptureAPIs> debian{
+      cv::CAP_FFMPEG, cv::CAP_GSTREAMER,    cv::CAP_INTEL_MFX, cv::CAP_V4L2,
+      cv::CAP_IMAGES, cv::CAP_OPENCV_MJPEG, cv::CAP_GPHOTO2};
+  EXPECT_EQ(fileBackends(debian),
+            (std::vector<cv::VideoCaptureAPIs>{cv::CAP_FFMPEG, cv::CAP_GSTREAMER, cv::CAP_INTEL_MFX,
+                                               cv::CAP_IMAGES, cv::CAP_OPENCV_MJPEG}));
+  EXPECT_EQ(fileBackends({cv::CAP_GSTREAMER, cv::CAP_FFMPEG}),
+            (std::vector<cv::VideoCaptureAPIs>{cv::CAP_FFMPEG, cv::CAP_GSTREAMER}));
+  EXPECT_EQ(fileBackends({cv::CAP_GSTREAMER, cv::CAP_V4L2}),
+            (std::vector<cv::VideoCaptureAPIs>{cv::CAP_GSTREAMER}));
+  EXPECT_TRUE(fileBackends({}).empty());
 }
 
 TEST(V4l2Source, OpensARealCamera) {

@@ -8,6 +8,7 @@
 #include <opencv2/videoio.hpp>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "irpos/app/source.hpp"
 
@@ -43,6 +44,14 @@ inline std::chrono::nanoseconds framePeriod(double fps) {
 // lost.
 std::unique_ptr<FrameSource> captureSource(const std::string& uri, cv::VideoCapture capture,
                                            bool live, bool realtime);
+
+// The OpenCV backends a file: source tries, in order, from those OpenCV can open a name with
+// (cv::videoio_registry::getStreamBackends()): FFmpeg first, then the others that read files
+// (GStreamer, image sequences, MJPEG, ...), never a camera driver. V4L2 and gphoto2 take a
+// file name as a device to look for: gphoto2 then autodetects USB cameras, loading its port
+// plugins and enumerating the bus (and leaking what libusb hands it), for a file that is no
+// camera at all. OpenCV's CAP_ANY would try them all.
+std::vector<cv::VideoCaptureAPIs> fileBackends(const std::vector<cv::VideoCaptureAPIs>& stream);
 
 // The table's rows, each defined in its own file (<name>_source.cpp).
 SourceScheme simScheme();
