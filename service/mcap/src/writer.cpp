@@ -265,7 +265,10 @@ void Writer::flushChunk() {
     b.raw(chunk_);
   });
   ci.length = buf.size();
-  for (const auto& [channel, entries] : chunk_index_) {
+  // No structured binding here: clang 14 cannot capture one in a lambda (C++20's P1091).
+  for (const auto& channel_entries : chunk_index_) {
+    const auto channel = channel_entries.first;
+    const auto& entries = channel_entries.second;
     ci.index_offsets[channel] = offset_ + buf.size();
     b.record(kMessageIndex, [&] {
       b.u16(channel);
