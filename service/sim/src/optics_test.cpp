@@ -38,7 +38,7 @@ Moments moments(const cv::Mat& img, const cv::Rect& win, double floor) {
   for (int y = win.y; y < win.y + win.height; ++y) {
     for (int x = win.x; x < win.x + win.width; ++x) {
       double v = 0;
-      if (img.type() == CV_32F) v = img.at<float>(y, x);
+      if (img.type() == CV_32F) v = static_cast<double>(img.at<float>(y, x));
       if (img.type() == CV_8U) v = img.at<std::uint8_t>(y, x);
       if (v < floor) continue;
       s += v, sx += v * x, sy += v * y;
@@ -49,7 +49,7 @@ Moments moments(const cv::Mat& img, const cv::Rect& win, double floor) {
   for (int y = win.y; y < win.y + win.height; ++y) {
     for (int x = win.x; x < win.x + win.width; ++x) {
       double v = 0;
-      if (img.type() == CV_32F) v = img.at<float>(y, x);
+      if (img.type() == CV_32F) v = static_cast<double>(img.at<float>(y, x));
       if (img.type() == CV_8U) v = img.at<std::uint8_t>(y, x);
       if (v < floor) continue;
       xx += v * (x - c.x) * (x - c.x), yy += v * (y - c.y) * (y - c.y),
