@@ -10,12 +10,16 @@
 
 #include "irpos/dds/publisher.hpp"
 #include "irpos/testing/dds_reader.hpp"
+#include "irpos/testing/sanitizers.hpp"
 
 namespace irpos::dds {
 namespace {
 
 using namespace std::chrono_literals;
-constexpr auto kTimeout = 5s;
+// Longest any wait may take: discovery and the first sample, well under 1 s on loopback, much
+// more on a loaded machine under a sanitizer (kSlowdown).
+constexpr auto kTimeout =
+    std::chrono::duration_cast<std::chrono::milliseconds>(5s * irpos::testing::kSlowdown);
 
 PublisherConfig loopbackConfig() {
   const pid_t pid = getpid();

@@ -18,6 +18,7 @@
 #include "irpos/dds/publisher.hpp"
 #include "irpos/dds/qos.hpp"
 #include "irpos/testing/dds_reader.hpp"
+#include "irpos/testing/sanitizers.hpp"
 #include "irpos_msgs/msg/FixPubSubTypes.h"
 #include "irpos_msgs/msg/StatusPubSubTypes.h"
 
@@ -26,7 +27,10 @@ namespace {
 
 namespace fdds = eprosima::fastdds::dds;
 using namespace std::chrono_literals;
-constexpr auto kTimeout = 5s;  // longest any wait may take
+// Longest any wait may take: discovery and the first sample, well under 1 s on loopback, much
+// more on a loaded machine under a sanitizer (kSlowdown).
+constexpr auto kTimeout =
+    std::chrono::duration_cast<std::chrono::milliseconds>(5s * irpos::testing::kSlowdown);
 
 // A domain and vehicle name of this process alone, so parallel ctest runs never cross-talk
 // (computed once: a forked child keeps its parent's).
