@@ -125,6 +125,8 @@ TEST(Continuity, FixesBackWithinThreeFramesAfterAnOcclusion) {
                   static_cast<unsigned long long>(seed), returns, late);
       EXPECT_LE(late, name == "occlusion_flight" ? kKnownLateReturns : 0)
           << name << " seed " << seed;
+      EXPECT_LE(wrong, name == "occlusion_flight" ? kKnownWrongFixes : 0)
+          << name << " seed " << seed;
     }
   }
   EXPECT_GT(scenarios, 0);
