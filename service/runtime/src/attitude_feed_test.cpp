@@ -10,6 +10,7 @@
 #include <limits>
 
 #include "irpos/common/clock.hpp"
+#include "irpos/testing/sanitizers.hpp"
 
 namespace irpos::runtime {
 namespace {
@@ -109,7 +110,10 @@ TEST(AttitudeFeed, StampMovesOntoTheFramesClock) {
   feed.offer(s);
   const auto latest = feed.latest();
   ASSERT_TRUE(latest);
-  EXPECT_LT(std::abs(latest->stamp_ns - common::steadyNowNs()), 20'000'000);  // 20 ms
+  // 20 ms between the two clock reads, offer() in between; more under a sanitizer (TSan gave
+  // 29 ms at load average 16).
+  EXPECT_LT(static_cast<double>(std::abs(latest->stamp_ns - common::steadyNowNs())),
+            20e6 * irpos::testing::kSlowdown);
 }
 
 TEST(AttitudeFeed, SigmaFromTheCovarianceOrTheDefault) {
