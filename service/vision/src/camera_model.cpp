@@ -6,6 +6,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/persistence.hpp>
 #include <sstream>
+#include <stdexcept>
 
 #include "irpos/common/excerpt.hpp"
 #include "irpos/common/input_file.hpp"
@@ -225,6 +226,12 @@ CameraModel parseCameraModel(std::string text, const std::string& path) {
     }
   } catch (const cv::Exception& e) {
     throw CalibrationError("calibration '" + path + "': cannot parse: " + e.err);
+  } catch (const std::length_error& e) {
+    // OpenCV's YAML parser sizes a string from a key with no name (": 752" inside a mapping) and
+    // std::string refuses the size: not a cv::Exception (found by fuzz_calibration).
+    throw CalibrationError("calibration '" + path +
+                           "': cannot parse: OpenCV's parser failed inside (" + e.what() +
+                           "), e.g. on a key with no name");
   }
   CameraModel c;
   c.width_px = readPositiveInt(fs["image_width"], path, "image_width");

@@ -272,6 +272,15 @@ TEST(CameraModel, NulByteInTheXmlDeclarationIsRefusedNotACrash) {
   }
 }
 
+// OpenCV's YAML parser throws std::length_error (not a cv::Exception) on a key with no name
+// inside a mapping (found by fuzz_calibration, 2026-12-24): uncaught, it ended the process.
+TEST(CameraModel, KeyWithNoNameIsAnErrorNotACrash) {
+  const auto path = writeTemp("empty_key.yaml", "a:\n   b: 1\n   : 752\n");
+  EXPECT_EQ(loadError(path), "calibration '" + path +
+                                 "': cannot parse: OpenCV's parser failed inside "
+                                 "(basic_string::_M_create), e.g. on a key with no name");
+}
+
 TEST(CameraModel, SpecialFilesAreNamed) {
   EXPECT_EQ(loadError("/dev/zero"),
             "calibration '/dev/zero': is a character device, not a regular file");
