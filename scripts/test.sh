@@ -6,7 +6,7 @@
 # same clang build (scripts/fuzz.sh) and the TSan run of the threaded parts (scripts/sanitize.sh
 # tsan). Arguments go to the first ctest. DEVELOPERS.md has what each step costs and buys.
 # Environment: IRPOS_SANITIZE=0 skips the clang runs (the GCC build and its tests only, as
-# before 2026-12-24; the clang stage costs ~25 min on a cold 2-core machine);
+# before 2026-12-24; the clang stage costs ~23 min on a cold 2-core machine);
 # IRPOS_FUZZ_SECONDS=N fuzzes each target N s (default 20; 0: the committed inputs are
 # replayed, nothing fuzzed; they are replayed by ctest's fuzz_corpus.* tests of the GCC build
 # in any case).
