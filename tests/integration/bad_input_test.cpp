@@ -171,7 +171,8 @@ TEST_F(BadInput, ReplayWithAGarbageFrameReportsThatFrameOnly) {
   TempDir tmp;
   copyFolder(goldenDir(), tmp.path());
   const std::string broken = "frame_000003.png";
-  writeFile(tmp / broken, std::string("\x89PNG garbage, not an image \x01\x02\x03\xff", 36));
+  // The literal's own length (31 bytes): a count larger than it read past its end (ASan).
+  writeFile(tmp / broken, std::string("\x89PNG garbage, not an image \x01\x02\x03\xff"));
   const auto copy = replay::ReplayReader::open(tmp.path().string());
   ASSERT_EQ(copy.size(), reader_->size());
   for (std::size_t i = 0; i < copy.size(); ++i) {
