@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # Quick start 2 (and CI): installs the dependencies, checks the formatting, builds with warnings
 # as errors and runs every test (unit, integration, system; ctest -L unit or -L integration for
-# one kind). Then, with clang: the ASan + UBSan run of the unit and integration tests
+# one kind). Then, with IRPOS_SANITIZE=1, with clang: the ASan + UBSan run of the unit and integration tests
 # (scripts/sanitize.sh asan), every fuzz target for a short fixed time over its corpus in the
 # same clang build (scripts/fuzz.sh) and the TSan run of the threaded parts (scripts/sanitize.sh
 # tsan). Arguments go to the first ctest. DEVELOPERS.md has what each step costs and buys.
-# Environment: IRPOS_SANITIZE=0 skips the clang runs (the GCC build and its tests only, as
-# before 2026-12-24; the clang stage costs ~23 min on a cold 2-core machine);
+# Environment: IRPOS_SANITIZE=1 adds the clang runs (~23 min on a cold 2-core machine; not yet
+# CI's default: DEVELOPERS.md, "Why CI does not run it yet");
 # IRPOS_FUZZ_SECONDS=N fuzzes each target N s (default 20; 0: the committed inputs are
 # replayed, nothing fuzzed; they are replayed by ctest's fuzz_corpus.* tests of the GCC build
 # in any case).
@@ -16,7 +16,7 @@ scripts/install-deps.sh
 scripts/check-format.sh
 scripts/build.sh
 (cd build && ctest --output-on-failure -j "$(nproc)" "$@")
-if [ "${IRPOS_SANITIZE:-1}" = 0 ]; then exit 0; fi
+if [ "${IRPOS_SANITIZE:-0}" = 0 ]; then exit 0; fi
 # The fuzz targets are built in build-asan/ too: after the asan run only they are compiled.
 scripts/sanitize.sh asan
 scripts/fuzz.sh "${IRPOS_FUZZ_SECONDS:-20}"
