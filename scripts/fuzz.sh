@@ -24,7 +24,7 @@ if [ ${#targets[@]} -eq 0 ]; then
   mapfile -t targets < <(cd tests/fuzz && ls fuzz_*.c fuzz_*.cpp | sed 's/\.c\(pp\)\{0,1\}$//')
   # The dashboard's targets need its clang build, which is opt-in (scripts/sanitize.sh says why).
   if [ "${IRPOS_SANITIZE_DASHBOARD:-0}" = 0 ]; then
-    mapfile -t targets < <(printf '%s\n' "${targets[@]}" | grep -v '^fuzz_dashboard_')
+    mapfile -t targets < <(printf '%s\n' "${targets[@]}" | grep -v -e '^fuzz_dashboard_' -e '^fuzz_foxglove_')
   fi
 fi
 start=$SECONDS
