@@ -42,7 +42,7 @@ target_link_libraries(fuzz_service_config PRIVATE irpos_service_core irpos_warni
 irpos_fuzz_target(fuzz_bridge_config fuzz_bridge_config.cpp
   ${PROJECT_SOURCE_DIR}/can_bridge/src/config.cpp ${PROJECT_SOURCE_DIR}/service/dds/src/topics.cpp)
 target_include_directories(fuzz_bridge_config PRIVATE ${PROJECT_SOURCE_DIR}/service/dds/include)
-target_link_libraries(fuzz_bridge_config PRIVATE irpos_can_frames irpos_yaml irpos_common irpos_dds_security CLI11::CLI11
+target_link_libraries(fuzz_bridge_config PRIVATE irpos_can_frames irpos_yaml irpos_common irpos_dds_settings CLI11::CLI11
   irpos_warnings)
 
 # The dashboard: the request check without a socket (dashboard::decide), and the server over
@@ -78,11 +78,13 @@ target_link_libraries(fuzz_site_map PRIVATE irpos_service_core irpos_warnings)
 
 # irpos-mavlink's config, compiled from its source (as the bridge's: no Fast DDS needed).
 irpos_fuzz_target(fuzz_mavlink_config fuzz_mavlink_config.cpp
-  ${PROJECT_SOURCE_DIR}/mavlink/app/config.cpp)
+  ${PROJECT_SOURCE_DIR}/mavlink/app/config.cpp ${PROJECT_SOURCE_DIR}/mavlink/app/transports.cpp
+  ${PROJECT_SOURCE_DIR}/mavlink/app/udp_link.cpp ${PROJECT_SOURCE_DIR}/mavlink/app/serial_link.cpp
+  ${PROJECT_SOURCE_DIR}/mavlink/app/dronecan_link.cpp)
 target_include_directories(fuzz_mavlink_config PRIVATE ${PROJECT_SOURCE_DIR}/mavlink/app
   ${PROJECT_SOURCE_DIR}/service/dds/include)
 target_link_libraries(fuzz_mavlink_config PRIVATE irpos_mavlink irpos_yaml irpos_common
-  irpos_dds_security CLI11::CLI11 irpos_warnings)
+  irpos_dds_settings CLI11::CLI11 irpos_warnings)
 
 # Every target above (scripts/fuzz.sh builds them by name; this is for building all at once).
 add_custom_target(irpos_fuzz DEPENDS ${IRPOS_FUZZ_TARGETS})
