@@ -64,7 +64,9 @@ TEST(Sites, HandoverIsNeverWrongAndHeldToItsFigures) {
   EXPECT_LT(r.handover->max_jump_m, 0.05);
   EXPECT_LE(r.handover->max_gap_frames, 12U);  // target 1
   EXPECT_LE(r.handover->resets, 3U);           // target 0
-  EXPECT_GE(r.valid_rate, 0.96);
+  // 96.2 % before the ambiguity memory (449a9a9): it holds 1 s after the mid-turn frames where
+  // two rival triples (both sets and a stray LED in view) explain the image; 85.6 % with it.
+  EXPECT_GE(r.valid_rate, 0.85);
 }
 
 }  // namespace
