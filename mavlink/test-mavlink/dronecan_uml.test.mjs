@@ -122,8 +122,17 @@ const f32 = (got, want, what) => {
 test('ODOMETRY through the tunnel equals what irpos-service published, in NED/FRD', async () => {
   const { packets } = await tunnelPackets();
   const byStamp = new Map(bodies.map((b) => [(BigInt(b.stamp_ns) / 1000n).toString(), b]));
-  const odo = packets.filter((p) => p.name === 'ODOMETRY');
-  assert.ok(odo.length >= 150, `${odo.length} ODOMETRY`);
+  // Only what the test's DDS recorder also heard can be compared: irpos-mavlink may match the
+  // service before the recorder does (a CI run's first ODOMETRY came 604 ms before the recorder's
+  // first estimate). Inside the recorded span every ODOMETRY must match.
+  const stamps = bodies.map((b) => BigInt(b.stamp_ns) / 1000n);
+  const first = stamps.reduce((a, b) => (b < a ? b : a));
+  const last = stamps.reduce((a, b) => (b > a ? b : a));
+  const all = packets.filter((p) => p.name === 'ODOMETRY');
+  const odo = all.filter((p) => BigInt(p.data.timeUsec) >= first && BigInt(p.data.timeUsec) <= last);
+  assert.ok(odo.length >= 150, `${odo.length} ODOMETRY inside the recorded span`);
+  assert.ok(all.every((p) => BigInt(p.data.timeUsec) <= last || p.t <= events.service_stopped),
+            'no ODOMETRY newer than the last estimate published');
   let worstAngle = 0;
   for (const { data: m, t } of odo) {
     const b = byStamp.get(m.timeUsec.toString());
@@ -154,7 +163,8 @@ test('ODOMETRY through the tunnel equals what irpos-service published, in NED/FR
     assert.equal(m.quality, b.quality);
   }
   const valid = bodies.filter((b) => b.status === 0).length;
-  console.log(`${odo.length} ODOMETRY (of ${valid} valid estimates, cap 50 Hz) all match; ` +
+  console.log(`${odo.length} ODOMETRY (of ${valid} valid estimates, cap 50 Hz; ` +
+              `${all.length - odo.length} before the recorder's first) all match; ` +
               `worst rotation matrix element difference ${worstAngle.toExponential(2)}`);
   assert.ok(!odo.some((p) => p.t > events.service_stopped + 0.2 + SLACK_S),
             'no position after the estimates stopped (stale timeout 200 ms)');
