@@ -19,7 +19,6 @@
 #include "irpos/common/latency_report.hpp"
 #include "irpos/common/stop_signals.hpp"
 #include "irpos/dds/participant.hpp"
-#include "irpos/dds/security_config.hpp"
 
 #ifndef IRPOS_VERSION
 #define IRPOS_VERSION "unknown"
@@ -80,12 +79,8 @@ int main(int argc, char** argv) {
 
   // The XML profiles and DDS Security: every enclave file checked now, so a bad one is a named
   // config error.
-  const dds::security::PlanResult security = dds::prepareDds(config.dds, "bridge");
-  if (!security.plan) {
-    spdlog::error("config: {}", security.error);
-    return kExitBadConfig;
-  }
-  if (!security.plan->notice.empty()) spdlog::warn("dds security: {}", security.plan->notice);
+  const std::optional<dds::security::Plan> security = dds::prepareDdsLogged(config.dds, "bridge");
+  if (!security) return kExitBadConfig;
 
   // No AF_CAN at all is a kernel without SocketCAN: no retry can help, say so and stop. A
   // missing or down interface is retried with backoff by the bridge instead.
@@ -107,7 +102,7 @@ int main(int argc, char** argv) {
   can::Bridge bridge(options, std::move(socket), slot, common::steadyNowNs);
 
   can::DdsLinkConfig dc;
-  dc.participant = dds::participantConfig(config.dds, *security.plan, dc.participant.name);
+  dc.participant = dds::participantConfig(config.dds, *security, dc.participant.name);
   dc.ns = config.dds.ns;
   dc.vehicle = config.dds.vehicle;
   dc.fix_deadline_s = config.bridge.stale_timeout_ms * 1e-3;
@@ -115,12 +110,8 @@ int main(int argc, char** argv) {
   std::unique_ptr<can::DdsLink> link;
   try {
     link = std::make_unique<can::DdsLink>(dc, slot);
-  } catch (const std::invalid_argument& e) {
-    spdlog::error("dds: {}", e.what());
-    return kExitBadConfig;
   } catch (const std::exception& e) {
-    spdlog::error("dds: {}", e.what());
-    return 1;
+    return dds::reportDdsFailure(e);
   }
 
   std::thread can_thread([&] {
@@ -135,7 +126,7 @@ int main(int argc, char** argv) {
       "irpos-can-bridge {}: {} -> CAN {} (base 0x{:x}{}), status on {}, domain {}, DDS Security {}",
       IRPOS_VERSION, link->topics().fix, config.can.interface_name, config.can.base_id,
       config.can.extended_ids ? ", 29-bit" : "", link->topics().can_status, config.dds.domain_id,
-      security.plan->enclave.empty() ? "off" : "on (enclave " + security.plan->enclave + ")");
+      dds::securitySummary(*security));
 
   // This thread: signals, and the status topic once a second.
   const std::int64_t started = common::steadyNowNs();

@@ -18,7 +18,7 @@
 #include "irpos/common/exit_codes.hpp"
 #include "irpos/common/latency_report.hpp"
 #include "irpos/common/stop_signals.hpp"
-#include "irpos/dds/security_config.hpp"
+#include "irpos/dds/participant.hpp"
 #include "transports.hpp"
 
 #ifndef IRPOS_VERSION
@@ -82,12 +82,8 @@ int main(int argc, char** argv) {
   spdlog::set_level(spdlog::level::from_str(config.log_level));
   // The XML profiles and DDS Security: every enclave file checked now, so a bad one is a named
   // config error.
-  const dds::security::PlanResult security = dds::prepareDds(config.dds, "mavlink");
-  if (!security.plan) {
-    spdlog::error("config: {}", security.error);
-    return kExitBadConfig;
-  }
-  if (!security.plan->notice.empty()) spdlog::warn("dds security: {}", security.plan->notice);
+  const std::optional<dds::security::Plan> security = dds::prepareDdsLogged(config.dds, "mavlink");
+  if (!security) return kExitBadConfig;
 
   mavlink::LinkOptions options = mavlink::toLinkOptions(config);
   options.record_latency = !latency_report.empty();
@@ -97,18 +93,13 @@ int main(int argc, char** argv) {
   mavlink::BodySlot slot;
   mavlink::Link link(options, std::move(transport), slot, common::steadyNowNs, common::systemNowNs);
 
-  const dds::ParticipantConfig pc =
-      dds::participantConfig(config.dds, *security.plan, "irpos_mavlink");
+  const dds::ParticipantConfig pc = dds::participantConfig(config.dds, *security, "irpos_mavlink");
   const std::string topic = mavlink::bodyTopic(config);
   std::unique_ptr<mavlink::DdsBodyReader> reader;
   try {
     reader = std::make_unique<mavlink::DdsBodyReader>(pc, topic, slot);
-  } catch (const std::invalid_argument& e) {
-    spdlog::error("dds: {}", e.what());
-    return kExitBadConfig;
   } catch (const std::exception& e) {
-    spdlog::error("dds: {}", e.what());
-    return 1;
+    return dds::reportDdsFailure(e);
   }
 
   std::thread link_thread([&] {
@@ -122,8 +113,7 @@ int main(int argc, char** argv) {
       "irpos-mavlink {}: {} -> MAVLink {} on {}, system {} component {}, domain {}, "
       "DDS Security {}",
       IRPOS_VERSION, topic, config.mavlink.message, where, config.mavlink.system_id,
-      config.mavlink.component_id, config.dds.domain_id,
-      security.plan->enclave.empty() ? "off" : "on (enclave " + security.plan->enclave + ")");
+      config.mavlink.component_id, config.dds.domain_id, dds::securitySummary(*security));
 
   for (;;) {
     const timespec period{1, 0};

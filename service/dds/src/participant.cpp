@@ -4,6 +4,7 @@
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
+#include <spdlog/spdlog.h>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -11,6 +12,7 @@
 #include <stdexcept>
 
 #include "irpos/common/dds_domain.hpp"
+#include "irpos/common/exit_codes.hpp"
 #include "irpos/dds/security_config.hpp"
 
 namespace irpos::dds {
@@ -94,6 +96,25 @@ security::PlanResult prepareDds(const DdsSettings& settings, std::string_view ro
   }
   return security::planSecurity(settings.security, security::processEnvironment(),
                                 security::defaultEnclave(settings.vehicle, role));
+}
+
+std::optional<security::Plan> prepareDdsLogged(const DdsSettings& settings, std::string_view role) {
+  security::PlanResult r = prepareDds(settings, role);
+  if (!r.plan) {
+    spdlog::error("config: {}", r.error);
+    return std::nullopt;
+  }
+  if (!r.plan->notice.empty()) spdlog::warn("dds security: {}", r.plan->notice);
+  return std::move(r.plan);
+}
+
+std::string securitySummary(const security::Plan& plan) {
+  return plan.enclave.empty() ? "off" : "on (enclave " + plan.enclave + ")";
+}
+
+int reportDdsFailure(const std::exception& e) {
+  spdlog::error("dds: {}", e.what());
+  return dynamic_cast<const std::invalid_argument*>(&e) != nullptr ? common::kExitBadConfig : 1;
 }
 
 ParticipantConfig participantConfig(const DdsSettings& settings, const security::Plan& plan,

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <exception>
 #include <memory>
 #include <optional>
 #include <string>
@@ -36,6 +37,18 @@ std::optional<std::string> loadXmlProfiles(const std::string& path);
 // (security::planSecurity). The plan, whose notice (if any) the caller logs, or the error: a
 // configuration error, exit 2.
 security::PlanResult prepareDds(const DdsSettings& settings, std::string_view role);
+
+// prepareDds() as every binary starts with it: its error logged as "config: ...", its notice as
+// "dds security: ...". The plan, or nullopt: exit kExitBadConfig.
+std::optional<security::Plan> prepareDdsLogged(const DdsSettings& settings, std::string_view role);
+
+// The start line's DDS Security field: "off", or "on (enclave /irpos/...)".
+std::string securitySummary(const security::Plan& plan);
+
+// What a binary does when making a DDS entity (its publisher, reader, link) threw: logs
+// "dds: <what>" and returns the exit code, kExitBadConfig for std::invalid_argument (a setting
+// DDS refuses: an address, a name) and 1 for anything else (the system).
+int reportDdsFailure(const std::exception& e);
 
 struct ParticipantConfig {
   std::uint32_t domain_id = 0;  // DDS domain (ROS_DOMAIN_ID), 0..common::kMaxDdsDomainId
