@@ -10,6 +10,7 @@
 #include <iostream>
 #include <optional>
 #include <thread>
+#include <vector>
 
 #include "irpos/app/cli.hpp"
 #include "irpos/app/config.hpp"
@@ -17,19 +18,14 @@
 #include "irpos/app/source.hpp"
 #include "irpos/common/exit_codes.hpp"
 #include "irpos/common/stop_signals.hpp"
-#include "irpos/dashboard/dashboard_sink.hpp"
-#include "irpos/dashboard/recording_channels.hpp"
-#include "irpos/dds/can_status_reader.hpp"
 #include "irpos/dds/imu_reader.hpp"
 #include "irpos/dds/participant.hpp"
 #include "irpos/dds/publisher.hpp"
-#include "irpos/dds/security_config.hpp"
 #include "irpos/runtime/attitude_feed.hpp"
 #include "irpos/runtime/dds_sink.hpp"
-#include "irpos/runtime/mcap_recording.hpp"
 #include "irpos/runtime/photometry_store.hpp"
-#include "irpos/runtime/recorder_sink.hpp"
 #include "irpos/runtime/service.hpp"
+#include "sinks.hpp"
 
 #ifndef IRPOS_VERSION
 #define IRPOS_VERSION "unknown"
@@ -100,12 +96,8 @@ int main(int argc, char** argv) {
 
   // The XML profiles and DDS Security: every enclave file checked now, so a bad one is a named
   // config error.
-  const dds::security::PlanResult security = dds::prepareDds(config.dds, "service");
-  if (!security.plan) {
-    spdlog::error("config: {}", security.error);
-    return kExitBadConfig;
-  }
-  if (!security.plan->notice.empty()) spdlog::warn("dds security: {}", security.plan->notice);
+  const std::optional<dds::security::Plan> security = dds::prepareDdsLogged(config.dds, "service");
+  if (!security) return kExitBadConfig;
 
   std::unique_ptr<app::FrameSource> source;
   try {
@@ -116,7 +108,7 @@ int main(int argc, char** argv) {
   }
 
   dds::PublisherConfig pc;
-  pc.participant = dds::participantConfig(config.dds, *security.plan, "irpos");
+  pc.participant = dds::participantConfig(config.dds, *security, "irpos");
   pc.ns = config.dds.ns;
   pc.vehicle = config.dds.vehicle;
   pc.frame_id = config.dds.frame_id;
@@ -124,64 +116,10 @@ int main(int argc, char** argv) {
   std::unique_ptr<dds::ServicePublisher> publisher;
   try {
     publisher = std::make_unique<dds::ServicePublisher>(pc);
-  } catch (const std::invalid_argument& e) {
-    spdlog::error("dds: {}", e.what());
-    return kExitBadConfig;
   } catch (const std::exception& e) {
-    spdlog::error("dds: {}", e.what());
-    return 1;
+    return dds::reportDdsFailure(e);
   }
-  runtime::DdsSink dds_sink{*publisher, IRPOS_VERSION, app::bodyEstimatorParams(config)};
-  runtime::FanoutSink sink;
-  sink.add(dds_sink);  // first: it carries the latency budget
-  // The browser dashboard (dashboard/README.md); its own threads, never blocking the vision one.
-  std::unique_ptr<dashboard::Dashboard> dash;
-  std::unique_ptr<dashboard::DashboardSink> dash_sink;
-  if (config.dashboard.enabled) {
-    try {
-      dash = std::make_unique<dashboard::Dashboard>(
-          dashboard::dashboardOptions(config.dashboard),
-          dashboard::sceneInfo(config, camera, IRPOS_VERSION));
-    } catch (const dashboard::DashboardConfigError& e) {
-      spdlog::error("config: {}", e.what());  // a bad TLS certificate or key
-      return kExitBadConfig;
-    } catch (const std::exception& e) {
-      spdlog::error("{} (another port: --dashboard-port, none: --no-dashboard)", e.what());
-      return 1;
-    }
-    dash_sink = std::make_unique<dashboard::DashboardSink>(*dash);
-    sink.add(*dash_sink);
-  }
-  // The dashboard's CAN panel: irpos-can-bridge's irpos/can_status, while a bridge runs.
-  std::unique_ptr<dds::CanStatusReader> can_status;
-  if (dash) {
-    try {
-      can_status = std::make_unique<dds::CanStatusReader>(
-          publisher->participant(), publisher->topics().can_status,
-          [&dash = *dash](std::optional<dds::CanBridgeStatus> s) {
-            if (!s) return dash.setCanStatus(std::nullopt);
-            dash.setCanStatus(dashboard::CanStatus{s->summary(), s->fixes_sent, s->fixes_dropped,
-                                                   s->errors, s->reconnects, s->interface_name,
-                                                   s->last_error, s->fix_writer_state,
-                                                   s->fixes_refused, s->foreign_writers});
-          });
-    } catch (const std::exception& e) {
-      spdlog::warn("dds: {}; the dashboard will show no CAN bridge", e.what());
-    }
-  }
-  // --record / record.dir: frames, fixes and stamps into a replay folder, on its own thread.
-  std::unique_ptr<runtime::RecorderSink> recorder;
-  if (!config.record.dir.empty()) {
-    runtime::RecorderOptions ro;
-    ro.queue_frames = static_cast<std::size_t>(config.record.queue_frames);
-    recorder = std::make_unique<runtime::RecorderSink>(
-        config.record.dir,
-        [dir = config.record.dir, camera] { return runtime::openReplayRecording(dir, camera); },
-        ro);
-    sink.add(*recorder);
-  }
-  // attitude.enable: the vehicle's IMU (sensor_msgs/Imu) on the service's participant. The
-  // reader's thread only fills the feed's slot; the vision thread hands it to the pipeline.
+
   runtime::ServiceOptions service_options = runtime::serviceOptions(config);
   if (photometry) service_options.photometry = &*photometry;
   if (!config.site.empty()) {
@@ -194,22 +132,25 @@ int main(int argc, char** argv) {
     spdlog::info("site: {} LED sets from {}", site.sets.size(), config.site);
     service_options.site = std::move(site);
   }
-  // --record-mcap / record.mcap: the shared channel table's messages (the ones the Foxglove
-  // endpoint sends) into an MCAP file, on a recorder thread of its own with the same queue and
-  // error handling as --record.
-  std::unique_ptr<runtime::RecorderSink> mcap_recorder;
-  if (!config.record.mcap.empty()) {
-    mcap_recorder = std::make_unique<runtime::RecorderSink>(
-        config.record.mcap,
-        [path = config.record.mcap,
-         rows = dashboard::recordingChannels(
-             channels::contextFor(config, service_options.site.value_or(vision::SiteMap{})),
-             config.dashboard.jpeg_quality)] {
-          return runtime::openMcapRecording(path, rows, {"irpos-service " IRPOS_VERSION});
-        },
-        dashboard::mcapRecorderOptions(config.record.queue_frames));
-    sink.add(*mcap_recorder);
+
+  runtime::DdsSink dds_sink{*publisher, IRPOS_VERSION, app::bodyEstimatorParams(config)};
+  runtime::FanoutSink sink;
+  sink.add(dds_sink);  // first: it carries the latency budget
+  // The other outputs (dashboard, --record, --record-mcap): the rows of sinks.cpp that the
+  // config asks for, each on threads of its own, never blocking the vision thread.
+  std::vector<std::unique_ptr<service::OpenedSink>> outputs;
+  try {
+    outputs =
+        service::openSinks({config, camera, service_options.site ? &*service_options.site : nullptr,
+                            publisher.get(), IRPOS_VERSION});
+  } catch (const service::SinkError& e) {
+    spdlog::error("{}", e.what());
+    return e.exit_code;
   }
+  for (const auto& output : outputs) sink.add(output->sink());
+
+  // attitude.enable: the vehicle's IMU (sensor_msgs/Imu) on the service's participant. The
+  // reader's thread only fills the feed's slot; the vision thread hands it to the pipeline.
   std::unique_ptr<runtime::AttitudeFeed> attitude;
   std::unique_ptr<dds::ImuReader> imu_reader;
   if (config.attitude.enable) {
@@ -240,11 +181,10 @@ int main(int argc, char** argv) {
   if (config.odometry.enable) body_topics += " " + publisher->topics().odom;
   if (config.odometry.tf) body_topics += " " + std::string(dds::kTfTopic);
   if (config.px4.enable) body_topics += " " + publisher->px4Topic();
-  spdlog::info(
-      "irpos-service {}: source {}, topics {} {} {} {} {}, domain {}, DDS Security {}",
-      IRPOS_VERSION, config.source, publisher->topics().fix, publisher->topics().pose,
-      publisher->topics().pose_cov, publisher->topics().status, body_topics, config.dds.domain_id,
-      security.plan->enclave.empty() ? "off" : "on (enclave " + security.plan->enclave + ")");
+  spdlog::info("irpos-service {}: source {}, topics {} {} {} {} {}, domain {}, DDS Security {}",
+               IRPOS_VERSION, config.source, publisher->topics().fix, publisher->topics().pose,
+               publisher->topics().pose_cov, publisher->topics().status, body_topics,
+               config.dds.domain_id, dds::securitySummary(*security));
   service.run();
   // run() returned by itself (a finite source ended) or after a signal; wake the signal thread.
   finished = true;
@@ -258,7 +198,6 @@ int main(int argc, char** argv) {
                  s.attitude.samples, s.attitude.rejected, s.attitude.frames);
   }
   // Each writes what is queued, logs what was recorded and dropped; the MCAP file gets its summary.
-  if (recorder) recorder->close();
-  if (mcap_recorder) mcap_recorder->close();
+  for (const auto& output : outputs) output->close();
   return 0;
 }
