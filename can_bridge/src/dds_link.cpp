@@ -48,7 +48,6 @@ class DdsLink::Listener : public dds::SampleListener<irpos_msgs::msg::FixPubSubT
     report(writer, event);
     if (event != TrustedWriter::Event::None) updateForeign();
     if (!accepted) return;
-    slot_.setPublisherAlive(true);  // a sample names its writer exactly; liveliness may not
     slot_.put(dds::fromFixMsg(msg), common::steadyNowNs());
   }
   void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& s) override {
@@ -64,7 +63,7 @@ class DdsLink::Listener : public dds::SampleListener<irpos_msgs::msg::FixPubSubT
       return;  // alive again counts only at the writer's own next sample
     }
     if (writer != trust_.snapshot().trusted) return;
-    trust_.livelinessChanged(writer, false, common::steadyNowNs());
+    trust_.livelinessLost(writer, common::steadyNowNs());
     slot_.setPublisherAlive(false);
     if (s.not_alive_count_change > 0) {
       spdlog::warn("fix publisher lost its DDS liveliness");

@@ -10,6 +10,7 @@ void FixSlot::put(const vision::Fix& fix, std::int64_t received_ns) {
     if (fix_) ++replaced_;
     fix_ = ReceivedFix{fix, received_ns};
     source_lost_ = false;
+    publisher_alive_ = true;  // a sample names its writer exactly; liveliness may not
     ++events_;
   }
   cv_.notify_one();

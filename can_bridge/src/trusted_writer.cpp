@@ -59,9 +59,9 @@ TrustedWriter::Event TrustedWriter::matched(const std::string& writer, std::int6
   return see(writer, false, now_ns);
 }
 
-void TrustedWriter::livelinessChanged(const std::string& writer, bool alive, std::int64_t now_ns) {
+void TrustedWriter::livelinessLost(const std::string& writer, std::int64_t now_ns) {
   std::lock_guard lock(mutex_);
-  if (writer != trusted_ || alive) return;  // alive again only at its next sample (the header)
+  if (writer != trusted_) return;
   if (trusted_alive_) reprieve(now_ns);
   trusted_alive_ = false;
 }

@@ -189,6 +189,21 @@ TEST(Bridge, PublisherLostIsStaleAtOnceAndInvalidFixIsInvalid) {
   EXPECT_EQ(r.frames(FrameOffset::Position).size(), 2u);  // invalid fixes are sent too (quality)
 }
 
+// The trusted writer's fix is the proof that it lives: the status topic's "publisher alive" is
+// false from a DDS loss until its next fix, with no separate call (one lock per sample).
+TEST(FixSlot, AFixMakesThePublisherAliveAgainAfterALoss) {
+  FixSlot slot;
+  EXPECT_FALSE(slot.publisherAlive());
+  slot.put(validFix(1.0), 0);
+  EXPECT_TRUE(slot.publisherAlive());
+  slot.setPublisherAlive(false);  // its liveliness was lost
+  slot.publisherLost();
+  EXPECT_FALSE(slot.publisherAlive());
+  slot.put(validFix(1.0), 10 * kMs);
+  EXPECT_TRUE(slot.publisherAlive());
+  EXPECT_FALSE(slot.sourceLost());
+}
+
 // Another writer of the fix matched (the DDS listener refuses it): the status frame says so at
 // once, not at the next heartbeat, and the fixes still go out; the bit clears when it leaves.
 TEST(Bridge, WriterConflictIsOnTheStatusFrameAtOnce) {

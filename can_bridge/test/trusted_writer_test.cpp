@@ -68,7 +68,7 @@ TEST(TrustedWriter, AWriterAfterTheTrustedOneLostItsLivelinessTakesItsPlace) {
   t.matched("service", ms(0));
   t.matched("intruder", ms(10));  // while the service is alive: refused for good
   t.accept("service", ms(30), e);
-  t.livelinessChanged("service", false, ms(200));
+  t.livelinessLost("service", ms(200));
   EXPECT_FALSE(t.accept("intruder", ms(210), e));
   EXPECT_EQ(t.matched("restarted_service", ms(220)), Event::Locked);
   EXPECT_TRUE(t.accept("restarted_service", ms(230), e));
@@ -86,7 +86,7 @@ TEST(TrustedWriter, ARestartSeenJustBeforeTheOldWritersLossTakesItsPlaceAtTheLos
   EXPECT_TRUE(t.accept("service", ms(1000), e));  // its last sample before the kill
   EXPECT_FALSE(t.accept("restarted_service", ms(1083), e));
   EXPECT_EQ(e, Event::Foreign);  // the old one still counts as alive: refused for now
-  t.livelinessChanged("service", false, ms(1100));
+  t.livelinessLost("service", ms(1100));
   EXPECT_TRUE(t.accept("restarted_service", ms(1101), e));
   EXPECT_EQ(e, Event::Locked);
   EXPECT_EQ(t.snapshot().trusted, "restarted_service");
@@ -105,7 +105,7 @@ TEST(TrustedWriter, AWriterSeenWhileTheTrustedOneStillSentStaysRefusedAfterItsLo
   t.accept("service", ms(1000), e);
   EXPECT_EQ(t.matched("intruder", ms(1010)), Event::Foreign);
   t.accept("service", ms(1016), e);  // alive after the intruder appeared
-  t.livelinessChanged("service", false, ms(1120));
+  t.livelinessLost("service", ms(1120));
   EXPECT_FALSE(t.accept("intruder", ms(1121), e));
   EXPECT_EQ(e, Event::None);
   EXPECT_EQ(t.matched("restarted_service", ms(1500)), Event::Locked);
@@ -118,7 +118,7 @@ TEST(TrustedWriter, AWriterSeenMoreThanALeaseBeforeTheLossStaysRefused) {
   Event e = Event::None;
   t.accept("service", ms(0), e);
   EXPECT_FALSE(t.accept("intruder", ms(5000), e));
-  t.livelinessChanged("service", false, ms(10000));
+  t.livelinessLost("service", ms(10000));
   EXPECT_FALSE(t.accept("intruder", ms(10001), e));
 }
 
@@ -130,7 +130,7 @@ TEST(TrustedWriter, OfTwoWritersSeenInTheSilenceTheFirstToSendIsTrusted) {
   t.accept("service", ms(1000), e);
   EXPECT_EQ(t.matched("a", ms(1050)), Event::Foreign);
   EXPECT_EQ(t.matched("b", ms(1060)), Event::Foreign);
-  t.livelinessChanged("service", false, ms(1100));
+  t.livelinessLost("service", ms(1100));
   EXPECT_TRUE(t.accept("b", ms(1101), e));
   EXPECT_EQ(e, Event::Locked);
   EXPECT_FALSE(t.accept("a", ms(1102), e));
@@ -146,10 +146,9 @@ TEST(TrustedWriter, ALossThatEndsWithoutAHandOverTakesTheReprieveBack) {
   Event e = Event::None;
   t.accept("service", ms(1000), e);
   EXPECT_FALSE(t.accept("intruder", ms(1050), e));
-  t.livelinessChanged("service", false, ms(1100));  // the intruder is reprieved, but is silent
-  t.livelinessChanged("service", true, ms(1150));
+  t.livelinessLost("service", ms(1100));  // the intruder is reprieved, but is silent
   EXPECT_TRUE(t.accept("service", ms(1160), e));
-  t.livelinessChanged("service", false, ms(5000));  // the service dies long after
+  t.livelinessLost("service", ms(5000));  // the service dies long after
   EXPECT_FALSE(t.accept("intruder", ms(5001), e));
   EXPECT_EQ(t.snapshot().trusted, "service");
 }
@@ -163,9 +162,8 @@ TEST(TrustedWriter, AnAliveEventNamingTheLostWriterDoesNotReviveIt) {
   Event e = Event::None;
   t.matched("service", ms(0));
   EXPECT_TRUE(t.accept("service", ms(1000), e));  // its last sample before the kill
-  t.livelinessChanged("service", false, ms(1087));
+  t.livelinessLost("service", ms(1087));
   EXPECT_EQ(t.matched("service", ms(5600)), Event::None);  // the handle of the restart's event
-  t.livelinessChanged("service", true, ms(5600));
   EXPECT_TRUE(t.accept("restarted_service", ms(5636), e));
   EXPECT_EQ(e, Event::Locked);
   EXPECT_EQ(t.snapshot().trusted, "restarted_service");
@@ -177,7 +175,7 @@ TEST(TrustedWriter, TheTrustedWritersOwnSampleMakesItAliveAgain) {
   TrustedWriter t(kLease);
   Event e = Event::None;
   t.accept("service", ms(0), e);
-  t.livelinessChanged("service", false, ms(200));
+  t.livelinessLost("service", ms(200));
   EXPECT_TRUE(t.accept("service", ms(250), e));
   EXPECT_FALSE(t.accept("intruder", ms(260), e));
   EXPECT_EQ(e, Event::Foreign);

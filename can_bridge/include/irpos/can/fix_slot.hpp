@@ -20,10 +20,13 @@ struct ReceivedFix {
 class FixSlot {
  public:
   // Listener side; never blocks beyond the slot's mutex. An unread fix is replaced (counted).
+  // A fix comes from the trusted writer's own sample, the one proof that it is alive: it sets
+  // publisherAlive() too.
   void put(const vision::Fix& fix, std::int64_t received_ns);
   // The publisher's liveliness was lost or its deadline missed: reported until the next put().
   void publisherLost();
-  // Liveliness as DDS reports it (alive writers > 0), for the status topic only.
+  // The trusted writer's liveliness for the status topic only: false at a DDS loss, true again
+  // at its next put() (DDS's "alive" events can name the wrong writer, trusted_writer.hpp).
   void setPublisherAlive(bool alive);
   // Other writers of the fix matched now (refused by the listener), for the CAN status frame;
   // a change is an event (the status frame goes out at once).

@@ -36,27 +36,27 @@ class TrustedWriter {
   };
 
   // `lease`: the liveliness lease the reader requested. A writer's loss is reported up to one
-  // lease after it died, so that is how far back a loss reaches (livelinessChanged).
+  // lease after it died, so that is how far back a loss reaches (livelinessLost).
   explicit TrustedWriter(std::chrono::nanoseconds lease) : lease_ns_(lease.count()) {}
 
   // A writer of the fix matched: locks onto it when none is locked and it was never refused.
   Event matched(const std::string& writer, std::int64_t now_ns);
   // A writer went away. The trusted one releases the lock: the next writer that matches (a
   // restarted service) is trusted; writers refused before stay refused, but for those first
-  // seen after the trusted one was last heard of (see livelinessChanged).
+  // seen after the trusted one was last heard of (see livelinessLost).
   // True when it was the trusted writer.
   bool unmatched(const std::string& writer, std::int64_t now_ns);
-  // The DDS liveliness of `writer` changed. While the trusted one is not alive, a writer never
+  // `writer` lost its DDS liveliness. While the trusted one is not alive, a writer never
   // seen before that matches (or sends) takes its place, as after unmatched(). The loss is
   // learnt up to a lease late: a writer first seen after both the trusted one's last sample and
   // the start of that lease (a service restarted quickly, before its old writer's loss was
   // reported) appeared when the trusted one was already silent, and may take its place too. A
   // writer seen while the trusted one still sent stays refused.
-  // Only a loss counts. An "alive" event is not evidence: Fast DDS 2.9 can name the old writer
+  // Only a loss is told: an "alive" event is not evidence. Fast DDS 2.9 can name the old writer
   // in the status of its successor's event (its handle and counts are those of the reader, not of
   // the writer that changed; Fast-DDS #4610). The trusted writer is alive again at its next
   // sample, which names its writer exactly.
-  void livelinessChanged(const std::string& writer, bool alive, std::int64_t now_ns);
+  void livelinessLost(const std::string& writer, std::int64_t now_ns);
   // A sample of `writer`: true to forward it. A sample before its match callback locks as
   // matched() would. `event` tells what changed.
   bool accept(const std::string& writer, std::int64_t now_ns, Event& event);
