@@ -81,7 +81,8 @@ std::optional<Frame> ReconnectingSource::next() {
   ++failures_;
   just_reopened_ = true;
   retry_at_ = std::chrono::steady_clock::now() + backoff_.delay(failures_);
-  spdlog::warn("{}: {}; reopening in {} ms", uri(), why, millis(backoff_.delay(failures_)));
+  // `why` names the source already (every source error starts with its URI).
+  spdlog::warn("{}; reopening in {} ms", why, millis(backoff_.delay(failures_)));
   setState(SourceState::kLost, why);
   return std::nullopt;
 }
