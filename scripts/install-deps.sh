@@ -12,6 +12,9 @@ packages=(
   clang libclang-rt-dev
   # vision core
   libopencv-dev libeigen3-dev
+  # gst: sources: the GStreamer elements the tests build pipelines of (videotestsrc, videoconvert,
+  # appsink); a vehicle adds its camera's plugin (rtsp: gstreamer1.0-plugins-good)
+  gstreamer1.0-plugins-base
   # tools: CLI, config, JSON output, logging
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
   # tests and benchmarks (python3: scripts/bench-summary.py)

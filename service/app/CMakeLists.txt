@@ -13,6 +13,7 @@ add_library(irpos_service_core
   src/dir_source.cpp
   src/file_source.cpp
   src/v4l2_source.cpp
+  src/gst_source.cpp
   src/capture_source.cpp
   src/reconnecting_source.cpp
   src/frame_slot.cpp

@@ -11,6 +11,8 @@
 #   file:<video>     video file, converted to mono, at its frame rate
 #   v4l2:/dev/videoN camera, manual exposure and gain; reopened with backoff (0.1 .. 5 s) if it
 #                    disappears
+#   gst:<pipeline>   GStreamer pipeline ending in appsink (network and CSI cameras), converted
+#                    to mono; reopened with backoff like v4l2
 source: sim:figure_eight
 
 # What a source that is not live (sim:, dir:, file:) does when the vision thread is late:

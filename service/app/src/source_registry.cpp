@@ -8,12 +8,10 @@ namespace irpos::app {
 namespace {
 
 // One row per kind of source, in the order help texts list them.
-const std::array<SourceScheme, 4>& table() {
-  static const std::array<SourceScheme, 4> rows{
-      detail::simScheme(),
-      detail::dirScheme(),
-      detail::fileScheme(),
-      detail::v4l2Scheme(),
+std::span<const SourceScheme> table() {
+  static const std::array rows{
+      detail::simScheme(),  detail::dirScheme(), detail::fileScheme(),
+      detail::v4l2Scheme(), detail::gstScheme(),
   };
   return rows;
 }

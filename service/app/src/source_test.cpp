@@ -198,8 +198,9 @@ TEST(Sources, TableIsInTheReadmeAndHelp) {
     EXPECT_NE(s.open, nullptr) << s.name;
     EXPECT_NE(sourceSchemeList().find(std::string(s.name)), std::string::npos);
   }
-  EXPECT_EQ(sourceSchemeList(), "sim, dir, file, v4l2");
-  EXPECT_EQ(sourceSchemeList(true), "sim:, dir:, file: or v4l2:");
+  EXPECT_EQ(sourceSchemeList().rfind("sim, dir, file, v4l2", 0), 0U) << sourceSchemeList();
+  const std::string last(sourceSchemes().back().name);
+  EXPECT_TRUE(sourceSchemeList(true).ends_with(" or " + last + ":")) << sourceSchemeList(true);
   EXPECT_EQ(findSourceScheme("rtsp"), nullptr);
   // What the table says about each kind, as the service uses it.
   EXPECT_TRUE(findSourceScheme("v4l2")->live);
@@ -208,6 +209,49 @@ TEST(Sources, TableIsInTheReadmeAndHelp) {
   EXPECT_TRUE(findSourceScheme("sim")->truth);
   EXPECT_FALSE(ServiceConfig{}.drop_late_frames);
   EXPECT_FALSE(loadConfig(IRPOS_APP_EXAMPLE_YAML).drop_late_frames);
+}
+
+// gst: a camera behind a GStreamer pipeline. videotestsrc (gstreamer1.0-plugins-base, which
+// install-deps.sh installs) stands in for rtspsrc or nvarguscamerasrc: mono or colour frames come
+// out mono, and the pipeline's end is a lost camera (live: the service reopens it), not the end.
+TEST(GstSource, APipelineGivesMonoFramesAndItsEndIsALostCamera) {
+  for (const std::string format : {"GRAY8", "BGR"}) {
+    const std::string uri = "gst:videotestsrc num-buffers=4 ! video/x-raw,format=" + format +
+                            ",width=752,height=480 ! appsink";
+    auto src = openSource(uri, {});
+    std::uint64_t n = 0;
+    while (auto f = src->next()) {
+      EXPECT_EQ(f->image.type(), CV_8UC1) << format;
+      EXPECT_EQ(f->image.size(), cv::Size(752, 480)) << format;
+      EXPECT_EQ(f->sequence, n) << format;
+      ++n;
+    }
+    EXPECT_EQ(n, 4u) << format;
+    EXPECT_EQ(src->state(), SourceState::kLost) << format;
+    EXPECT_NE(src->lastError().find(uri + ": no frame"), std::string::npos) << src->lastError();
+  }
+  EXPECT_TRUE(findSourceScheme("gst")->live);
+  SourceOptions o;
+  auto service_source = openServiceSource("gst:videotestsrc ! appsink", o);
+  EXPECT_NE(dynamic_cast<ReconnectingSource*>(service_source.get()), nullptr);
+}
+
+// What is wrong with a pipeline is said before anything opens (validate) or when it opens.
+TEST(GstSource, APipelineThatCannotWorkIsNamed) {
+  ServiceConfig c;
+  c.source = "gst:videotestsrc ! fakesink";
+  const auto problems = validate(c);
+  ASSERT_FALSE(problems.empty());
+  EXPECT_NE(problems.front().find("'gst:videotestsrc ! fakesink'"), std::string::npos)
+      << problems.front();
+  EXPECT_NE(problems.front().find("no appsink"), std::string::npos) << problems.front();
+  std::string e = openError("gst:videotestsrc ! fakesink");
+  EXPECT_NE(e.find("gst:videotestsrc ! fakesink: the pipeline has no appsink"), std::string::npos)
+      << e;
+  e = openError("gst:irpos_no_such_element ! appsink");
+  EXPECT_NE(e.find("gst:irpos_no_such_element ! appsink: the GStreamer pipeline does not start"),
+            std::string::npos)
+      << e;
 }
 
 // Only a live source is wrapped for reconnecting; the others are what the opener made.

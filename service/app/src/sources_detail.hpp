@@ -58,5 +58,6 @@ SourceScheme simScheme();
 SourceScheme dirScheme();
 SourceScheme fileScheme();
 SourceScheme v4l2Scheme();
+SourceScheme gstScheme();
 
 }  // namespace irpos::app::detail
