@@ -15,6 +15,8 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   msg/Status.msg
   msg/CanStatus.msg
   msg/BodyState.msg
+  msg/LedSet.msg
+  msg/SiteMap.msg
   DEPENDENCIES builtin_interfaces std_msgs geometry_msgs)
 
 ament_export_dependencies(rosidl_default_runtime)

@@ -30,6 +30,8 @@ set(irpos_idl_types
   irpos_msgs/msg/Status
   irpos_msgs/msg/CanStatus
   irpos_msgs/msg/BodyState
+  irpos_msgs/msg/LedSet
+  irpos_msgs/msg/SiteMap
   px4_msgs/msg/VehicleOdometry)
 set(irpos_idl_files "")
 foreach(type IN LISTS irpos_idl_types)
@@ -110,7 +112,8 @@ if(IRPOS_BUILD_TESTS)
   gtest_discover_tests(irpos_dds_loopback_tests PROPERTIES LABELS integration TIMEOUT 30)
 endif()
 
-# Interop: Cyclone DDS C programs read rt/irpos/pose and PX4's topic from ServicePublisher
+# Interop: Cyclone DDS C programs read rt/irpos/pose, PX4's topic and (joining late) the latched
+# rt/irpos/site from ServicePublisher
 # (cyclonedds-dev and
 # cyclonedds-tools' idlc; skipped with a message when they are missing).
 find_package(CycloneDDS QUIET)
@@ -120,8 +123,11 @@ if(IRPOS_BUILD_TESTS AND CycloneDDS_FOUND AND CYCLONE_IDLC)
   set(cyclone_gen ${CMAKE_CURRENT_BINARY_DIR}/cyclone)
   set(cyclone_types builtin_interfaces/msg/Time std_msgs/msg/Header geometry_msgs/msg/Point
     geometry_msgs/msg/Quaternion geometry_msgs/msg/Pose geometry_msgs/msg/PoseStamped)
+  # irpos/site's types, for the late-joining (transient-local) reader.
+  set(cyclone_site_types irpos_msgs/msg/LedSet irpos_msgs/msg/SiteMap)
   set(cyclone_sources "")
-  foreach(type IN LISTS cyclone_types)
+  set(cyclone_site_sources "")
+  foreach(type IN LISTS cyclone_types cyclone_site_types)
     # -t: no XTypes type information (Fast DDS 2.9 sends none; names alone must match).
     add_custom_command(OUTPUT ${cyclone_gen}/${type}.c ${cyclone_gen}/${type}.h
       COMMAND ${CMAKE_COMMAND} -E make_directory ${cyclone_gen}
@@ -130,11 +136,19 @@ if(IRPOS_BUILD_TESTS AND CycloneDDS_FOUND AND CYCLONE_IDLC)
       DEPENDS ${irpos_idl_files}
       COMMENT "idlc ${type}.idl"
       VERBATIM)
-    list(APPEND cyclone_sources ${cyclone_gen}/${type}.c)
+    if(type IN_LIST cyclone_site_types)
+      list(APPEND cyclone_site_sources ${cyclone_gen}/${type}.c)
+    else()
+      list(APPEND cyclone_sources ${cyclone_gen}/${type}.c)
+    endif()
   endforeach()
   add_executable(irpos_cyclone_pose_reader interop/cyclone_pose_reader.c ${cyclone_sources})
   target_include_directories(irpos_cyclone_pose_reader PRIVATE ${cyclone_gen})
   target_link_libraries(irpos_cyclone_pose_reader PRIVATE CycloneDDS::ddsc)
+  add_executable(irpos_cyclone_site_reader interop/cyclone_site_reader.c ${cyclone_sources}
+    ${cyclone_site_sources})
+  target_include_directories(irpos_cyclone_site_reader PRIVATE ${cyclone_gen})
+  target_link_libraries(irpos_cyclone_site_reader PRIVATE CycloneDDS::ddsc)
 
   # PX4's topic, read from the reader's own copy of the IDL (interop/px4_msgs), not idl/'s.
   set(cyclone_px4_idl ${CMAKE_CURRENT_SOURCE_DIR}/interop)
@@ -156,8 +170,10 @@ if(IRPOS_BUILD_TESTS AND CycloneDDS_FOUND AND CYCLONE_IDLC)
     GTest::gtest_main irpos_warnings)
   target_compile_definitions(irpos_dds_interop_tests PRIVATE
     IRPOS_CYCLONE_READER="$<TARGET_FILE:irpos_cyclone_pose_reader>"
-    IRPOS_CYCLONE_PX4_READER="$<TARGET_FILE:irpos_cyclone_px4_reader>")
-  add_dependencies(irpos_dds_interop_tests irpos_cyclone_pose_reader irpos_cyclone_px4_reader)
+    IRPOS_CYCLONE_PX4_READER="$<TARGET_FILE:irpos_cyclone_px4_reader>"
+    IRPOS_CYCLONE_SITE_READER="$<TARGET_FILE:irpos_cyclone_site_reader>")
+  add_dependencies(irpos_dds_interop_tests irpos_cyclone_pose_reader irpos_cyclone_px4_reader
+    irpos_cyclone_site_reader)
   gtest_discover_tests(irpos_dds_interop_tests PROPERTIES LABELS integration TIMEOUT 30)
 elseif(IRPOS_BUILD_TESTS)
   message(STATUS "Cyclone DDS or idlc not found: no Fast DDS -> Cyclone interop test")

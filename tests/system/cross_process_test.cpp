@@ -15,6 +15,7 @@
 #include "irpos/testing/dds_reader.hpp"
 #include "irpos/testing/temp_dir.hpp"
 #include "irpos_msgs/msg/FixPubSubTypes.h"
+#include "irpos_msgs/msg/SiteMapPubSubTypes.h"
 
 namespace irpos::testing {
 namespace {
@@ -157,6 +158,54 @@ TEST(CrossProcess, OcclusionNoFixFramesGetFixButNoPose) {
   EXPECT_LE(run.poses.size(), run.fixes.size() - no_fix + 20)  // + the poses before the fixes
       << "more poses than valid fixes";
   expectPosesRepeatValidFixes(run);  // fails for any pose of a non-OK fix
+}
+
+// irpos-service with --site writes the map once at start on the latched rt/irpos/site: a reader
+// that joins while the service is already giving fixes (transient-local, as a ground station
+// started later would ask) gets every set of the file.
+TEST(CrossProcess, SiteMapReachesAReaderJoiningWhileTheServiceRuns) {
+  TempDir dir;
+  const std::string xml = writeFile(dir.path() / "loopback.xml", loopbackProfileXml());
+  const std::string site = writeFile(dir.path() / "site.yaml",
+                                     "sets:\n"
+                                     "  - id: 1\n"
+                                     "    translation_m: [0.3, 7.5, 0.5]\n"
+                                     "  - id: 2\n"
+                                     "    translation_m: [15, 14.7, 2.6]\n"
+                                     "    yaw_deg: -90\n"
+                                     "    leds:\n"
+                                     "      right_m: [0, -0.6, 0]\n"
+                                     "      front_m: [0.4, 0, 0.3]\n"
+                                     "      left_m: [0, 0.6, 0]\n");
+  const std::uint32_t domain = testDomain();
+  Collector<FixMsg> fixes;
+  Reader reader(domain);
+  reader.subscribe(new irpos_msgs::msg::FixPubSubType(), "rt/irpos/fix", &fixes);
+  ChildProcess service({IRPOS_SERVICE_EXE, "--source", "sim:figure_eight", "--domain-id",
+                        std::to_string(domain), "--xml-profiles", xml, "--log-level", "warn",
+                        "--no-dashboard", "--site", site});
+  ASSERT_TRUE(fixes.waitFor([&] { return fixes.samples.size() >= 10; }, 15s))
+      << "irpos-service gave no fixes";
+
+  Collector<irpos_msgs::msg::SiteMap> sites;
+  Reader late(domain);
+  fdds::DataReaderQos qos = Reader::rosQos();
+  qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  late.subscribe(new irpos_msgs::msg::SiteMapPubSubType(), "rt/irpos/site", &sites, qos);
+  ASSERT_TRUE(sites.waitFor([&] { return !sites.samples.empty(); }, 10s))
+      << "a reader joining late got no site map";
+  service.kill(SIGINT);
+  EXPECT_TRUE(service.waitExit(5s).has_value());
+  std::lock_guard lock(sites.mutex);
+  const irpos_msgs::msg::SiteMap& m = sites.samples.front();
+  EXPECT_EQ(m.header().frame_id(), "irpos_tripod");
+  ASSERT_EQ(m.sets().size(), 2u);
+  EXPECT_EQ(m.sets()[0].id(), 1);
+  EXPECT_EQ(m.sets()[1].id(), 2);
+  EXPECT_NEAR(m.sets()[1].leds_world()[1].x(), 15.0, 1e-9);  // the mast's front LED
+  EXPECT_NEAR(m.sets()[1].leds_world()[1].y(), 14.3, 1e-9);
+  EXPECT_NEAR(m.sets()[1].leds_world()[1].z(), 2.9, 1e-9);
+  EXPECT_EQ(late.discovery.types()["rt/irpos/site"], "irpos_msgs::msg::dds_::SiteMap_");
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace irpos::dds {
 
@@ -50,6 +51,13 @@ geometry_msgs::msg::Quaternion quaternion(const Eigen::Quaterniond& q) {
   out.y(c.y());
   out.z(c.z());
   out.w(c.w());
+  return out;
+}
+
+geometry_msgs::msg::Pose pose(const vision::Pose& p) {
+  geometry_msgs::msg::Pose out;
+  out.position(point(p.translation));
+  out.orientation(quaternion(p.rotation));
   return out;
 }
 
@@ -170,6 +178,29 @@ geometry_msgs::msg::PoseWithCovarianceStamped toPoseWithCovarianceStamped(
     for (int c = 0; c < 3; ++c) cov[6 * r + c] = fix.position_cov_m2(r, c);
   }
   for (int i = 3; i < 6; ++i) cov[6 * i + i] = orientation_variance_rad2;
+  return m;
+}
+
+irpos_msgs::msg::SiteMap toSiteMapMsg(const vision::SiteMap& site, std::string_view frame_id,
+                                      const builtin_interfaces::msg::Time& stamp) {
+  irpos_msgs::msg::SiteMap m;
+  m.header(header(frame_id, stamp));
+  for (std::size_t i = 0; i < site.sets.size(); ++i) {
+    const vision::LedSet& set = site.sets[i];
+    if (set.id < 0 || set.id > vision::kMaxLedSetId) {
+      throw std::invalid_argument("sets[" + std::to_string(i) + "].id: " + std::to_string(set.id) +
+                                  " is outside 0.." + std::to_string(vision::kMaxLedSetId));
+    }
+    irpos_msgs::msg::LedSet out;
+    out.id(static_cast<std::uint8_t>(set.id));
+    out.pose(pose(set.world_from_set));
+    const auto leds = set.leds.imageOrder();
+    for (std::size_t k = 0; k < leds.size(); ++k) {
+      out.leds()[k] = point(leds[k]);
+      out.leds_world()[k] = point(set.world_from_set * leds[k]);
+    }
+    m.sets().push_back(out);
+  }
   return m;
 }
 

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace irpos::dds {
 namespace {
@@ -193,6 +195,51 @@ TEST(Convert, PoseCovarianceLayout) {
   const auto custom = toPoseWithCovarianceStamped(f, "world", toTime(1), 0.01);
   EXPECT_EQ(custom.pose().covariance()[21], 0.01);
   EXPECT_EQ(custom.pose().covariance()[35], 0.01);
+}
+
+// Two sets, the second turned 90 degrees about z and with its own LEDs: the message has each set's
+// id, pose and LEDs in both frames, in map order.
+TEST(Convert, SiteMapMessageHasEverySetInBothFrames) {
+  vision::SiteMap site;
+  vision::LedSet a;
+  a.id = 4;
+  a.world_from_set.translation = {1, 2, 0.5};
+  vision::LedSet b;
+  b.id = 9;
+  b.world_from_set.rotation = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ());
+  b.world_from_set.translation = {10, 0, 2};
+  b.leds.front_m = {0.4, 0, 0.3};
+  site.sets = {a, b};
+  const irpos_msgs::msg::SiteMap m = toSiteMapMsg(site, "hall", toTime(1'500'000'000));
+  EXPECT_EQ(m.header().frame_id(), "hall");
+  EXPECT_EQ(m.header().stamp().sec(), 1);
+  ASSERT_EQ(m.sets().size(), 2u);
+  EXPECT_EQ(m.sets()[0].id(), 4);
+  EXPECT_EQ(m.sets()[1].id(), 9);
+  EXPECT_EQ(m.sets()[0].pose().position().y(), 2.0);
+  EXPECT_EQ(m.sets()[0].pose().orientation().w(), 1.0);
+  EXPECT_NEAR(m.sets()[1].pose().orientation().z(), std::sqrt(0.5), 1e-12);
+  // Set 0's right LED (0, -0.5, 0) at (1, 1.5, 0.5) in the world.
+  EXPECT_EQ(m.sets()[0].leds()[0].y(), -0.5);
+  EXPECT_EQ(m.sets()[0].leds_world()[0].y(), 1.5);
+  EXPECT_EQ(m.sets()[0].leds_world()[0].z(), 0.5);
+  // Set 1's front LED (0.4, 0, 0.3) turned to (0, 0.4, 0.3), then moved to (10, 0.4, 2.3).
+  EXPECT_EQ(m.sets()[1].leds()[1].x(), 0.4);
+  EXPECT_NEAR(m.sets()[1].leds_world()[1].x(), 10.0, 1e-12);
+  EXPECT_NEAR(m.sets()[1].leds_world()[1].y(), 0.4, 1e-12);
+  EXPECT_NEAR(m.sets()[1].leds_world()[1].z(), 2.3, 1e-12);
+}
+
+TEST(Convert, SiteMapIdOffTheWireIsNamed) {
+  vision::SiteMap site;
+  site.sets.resize(2);
+  site.sets[1].id = 300;
+  try {
+    toSiteMapMsg(site, "w", toTime(0));
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("sets[1].id: 300"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Convert, StatusMessage) {

@@ -119,5 +119,38 @@ TEST(Interop, CycloneReaderReceivesPx4VehicleOdometryInNed) {
             "velocity_variance=0.040,0.010,0.090 reset_counter=3 quality=77\n");
 }
 
+// The latched irpos/site, written once before the Cyclone reader exists: a reader of another DDS
+// implementation joining late (transient-local) still gets the whole map.
+TEST(Interop, CycloneReaderJoiningLateReceivesTheSiteMap) {
+  const PublisherConfig config = loopbackConfig();
+  ServicePublisher pub(config);
+  vision::SiteMap site;
+  site.sets.resize(2);
+  site.sets[0].id = 1;
+  site.sets[0].world_from_set.translation = {0.3, 7.5, 0.5};
+  site.sets[1].id = 2;
+  // yaw -90 degrees, written out (an AngleAxis gives -0 for x and y, printed "-0.000")
+  site.sets[1].world_from_set.rotation = Eigen::Quaterniond(std::sqrt(0.5), 0, 0, -std::sqrt(0.5));
+  site.sets[1].world_from_set.translation = {15, 14.7, 2.6};
+  ASSERT_TRUE(pub.publishSite(site));
+  const std::string cmd =
+      std::string("CYCLONEDDS_URI='") + kCycloneConfig + "' " + IRPOS_CYCLONE_SITE_READER + " " +
+      std::to_string(config.participant.domain_id) + " " + pub.topics().site + " 5";
+  std::string out;
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p) != nullptr) out += buf;
+  const int status = pclose(p);
+  ASSERT_TRUE(WIFEXITED(status));
+  ASSERT_EQ(WEXITSTATUS(status), 0) << "Cyclone reader got no site map: " << out;
+  EXPECT_EQ(out,
+            "frame_id=world sets=2\n"
+            "id=1 origin=0.300,7.500,0.500 q=1.000,0.000,0.000,0.000 led0=0.300,7.000,0.500 "
+            "led1=0.800,7.500,0.500 led2=0.300,8.000,0.500\n"
+            "id=2 origin=15.000,14.700,2.600 q=0.707,0.000,0.000,-0.707 led0=14.500,14.700,2.600 "
+            "led1=15.000,14.200,2.600 led2=15.500,14.700,2.600\n");
+}
+
 }  // namespace
 }  // namespace irpos::dds

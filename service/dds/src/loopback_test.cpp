@@ -20,6 +20,7 @@
 #include "irpos/testing/dds_reader.hpp"
 #include "irpos/testing/sanitizers.hpp"
 #include "irpos_msgs/msg/FixPubSubTypes.h"
+#include "irpos_msgs/msg/SiteMapPubSubTypes.h"
 #include "irpos_msgs/msg/StatusPubSubTypes.h"
 
 namespace irpos::dds {
@@ -152,6 +153,40 @@ TEST(Loopback, PoseOnlyForValidFixesFixAlwaysAndStatus) {
 }
 
 // A type registered under another name must not match: the type name is part of the contract.
+// irpos/site is latched: a reader made after the map was written (transient-local, as a late
+// ROS 2 node or rviz would ask) still gets it, once; a volatile reader matches too.
+TEST(Loopback, SiteMapReachesAReaderThatJoinsLater) {
+  ServicePublisher pub(loopbackConfig());
+  ASSERT_EQ(pub.topics().site, "rt/" + testVehicle() + "/irpos/site");
+  vision::SiteMap site;
+  site.sets.resize(2);
+  site.sets[0].id = 3;
+  site.sets[1].id = 7;
+  site.sets[1].world_from_set.translation = {12, 4, 1.5};
+  ASSERT_TRUE(pub.publishSite(site));
+  std::this_thread::sleep_for(300ms);  // the writer has no reader when the map goes out
+
+  testing::Collector<irpos_msgs::msg::SiteMap> late;
+  testing::Reader reader(testDomain());
+  fdds::DataReaderQos qos = testing::Reader::rosQos();
+  qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  reader.subscribeAs(new irpos_msgs::msg::SiteMapPubSubType(), "irpos_msgs::msg::dds_::SiteMap_",
+                     pub.topics().site, &late, qos);
+  ASSERT_TRUE(late.waitFor([&] { return !late.samples.empty(); }, kTimeout))
+      << "a late reader got no site map";
+  std::this_thread::sleep_for(200ms);  // a second copy would arrive by now
+  std::lock_guard lock(late.mutex);
+  ASSERT_EQ(late.samples.size(), 1u);
+  const irpos_msgs::msg::SiteMap& m = late.samples[0];
+  EXPECT_EQ(m.header().frame_id(), "world");
+  ASSERT_EQ(m.sets().size(), 2u);
+  EXPECT_EQ(m.sets()[0].id(), 3);
+  EXPECT_EQ(m.sets()[1].id(), 7);
+  EXPECT_EQ(m.sets()[1].pose().position().x(), 12.0);
+  EXPECT_EQ(m.sets()[1].leds_world()[1].x(), 12.5);  // the front LED, 0.5 m along x
+  EXPECT_EQ(pub.subscriptions().site, 1);
+}
+
 TEST(Loopback, WrongTypeNameDoesNotMatch) {
   testing::Collector<geometry_msgs::msg::PoseStamped> poses;
   testing::Reader reader(testDomain());

@@ -16,7 +16,7 @@ ServicePublisher::ServicePublisher(const PublisherConfig& config)
     : config_(config),
       topics_(topicNames(config.ns, config.vehicle)),
       foreign_writers_({topics_.fix, topics_.pose, topics_.pose_cov, topics_.status, topics_.body,
-                        topics_.odom}),
+                        topics_.odom, topics_.site}),
       body_frames_{config.frame_id, config.body.body_frame_id},
       px4_topic_(px4VisualOdometryTopic(config.body.px4_ns)) {
   checkDomainId(config.participant.domain_id);
@@ -39,6 +39,7 @@ ServicePublisher::ServicePublisher(const PublisherConfig& config)
   pose_writer_.emplace(*participant_, *publisher_, topics_.pose, ros);
   pose_cov_writer_.emplace(*participant_, *publisher_, topics_.pose_cov, ros);
   status_writer_.emplace(*participant_, *publisher_, topics_.status, ros);
+  site_writer_.emplace(*participant_, *publisher_, topics_.site, latchedWriterQos(*publisher_));
   body_writer_.emplace(*participant_, *publisher_, topics_.body, ros);
   if (config.body.odom) odom_writer_.emplace(*participant_, *publisher_, topics_.odom, ros);
   if (config.body.tf) tf_writer_.emplace(*participant_, *publisher_, std::string(kTfTopic), ros);
@@ -87,11 +88,15 @@ bool ServicePublisher::publishStatus(const ServiceStatus& status) {
   return status_writer_->write(m);
 }
 
+bool ServicePublisher::publishSite(const vision::SiteMap& site) {
+  return site_writer_->write(toSiteMapMsg(site, config_.frame_id, toTime(common::systemNowNs())));
+}
+
 ServicePublisher::Subscriptions ServicePublisher::subscriptions() const {
   const auto matched = [](const auto& w) { return w ? w->matched() : 0; };
   return {fix_writer_->matched(),    pose_writer_->matched(), pose_cov_writer_->matched(),
           status_writer_->matched(), body_writer_->matched(), matched(odom_writer_),
-          matched(tf_writer_),       matched(px4_writer_)};
+          matched(tf_writer_),       matched(px4_writer_),    site_writer_->matched()};
 }
 
 }  // namespace irpos::dds

@@ -20,8 +20,9 @@ TopicNames topicNames(std::string_view ns, std::string_view vehicle) {
   std::string prefix = "rt/";
   if (!vehicle.empty()) prefix.append(vehicle).append("/");
   prefix.append(ns).append("/");
-  return {prefix + "fix",        prefix + "pose", prefix + "pose_cov", prefix + "status",
-          prefix + "can_status", prefix + "imu",  prefix + "body",     prefix + "odom"};
+  return {prefix + "fix",    prefix + "pose",       prefix + "pose_cov",
+          prefix + "status", prefix + "can_status", prefix + "imu",
+          prefix + "body",   prefix + "odom",       prefix + "site"};
 }
 
 std::string px4VisualOdometryTopic(std::string_view px4_ns) {

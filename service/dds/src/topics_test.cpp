@@ -8,6 +8,7 @@
 #include "geometry_msgs/msg/PoseWithCovarianceStampedPubSubTypes.h"
 #include "irpos_msgs/msg/CanStatusPubSubTypes.h"
 #include "irpos_msgs/msg/FixPubSubTypes.h"
+#include "irpos_msgs/msg/SiteMapPubSubTypes.h"
 #include "irpos_msgs/msg/StatusPubSubTypes.h"
 #include "sensor_msgs/msg/ImuPubSubTypes.h"
 
@@ -22,6 +23,7 @@ TEST(Topics, DefaultsAreRosMangled) {
   EXPECT_EQ(t.status, "rt/irpos/status");
   EXPECT_EQ(t.can_status, "rt/irpos/can_status");
   EXPECT_EQ(t.imu, "rt/irpos/imu");
+  EXPECT_EQ(t.site, "rt/irpos/site");
 }
 
 TEST(Topics, VehiclePrefixesTheNamespace) {
@@ -32,6 +34,7 @@ TEST(Topics, VehiclePrefixesTheNamespace) {
   EXPECT_EQ(t.status, "rt/v1/irpos/status");
   EXPECT_EQ(t.can_status, "rt/v1/irpos/can_status");
   EXPECT_EQ(t.imu, "rt/v1/irpos/imu");
+  EXPECT_EQ(t.site, "rt/v1/irpos/site");
   EXPECT_EQ(topicNames("loc/ir", "fleet/mav_2").pose, "rt/fleet/mav_2/loc/ir/pose");
 }
 
@@ -67,6 +70,7 @@ TEST(Topics, TypeNamesMatchGeneratedCode) {
   EXPECT_EQ(geometry_msgs::msg::PoseWithCovarianceStampedPubSubType().getName(),
             kPoseWithCovarianceStampedTypeName);
   EXPECT_EQ(sensor_msgs::msg::ImuPubSubType().getName(), kImuTypeName);
+  EXPECT_EQ(irpos_msgs::msg::SiteMapPubSubType().getName(), kSiteMapTypeName);
   EXPECT_EQ(kImuTypeName, "sensor_msgs::msg::dds_::Imu_");
   EXPECT_EQ(kPoseStampedTypeName, "geometry_msgs::msg::dds_::PoseStamped_");
   EXPECT_EQ(kFixTypeName, "irpos_msgs::msg::dds_::Fix_");

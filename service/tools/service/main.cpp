@@ -194,6 +194,17 @@ int main(int argc, char** argv) {
     spdlog::info("site: {} LED sets from {}", site.sets.size(), config.site);
     service_options.site = std::move(site);
   }
+  // irpos/site: the LED sets the pipeline uses (the map, or the one tripod as set 0), once, on a
+  // latched topic, before the first fix: a reader joining at any time gets it.
+  try {
+    if (!publisher->publishSite(
+            channels::contextFor(config, service_options.site.value_or(vision::SiteMap{})).site)) {
+      spdlog::warn("dds: the site map could not be written on {}", publisher->topics().site);
+    }
+  } catch (const std::invalid_argument& e) {
+    spdlog::error("config: site: {}", e.what());  // validate() bounds the ids: not reached
+    return kExitBadConfig;
+  }
   // --record-mcap / record.mcap: the shared channel table's messages (the ones the Foxglove
   // endpoint sends) into an MCAP file, on a recorder thread of its own with the same queue and
   // error handling as --record.

@@ -20,7 +20,9 @@
 #include "geometry_msgs/msg/PoseStamped.h"
 #include "geometry_msgs/msg/PoseWithCovarianceStamped.h"
 #include "irpos/vision/fix.hpp"
+#include "irpos/vision/site.hpp"
 #include "irpos_msgs/msg/Fix.h"
+#include "irpos_msgs/msg/SiteMap.h"
 #include "irpos_msgs/msg/Status.h"
 
 namespace irpos::dds {
@@ -56,6 +58,12 @@ geometry_msgs::msg::PoseStamped toPoseStamped(const vision::Fix& fix, std::strin
 geometry_msgs::msg::PoseWithCovarianceStamped toPoseWithCovarianceStamped(
     const vision::Fix& fix, std::string_view frame_id, const builtin_interfaces::msg::Time& stamp,
     double orientation_variance_rad2 = kUnknownOrientationVariance);
+
+// The LED sets of a site map (irpos/site): each set's id, pose in the world frame and LEDs in its
+// own frame and in the world frame, in map order; header.frame_id is the world frame. Throws
+// std::invalid_argument naming the set whose id does not fit the wire (0..kMaxLedSetId).
+irpos_msgs::msg::SiteMap toSiteMapMsg(const vision::SiteMap& site, std::string_view frame_id,
+                                      const builtin_interfaces::msg::Time& stamp);
 
 // The service's health, as irpos-service measures it (see irpos_msgs/msg/Status.idl).
 struct ServiceStatus {

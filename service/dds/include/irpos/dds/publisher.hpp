@@ -21,6 +21,7 @@
 #include "irpos/vision/fix.hpp"
 #include "irpos_msgs/msg/BodyStatePubSubTypes.h"
 #include "irpos_msgs/msg/FixPubSubTypes.h"
+#include "irpos_msgs/msg/SiteMapPubSubTypes.h"
 #include "irpos_msgs/msg/StatusPubSubTypes.h"
 #include "nav_msgs/msg/OdometryPubSubTypes.h"
 #include "px4_msgs/msg/VehicleOdometryPubSubTypes.h"
@@ -49,7 +50,8 @@ struct PublisherConfig {
   BodyOutputs body;                     // the vehicle body's topics
 };
 
-// QoS: every writer has the ROS 2 default (reliable, volatile, keep-last 10). The fix writer
+// QoS: every writer but irpos/site's has the ROS 2 default (reliable, volatile, keep-last 10);
+// irpos/site is latched (reliable, transient-local, keep-last 1, qos.hpp). The fix writer
 // also offers a deadline and an automatic liveliness lease (asserted every lease / 2), so a
 // reader requesting them learns within about a lease when irpos stops or dies.
 // publish() and publishStatus() may be called from different threads (DDS writes are
@@ -78,6 +80,11 @@ class ServicePublisher {
   // Writes irpos/status, stamped with now on the system clock.
   bool publishStatus(const ServiceStatus& status);
 
+  // Writes irpos/site (toSiteMapMsg), stamped with now on the system clock: once per run, before
+  // the first fix. The topic is latched (latchedWriterQos): readers that join later still get
+  // this map; a second call replaces it. Throws std::invalid_argument for an id off the wire.
+  bool publishSite(const vision::SiteMap& site);
+
   const TopicNames& topics() const { return topics_; }
   // PX4's topic name (px4VisualOdometryTopic), whether or not it is on.
   const std::string& px4Topic() const { return px4_topic_; }
@@ -94,6 +101,7 @@ class ServicePublisher {
     int odom = 0;      // on topics().odom (0 when off)
     int tf = 0;        // on /tf (0 when off)
     int px4 = 0;       // on PX4's topic (0 when off)
+    int site = 0;      // on topics().site
   };
   Subscriptions subscriptions() const;
   // Writers of these topics in other participants (foreign_writers.hpp); also on irpos/status.
@@ -111,6 +119,7 @@ class ServicePublisher {
   std::optional<TopicWriter<geometry_msgs::msg::PoseWithCovarianceStampedPubSubType>>
       pose_cov_writer_;
   std::optional<TopicWriter<irpos_msgs::msg::StatusPubSubType>> status_writer_;
+  std::optional<TopicWriter<irpos_msgs::msg::SiteMapPubSubType>> site_writer_;  // latched
   BodyFrames body_frames_;
   std::string px4_topic_;
   std::optional<TopicWriter<irpos_msgs::msg::BodyStatePubSubType>> body_writer_;

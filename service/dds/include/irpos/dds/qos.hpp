@@ -35,6 +35,18 @@ inline eprosima::fastdds::dds::DataReaderQos rosDefaultReaderQos(
   return q;
 }
 
+// A latched topic's writer (irpos/site): what is published once per run and must reach readers
+// that join later. Reliable, transient-local (the writer keeps its sample for late joiners),
+// keep-last 1 (only the newest map matters). A reader gets it with a transient-local reader QoS;
+// a volatile reader matches too and gets only what is written after it joined.
+inline eprosima::fastdds::dds::DataWriterQos latchedWriterQos(
+    const eprosima::fastdds::dds::Publisher& publisher) {
+  eprosima::fastdds::dds::DataWriterQos q = publisher.get_default_datawriter_qos();
+  applyRosDefaults(q, 1);
+  q.durability().kind = eprosima::fastdds::dds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  return q;
+}
+
 // A QoS duration of `seconds`. Fast DDS's Duration_t takes seconds as a long double; the
 // promotion from double is spelled out once here (clang warns about the implicit one).
 inline eprosima::fastrtps::Duration_t qosDuration(double seconds) {

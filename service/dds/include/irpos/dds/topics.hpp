@@ -7,8 +7,8 @@
 
 namespace irpos::dds {
 
-// The topics of one irpos instance (the service's four, the CAN bridge's health and the
-// vehicle's IMU the service may read).
+// The topics of one irpos instance (the service's, the CAN bridge's health and the vehicle's IMU
+// the service may read).
 struct TopicNames {
   std::string fix;         // irpos_msgs/Fix: every frame
   std::string pose;        // geometry_msgs/PoseStamped: valid fixes
@@ -18,11 +18,13 @@ struct TopicNames {
   std::string imu;         // sensor_msgs/Imu: the vehicle's attitude, read (attitude.topic "")
   std::string body;        // irpos_msgs/BodyState: the vehicle body, every frame
   std::string odom;        // nav_msgs/Odometry: the vehicle body, valid fixes
+  std::string site;        // irpos_msgs/SiteMap: the LED sets, once per run, latched
 };
 
-// Topic names "rt/[<vehicle>/]<ns>/{fix,pose,pose_cov,status,can_status,imu,body,odom}". `ns` and
-// `vehicle` are ROS names (irpos/common/ros_name.hpp: tokens of [A-Za-z0-9_] not starting with a
-// digit, joined by '/'). `vehicle` may be empty (no vehicle prefix). Throws std::invalid_argument.
+// Topic names "rt/[<vehicle>/]<ns>/{fix,pose,pose_cov,status,can_status,imu,body,odom,site}". `ns`
+// and `vehicle` are ROS names (irpos/common/ros_name.hpp: tokens of [A-Za-z0-9_] not starting with
+// a digit, joined by '/'). `vehicle` may be empty (no vehicle prefix). Throws
+// std::invalid_argument.
 TopicNames topicNames(std::string_view ns = "irpos", std::string_view vehicle = "");
 
 // ROS 2's /tf (tf2_msgs/TFMessage), shared by every node of the domain.
@@ -48,6 +50,7 @@ inline constexpr std::string_view kPoseWithCovarianceStampedTypeName =
     "geometry_msgs::msg::dds_::PoseWithCovarianceStamped_";
 inline constexpr std::string_view kImuTypeName = "sensor_msgs::msg::dds_::Imu_";
 inline constexpr std::string_view kBodyStateTypeName = "irpos_msgs::msg::dds_::BodyState_";
+inline constexpr std::string_view kSiteMapTypeName = "irpos_msgs::msg::dds_::SiteMap_";
 inline constexpr std::string_view kOdometryTypeName = "nav_msgs::msg::dds_::Odometry_";
 inline constexpr std::string_view kTfMessageTypeName = "tf2_msgs::msg::dds_::TFMessage_";
 inline constexpr std::string_view kVehicleOdometryTypeName =
