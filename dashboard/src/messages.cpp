@@ -54,12 +54,21 @@ std::string timestampText(std::int64_t ns) {
 std::string helloJson(const SceneInfo& s) {
   json leds = json::array();
   for (const auto& led : s.leds_m) leds.push_back(vec(led));
+  // Every LED set the pipeline uses (the site map, or the one tripod as set 0), for the top and
+  // side views: id and LEDs in the world frame, image order.
+  json sets = json::array();
+  for (const vision::LedSet& set : s.channels.site.sets) {
+    json set_leds = json::array();
+    for (const auto& led : set.leds.imageOrder()) set_leds.push_back(vec(set.world_from_set * led));
+    sets.push_back({{"id", set.id}, {"leds_m", set_leds}});
+  }
   const json j{{"type", "hello"},
                {"version", s.version},
                {"source", s.source},
                {"simulator", s.simulator},
                {"camera", {{"width", s.width_px}, {"height", s.height_px}}},
                {"tripod", {{"leds_m", leds}}},
+               {"site", {{"sets", sets}}},
                {"volume", {{"min_m", vec(s.volume_min_m)}, {"max_m", vec(s.volume_max_m)}}}};
   return j.dump(-1, ' ', false, json::error_handler_t::replace);
 }

@@ -71,6 +71,26 @@ TEST(Messages, HelloAndStatus) {
   EXPECT_EQ(h["tripod"]["leds_m"][1], json::array({0.5, 0.0, 0.0}));
   EXPECT_EQ(h["volume"]["max_m"], json::array({20.0, 20.0, 1.8}));
   EXPECT_EQ(h["simulator"], true);
+  EXPECT_EQ(h["site"]["sets"], json::array());  // no sets in the context: none to draw
+
+  // The LED sets of the channels' context, each with its id and LEDs in the world frame.
+  vision::LedSet a;
+  a.id = 2;
+  a.world_from_set.translation = {10, 5, 1};
+  vision::LedSet b;
+  b.id = 7;
+  b.world_from_set.rotation = Eigen::Quaterniond(std::sqrt(0.5), 0, 0, std::sqrt(0.5));  // yaw 90
+  b.leds.front_m = {0.4, 0, 0.3};
+  s.channels.site.sets = {a, b};
+  const json sets = json::parse(helloJson(s))["site"]["sets"];
+  ASSERT_EQ(sets.size(), 2u);
+  EXPECT_EQ(sets[0]["id"], 2);
+  EXPECT_EQ(sets[0]["leds_m"][0], json::array({10.0, 4.5, 1.0}));
+  EXPECT_EQ(sets[1]["id"], 7);
+  ASSERT_EQ(sets[1]["leds_m"].size(), 3u);
+  EXPECT_NEAR(sets[1]["leds_m"][1][0].get<double>(), 0.0, 1e-12);  // front LED turned onto +y
+  EXPECT_NEAR(sets[1]["leds_m"][1][1].get<double>(), 0.4, 1e-12);
+  EXPECT_NEAR(sets[1]["leds_m"][1][2].get<double>(), 0.3, 1e-12);
 
   StatusFigures f;
   f.stats.fps_in = 60;

@@ -86,7 +86,7 @@ const scheduleRedraw = () => {
 function onHello(hello) {
   state.hello = hello;
   showHello(hello);
-  views.setGeometry(hello.tripod, hello.volume);
+  views.setGeometry(hello.tripod, hello.volume, hello.site);
   byId('error-caption').textContent = hello.simulator
     ? 'Error against truth and estimated σ (mm)' : 'Estimated σ (mm)';
   plots.error.setSeries(2, { show: Boolean(hello.simulator) });

@@ -81,6 +81,10 @@ export function showFix(fix) {
   const sigma = fix.valid && fix.sigma_m ? fix.sigma_m.map((s) => (s * 1000).toFixed(0)).join(' / ') : DASH;
   rows.push(row([[sigma, false], ['', true], ['', true]], 'σ x/y/z (mm)'));
   rows.push(row([[fmt(fix.residual_px, 2), false], ['', true], ['', true]], 'residual (px)'));
+  // The site map's set whose LEDs gave the pose (fix.led_set; null: no pose, or several sets
+  // explain the frame and none is guessed).
+  rows.push(row([[fix.led_set == null ? DASH : String(fix.led_set), false], ['', true],
+    ['', true]], 'LED set'));
   rows.push(row([[`${fmt(fix.latency_ms, 1)} / ${fmt(fix.processing_ms, 2)}`, false], ['', true],
     ['', true]], 'latency / proc. (ms)'));
   byId('fix-rows').replaceChildren(...rows);

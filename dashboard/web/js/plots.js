@@ -78,8 +78,27 @@ export const xyPoints = (label, fill, size) => ({
   points: { show: true, size, fill, stroke: '#0d1117', width: 1, filter: allPoints },
 });
 
-// A plane view in metres. `range()` returns {x: [min, max], y: [min, max]} for the next draw.
-export function xyPlot(container, seriesList, range, height = 300) {
+// Texts drawn on a plot after its series: `labels()` returns [{x, y, text}] in data units.
+function drawLabels(labels) {
+  return (u) => {
+    const { ctx } = u;
+    ctx.save();
+    ctx.font = `${Math.round(11 * devicePixelRatio)}px sans-serif`;
+    ctx.fillStyle = COLOURS.led;
+    ctx.textAlign = 'center';
+    ctx.textBaseline = 'bottom';
+    for (const { x, y, text } of labels()) {
+      const cx = u.valToPos(x, 'x', true);
+      const cy = u.valToPos(y, 'y', true);
+      if (Number.isFinite(cx) && Number.isFinite(cy)) ctx.fillText(text, cx, cy - 6 * devicePixelRatio);
+    }
+    ctx.restore();
+  };
+}
+
+// A plane view in metres. `range()` returns {x: [min, max], y: [min, max]} for the next draw;
+// `labels()` (optional) the texts to write on it ([{x, y, text}], data units).
+export function xyPlot(container, seriesList, range, height = 300, labels = () => []) {
   const opts = {
     mode: 2,
     width: Math.max(200, container.clientWidth),
@@ -92,6 +111,7 @@ export function xyPlot(container, seriesList, range, height = 300) {
     axes: [{ ...AXIS }, { ...AXIS, size: 44 }],
     legend: { show: false },
     cursor: { show: false, drag: { x: false, y: false } },
+    hooks: { draw: [drawLabels(labels)] },
   };
   const plot = new uPlot(opts, [null, ...seriesList.map(() => [[], []])], container);
   followWidth(plot, container, height);

@@ -1,6 +1,7 @@
-// Top (x–y) and side (x–z) views of the flight area: the tripod LEDs, the configured flight
-// volume, the recent track, the latest fix and, from the simulator, the true track. Both views
-// share the x range; the top view keeps 1 m the same length on both axes.
+// Top (x–y) and side (x–z) views of the flight area: the LED sets (each set's three LEDs, its
+// triangle and its id; one tripod without a site map), the configured flight volume, the recent
+// track, the latest fix and, from the simulator, the true track. Both views share the x range;
+// the top view keeps 1 m the same length on both axes.
 import { COLOURS, xyLine, xyPlot, xyPoints } from './plots.js';
 import { WindowSeries } from './window_series.js';
 
@@ -53,16 +54,18 @@ function equalAspect(box, plot) {
 
 const SERIES = () => [
   xyLine('flight volume', COLOURS.volume, [6, 4]),
-  xyPoints('tripod LEDs', COLOURS.led, 10),
+  xyPoints('LED sets', COLOURS.led, 10),
   xyLine('truth', COLOURS.truth, [4, 3]),
   xyLine('track', COLOURS.track),
   xyPoints('truth now', COLOURS.truth, 7),
   xyPoints('latest fix', COLOURS.current, 11),
+  // Last, so the series before keep their indices (the browser test reads the track's, 4).
+  xyLine('LED set outlines', COLOURS.led),
 ];
 
 export class AreaViews {
   constructor(topContainer, sideContainer) {
-    this.leds = [];            // [[x, y, z]] world frame, metres
+    this.sets = [];            // [{id, leds_m: [[x, y, z]] world frame, metres}]
     this.volume = null;        // {min_m, max_m} world frame, metres
     this.showVolume = false;   // fit the whole volume instead of the track
     this.track = new WindowSeries(3, TRACK_S);  // valid fixes: x, y, z
@@ -70,12 +73,13 @@ export class AreaViews {
     this.topBox = null;
     this.sideBox = null;
     this.topRange = this.sideRange = { x: [-1, 1], y: [-1, 1] };
-    this.top = xyPlot(topContainer, SERIES(), () => this.topRange, 320);
-    this.side = xyPlot(sideContainer, SERIES(), () => this.sideRange, 320);
+    this.top = xyPlot(topContainer, SERIES(), () => this.topRange, 320, () => this.labels(0, 1));
+    this.side = xyPlot(sideContainer, SERIES(), () => this.sideRange, 320, () => this.labels(0, 2));
   }
 
-  setGeometry(tripod, volume) {
-    this.leds = tripod?.leds_m ?? [];
+  // `site`: hello.site ({sets: [{id, leds_m}]}); a service without it sent only `tripod`.
+  setGeometry(tripod, volume, site) {
+    this.sets = site?.sets?.length ? site.sets : [{ id: 0, leds_m: tripod?.leds_m ?? [] }];
     this.volume = volume ?? null;
     this.topBox = this.sideBox = null;
   }
@@ -90,6 +94,38 @@ export class AreaViews {
   clearTrack() {
     this.track.clear();
     this.truth.clear();
+  }
+
+  get leds() {
+    return this.sets.flatMap((s) => s.leds_m);
+  }
+
+  // Each set's triangle, closed, the sets apart (null between them: a gap in the line).
+  outlines(a, b) {
+    const xs = [];
+    const ys = [];
+    for (const { leds_m: leds } of this.sets) {
+      if (xs.length) {
+        xs.push(null);
+        ys.push(null);
+      }
+      for (const p of [...leds, leds[0]]) {
+        if (!p) continue;
+        xs.push(p[a]);
+        ys.push(p[b]);
+      }
+    }
+    return [xs, ys];
+  }
+
+  // The set ids, written above each set's highest LED in the view.
+  labels(a, b) {
+    if (this.sets.length < 2) return [];  // one tripod: nothing to tell apart
+    return this.sets.filter((s) => s.leds_m.length).map(({ id, leds_m: leds }) => {
+      const mid = leds.reduce((m, p) => m + p[a], 0) / leds.length;
+      const top = Math.max(...leds.map((p) => p[b]));
+      return { x: mid, y: top, text: String(id) };
+    });
   }
 
   // Plane data (axes a, b: 0 = x, 1 = y, 2 = z) for one view, in SERIES order.
@@ -108,12 +144,14 @@ export class AreaViews {
       [this.track.data[a + 1], this.track.data[b + 1]],
       one(this.latestTruth),
       one(this.latest),
+      this.outlines(a, b),
     ];
   }
 
   // What a view must show: LEDs, track, truth, latest fix; the volume too when asked.
   neededPoints(a, b) {
-    const points = this.leds.map((p) => [p[a], p[b]]);
+    const leds = this.leds;
+    const points = leds.map((p) => [p[a], p[b]]);
     for (const s of [this.track, this.truth]) {
       const xs = s.data[a + 1];
       const ys = s.data[b + 1];

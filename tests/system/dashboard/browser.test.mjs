@@ -144,6 +144,12 @@ test('dashboard in Chromium against irpos-service on sim:', { timeout: 150000 },
     assert.ok(panels.truthColumn, 'simulator: the truth column is shown');
     assert.ok(panels.error > 0, 'simulator: the error plot has points');
     assert.equal(panels.conn, 'live');
+    // The fix panel names the LED set of the pose: 0, the one tripod without a site map.
+    const ledSetRow = () => [...document.querySelectorAll('#fix-rows tr')]
+      .find((tr) => tr.querySelector('th').textContent === 'LED set')?.querySelector('td')
+      .textContent;
+    await page.waitForFunction(`(${ledSetRow})() === '0'`, null, { timeout: 10000 })
+      .catch(async () => assert.fail(`fix panel LED set: ${await page.evaluate(ledSetRow)}`));
     const shot = path.join(artifacts, 'dashboard.png');
     await page.screenshot({ path: shot, fullPage: true });
     console.log(`screenshot: ${shot}`);
@@ -319,4 +325,72 @@ test('dashboard over HTTPS: openssl, curl and Chromium', { timeout: 120000 }, as
     assert.deepEqual(problems, [], 'no console errors or warnings over HTTPS');
     await context.close();
   });
+});
+
+// --site: the hello lists every LED set, and the top and side views draw each set's LEDs and
+// its closed triangle (the README's two-set example: set 2 is a mast, yaw -90°, at 15, 14.7, 2.6).
+test('the top and side views draw every LED set of --site', { timeout: 90000 }, async (t) => {
+  const dir = mkdtempSync(path.join(tmpdir(), 'irpos-site-'));
+  const site = path.join(dir, 'site.yaml');
+  writeFileSync(site, [
+    'sets:',
+    '  - id: 1',
+    '    translation_m: [0.3, 7.5, 0.5]',
+    '  - id: 2',
+    '    translation_m: [15, 14.7, 2.6]',
+    '    yaw_deg: -90',
+    '    leds:',
+    '      right_m: [0, -0.6, 0]',
+    '      front_m: [0.4, 0, 0.3]',
+    '      left_m: [0, 0.6, 0]',
+    ''].join('\n'));
+  const service = await startService({ exe: env('IRPOS_SERVICE'),
+    xmlProfiles: process.env.IRPOS_XML_PROFILES, extraArgs: ['--site', site] });
+  const browser = await chromium.launch({ executablePath: CHROMIUM, args: CHROMIUM_ARGS });
+  t.after(async () => {
+    await browser.close();
+    await stopService(service);
+    rmSync(dir, { recursive: true, force: true });
+  });
+  const page = await browser.newPage({ viewport: { width: 1440, height: 1400 } });
+  const problems = [];
+  page.on('console', (m) => {
+    if (m.type() === 'error' || m.type() === 'warning') problems.push(m.text());
+  });
+  page.on('pageerror', (e) => problems.push(`uncaught: ${e.message}`));
+  await page.goto(service.url);
+  await page.waitForFunction(() => {
+    const d = window.irposDashboard;
+    return d && d.counts.hello >= 1 && d.counts.fix >= 5;
+  }, null, { timeout: 20000 });
+  const hello = await page.evaluate(() => window.irposDashboard.hello);
+  assert.deepEqual(hello.site.sets.map((s) => s.id), [1, 2]);
+  const round = (v) => Math.round(v * 1000) / 1000;
+  // Set 2's front LED: 0.4 m along its x (world -y after the yaw), 0.3 m up.
+  assert.deepEqual(hello.site.sets[1].leds_m[1].map(round), [15, 14.3, 2.9]);
+  // What each view plots: series 2 the six LEDs, series 7 the two closed triangles (4 points
+  // each, a gap between them), in the view's two axes.
+  const drawn = await page.evaluate(() => {
+    const { topView, sideView } = window.irposDashboard.plots;
+    return { topLeds: topView.data[2], sideLeds: sideView.data[2], topOutline: topView.data[7],
+      sideOutline: sideView.data[7], topX: topView.scales.x, topY: topView.scales.y,
+      sideY: sideView.scales.y };
+  });
+  const expectedLeds = hello.site.sets.flatMap((s) => s.leds_m);
+  assert.deepEqual(drawn.topLeds, [expectedLeds.map((p) => p[0]), expectedLeds.map((p) => p[1])]);
+  assert.deepEqual(drawn.sideLeds, [expectedLeds.map((p) => p[0]), expectedLeds.map((p) => p[2])]);
+  assert.equal(drawn.topOutline[0].length, 9);
+  assert.equal(drawn.topOutline[0][4], null);
+  assert.deepEqual(drawn.topOutline[1].slice(5).map(round), [14.7, 14.3, 14.7, 14.7].map(round));
+  assert.deepEqual(drawn.sideOutline[1].slice(5).map(round), [2.6, 2.9, 2.6, 2.6]);
+  // Both sets inside what the views show.
+  for (const p of expectedLeds) {
+    assert.ok(p[0] >= drawn.topX.min && p[0] <= drawn.topX.max, `x ${p[0]} in the top view`);
+    assert.ok(p[1] >= drawn.topY.min && p[1] <= drawn.topY.max, `y ${p[1]} in the top view`);
+    assert.ok(p[2] >= drawn.sideY.min && p[2] <= drawn.sideY.max, `z ${p[2]} in the side view`);
+  }
+  const shot = path.join(env('IRPOS_ARTIFACTS'), 'dashboard-site.png');
+  await page.locator('#top-view').screenshot({ path: shot });
+  console.log(`screenshot: ${shot}`);
+  assert.deepEqual(problems, [], 'no console errors or warnings with a site map');
 });
