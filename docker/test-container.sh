@@ -103,7 +103,7 @@ uid=$(podman run --rm --pull=never --entrypoint id "$image" -u)
 [ "$uid" != 0 ] || fail "the image runs as root"
 log "runs as uid $uid ($(podman run --rm --pull=never --entrypoint id "$image" -un))"
 for exe in irpos-service irpos-can-bridge irpos-calibrate irpos-eval irpos-sim irpos-bench \
-  irpos-latency-bench irpos-dds-echo; do
+  irpos-latency-bench irpos-dds-echo irpos-site; do
   podman run --rm --pull=never --entrypoint "$exe" "$image" --help >/dev/null ||
     fail "$exe --help in the image"
 done
