@@ -1,5 +1,6 @@
-// ServicePublisher (Fast DDS) -> a plain Cyclone DDS C program (interop/cyclone_pose_reader.c), the
-// way a ROS 2 node on rmw_cyclonedds would read rt/irpos/pose. UDPv4 on loopback only.
+// ServicePublisher (Fast DDS) -> plain Cyclone DDS C programs (interop/cyclone_*_reader.c), the
+// way a ROS 2 node on rmw_cyclonedds would read rt/irpos/pose, PX4's topic and, joining late, the
+// latched rt/irpos/site. UDPv4 on loopback only.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
