@@ -19,9 +19,11 @@ enum class Attitude { None, Imu };
 
 // The irpos pipeline as irpos-eval runs it: reset on frames that do not continue the last one,
 // the installation's photometry learned on the calibration flight.
+// max_ranked: vision::TripletParams::max_ranked (0: the default, off).
 std::vector<eval::Row> evaluateScenario(const std::string& name, std::uint64_t seed = 1,
-                                        Attitude attitude = Attitude::Imu) {
-  const vision::VisionConfig config;
+                                        Attitude attitude = Attitude::Imu, int max_ranked = 0) {
+  vision::VisionConfig config;
+  config.triplet.max_ranked = max_ranked;
   sim::SimConfig sim_config;
   sim_config.camera = config.camera;
   sim_config.seed = seed;
@@ -126,6 +128,16 @@ TEST(Accuracy, NoScenarioEverGivesAWrongFix) {
       EXPECT_EQ(t.unreadable, 0U) << name << " seed " << seed;
     }
     EXPECT_LE(wrong, knownWrongWithImu(name)) << name << ", seeds 1 and 7";
+  }
+}
+
+// The opt-in rule for pane grids (docs/vision.md, "Every rival resected"): with the rivals of the
+// chosen triple resected down to rank 128, window_panes' one-LED-and-two-panes fixes (seed 7, 4 m)
+// become AMBIGUOUS (off by default: it costs the sunny lab's valid fixes, docs/accuracy.md).
+TEST(Accuracy, EveryRivalResectedWindowPanesGivesNoWrongFix) {
+  for (const std::uint64_t seed : {1ULL, 7ULL}) {
+    const Totals t = total(evaluateScenario("window_panes", seed, Attitude::Imu, 128));
+    EXPECT_EQ(t.wrong, 0U) << "seed " << seed;
   }
 }
 

@@ -273,6 +273,10 @@ std::vector<std::string> validate(const ServiceConfig& c) {
   bounded("vision.max_abs_roll_deg", v.max_abs_roll_deg, 1, 180, "must be in [1, 180] degrees");
   bounded("vision.max_abs_pitch_deg", v.max_abs_pitch_deg, 1, 90, "must be in [1, 90] degrees");
   bounded("vision.max_elongation", v.max_elongation, 1, 100, "must be in [1, 100]");
+  if (v.max_ranked_triples < 0 || v.max_ranked_triples > vision::TripletResult::kRankedCapacity) {
+    e.push_back("vision.max_ranked_triples: " + std::to_string(v.max_ranked_triples) +
+                " must be 0.." + std::to_string(vision::TripletResult::kRankedCapacity));
+  }
   bounded("vision.same_pose_m", v.same_pose_m, 0, 10, "must be in [0, 10] m");
   bounded("vision.same_pose_range_fraction", v.same_pose_range_fraction, 0, 1, "must be in [0, 1]");
   bounded("vision.evidence_margin", v.evidence_margin, 0, 10, "must be in [0, 10]");

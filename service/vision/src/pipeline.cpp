@@ -266,9 +266,15 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
     }
     return x;
   };
+  bool rivals_complete = false;  // every triple within rival_margin of the best was resected
   for (int r = 0; r < tr.ranked_count; ++r) {
     const RankedTriple& cand = tr.ranked[r];
-    if (n_plausible > 0 && cand.score - evidence[0].cost >= cfg.triplet.rival_margin) break;
+    if (n_plausible > 0 && cand.score - evidence[0].cost >= cfg.triplet.rival_margin) {
+      rivals_complete = true;
+      break;
+    }
+    // Beyond the first kMaxRanked only the rivals of a plausible pose are resected (max_ranked).
+    if (n_plausible == 0 && r >= TripletResult::kMaxRanked) break;
     Fix c = candidateFix(cand.abc);
     const bool only_photometry = solveTriple(c, recent, attitude);
     if (only_photometry && !attitude && !photometric_rival) photometric_rival = c;
@@ -359,6 +365,18 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
       return rejected(plausible[chosen_index], FixStatus::Ambiguous,
                       "a look-alike triple, rejected only for its blob sizes, is a rival");
     }
+  }
+  // With TripletParams::max_ranked set: the ranked list ended before the rival margin did, so
+  // triples that score as well as the chosen one were never resected and nothing says they are not
+  // the LEDs (window_panes, seed 7: one LED and two panes chosen while the LEDs' own triple ranked
+  // below the 24th of ~500 pane triples; 4 wrong fixes with the attitude). No fix rather than a
+  // choice among the rivals that happened to be ranked.
+  rivals_complete = rivals_complete || tr.passed <= tr.ranked_count ||
+                    tr.first_unranked_score - evidence[0].cost >= cfg.triplet.rival_margin;
+  if (cfg.triplet.max_ranked > 0 && !mirrored && !rivals_complete) {
+    plausible[chosen_index].timings = spent;
+    return rejected(plausible[chosen_index], FixStatus::Ambiguous,
+                    "more look-alike triples than are resected score as well as the best");
   }
   Fix& chosen = plausible[chosen_index];
   chosen.timings = spent;

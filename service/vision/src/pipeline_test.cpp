@@ -164,6 +164,26 @@ TEST(Pipeline, SurvivorOfAnAmbiguousFrameIsNoFix) {
   EXPECT_TRUE(forgetful.process(hidden, {0, kFrame}).valid());
 }
 
+// A rival that was never resected cannot make a frame AMBIGUOUS: a pane grid ranks hundreds of
+// triples as well as the LEDs', and the simulator's window_panes (seed 7, with the attitude) chose
+// one LED and two panes while the LEDs' triple ranked below the list. With every rival resected
+// (TripletParams::max_ranked) but the list cut to one triple, a frame two complete LED images
+// explain stays AMBIGUOUS.
+TEST(Pipeline, RivalsBeyondTheRankedListGiveNoFix) {
+  const CameraModel cam = CameraModel::reference();
+  cv::Mat both;
+  cv::max(render(cam, lookingAtTripod({4, 0.5, 0.2})),
+          render(cam, lookingAtTripod({8, 2.5, 0.2}, 0, -0.5)), both);
+  ASSERT_EQ(Pipeline{VisionConfig{}}.process(both, {}).status, FixStatus::Ambiguous);
+  VisionConfig cut;
+  cut.triplet.max_ranked = 1;
+  const Fix f = Pipeline{cut}.process(both, {});
+  EXPECT_EQ(f.status, FixStatus::Ambiguous) << f.detail;
+  // One image alone ranks one triple: nothing left untested, a fix.
+  const Fix alone = Pipeline{cut}.process(render(cam, lookingAtTripod({4, 0.5, 0.2})), {});
+  EXPECT_TRUE(alone.valid()) << alone.detail;
+}
+
 TEST(Pipeline, FloorReflectionsAreNotTakenForTheLeds) {
   const CameraModel cam = CameraModel::reference();
   // Low enough that the reflection's pose (2.4 m higher) is still inside the flight volume, so

@@ -14,6 +14,9 @@ std::string validate(const TripletParams& p) {
     why << "need 0 <= min_radius_px < max_radius_px; ";
   }
   if (p.max_candidates < 3 || p.max_candidates > 64) why << "max_candidates must be 3..64; ";
+  if (p.max_ranked < 0 || p.max_ranked > TripletResult::kRankedCapacity) {
+    why << "max_ranked must be 0.." << TripletResult::kRankedCapacity << "; ";
+  }
   if (!(p.max_elongation >= 1)) why << "max_elongation must be >= 1; ";
   if (p.shape_min_area_px < 1) why << "shape_min_area_px must be >= 1; ";
   if (!(p.max_radius_deviation > 0)) why << "max_radius_deviation must be > 0; ";
@@ -186,9 +189,15 @@ TripletResult selectTriplet(std::span<const Blob> blobs, const TripletParams& p,
   }
   std::sort(passed.begin(), passed.end(),
             [](const Scored& a, const Scored& b) { return a.score < b.score; });
+  const int ranked_max = p.max_ranked > 0 ? std::min(p.max_ranked, TripletResult::kRankedCapacity)
+                                          : TripletResult::kMaxRanked;
   for (const Scored& s : passed) {
-    if (result.ranked_count == TripletResult::kMaxRanked) break;
+    if (result.ranked_count == ranked_max) break;
     result.ranked[result.ranked_count++] = {s.abc, s.score};
+  }
+  result.passed = static_cast<int>(passed.size());
+  if (result.passed > result.ranked_count) {
+    result.first_unranked_score = passed[static_cast<std::size_t>(result.ranked_count)].score;
   }
   result.abc = result.ranked[0].abc;
   result.score = result.ranked[0].score;

@@ -56,6 +56,10 @@ struct VisionSettings {
   double max_abs_pitch_deg = vision::OrientationPrior{}.max_abs_pitch_deg;
   // Rounder than this to be an LED (vision::TripletParams).
   double max_elongation = vision::TripletParams{}.max_elongation;
+  // Every rival resected (vision::TripletParams::max_ranked): 0 off (default), 1..128: the rivals
+  // of the best plausible triple are resected down to this rank, and a frame whose rivals go on
+  // beyond it gives no fix.
+  int max_ranked_triples = vision::TripletParams{}.max_ranked;
   // Ambiguity rule (vision::RivalParams): poses closer than same_pose_m + same_pose_range_fraction
   // * range are one pose; a rival within evidence_margin of the best evidence makes it ambiguous.
   double same_pose_m = vision::RivalParams{}.same_pose_m;

@@ -68,8 +68,15 @@ struct TripletParams {
   double flux_weight = 0.2;        // weight of the brightness term in the score
   double ambiguity_margin = 0.02;  // runner-up score this close to the best: Ambiguous
   double rival_margin = 0.15;      // triples this close to the best are resected as rivals
-  double tracking_weight = 1.0;    // weight of the distance to the prediction
-  double tracking_gate = 0.5;      // max mean distance to the prediction, fraction of |AC|
+  // Every rival resected (opt-in): 0 (default) ranks TripletResult::kMaxRanked triples and
+  // chooses among the plausible ones of those. 1..TripletResult::kRankedCapacity: once a triple
+  // has given a plausible pose, its rivals (within rival_margin) are resected down to this rank,
+  // and a frame whose rivals go on beyond it gives no fix (Ambiguous). 128 removes the simulator's
+  // last wrong fixes of window_panes but halves the sunny lab's valid fixes with the attitude on
+  // the independent renderer (docs/vision.md, "Rivals"; docs/accuracy.md).
+  int max_ranked = 0;
+  double tracking_weight = 1.0;  // weight of the distance to the prediction
+  double tracking_gate = 0.5;    // max mean distance to the prediction, fraction of |AC|
 };
 
 std::string validate(const TripletParams& params);
@@ -101,11 +108,22 @@ struct TripletResult {
   double score = 0;                    // its score
   int candidates = 0;                  // blobs of LED size considered
   // The best triples, best first (ranked[0] is abc).
-  // 24: more let more of a sunlit window's pane triples be resected, and on the independent
-  // renderer's frames more of them passed as wrong fixes (docs/accuracy.md).
+  // Resected while none has given a plausible pose: the first kMaxRanked. 24: more let more of a
+  // sunlit window's pane triples be resected, and on the independent renderer's frames more of
+  // them passed as wrong fixes (docs/accuracy.md).
   static constexpr int kMaxRanked = 24;
-  std::array<RankedTriple, kMaxRanked> ranked{};
+  // Once one is plausible, its rivals (within TripletParams::rival_margin of it) are resected on
+  // down the list, up to TripletParams::max_ranked (at most kRankedCapacity): a pane grid gives
+  // hundreds of triples as good as the LEDs', and a rival never resected cannot make the frame
+  // Ambiguous (docs/vision.md, "Rivals").
+  static constexpr int kRankedCapacity = 128;
+  std::array<RankedTriple, kRankedCapacity> ranked{};
   int ranked_count = 0;
+  // Triples that passed the radius and geometry tests, ranked or not (ranked_count <= passed).
+  int passed = 0;
+  // The score of the best triple that passed but was not ranked (when passed > ranked_count):
+  // within TripletParams::rival_margin of a chosen triple's, a rival nobody resected.
+  double first_unranked_score = 0;
 };
 
 // predicted_px: expected image positions of A, B, C (e.g. the last fix's), for tracking.
