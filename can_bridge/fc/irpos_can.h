@@ -23,6 +23,11 @@
  * identifier (e.g. a bridge restart, whose counters start at 0 again) its alive counter is taken
  * as is, not checked. fix.valid ignores the *_CLAMPED flags: a clamped value sits at its range
  * limit; check fix.flags if that matters to you.
+ * The LED-set frame (base + 4, issue #16) is optional: a fix completes with the three frames
+ * above; fix.led_set is the set id of that group's LED-set frame, IRPOS_CAN_NO_LED_SET until it
+ * arrives (bridges before it never send it). The bridge sends it right after the quality frame:
+ * when it comes after its group completed, it sets rx.fix.led_set and returns IRPOS_CAN_LED_SET.
+ * A decoder before this frame ignores base + 4 (IRPOS_CAN_IGNORED) and keeps working.
  * Not re-entrant: call irpos_can_rx_frame from one context, or guard rx.
  */
 #ifndef IRPOS_CAN_H
@@ -39,6 +44,7 @@ extern "C" {
 #define IRPOS_CAN_OFF_ORIENTATION 1u   /* base + 1 */
 #define IRPOS_CAN_OFF_QUALITY 2u       /* base + 2 */
 #define IRPOS_CAN_OFF_STATUS 3u        /* base + 3 */
+#define IRPOS_CAN_OFF_LED_SET 4u       /* base + 4, sent with each fix after the quality frame */
 #define IRPOS_CAN_DATA_ID_BASE 0x1E00u /* E2E Data ID = 0x1E00 + offset */
 
 #ifndef IRPOS_CAN_RESYNC_MS
@@ -47,6 +53,7 @@ extern "C" {
 
 #define IRPOS_CAN_NA_S16 (-32768) /* signed signal not available (NaN at the bridge) */
 #define IRPOS_CAN_NA_U16 65535u   /* unsigned signal not available / no fix yet */
+#define IRPOS_CAN_NO_LED_SET 255u /* fix.led_set: not known (or no LED-set frame received) */
 
 /* Quality flags (quality frame byte 3). */
 #define IRPOS_CAN_FLAG_POS_CLAMPED 0x01u
@@ -65,6 +72,7 @@ extern "C" {
 #define IRPOS_CAN_PARTIAL 1       /* part of a group, stored */
 #define IRPOS_CAN_FIX 2           /* a group completed: rx->fix updated */
 #define IRPOS_CAN_STATUS 3        /* status frame: rx->status updated */
+#define IRPOS_CAN_LED_SET 4       /* LED-set frame of the last fix: rx->fix.led_set updated */
 #define IRPOS_CAN_ERR_LEN (-1)    /* not 8 bytes */
 #define IRPOS_CAN_ERR_CRC (-2)    /* CRC mismatch */
 #define IRPOS_CAN_ERR_REPEAT (-3) /* same alive counter as the previous frame of this id */
@@ -77,6 +85,7 @@ typedef struct {
   uint16_t residual_cpx; /* RMS reprojection error, 0.01 px (NA_U16: not available) */
   uint16_t sigma_mm;     /* sqrt(trace(position covariance)), mm (NA_U16: not available) */
   uint8_t group;         /* the group counter, 0..15 */
+  uint8_t led_set;       /* LED set of the pose, 0..254; IRPOS_CAN_NO_LED_SET: not known */
   uint8_t valid;         /* 1: fix_status Ok and no invalid input */
   uint32_t rx_ms;        /* tick when the group completed */
 } irpos_can_fix;
@@ -96,9 +105,9 @@ typedef struct {
 
 typedef struct {
   uint32_t base_id;          /* identifier of the position frame */
-  uint8_t last_alive[4];     /* last alive counter per frame type */
-  uint8_t seen[4];           /* 1 once a frame of that type was accepted */
-  uint32_t last_rx_ms[4];    /* tick of the last accepted frame per type */
+  uint8_t last_alive[5];     /* last alive counter per frame type (offsets 0..4) */
+  uint8_t seen[5];           /* 1 once a frame of that type was accepted */
+  uint32_t last_rx_ms[5];    /* tick of the last accepted frame per type */
   uint8_t pend_group;        /* group counter of the partial group */
   uint8_t pend_mask;         /* bit per frame type received for pend_group */
   irpos_can_fix pend;        /* the partial group */
@@ -156,7 +165,7 @@ static inline int irpos_can_rx_frame(irpos_can_rx* rx, uint32_t id, const uint8_
                                      uint8_t len, uint32_t now_ms) {
   uint32_t off;
   uint8_t alive, group;
-  if (id < rx->base_id || id - rx->base_id > IRPOS_CAN_OFF_STATUS) return IRPOS_CAN_IGNORED;
+  if (id < rx->base_id || id - rx->base_id > IRPOS_CAN_OFF_LED_SET) return IRPOS_CAN_IGNORED;
   off = id - rx->base_id;
   if (len != 8u) return IRPOS_CAN_ERR_LEN;
   if (irpos_can_e2e_crc(off, data) != data[0]) {
@@ -190,12 +199,20 @@ static inline int irpos_can_rx_frame(irpos_can_rx* rx, uint32_t id, const uint8_
     rx->have_status = 1u;
     return IRPOS_CAN_STATUS;
   }
+  if (off == IRPOS_CAN_OFF_LED_SET && rx->have_fix && rx->fix.group == group &&
+      (rx->pend_mask == 0u || rx->pend_group != group)) {
+    rx->fix.led_set = data[2]; /* the usual order: after its group completed */
+    return IRPOS_CAN_LED_SET;
+  }
   if (rx->pend_mask != 0u && rx->pend_group != group) {
     ++rx->discarded_groups; /* never mix frames of two fixes */
     rx->pend_mask = 0u;
   }
+  if (rx->pend_mask == 0u) rx->pend.led_set = IRPOS_CAN_NO_LED_SET; /* a new group */
   rx->pend_group = group;
-  if (off == IRPOS_CAN_OFF_POSITION) {
+  if (off == IRPOS_CAN_OFF_LED_SET) {
+    rx->pend.led_set = data[2]; /* came before the rest of its group */
+  } else if (off == IRPOS_CAN_OFF_POSITION) {
     rx->pend.pos_mm[0] = irpos_can_s16(data + 2);
     rx->pend.pos_mm[1] = irpos_can_s16(data + 4);
     rx->pend.pos_mm[2] = irpos_can_s16(data + 6);
@@ -210,7 +227,7 @@ static inline int irpos_can_rx_frame(irpos_can_rx* rx, uint32_t id, const uint8_
     rx->pend.sigma_mm = irpos_can_u16(data + 6);
   }
   rx->pend_mask = (uint8_t)(rx->pend_mask | (1u << off));
-  if (rx->pend_mask != 0x07u) return IRPOS_CAN_PARTIAL;
+  if ((rx->pend_mask & 0x07u) != 0x07u) return IRPOS_CAN_PARTIAL;
   rx->pend.group = group;
   rx->pend.valid =
       (uint8_t)(rx->pend.fix_status == 0u && !(rx->pend.flags & IRPOS_CAN_FLAG_INVALID_INPUT));

@@ -133,7 +133,7 @@ void Bridge::takeFix(std::int64_t now) {
   have_fix_ = true;
   last_status_ = r->fix.status;
   last_fix_ns_ = r->received_ns;
-  const std::array<CanFrame, 3> frames = encodeFix(r->fix, encoder_, options_.encoder);
+  const std::array<CanFrame, kFixFrames> frames = encodeFix(r->fix, encoder_, options_.encoder);
   if (!socket_->isOpen()) {
     ++work_.fixes_dropped;  // nowhere to send it; the status frames resume with the link
     return;

@@ -136,12 +136,12 @@ std::vector<std::string> validate(const BridgeConfig& c) {
     e.push_back("can.interface: " + common::quoteValue(ifname) + " is not an interface name (1.." +
                 std::to_string(IFNAMSIZ - 1) + " characters, no '/', ':' or spaces)");
   }
-  const long long max_base = c.can.extended_ids ? 0x1FFFFFFF - 3 : 0x7FF - 3;
+  const long long max_base = c.can.extended_ids ? 0x1FFFFFFF - 4 : 0x7FF - 4;  // base + 0..4
   if (c.can.base_id < 0 || c.can.base_id > max_base) {
     std::ostringstream s;
     s << "can.base_id: 0x" << std::hex << c.can.base_id << " is out of range 0x0..0x" << max_base
-      << (c.can.extended_ids ? " (base + 3 must fit 29 bits)"
-                             : " (base + 3 must fit 11 bits; can.extended_ids for 29)");
+      << (c.can.extended_ids ? " (base + 4 must fit 29 bits)"
+                             : " (base + 4 must fit 11 bits; can.extended_ids for 29)");
     e.push_back(s.str());
   }
   range("can.tx_pending_fixes", c.can.tx_pending_fixes, 1, 64);

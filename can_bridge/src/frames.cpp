@@ -60,9 +60,10 @@ CanFrame seal(FrameOffset type, std::array<std::uint8_t, 8> data, std::uint8_t g
 
 void validate(const EncoderConfig& config) {
   const std::uint32_t max_id = config.extended ? 0x1FFFFFFFu : 0x7FFu;
-  if (config.base_id > max_id - 3) {
-    throw std::invalid_argument(config.extended ? "CAN base_id + 3 must fit 29 bits"
-                                                : "CAN base_id + 3 must fit 11 bits");
+  constexpr std::uint32_t kLastOffset = kFrameTypes - 1;
+  if (config.base_id > max_id - kLastOffset) {
+    throw std::invalid_argument(config.extended ? "CAN base_id + 4 must fit 29 bits"
+                                                : "CAN base_id + 4 must fit 11 bits");
   }
 }
 
@@ -101,8 +102,8 @@ YawPitchRoll toYawPitchRoll(const Eigen::Quaterniond& q) {
   return e;
 }
 
-std::array<CanFrame, 3> encodeFix(const vision::Fix& fix, EncoderState& state,
-                                  const EncoderConfig& config) {
+std::array<CanFrame, kFixFrames> encodeFix(const vision::Fix& fix, EncoderState& state,
+                                           const EncoderConfig& config) {
   validate(config);
   bool pos_clamped = false, ori_clamped = false, res_clamped = false, sig_clamped = false;
   bool invalid = false;
@@ -142,6 +143,10 @@ std::array<CanFrame, 3> encodeFix(const vision::Fix& fix, EncoderState& state,
   if (fix.tracking) flags |= kTracking;
   qual[3] = flags;
 
+  // Bytes 3..7 stay 0: reserved for later signals, which then read 0 from this bridge.
+  std::array<std::uint8_t, 8> set{};
+  set[2] = fix.led_set;
+
   const std::uint8_t group = state.group;
   state.group = static_cast<std::uint8_t>((group + 1u) & 0x0Fu);
   state.last_group = group;
@@ -150,7 +155,8 @@ std::array<CanFrame, 3> encodeFix(const vision::Fix& fix, EncoderState& state,
   if (!fix.valid() || invalid) ++state.invalid_fixes;
   return {seal(FrameOffset::Position, pos, group, state, config),
           seal(FrameOffset::Orientation, ori, group, state, config),
-          seal(FrameOffset::Quality, qual, group, state, config)};
+          seal(FrameOffset::Quality, qual, group, state, config),
+          seal(FrameOffset::LedSet, set, group, state, config)};
 }
 
 BridgeState bridgeState(const StatusInput& input, const EncoderState& state,

@@ -19,12 +19,20 @@ test('CRC-8/SAE-J1850 check value', () => {
   assert.equal(crc8([...Buffer.from('123456789')]), 0x4b);
 });
 
-test('the DBC has the four messages at the default base', () => {
+test('the DBC has the five messages at the default base', () => {
   const ids = [...db.messages.values()].map((m) => m.id).sort();
-  assert.deepEqual(ids, [0x300, 0x301, 0x302, 0x303]);
+  assert.deepEqual(ids, [0x300, 0x301, 0x302, 0x303, 0x304]);
 });
 
-test('fixture is not empty', () => assert.ok(frames.length >= 16));
+test('fixture is not empty', () => assert.ok(frames.length >= 20));
+
+// The LED-set frame (issue #16): one per fix, after its quality frame, every set id kind.
+test('fixture has an LED-set frame per fix', () => {
+  const sets = frames.filter((f) => f.id === 0x304);
+  assert.equal(sets.length, frames.filter((f) => f.id === 0x302).length);
+  assert.deepEqual([...new Set(sets.map((f) => f.expect.LedSet))].sort((a, b) => a - b),
+                   [0, 3, 254, 255]);
+});
 
 for (const [n, f] of frames.entries()) {
   test(`frame ${n} (0x${f.id.toString(16)}) decodes to the encoder's input`, () => {

@@ -124,6 +124,7 @@ TEST(Bridge, FixesGoOutAtOnceAndStatusTurnsOk) {
   EXPECT_EQ(Rig::posX(pos[0].frame), 1234);
   EXPECT_EQ(r.frames(FrameOffset::Orientation).size(), 1u);
   EXPECT_EQ(r.frames(FrameOffset::Quality).size(), 1u);
+  EXPECT_EQ(r.frames(FrameOffset::LedSet).size(), 1u);  // the fourth frame of the fix
   const auto status = r.frames(FrameOffset::Status);
   ASSERT_EQ(status.size(), 2u);  // t=0 Stale, then the change to Ok right away
   EXPECT_EQ(Rig::state(status[1].frame), BridgeState::Ok);
@@ -131,7 +132,7 @@ TEST(Bridge, FixesGoOutAtOnceAndStatusTurnsOk) {
   const BridgeCounters c = r.bridge.counters();
   EXPECT_EQ(c.fixes_received, 1u);
   EXPECT_EQ(c.fixes_sent, 1u);
-  EXPECT_EQ(c.frames_sent, 5u);
+  EXPECT_EQ(c.frames_sent, 6u);  // 4 of the fix + 2 status
   EXPECT_EQ(c.status_frames_sent, 2u);
   EXPECT_EQ(c.state, BridgeState::Ok);
 }
@@ -243,6 +244,7 @@ TEST(Bridge, FullTxQueueDropsOldestPendingFix) {
   EXPECT_EQ(Rig::posX(pos[0].frame), 4);
   EXPECT_EQ(Rig::posX(pos[1].frame), 5);
   EXPECT_EQ(Rig::posX(pos[2].frame), 6);
+  EXPECT_EQ(r.frames(FrameOffset::LedSet).size(), 3u);  // dropped with its fix, sent with it
   c = r.bridge.counters();
   EXPECT_EQ(c.fixes_sent, 3u);
   EXPECT_EQ(c.fixes_dropped, 3u);

@@ -127,8 +127,8 @@ TEST(BridgeConfig, ValidationNamesKeyAndValue) {
   c.bridge.max_rate_hz = 0.5;
   EXPECT_TRUE(hasProblem(c, "bridge.max_rate_hz: 0.5 must be 0"));
   c = {};
-  c.can.base_id = 0x7FD;  // 0x7FD + 3 > 0x7FF
-  EXPECT_TRUE(hasProblem(c, "can.base_id: 0x7fd is out of range 0x0..0x7fc"));
+  c.can.base_id = 0x7FC;  // 0x7FC + 4 (the LED-set frame) > 0x7FF
+  EXPECT_TRUE(hasProblem(c, "can.base_id: 0x7fc is out of range 0x0..0x7fb"));
   c.can.extended_ids = true;
   EXPECT_TRUE(validate(c).empty());
   c = {};

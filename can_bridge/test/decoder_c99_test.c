@@ -30,12 +30,13 @@ static irpos_shim_fix sample(int32_t x) {
   s.status = 0u;
   s.residual_cpx = 123;
   s.sigma_mm = 42;
+  s.led_set = 7u;
   return s;
 }
 
 static void test_round_trip(void) {
   irpos_can_rx rx;
-  irpos_shim_frame f[3];
+  irpos_shim_frame f[IRPOS_SHIM_FIX_FRAMES];
   irpos_shim_fix s = sample(1234);
   irpos_can_init(&rx, BASE);
   irpos_shim_reset(BASE);
@@ -58,7 +59,7 @@ static void test_round_trip(void) {
 
 static void test_bad_crc(void) {
   irpos_can_rx rx;
-  irpos_shim_frame f[3];
+  irpos_shim_frame f[IRPOS_SHIM_FIX_FRAMES];
   irpos_shim_fix s = sample(1);
   int byte, bit;
   irpos_can_init(&rx, BASE);
@@ -82,7 +83,7 @@ static void test_bad_crc(void) {
 
 static void test_group_mixing(void) {
   irpos_can_rx rx;
-  irpos_shim_frame a[3], b[3];
+  irpos_shim_frame a[IRPOS_SHIM_FIX_FRAMES], b[IRPOS_SHIM_FIX_FRAMES];
   irpos_shim_fix sa = sample(1111), sb = sample(2222);
   irpos_can_init(&rx, BASE);
   irpos_shim_reset(BASE);
@@ -99,7 +100,7 @@ static void test_group_mixing(void) {
 
 static void test_skip_and_status(void) {
   irpos_can_rx rx;
-  irpos_shim_frame f1[3], f2[3], st;
+  irpos_shim_frame f1[IRPOS_SHIM_FIX_FRAMES], f2[IRPOS_SHIM_FIX_FRAMES], st;
   irpos_shim_fix s = sample(7);
   int i;
   irpos_can_init(&rx, BASE);
@@ -126,8 +127,57 @@ static void test_skip_and_status(void) {
   CHECK(feed(&rx, &st, 0u + IRPOS_CAN_RESYNC_MS) == IRPOS_CAN_ERR_REPEAT);
   CHECK(feed(&rx, &st, 1u + IRPOS_CAN_RESYNC_MS) == IRPOS_CAN_STATUS);
   CHECK(irpos_can_rx_frame(&rx, 0x2FFu, st.data, 8u, 0u) == IRPOS_CAN_IGNORED);
-  CHECK(irpos_can_rx_frame(&rx, BASE + 4u, st.data, 8u, 0u) == IRPOS_CAN_IGNORED);
+  CHECK(irpos_can_rx_frame(&rx, BASE + 5u, st.data, 8u, 0u) == IRPOS_CAN_IGNORED);
   CHECK(irpos_can_rx_frame(&rx, BASE, st.data, 7u, 0u) == IRPOS_CAN_ERR_LEN);
+}
+
+/* Issue #16: the LED-set frame (base + 4) of a group, after the three (the bridge's order), before
+ * them (another transmit order), or missing (a bridge before it). */
+static void test_led_set(void) {
+  irpos_can_rx rx;
+  irpos_shim_frame f[IRPOS_SHIM_FIX_FRAMES];
+  irpos_shim_fix s = sample(55);
+  int i;
+  irpos_can_init(&rx, BASE);
+  irpos_shim_reset(BASE);
+  irpos_shim_encode_fix(&s, f);
+  CHECK(f[3].id == BASE + IRPOS_CAN_OFF_LED_SET);
+  for (i = 0; i < 2; ++i) CHECK(feed(&rx, &f[i], 0u) == IRPOS_CAN_PARTIAL);
+  CHECK(feed(&rx, &f[2], 0u) == IRPOS_CAN_FIX);
+  CHECK(rx.fix.led_set == IRPOS_CAN_NO_LED_SET); /* not arrived yet */
+  CHECK(feed(&rx, &f[3], 0u) == IRPOS_CAN_LED_SET);
+  CHECK(rx.fix.led_set == 7u && rx.fix.pos_mm[0] == 55 && rx.discarded_groups == 0u);
+  CHECK(feed(&rx, &f[3], 0u) == IRPOS_CAN_ERR_REPEAT);
+
+  s.led_set = 3u; /* set frame first */
+  irpos_shim_encode_fix(&s, f);
+  CHECK(feed(&rx, &f[3], 10u) == IRPOS_CAN_PARTIAL);
+  for (i = 0; i < 2; ++i) CHECK(feed(&rx, &f[i], 10u) == IRPOS_CAN_PARTIAL);
+  CHECK(feed(&rx, &f[2], 10u) == IRPOS_CAN_FIX);
+  CHECK(rx.fix.led_set == 3u && rx.discarded_groups == 0u);
+
+  s.led_set = 254u; /* set frame lost or never sent: the fix is used, its set unknown */
+  irpos_shim_encode_fix(&s, f);
+  for (i = 0; i < 3; ++i) feed(&rx, &f[i], 20u);
+  CHECK(rx.have_fix && rx.fix.valid && rx.fix.led_set == IRPOS_CAN_NO_LED_SET);
+
+  s.led_set = 255u; /* the bridge knows no set: sent as such */
+  irpos_shim_encode_fix(&s, f);
+  for (i = 0; i < 4; ++i) feed(&rx, &f[i], 30u);
+  CHECK(rx.fix.led_set == IRPOS_CAN_NO_LED_SET && rx.lost_frames == 1u);
+
+  s.led_set = 9u; /* E2E like the other frames: a flipped bit, or a set frame of another group */
+  irpos_shim_encode_fix(&s, f);
+  for (i = 0; i < 3; ++i) feed(&rx, &f[i], 40u);
+  f[3].data[2] = (uint8_t)(f[3].data[2] ^ 0x01u);
+  CHECK(feed(&rx, &f[3], 40u) == IRPOS_CAN_ERR_CRC);
+  CHECK(rx.fix.led_set == IRPOS_CAN_NO_LED_SET);
+  {
+    irpos_shim_frame g[IRPOS_SHIM_FIX_FRAMES];
+    irpos_shim_encode_fix(&s, g); /* next group */
+    CHECK(feed(&rx, &g[3], 40u) == IRPOS_CAN_PARTIAL);
+    CHECK(rx.fix.led_set == IRPOS_CAN_NO_LED_SET); /* not attached to the last fix */
+  }
 }
 
 int main(void) {
@@ -135,6 +185,7 @@ int main(void) {
   test_bad_crc();
   test_group_mixing();
   test_skip_and_status();
+  test_led_set();
   if (g_failures == 0) printf("irpos_can C99 decoder: all checks passed\n");
   return g_failures == 0 ? 0 : 1;
 }

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "irpos/can/frames.hpp"
 #include "irpos_can.h"
@@ -34,11 +35,22 @@ irpos_can_fix roundTrip(const vision::Fix& fix) {
   const EncoderConfig cfg;
   irpos_can_rx rx;
   irpos_can_init(&rx, cfg.base_id);
-  int last = 0;
+  std::vector<int> results;
   for (const auto& f : encodeFix(fix, st, cfg))
-    last = irpos_can_rx_frame(&rx, f.id, f.data.data(), f.len, 0);
-  EXPECT_EQ(last, IRPOS_CAN_FIX);
+    results.push_back(irpos_can_rx_frame(&rx, f.id, f.data.data(), f.len, 0));
+  // The group completes on the quality frame; the LED-set frame follows it.
+  EXPECT_EQ(results, (std::vector<int>{IRPOS_CAN_PARTIAL, IRPOS_CAN_PARTIAL, IRPOS_CAN_FIX,
+                                       IRPOS_CAN_LED_SET}));
   return rx.fix;
+}
+
+TEST(RoundTrip, LedSet) {
+  for (const int set : {0, 1, 254, 255}) {
+    auto f = okFix();
+    f.led_set = static_cast<std::uint8_t>(set);
+    EXPECT_EQ(roundTrip(f).led_set, set);
+  }
+  static_assert(IRPOS_CAN_NO_LED_SET == vision::kNoLedSet);
 }
 
 TEST(RoundTrip, PositionLimits) {

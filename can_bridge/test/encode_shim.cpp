@@ -24,7 +24,8 @@ extern "C" void irpos_shim_reset(uint32_t base_id) {
   g_config.base_id = base_id;
 }
 
-extern "C" void irpos_shim_encode_fix(const irpos_shim_fix* in, irpos_shim_frame out[3]) {
+extern "C" void irpos_shim_encode_fix(const irpos_shim_fix* in,
+                                      irpos_shim_frame out[IRPOS_SHIM_FIX_FRAMES]) {
   constexpr double kCdegToRad = 3.14159265358979323846 / 18000.0;
   irpos::vision::Fix fix;
   fix.status = static_cast<irpos::vision::FixStatus>(in->status);
@@ -35,8 +36,11 @@ extern "C" void irpos_shim_encode_fix(const irpos_shim_fix* in, irpos_shim_frame
   fix.residual_px = in->residual_cpx / 100.0;
   const double s_m = in->sigma_mm / 1000.0;
   fix.position_cov_m2 = Eigen::Matrix3d::Identity() * (s_m * s_m / 3.0);
+  fix.led_set = in->led_set;
   const auto frames = irpos::can::encodeFix(fix, g_state, g_config);
-  for (int i = 0; i < 3; ++i) copyOut(frames[static_cast<std::size_t>(i)], &out[i]);
+  static_assert(frames.size() == IRPOS_SHIM_FIX_FRAMES);
+  for (int i = 0; i < IRPOS_SHIM_FIX_FRAMES; ++i)
+    copyOut(frames[static_cast<std::size_t>(i)], &out[i]);
 }
 
 extern "C" void irpos_shim_encode_status(int have_fix, uint8_t last_status, int64_t age_ms,

@@ -78,22 +78,50 @@ TEST(Encoder, IdentifiersFromBase) {
   EXPECT_EQ(f[0].id, 0x120u);
   EXPECT_EQ(f[1].id, 0x121u);
   EXPECT_EQ(f[2].id, 0x122u);
+  EXPECT_EQ(f[3].id, 0x124u);  // the LED set, after the status frame's offset
   EXPECT_EQ(encodeStatus({}, st, cfg).id, 0x123u);
   for (const auto& fr : f) {
     EXPECT_EQ(fr.len, 8);
     EXPECT_FALSE(fr.extended);
   }
-  cfg.base_id = 0x7FC;  // status frame on 0x7FF, the last 11-bit identifier
+  cfg.base_id = 0x7FB;  // LED-set frame on 0x7FF, the last 11-bit identifier
   EXPECT_NO_THROW(validate(cfg));
-  cfg.base_id = 0x7FD;
+  cfg.base_id = 0x7FC;
   EXPECT_THROW(encodeFix(vision::Fix{}, st, cfg), std::invalid_argument);
   cfg.extended = true;
   cfg.base_id = 0x18FF0000;
   const auto x = encodeFix(vision::Fix{}, st, cfg);
   EXPECT_TRUE(x[0].extended);
   EXPECT_EQ(x[2].id, 0x18FF0002u);
-  cfg.base_id = 0x1FFFFFFD;
+  EXPECT_TRUE(x[3].extended);
+  EXPECT_EQ(x[3].id, 0x18FF0004u);
+  cfg.base_id = 0x1FFFFFFB;
+  EXPECT_NO_THROW(validate(cfg));
+  cfg.base_id = 0x1FFFFFFC;
   EXPECT_THROW(validate(cfg), std::invalid_argument);
+}
+
+// Issue #16: the set id rides in its own frame (base+4, Data ID 0x1E04), last of the group, byte 2
+// as is (255 = not known), bytes 3..7 reserved 0, E2E like the other three.
+TEST(Encoder, LedSetFrameCarriesTheSetOfTheFix) {
+  EncoderState st;
+  const EncoderConfig cfg;
+  for (const std::uint8_t set :
+       {std::uint8_t{0}, std::uint8_t{7}, std::uint8_t{254}, vision::kNoLedSet}) {
+    vision::Fix fix;
+    fix.status = vision::FixStatus::Ok;
+    fix.led_set = set;
+    const auto f = encodeFix(fix, st, cfg);
+    ASSERT_EQ(f.size(), 4u);
+    EXPECT_EQ(f[3].id, cfg.base_id + 4);
+    EXPECT_EQ(f[3].data[2], set);
+    for (std::size_t b = 3; b < 8; ++b) EXPECT_EQ(f[3].data[b], 0) << "byte " << b;
+    EXPECT_EQ(f[3].data[1] >> 4, f[0].data[1] >> 4);  // the group of the fix
+    EXPECT_EQ(dataId(FrameOffset::LedSet), 0x1E04);
+    EXPECT_EQ(f[3].data[0], e2eCrc(0x1E04, f[3].data));
+    EXPECT_EQ(irpos_can_e2e_crc(IRPOS_CAN_OFF_LED_SET, f[3].data.data()), f[3].data[0]);
+  }
+  EXPECT_EQ(st.alive[static_cast<std::size_t>(FrameOffset::LedSet)], 4);  // its own counter
 }
 
 std::uint16_t u16(const CanFrame& f, std::size_t at) {

@@ -2,6 +2,7 @@
 // the values the encoder was given (DBC units), for the independent DBC decoder test
 // (test-dbc/dbc.test.mjs, npm package candied).
 #include <Eigen/Geometry>
+#include <array>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -56,6 +57,9 @@ int main(int argc, char** argv) {
     const double s_m = in.sigma_mm / 1000.0;
     fix.position_cov_m2 = Eigen::Matrix3d::Identity() * (s_m * s_m / 3.0);
     fix.tracking = in.tracking;
+    // Every set id kind: the one tripod, another set, the last id, not known.
+    constexpr std::array<std::uint8_t, 4> kSets{0, 3, 254, irpos::vision::kNoLedSet};
+    fix.led_set = kSets[static_cast<std::size_t>(group) % kSets.size()];
     const auto f = irpos::can::encodeFix(fix, st, cfg);
     frames.push_back(frameJson(f[0], {{"PosGroup", group},
                                       {"PosX", in.x * 1000},
@@ -69,6 +73,7 @@ int main(int argc, char** argv) {
                                       {"Tracking", in.tracking ? 1 : 0},
                                       {"Residual", in.residual_px},
                                       {"PosSigma", in.sigma_mm}}));
+    frames.push_back(frameJson(f[3], {{"SetGroup", group}, {"LedSet", fix.led_set}}));
     const int age = 40 * group;
     const bool conflict = group % 2 == 1;  // WriterConflict both ways
     frames.push_back(

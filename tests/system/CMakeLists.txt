@@ -223,7 +223,7 @@ set(bad_bridge_yaml ${CMAKE_CURRENT_BINARY_DIR}/bad_bridge.yaml)
 file(WRITE ${bad_bridge_yaml} "can:\n  interfase: vcan0\n")
 set(bridge_cli_cases
   "heartbeat_zero|--heartbeat-hz|0|2|bridge.heartbeat_hz: 0 is out of range 1..100"
-  "base_id_too_big|--base-id|0x7FE|2|can.base_id: 0x7fe is out of range"
+  "base_id_too_big|--base-id|0x7FE|2|can.base_id: 0x7fe is out of range 0x0..0x7fb"
   "base_id_not_a_number|--base-id|0x3G0|2|--base-id"
   "stale_too_short|--stale-timeout-ms|20|2|bridge.stale_timeout_ms: 20 is out of range"
   "bad_interface|--interface|can/0|2|can.interface: 'can/0'"

@@ -228,6 +228,7 @@ int main(int argc, char** argv) {
           {{"t", toWall(fixes.arrivals[i])},
            {"seq", f.frame_sequence()},
            {"status", f.status()},
+           {"led_set", f.led_set()},
            {"pos", {f.position().x(), f.position().y(), f.position().z()}},
            {"quat",
             {f.orientation().w(), f.orientation().x(), f.orientation().y(), f.orientation().z()}}});

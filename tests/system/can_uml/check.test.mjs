@@ -52,15 +52,15 @@ const all = [...dump1, ...dump2];
 const status = (fs) => fs.filter((f) => f.id === 0x303);
 const positions = (fs) => fs.filter((f) => f.id === 0x300);
 
-// Complete groups: position, orientation, quality in a row with one group counter.
+// Complete groups: position, orientation, quality, LED set in a row with one group counter.
 function groups(frames) {
   const out = [];
-  for (let i = 0; i + 2 < frames.length; i++) {
-    const [p, o, q] = frames.slice(i, i + 3);
-    if (p.id === 0x300 && o.id === 0x301 && q.id === 0x302 && p.phys.PosGroup === o.phys.OriGroup &&
-        p.phys.PosGroup === q.phys.QualGroup) {
-      out.push({t: p.t, p: p.phys, o: o.phys, q: q.phys});
-      i += 2;
+  for (let i = 0; i + 3 < frames.length; i++) {
+    const [p, o, q, s] = frames.slice(i, i + 4);
+    if (p.id === 0x300 && o.id === 0x301 && q.id === 0x302 && s.id === 0x304 &&
+        [o.phys.OriGroup, q.phys.QualGroup, s.phys.SetGroup].every((g) => g === p.phys.PosGroup)) {
+      out.push({t: p.t, p: p.phys, o: o.phys, q: q.phys, s: s.phys});
+      i += 3;
     }
   }
   return out;
@@ -134,6 +134,8 @@ test('positions and orientations equal the published fixes within the resolution
     for (let a = 0; a < 3; a++) {
       worstPos = Math.max(worstPos, Math.abs(f.pos[a] * 1000 - [g.p.PosX, g.p.PosY, g.p.PosZ][a]));
     }
+    // The set id the service published (the sim's one tripod: set 0) made it through DDS.
+    assert.equal(g.s.LedSet, f.led_set, `group at ${g.t}: LED set`);
     const want = ypr(f.quat);
     const got = [g.o.Yaw, g.o.Pitch, g.o.Roll];
     for (let a = 0; a < 3; a++) {

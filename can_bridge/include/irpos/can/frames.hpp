@@ -20,8 +20,17 @@ struct CanFrame {
 };
 
 // Identifier offsets from the configured base (irpos.dbc, README).
-enum class FrameOffset : std::uint8_t { Position = 0, Orientation = 1, Quality = 2, Status = 3 };
-inline constexpr std::size_t kFrameTypes = 4;
+// LedSet (issue #16) came after Status, so it is the last offset although it is sent with a fix.
+enum class FrameOffset : std::uint8_t {
+  Position = 0,
+  Orientation = 1,
+  Quality = 2,
+  Status = 3,
+  LedSet = 4,
+};
+inline constexpr std::size_t kFrameTypes = 5;
+// Frames per fix: position, orientation, quality, LED set (one group counter).
+inline constexpr std::size_t kFixFrames = 4;
 
 // E2E Data ID per frame type: 0x1E00 + offset. Independent of the base identifier, so moving the
 // base does not change the CRCs, but a frame decoded as another type fails its CRC.
@@ -59,8 +68,8 @@ inline constexpr std::uint8_t kStatusWriterConflict = 1u << 5;
 inline constexpr std::uint8_t kNoLastFixStatus = 0xFF;  // LastFixStatus when there is none
 
 struct EncoderConfig {
-  std::uint32_t base_id = 0x300;      // identifier of the position frame; +1..+3 follow
-  bool extended = false;              // 29-bit identifiers (base_id + 3 must fit 29 bits)
+  std::uint32_t base_id = 0x300;      // identifier of the position frame; +1..+4 follow
+  bool extended = false;              // 29-bit identifiers (base_id + 4 must fit 29 bits)
   std::int64_t stale_after_ms = 200;  // fix age above which the status frame says Stale
 };
 
@@ -86,13 +95,15 @@ struct StatusInput {
   bool writer_conflict = false;
 };
 
-// Throws std::invalid_argument when the identifiers do not fit 11 (or 29) bits.
+// Throws std::invalid_argument when the identifiers (base_id .. base_id + 4) do not fit 11 (or
+// 29) bits.
 void validate(const EncoderConfig& config);
 
-// Position, orientation and quality frames of one fix, sharing one group counter. Values out of
-// range are clamped and flagged, NaN/inf are sent as NA and flagged; nothing wraps.
-std::array<CanFrame, 3> encodeFix(const vision::Fix& fix, EncoderState& state,
-                                  const EncoderConfig& config);
+// Position, orientation, quality and LED-set frames of one fix, in this order, sharing one group
+// counter. Values out of range are clamped and flagged, NaN/inf are sent as NA and flagged;
+// nothing wraps. The LED-set frame carries Fix::led_set as is (255 = not known).
+std::array<CanFrame, kFixFrames> encodeFix(const vision::Fix& fix, EncoderState& state,
+                                           const EncoderConfig& config);
 
 // What the status frame says for this input: Stale without a fix, with one older than
 // stale_after_ms or with source_lost; else Invalid if that fix was not valid; else Ok.
