@@ -92,7 +92,10 @@ const MATCH_WINDOW_S = 1.0;
 
 // For each i with fixes[i + 1].seq - fixes[i].seq > 1: the sequences the reader missed there.
 function readerGaps() {
-  const gaps = [];
+  // Before its first fix: the reader matched the service's writer after the service had
+  // published some (its sequences start at 0), and a group of such a fix can reach candump just
+  // after the reader's first fix arrived.
+  const gaps = [{from: -Infinity, to: fixes[0].t, left: fixes[0].seq}];
   for (let i = 0; i + 1 < fixes.length; i++) {
     const missing = fixes[i + 1].seq - fixes[i].seq - 1;
     if (missing > 0) gaps.push({from: fixes[i].t, to: fixes[i + 1].t, left: missing});
