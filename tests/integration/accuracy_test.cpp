@@ -28,6 +28,7 @@ std::vector<eval::Row> evaluateScenario(const std::string& name, std::uint64_t s
   const auto scenario = sim::makeScenario(name, sim_config);
   auto pipeline = std::make_shared<vision::Pipeline>(config);
   pipeline->setPhotometry(installationPhotometry());
+  if (attitude == Attitude::Imu) pipeline->setAttitudeAlignment(installationAlignment());
   const eval::Processor process = [pipeline](const cv::Mat& m, const vision::FrameInfo& info,
                                              bool restart) {
     if (restart) pipeline->reset();

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "evaluation.hpp"
@@ -52,6 +53,61 @@ inline const vision::PhotometricModel& installationPhotometry() {
     return pipeline.photometry();
   }();
   return model;
+}
+
+// The camera-to-IMU alignment (vision::AttitudeAlignment) the installation's pipeline learns on
+// the same calibration flight flown with the simulated IMU (kImuSigmaDeg and its fixed mounting
+// error: the same installation as the evaluated flights), as irpos-eval --imu-sigma-deg does.
+// Cached in the build dir like the photometry (plain numbers).
+inline const vision::AttitudeAlignment& installationAlignment() {
+  static const vision::AttitudeAlignment alignment = [] {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+    const auto stamp = ec ? 0 : fs::last_write_time(self, ec).time_since_epoch().count();
+    const auto size = ec ? 0 : fs::file_size(self, ec);
+    const fs::path cache =
+        fs::path(IRPOS_TEST_CACHE_DIR) /
+        ("installation_alignment_" + std::to_string(size) + "_" + std::to_string(stamp) + ".txt");
+    vision::AttitudeAlignment::State st;
+    if (!ec) {
+      std::ifstream in(cache);
+      for (int i = 0; i < 9; ++i) in >> st.ata(i / 3, i % 3);
+      in >> st.atb.x() >> st.atb.y() >> st.atb.z() >> st.rr >> st.fixes;
+      if (in) {
+        if (auto a = vision::AttitudeAlignment::fromState(st)) return *a;
+      }
+    }
+    vision::VisionConfig config;
+    vision::Pipeline pipeline(config);
+    pipeline.setPhotometry(installationPhotometry());
+    sim::SimConfig sc;
+    sc.camera = config.camera;
+    sc.seed = 1001;
+    const auto flight = sim::makeScenario("calibration_flight", sc);
+    const eval::Processor process = [&pipeline](const cv::Mat& m, const vision::FrameInfo& i,
+                                                bool restart) {
+      if (restart) pipeline.reset();
+      return pipeline.process(m, i);
+    };
+    eval::Options options;
+    options.imu_sigma_deg = kImuSigmaDeg;
+    eval::evaluate(*eval::simSource(*flight), process, options);
+    if (!ec) {  // best effort: a cache
+      const auto& s = pipeline.attitudeAlignment().state();
+      const fs::path tmp = cache.string() + ".tmp";
+      {
+        std::ofstream out(tmp);
+        out.precision(17);
+        for (int i = 0; i < 9; ++i) out << s.ata(i / 3, i % 3) << " ";
+        out << s.atb.x() << " " << s.atb.y() << " " << s.atb.z() << " " << s.rr << " " << s.fixes
+            << "\n";
+      }
+      fs::rename(tmp, cache, ec);
+    }
+    return pipeline.attitudeAlignment();
+  }();
+  return alignment;
 }
 
 }  // namespace irpos::integration

@@ -23,6 +23,7 @@ using namespace irpos;
 // one Pipeline per LED set and the identification of vision::SitePipeline.
 eval::Processor makeProcessor(const std::string& pipeline, const vision::VisionConfig& config,
                               const vision::PhotometricModel& photometry,
+                              const vision::AttitudeAlignment& alignment,
                               const std::optional<vision::SiteMap>& site,
                               std::shared_ptr<vision::SitePipeline>* keep) {
   if (pipeline == "paper") {
@@ -40,6 +41,7 @@ eval::Processor makeProcessor(const std::string& pipeline, const vision::VisionC
   auto p = site ? std::make_shared<vision::SitePipeline>(config, *site)
                 : std::make_shared<vision::SitePipeline>(config);
   p->setPhotometry(photometry);
+  p->setAttitudeAlignment(alignment);
   *keep = p;
   return [p](const cv::Mat& m, const vision::FrameInfo& i, bool restart) {
     if (restart) p->reset();
@@ -153,12 +155,19 @@ void writeMissedFix(std::FILE* out, const std::string& scenario, std::size_t ind
 }
 
 // The installation's calibration flight: `from` is a scenario name or a replay folder. The
-// pipeline tracks through it and learns the LEDs' photometry from its confirmed fixes.
-vision::PhotometricModel learnPhotometry(const std::string& from, vision::VisionConfig config,
-                                         std::uint64_t seed) {
+// pipeline tracks through it and learns the LEDs' photometry from its confirmed fixes, and, with
+// the simulated IMU of the evaluated flights (imu_sigma_deg > 0: the same installation, the same
+// mounting error), the camera-to-IMU alignment.
+struct Learned {
+  vision::PhotometricModel photometry;
+  vision::AttitudeAlignment alignment;
+};
+Learned learnPhotometry(const std::string& from, vision::VisionConfig config, std::uint64_t seed,
+                        double imu_sigma_deg) {
   config.tracking.enabled = true;
   vision::Pipeline pipeline(config);
   eval::Options options;
+  options.imu_sigma_deg = imu_sigma_deg;
   const auto process = [&pipeline](const cv::Mat& m, const vision::FrameInfo& i, bool restart) {
     if (restart) pipeline.reset();
     return pipeline.process(m, i);
@@ -174,7 +183,7 @@ vision::PhotometricModel learnPhotometry(const std::string& from, vision::Vision
     const auto reader = replay::ReplayReader::open(from);
     eval::evaluate(*eval::replaySource(reader, from, true), process, options);
   }
-  return pipeline.photometry();
+  return {pipeline.photometry(), pipeline.attitudeAlignment()};
 }
 
 }  // namespace
@@ -319,6 +328,7 @@ int main(int argc, char** argv) {
   }
   std::vector<eval::Row> rows;
   vision::PhotometricModel photometry;
+  vision::AttitudeAlignment alignment;
   eval::Options options;
   options.max_frames = frames;
   options.imu_sigma_deg = imu_sigma_deg;
@@ -345,7 +355,8 @@ int main(int argc, char** argv) {
     options.site = site;
     options.camera = config.camera;
     std::shared_ptr<vision::SitePipeline> kept;
-    const eval::Processor processor = makeProcessor(pipeline, config, photometry, site, &kept);
+    const eval::Processor processor =
+        makeProcessor(pipeline, config, photometry, alignment, site, &kept);
     if (dump) {
       options.on_wrong = [&, name = source.name()](std::size_t i, const eval::FrameSample& s,
                                                    const vision::Fix& fix) {
@@ -367,7 +378,17 @@ int main(int argc, char** argv) {
     if (camera == "second") config.camera = sim::secondCamera();
     if (!calibration.empty()) config.camera = vision::loadCameraModel(calibration);
     if (photometry_from != "none" && pipeline == "irpos") {
-      photometry = learnPhotometry(photometry_from, config, seed);
+      Learned learned = learnPhotometry(photometry_from, config, seed, imu_sigma_deg);
+      photometry = learned.photometry;
+      alignment = learned.alignment;
+      if (imu_sigma_deg > 0) {
+        const Eigen::Vector3d w = alignment.rotationRad() * 180.0 / 3.141592653589793;
+        std::cerr << "irpos-eval: camera-to-IMU alignment learned on " << photometry_from << ": "
+                  << alignment.fixes() << " fixes, rotation (" << w.x() << ", " << w.y() << ", "
+                  << w.z() << ") deg, residual sigma "
+                  << alignment.sigmaRad() * 180.0 / 3.141592653589793 << " deg"
+                  << (alignment.ready(config.orientation) ? "" : " (not enough: unused)") << "\n";
+      }
       std::cerr << "irpos-eval: photometry learned on " << photometry_from << ": "
                 << photometry.fixes() << " fixes, " << photometry.minRangeM() << "-"
                 << photometry.maxRangeM() << " m, cos >= " << photometry.minCosEmission()

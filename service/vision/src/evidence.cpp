@@ -1,5 +1,6 @@
 #include "irpos/vision/evidence.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -23,6 +24,7 @@ std::string validate(const OrientationPrior& p) {
   if (!(p.attitude_gate_sigmas > 0)) why << "attitude_gate_sigmas must be > 0; ";
   if (!(p.attitude_min_gate_deg >= 0)) why << "attitude_min_gate_deg must be >= 0; ";
   if (!(p.max_attitude_age_s >= 0)) why << "max_attitude_age_s must be >= 0; ";
+  if (p.alignment_min_fixes < 10) why << "alignment_min_fixes must be >= 10; ";
   return why.str();
 }
 
@@ -57,7 +59,8 @@ bool attitudeCurrent(const AttitudeObservation& attitude, std::int64_t stamp_ns,
 std::optional<std::string_view> checkOrientation(const Eigen::Quaterniond& world_from_camera,
                                                  std::int64_t stamp_ns,
                                                  const std::optional<AttitudeObservation>& attitude,
-                                                 const OrientationPrior& prior) {
+                                                 const OrientationPrior& prior,
+                                                 double pose_sigma_rad) {
   if (prior.max_abs_pitch_deg < 90 &&
       std::abs(cameraPitchDeg(world_from_camera)) > prior.max_abs_pitch_deg) {
     return "camera pitch outside the configured bound";
@@ -67,13 +70,71 @@ std::optional<std::string_view> checkOrientation(const Eigen::Quaterniond& world
     return "camera roll outside the configured bound";
   }
   if (attitude && attitudeCurrent(*attitude, stamp_ns, prior)) {
-    const double gate_deg = std::max(prior.attitude_gate_sigmas * attitude->sigma_rad * kDegPerRad,
+    const double gate_deg =
+        attitude->aligned ? prior.attitude_gate_sigmas *
+                                std::hypot(attitude->sigma_rad, pose_sigma_rad) * kDegPerRad
+                          : std::max(prior.attitude_gate_sigmas * attitude->sigma_rad * kDegPerRad,
                                      prior.attitude_min_gate_deg);
     if (attitudeErrorDeg(world_from_camera, *attitude) > gate_deg) {
       return "orientation disagrees with the vehicle's attitude";
     }
   }
   return std::nullopt;
+}
+
+void AttitudeAlignment::add(const Eigen::Vector3d& gravity_pose_camera,
+                            const Eigen::Vector3d& gravity_imu_camera) {
+  const Eigen::Vector3d g = gravity_imu_camera.normalized();
+  const Eigen::Vector3d r = gravity_pose_camera.normalized() - g;
+  if (!g.allFinite() || !r.allFinite()) return;
+  // r = w x g = -[g]x w: normal equations of the small rotation w.
+  s_.ata += Eigen::Matrix3d::Identity() - g * g.transpose();
+  s_.atb += g.cross(r);
+  s_.rr += r.squaredNorm();
+  ++s_.fixes;
+}
+
+Eigen::Vector3d AttitudeAlignment::rotationRad() const {
+  if (s_.fixes == 0) return Eigen::Vector3d::Zero();
+  // Pseudo-inverse: the rotation about a gravity direction that never changed is not observable
+  // (and does not move that gravity); it is left at 0.
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(s_.ata);
+  const double top = eig.eigenvalues().maxCoeff();
+  Eigen::Vector3d w = Eigen::Vector3d::Zero();
+  for (int i = 0; i < 3; ++i) {
+    const double l = eig.eigenvalues()(i);
+    if (l > 1e-3 * top)
+      w += eig.eigenvectors().col(i) * (eig.eigenvectors().col(i).dot(s_.atb) / l);
+  }
+  return w;
+}
+
+double AttitudeAlignment::sigmaRad() const {
+  if (s_.fixes == 0) return 0;
+  const Eigen::Vector3d w = rotationRad();
+  const double ss = std::max(0.0, s_.rr - 2 * w.dot(s_.atb) + w.dot(s_.ata * w));
+  return std::sqrt(ss / (2.0 * s_.fixes));  // two tangent axes per fix
+}
+
+AttitudeObservation AttitudeAlignment::correct(const AttitudeObservation& attitude) const {
+  AttitudeObservation a = attitude;
+  if (s_.fixes == 0) return a;  // nothing learned: as given, under the mounting floor
+  const Eigen::Vector3d w = rotationRad();
+  if (w.norm() > 0)
+    a.gravity_camera = Eigen::AngleAxisd(w.norm(), w.normalized()) * a.gravity_camera;
+  a.sigma_rad = std::max(a.sigma_rad, sigmaRad());
+  a.aligned = true;
+  return a;
+}
+
+std::optional<AttitudeAlignment> AttitudeAlignment::fromState(const State& state) {
+  if (state.fixes < 0 || !state.ata.allFinite() || !state.atb.allFinite() ||
+      !std::isfinite(state.rr) || state.rr < 0) {
+    return std::nullopt;
+  }
+  AttitudeAlignment a;
+  a.s_ = state;
+  return a;
 }
 
 std::string validate(const RivalParams& p) {
@@ -117,9 +178,10 @@ RivalChoice resolveRivals(std::span<const RivalEvidence> rivals, const RivalPara
     return counts(r) && (!any_track || r.agrees_with_track);
   };
   for (int i = 0; i < static_cast<int>(rivals.size()); ++i) {
-    if (!eligible(rivals[i])) continue;
+    if (!eligible(rivals[i]) || !rivals[i].publishable) continue;
     if (choice.index < 0 || rivals[i].cost < rivals[choice.index].cost) choice.index = i;
   }
+  if (choice.index < 0) return choice;
   const RivalEvidence& best = rivals[choice.index];
   for (int i = 0; i < static_cast<int>(rivals.size()); ++i) {
     if (i == choice.index || !eligible(rivals[i])) continue;

@@ -63,6 +63,63 @@ TEST(Evidence, AttitudeConfirmsOrRejectsAPose) {
   EXPECT_FALSE(attitudeCurrent(imu, 100 * kMs, prior));
 }
 
+// A mounting error of 1 deg about the camera's x axis, learned from fixes at varied attitudes with
+// 0.5 deg of IMU noise: the rotation comes back, the spread is the noise, and the corrected
+// attitude is gated at 4 sigma of it instead of the 3 deg mounting floor.
+TEST(Evidence, AttitudeAlignmentLearnsTheMountingAndTightensTheGate) {
+  OrientationPrior prior;
+  const Eigen::AngleAxisd mount(1.0 * kDeg, Eigen::Vector3d::UnitX());
+  AttitudeAlignment alignment;
+  std::uint64_t state = 12345;
+  const auto gauss = [&state] {  // Box-Muller on a small LCG: deterministic noise
+    const auto u = [&state] {
+      state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+      return (static_cast<double>(state >> 11) + 0.5) / 9007199254740992.0;
+    };
+    return std::sqrt(-2 * std::log(u())) * std::cos(2 * std::numbers::pi * u());
+  };
+  for (int i = 0; i < 400; ++i) {
+    const Eigen::Quaterniond pose = camera(12.0 * std::sin(0.1 * i), 10.0 * std::cos(0.07 * i));
+    const Eigen::Vector3d g = pose.conjugate() * Eigen::Vector3d(0, 0, -1);
+    const Eigen::Vector3d imu = Eigen::AngleAxisd(0.5 * kDeg * gauss(), Eigen::Vector3d::UnitX()) *
+                                Eigen::AngleAxisd(0.5 * kDeg * gauss(), Eigen::Vector3d::UnitZ()) *
+                                (mount * g);
+    EXPECT_EQ(alignment.ready(prior), i >= prior.alignment_min_fixes);
+    alignment.add(g, imu);
+  }
+  const Eigen::Vector3d w = alignment.rotationRad() / kDeg;
+  EXPECT_NEAR(w.x(), -1.0, 0.1);
+  EXPECT_NEAR(w.y(), 0.0, 0.1);
+  EXPECT_NEAR(w.z(), 0.0, 0.1);
+  EXPECT_NEAR(alignment.sigmaRad() / kDeg, 0.5, 0.05);
+
+  // A pose 2.6 deg off the true attitude (a look-alike triple, wrong mostly in range): inside
+  // the 3 deg floor of the raw attitude, outside 4 sigma (2 deg) of the aligned one.
+  const Eigen::Quaterniond truth = camera(4, 3);
+  AttitudeObservation raw;
+  raw.gravity_camera = mount * (truth.conjugate() * Eigen::Vector3d(0, 0, -1));
+  raw.stamp_ns = 100 * kMs;
+  raw.sigma_rad = 0.5 * kDeg;
+  // Of the two poses pitched 2.6 deg either way, the one the mounting error brings closer to the
+  // raw attitude (1.6 deg off it).
+  const Eigen::Quaterniond up = camera(4, 5.6), down = camera(4, 0.4);
+  const Eigen::Quaterniond wrong =
+      attitudeErrorDeg(up, raw) < attitudeErrorDeg(down, raw) ? up : down;
+  EXPECT_NEAR(attitudeErrorDeg(wrong, raw), 1.6, 0.05);
+  EXPECT_FALSE(checkOrientation(wrong, 100 * kMs, raw, prior));
+  const AttitudeObservation aligned = alignment.correct(raw);
+  EXPECT_TRUE(aligned.aligned);
+  EXPECT_LT(attitudeErrorDeg(truth, aligned), 0.15);
+  EXPECT_FALSE(checkOrientation(truth, 100 * kMs, aligned, prior));
+  EXPECT_TRUE(checkOrientation(wrong, 100 * kMs, aligned, prior));
+  // The pose's own uncertainty widens the aligned gate: 1 deg in quadrature gives 4.5 deg.
+  EXPECT_FALSE(checkOrientation(wrong, 100 * kMs, aligned, prior, 1.0 * kDeg));
+  // Nothing learned: the attitude is passed through unchanged, the mounting floor still applies.
+  const AttitudeObservation none = AttitudeAlignment{}.correct(raw);
+  EXPECT_FALSE(none.aligned);
+  EXPECT_NEAR(attitudeErrorDeg(truth, none), attitudeErrorDeg(truth, raw), 1e-9);
+}
+
 RivalEvidence rival(double x, double cost, bool track = false, bool attitude = false) {
   RivalEvidence r;
   r.position_m = {x, 0, 0};
@@ -111,6 +168,24 @@ TEST(Evidence, RivalsResolvedByEvidence) {
   EXPECT_TRUE(resolveRivals({}, p).index < 0);
 }
 
+// A rival outside the aligned attitude gate only (RivalEvidence::publishable false) is never
+// chosen, but a different pose of it still makes the frame ambiguous.
+TEST(Evidence, UnpublishableRivalIsNeverChosenButStillARival) {
+  const RivalParams p;
+  std::vector<RivalEvidence> rivals{rival(5, 0.1, false, true), rival(8, 0.2, false, true)};
+  rivals[0].publishable = false;
+  const RivalChoice both = resolveRivals(rivals, p);
+  EXPECT_EQ(both.index, 1);
+  EXPECT_TRUE(both.ambiguous);
+  rivals[1].publishable = false;
+  EXPECT_EQ(resolveRivals(rivals, p).index, -1);
+  rivals.pop_back();
+  rivals.push_back(rival(5.05, 0.3, false, true));  // the same pose: not a rival
+  const RivalChoice same = resolveRivals(rivals, p);
+  EXPECT_EQ(same.index, 1);
+  EXPECT_FALSE(same.ambiguous);
+}
+
 TEST(Evidence, AmbiguityIsRememberedForItsMemory) {
   RivalParams p;
   p.ambiguity_memory_s = 1.0;
@@ -134,6 +209,9 @@ TEST(Evidence, ValidateNamesBadParameters) {
   rivals = RivalParams{};
   rivals.ambiguity_memory_s = -1;
   EXPECT_NE(validate(rivals).find("ambiguity_memory_s"), std::string::npos);
+  prior = OrientationPrior{};
+  prior.alignment_min_fixes = 3;
+  EXPECT_NE(validate(prior).find("alignment_min_fixes"), std::string::npos);
 }
 
 }  // namespace

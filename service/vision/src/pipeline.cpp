@@ -49,8 +49,15 @@ std::optional<AttitudeObservation> Pipeline::currentAttitude(const FrameInfo& in
   return std::nullopt;
 }
 
+std::optional<AttitudeObservation> Pipeline::alignedAttitude(const FrameInfo& info) const {
+  auto a = currentAttitude(info);
+  if (a && alignment_.ready(config_.orientation)) a = alignment_.correct(*a);
+  return a;
+}
+
 Fix Pipeline::process(const cv::Mat& frame, const FrameInfo& info) {
   const auto t0 = Clock::now();
+  frame_attitude_ = currentAttitude(info);
   Fix fix;
   fix.sequence = info.sequence;
   fix.stamp_ns = info.stamp_ns;
@@ -242,7 +249,7 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
   const int halo_level =
       th.background_dn + static_cast<int>(std::lround(cfg.centroid_halo_fraction *
                                                       (th.threshold_dn - th.background_dn)));
-  const std::optional<AttitudeObservation> attitude = currentAttitude(info);
+  const std::optional<AttitudeObservation> attitude = alignedAttitude(info);
   std::array<Fix, kMax> plausible;
   std::array<RivalEvidence, kMax> evidence;
   // The blobs each plausible pose was resected from.
@@ -270,13 +277,14 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
     const RankedTriple& cand = tr.ranked[r];
     if (n_plausible > 0 && cand.score - evidence[0].cost >= cfg.triplet.rival_margin) break;
     Fix c = candidateFix(cand.abc);
-    const bool only_photometry = solveTriple(c, recent, attitude);
+    bool marginal = false;
+    const bool only_photometry = solveTriple(c, recent, attitude, &marginal);
     if (only_photometry && !attitude && !photometric_rival) photometric_rival = c;
     spent.undistort_us += c.timings.undistort_us;
     spent.resection_us += c.timings.resection_us;
     spent.pose_us += c.timings.pose_us;
     spent.plausibility_us += c.timings.plausibility_us;
-    if (!c.valid()) {
+    if (!c.valid() && !marginal) {
       if (!first_failure) first_failure = c;
       continue;
     }
@@ -288,13 +296,14 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
       e.range_m = x.range_m;
       e.cost = cand.score;
       e.agrees_with_attitude = attitude.has_value();  // solveTriple rejected any disagreement
+      e.publishable = x.valid();                      // else outside the aligned gate only
       e.agrees_with_track =
           recent && relateToTrack(x.position_m, x.stamp_ns, x.position_sigma_m,
                                   PreviousFix{last_->fix.position_m, last_->fix.stamp_ns},
                                   cfg.plausibility) == TrackRelation::Continues;
       blobs_of[n_plausible] = abc;
       plausible[n_plausible++] = x;
-      if (mirrorConfirmed(x, abc)) mirrored = n_plausible - 1;
+      if (x.valid() && mirrorConfirmed(x, abc)) mirrored = n_plausible - 1;
       return mirrored.has_value() || n_plausible == kMax;
     };
     const auto swapped = swappedLabelling(blobs_, cand.abc, cfg.triplet.swap_middle_t);
@@ -336,6 +345,22 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
   if (!mirrored) {
     const RivalChoice choice = resolveRivals(
         std::span(evidence.data(), static_cast<std::size_t>(n_plausible)), cfg.rivals);
+    if (choice.index < 0) {
+      // Only poses outside the aligned attitude gate: no fix (the best of them says why), and
+      // AMBIGUOUS, remembered, if they are two explanations of the frame, as they were under
+      // the raw attitude's floor alone.
+      plausible[0].timings = spent;
+      for (int i = 1; i < n_plausible; ++i) {
+        if (!samePose(plausible[i].position_m, plausible[0].position_m, plausible[0].range_m,
+                      cfg.rivals) &&
+            !sameBlobs(blobs_of[i], blobs_of[0])) {
+          rival_ambiguous_ = true;
+          return rejected(plausible[0], FixStatus::Ambiguous,
+                          "two triples of blobs give plausible poses");
+        }
+      }
+      return plausible[0];
+    }
     if (choice.ambiguous) {
       // Remembered only when a rival explains the frame with other blobs: the same blobs in the
       // other image order stop being a rival by geometry alone (B moves away from A or C), not
@@ -384,7 +409,15 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
 
 void Pipeline::learnPhotometry(const Last& last) {
   const PhotometricParams& p = config_.photometry;
-  if (!p.learn || last.track_frames < p.learn_after_frames) return;
+  // A track confirmed by the full-frame audit (see PhotometricParams::learn_after_frames).
+  if (last.track_frames < p.learn_after_frames) return;
+  if (config_.orientation.learn_alignment && frame_attitude_) {
+    // The raw attitude: the alignment is the whole difference, not what a previous estimate of
+    // it left.
+    alignment_.add(last.fix.orientation.conjugate() * Eigen::Vector3d(0, 0, -1),
+                   frame_attitude_->gravity_camera);
+  }
+  if (!p.learn) return;
   for (const LedSighting& s : sightingsOf(last.tripod_position_m, config_.leds.imageOrder(),
                                           last.fix.blob_radius_px, p.led_axis_tripod)) {
     photometry_.add(s);

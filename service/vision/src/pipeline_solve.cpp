@@ -129,8 +129,9 @@ std::optional<double> reprojectionResidualPx(const CameraModel& camera,
 
 }  // namespace detail
 
-bool Pipeline::solveTriple(Fix& f, bool recent,
-                           const std::optional<AttitudeObservation>& attitude) const {
+bool Pipeline::solveTriple(Fix& f, bool recent, const std::optional<AttitudeObservation>& attitude,
+                           bool* marginal) const {
+  if (marginal != nullptr) *marginal = false;
   const auto& cfg = config_;
   detail::StageClock clock;
   const detail::UndistortedTriple u =
@@ -192,7 +193,17 @@ bool Pipeline::solveTriple(Fix& f, bool recent,
   PlausibilityInput input{f.position_m, f.stamp_ns, f.residual_px, max_sigma, {}, f.blob_radius_px};
   for (int i = 0; i < 3; ++i) input.led_distance_m[i] = (leds[i] - r.newton.position_m).norm();
   auto why = checkPlausibility(input, std::nullopt, cfg.plausibility);
-  if (!why) why = checkOrientation(f.orientation, f.stamp_ns, attitude, cfg.orientation);
+  bool outside_aligned_gate = false;
+  if (!why) {
+    why = checkOrientation(f.orientation, f.stamp_ns, attitude, cfg.orientation,
+                           f.range_m > 0 ? f.position_sigma_m / f.range_m : 0.0);
+    // Outside the aligned gate, inside the raw attitude's mounting floor: checked on as a rival.
+    if (why && attitude && attitude->aligned && frame_attitude_ &&
+        !checkOrientation(f.orientation, f.stamp_ns, frame_attitude_, cfg.orientation)) {
+      why.reset();
+      outside_aligned_gate = true;
+    }
+  }
   bool photometric = false;
   if (!why) {
     why = checkPhotometry(
@@ -211,6 +222,12 @@ bool Pipeline::solveTriple(Fix& f, bool recent,
   if (why) {
     f = rejected(f, FixStatus::Implausible, *why);
     return photometric;
+  }
+  if (outside_aligned_gate) {
+    f = rejected(f, FixStatus::Implausible,
+                 "orientation disagrees with the vehicle's attitude (learned alignment)");
+    if (marginal != nullptr) *marginal = true;
+    return false;
   }
   f.status = FixStatus::Ok;
   f.detail = {};

@@ -323,6 +323,10 @@ void SitePipeline::setPhotometry(const PhotometricModel& model) {
   for (auto& p : pipelines_) p->setPhotometry(model);
 }
 
+void SitePipeline::setAttitudeAlignment(const AttitudeAlignment& alignment) {
+  for (auto& p : pipelines_) p->setAttitudeAlignment(alignment);
+}
+
 void SitePipeline::setAttitude(const AttitudeObservation& attitude) {
   for (auto& p : pipelines_) p->setAttitude(attitude);
 }

@@ -22,6 +22,10 @@ struct AttitudeObservation {
   Eigen::Vector3d gravity_camera = Eigen::Vector3d::UnitY();  // unit vector, camera frame
   std::int64_t stamp_ns = 0;  // when the IMU measured it, same clock as FrameInfo::stamp_ns
   double sigma_rad = 0.035;   // 1-sigma angular uncertainty of gravity_camera, radians
+  // gravity_camera has been corrected by a learned camera-to-IMU alignment (AttitudeAlignment)
+  // and sigma_rad covers what is left of the mounting error: the mounting floor of the gate
+  // (OrientationPrior::attitude_min_gate_deg) does not apply.
+  bool aligned = false;
 };
 
 struct OrientationPrior {
@@ -33,6 +37,45 @@ struct OrientationPrior {
   double attitude_gate_sigmas = 4.0;
   double attitude_min_gate_deg = 3.0;  // floor: the camera-to-IMU mounting is never exact, degrees
   double max_attitude_age_s = 0.05;    // an attitude older (or newer) than this says nothing, s
+  // Learn the residual camera-to-IMU alignment from confirmed fixes (AttitudeAlignment) and, once
+  // alignment_min_fixes are in, gate the corrected attitude at attitude_gate_sigmas of the learned
+  // spread (and the pose's own uncertainty) instead of the mounting floor.
+  bool learn_alignment = true;
+  int alignment_min_fixes = 100;
+};
+
+// The camera-to-IMU mounting is never exact (a configured mounting is off by a degree or so), so
+// the gravity the IMU gives in the camera frame differs from the true one by a fixed rotation.
+// Learned from confirmed fixes as a small rotation w (least squares, g_pose = g_imu + w x g_imu;
+// the rotation about gravity itself is not observable and not needed), like the photometry a
+// per-installation calibration (Pipeline::reset keeps it). O(1) memory: normal equations.
+class AttitudeAlignment {
+ public:
+  // One confirmed fix: the gravity its pose implies and the IMU's, both unit, camera frame.
+  void add(const Eigen::Vector3d& gravity_pose_camera, const Eigen::Vector3d& gravity_imu_camera);
+  int fixes() const { return s_.fixes; }
+  bool ready(const OrientationPrior& prior) const { return s_.fixes >= prior.alignment_min_fixes; }
+  // The learned rotation vector taking the IMU's gravity onto the poses', radians.
+  Eigen::Vector3d rotationRad() const;
+  // RMS per tangent axis of what is left after the correction (IMU noise, pose noise), radians.
+  double sigmaRad() const;
+  // The attitude with its gravity corrected and sigma_rad = max(its own, sigmaRad()), aligned
+  // (unchanged while nothing is learned).
+  AttitudeObservation correct(const AttitudeObservation& attitude) const;
+
+  // The accumulated sums, for saving and loading a calibration (plain numbers, no format).
+  struct State {
+    Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();  // sum of (I - g g^T) over the fixes
+    Eigen::Vector3d atb = Eigen::Vector3d::Zero();  // sum of g_imu x (g_pose - g_imu)
+    double rr = 0;                                  // sum of |g_pose - g_imu|^2
+    int fixes = 0;                                  // fixes added
+  };
+  const State& state() const { return s_; }
+  // nullopt if the state is not usable (negative count, non-finite sums).
+  static std::optional<AttitudeAlignment> fromState(const State& state);
+
+ private:
+  State s_;
 };
 
 std::string validate(const OrientationPrior& prior);
@@ -51,11 +94,14 @@ bool attitudeCurrent(const AttitudeObservation& attitude, std::int64_t stamp_ns,
                      const OrientationPrior& prior);
 
 // nullopt if the orientation is within the roll/pitch bounds and (when a current attitude is
-// given) agrees with it; otherwise why not (static text).
+// given) agrees with it; otherwise why not (static text). pose_sigma_rad: the 1-sigma of the
+// gravity the pose implies (~ position sigma / range: the camera must keep pointing at the
+// LEDs), added in quadrature to an aligned attitude's sigma.
 std::optional<std::string_view> checkOrientation(const Eigen::Quaterniond& world_from_camera,
                                                  std::int64_t stamp_ns,
                                                  const std::optional<AttitudeObservation>& attitude,
-                                                 const OrientationPrior& prior);
+                                                 const OrientationPrior& prior,
+                                                 double pose_sigma_rad = 0);
 
 // When two poses are "the same" for the ambiguity rule: the triples that gave them are the LEDs
 // with a blob swapped, not different explanations of the frame.
@@ -94,6 +140,10 @@ struct RivalEvidence {
   double cost = 0;                    // triplet score + shape evidence, lower is better
   bool agrees_with_track = false;     // within the motion bound of a recent fix
   bool agrees_with_attitude = false;  // a current attitude was given and the pose matches it
+  // false: a rival only, never the fix: the pose is outside the gate of the attitude corrected
+  // by the learned alignment but inside the mounting floor of the raw one. A calibration may be
+  // off; such a pose still explains the frame, so it keeps a different pose from being chosen.
+  bool publishable = true;
 };
 
 struct RivalChoice {
@@ -105,8 +155,9 @@ struct RivalChoice {
 //  1. if some agree with a current attitude, only those count; then, if some agree with a
 //     recent track, only those count (a wrong triple rarely matches gravity or continues the
 //     track);
-//  2. the lowest cost wins unless a rival with a different pose (samePose) costs within
-//     evidence_margin of it: then Ambiguous.
+//  2. the lowest cost of the publishable ones wins unless a rival (publishable or not) with a
+//     different pose (samePose) costs within evidence_margin of it: then Ambiguous. No
+//     publishable rival: index -1.
 RivalChoice resolveRivals(std::span<const RivalEvidence> rivals, const RivalParams& params);
 
 }  // namespace irpos::vision

@@ -111,6 +111,10 @@ class Pipeline {
   // calibration; setPhotometry starts from a saved one.
   const PhotometricModel& photometry() const { return photometry_; }
   void setPhotometry(const PhotometricModel& model) { photometry_ = model; }
+  // The camera-to-IMU alignment learned so far (OrientationPrior::learn_alignment), kept like
+  // the photometry across reset(); setAttitudeAlignment starts from a learned one.
+  const AttitudeAlignment& attitudeAlignment() const { return alignment_; }
+  void setAttitudeAlignment(const AttitudeAlignment& alignment) { alignment_ = alignment; }
 
   // The latest attitude from the flight controller, for frames whose FrameInfo has none (used
   // while it is within OrientationPrior::max_attitude_age_s of the frame). Not fed from DDS or
@@ -130,7 +134,10 @@ class Pipeline {
   Fix locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking, const FrameInfo& info);
   // Undistortion, resection, full pose, plausibility and photometry for f.image_points_px (blobs
   // of f.blob_radius_px); sets f.status. True when the pose passed everything but the photometry.
-  bool solveTriple(Fix& f, bool recent, const std::optional<AttitudeObservation>& attitude) const;
+  // *marginal (if given): the pose passed everything but the gate of the aligned attitude, and
+  // the raw attitude's mounting floor admits it (a rival, not a fix: RivalEvidence::publishable).
+  bool solveTriple(Fix& f, bool recent, const std::optional<AttitudeObservation>& attitude,
+                   bool* marginal = nullptr) const;
   // Publishes a valid fix that starts a new track only once confirmed (else Implausible), and
   // keeps the last fix.
   void admitToTrack(Fix& fix);
@@ -141,8 +148,9 @@ class Pipeline {
   // A valid tracked fix, or (every TrackingParams::audit_every_frames) the verdict of a
   // full-frame search on it: the same pose keeps it, anything else drops the track.
   std::optional<Fix> auditTrack(const cv::Mat& gray, const Fix& tracked, const FrameInfo& info);
-  // The attitude that describes this frame, if any is current.
+  // The attitude that describes this frame, if any is current, as the flight controller gave it.
   std::optional<AttitudeObservation> currentAttitude(const FrameInfo& info) const;
+  // That attitude corrected by the learned alignment once it is ready (what the gate sees).
   // Whether the last fix may seed this frame (tracking window, Newton start): few frames and
   // little time ago.
   bool lastFixRecent(std::int64_t stamp_ns) const;
@@ -150,7 +158,9 @@ class Pipeline {
   // if `fix` were right, for every reflection in view.
   bool mirrorConfirmed(const Fix& fix, const std::array<int, 3>& abc) const;
   struct Last;
-  // Adds a fix of a long enough track to the learned photometry.
+  std::optional<AttitudeObservation> alignedAttitude(const FrameInfo& info) const;
+  // Adds a fix of a long enough track to the learned photometry (and, with the frame's raw
+  // attitude, to the learned alignment).
   void learnPhotometry(const Last& last);
 
   VisionConfig config_;
@@ -179,8 +189,11 @@ class Pipeline {
   std::optional<AttitudeObservation> attitude_;  // from setAttitude
   // Stamp of the last frame two plausible poses explained (RivalParams::ambiguity_memory_s).
   std::optional<std::int64_t> last_ambiguous_ns_;
-  bool rival_ambiguous_ = false;    // the last locate() found two plausible poses (AMBIGUOUS)
-  PhotometricModel photometry_;     // learned from confirmed fixes
+  bool rival_ambiguous_ = false;  // the last locate() found two plausible poses (AMBIGUOUS)
+  PhotometricModel photometry_;   // learned from confirmed fixes
+  AttitudeAlignment alignment_;   // learned from confirmed fixes with a current attitude
+  // The current frame's attitude as given (uncorrected), for learning the alignment.
+  std::optional<AttitudeObservation> frame_attitude_;
   SharedSearch* shared_ = nullptr;  // from shareSearch
 };
 

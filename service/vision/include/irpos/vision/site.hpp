@@ -127,6 +127,12 @@ class SitePipeline {
   // saved by the service), a given one starts every set.
   const PhotometricModel& photometry() const { return pipelines_.front()->photometry(); }
   void setPhotometry(const PhotometricModel& model);
+  // The camera-to-IMU alignment (one camera, one IMU: every set's Pipeline learns the same
+  // thing); the first set's is returned, a given one starts every set.
+  const AttitudeAlignment& attitudeAlignment() const {
+    return pipelines_.front()->attitudeAlignment();
+  }
+  void setAttitudeAlignment(const AttitudeAlignment& alignment);
   void setAttitude(const AttitudeObservation& attitude);
 
   const VisionConfig& config() const { return pipelines_.front()->config(); }
