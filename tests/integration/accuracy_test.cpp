@@ -83,12 +83,16 @@ const eval::Row* group(const std::vector<eval::Row>& rows, double distance_m) {
 // Measured with the attitude: the bounds with seeds 1 and 7 pooled.
 std::size_t knownWrongWithImu(const std::string& scenario) {
   // One LED hidden and a stray within 0.3 m of it: the pose of the stray triple agrees with
-  // gravity to within 3 deg and its blob sizes to within the photometric gate.
-  if (scenario == "stray_leds_hidden") return 79;
+  // the attitude corrected by the learned camera-to-IMU alignment to within its 2 deg gate and
+  // its blob sizes to within the photometric gate; by every measure of one frame it is a frame
+  // of three LEDs (docs/accuracy.md "A stray standing in for a hidden LED"). 79 before the
+  // learned alignment (31 + 24 now).
+  if (scenario == "stray_leds_hidden") return 55;
   // Seed 7, 4 m: one LED and two panes. 4 since 58cdbf8 (was 3): the 40 brightest candidates
   // add one such frame here and remove 99 wrong fixes on the independent renderer's frames and
-  // 2 in occlusion_flight (docs/accuracy.md "Frames of an independent renderer").
-  if (scenario == "window_panes") return 4;
+  // 2 in occlusion_flight (docs/accuracy.md "Frames of an independent renderer"); 2 since the
+  // learned alignment.
+  if (scenario == "window_panes") return 2;
   return 0;
 }
 
