@@ -102,7 +102,7 @@ Fix PaperChain::process(const cv::Mat& gray, const vision::FrameInfo& info) {
     cv::Point2f centre;
     float radius = 0;
     cv::minEnclosingCircle(c, centre, radius);
-    circles.push_back({centre, radius});
+    circles.push_back({centre, static_cast<double>(radius)});
   }
   fix.blob_count = static_cast<int>(circles.size());
   return resectCircles(circles, config_, fix);
