@@ -45,8 +45,11 @@ NoiseBank::NoiseBank(int width_px, int height_px, std::uint64_t seed, const Sens
   const auto count = static_cast<std::size_t>(sensor.hot_pixel_fraction * width_px *
                                               static_cast<double>(height_px));
   for (std::size_t k = 0; k < count; ++k) {
-    const cv::Point p(static_cast<int>(hot.uniform(0, width_px)),
-                      static_cast<int>(hot.uniform(0, height_px)));
+    // One draw a statement (the order of a call's arguments is unspecified: GCC draws right to
+    // left, clang left to right, and the frames would differ by compiler). y first: GCC's order.
+    const double y = hot.uniform(0, height_px);
+    const double x = hot.uniform(0, width_px);
+    const cv::Point p(static_cast<int>(x), static_cast<int>(y));
     const bool saturated = hot.uniform() < sensor.hot_saturated_fraction;
     const double dn =
         saturated ? kHotSaturatedDn : hot.uniform(sensor.hot_min_dn, sensor.hot_max_dn);

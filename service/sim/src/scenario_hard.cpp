@@ -139,8 +139,12 @@ std::vector<FrameSpec> buildStrayLeds(const Renderer& renderer, const Scene& sce
                      f.led_hidden[hidden] = true;
                      // The stray takes the hidden LED's place: within 0.3 m of it.
                      const Eigen::Vector3d led = cfg.leds.imageOrder()[hidden];
-                     const Eigen::Vector3d near(rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3),
-                                                rng.uniform(-0.3, 0.3));
+                     // One draw a statement (a constructor's arguments are unsequenced;
+                     // GCC draws right to left, clang left to right): z, y, x as GCC did.
+                     const double dz = rng.uniform(-0.3, 0.3);
+                     const double dy = rng.uniform(-0.3, 0.3);
+                     const double dx = rng.uniform(-0.3, 0.3);
+                     const Eigen::Vector3d near(dx, dy, dz);
                      f.strays.front().position_m = cfg.world_from_tripod * (led + near);
                    });
 }

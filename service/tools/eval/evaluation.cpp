@@ -127,10 +127,15 @@ vision::AttitudeObservation simulatedImu(const vision::Pose& world_from_camera,
   std::normal_distribution<double> noise(0.0, sigma_deg * kDeg);
   const Eigen::Vector3d truth =
       world_from_camera.rotation.inverse() * Eigen::Vector3d(0, 0, -1);  // gravity, camera frame
+  // One draw a statement: two draws in one expression are unsequenced, and GCC (right to left)
+  // and clang (left to right) would give the axes each other's noise. Z first: the order GCC
+  // used, so the figures held in tests/integration/accuracy_test.cpp stay the same.
+  const double z_rad = noise(rng);
+  const double x_rad = noise(rng);
   const Eigen::Quaterniond error =
       Eigen::AngleAxisd(mount_error_deg * kDeg, Eigen::Vector3d::UnitX()) *
-      Eigen::AngleAxisd(noise(rng), Eigen::Vector3d::UnitX()) *
-      Eigen::AngleAxisd(noise(rng), Eigen::Vector3d::UnitZ());
+      Eigen::AngleAxisd(x_rad, Eigen::Vector3d::UnitX()) *
+      Eigen::AngleAxisd(z_rad, Eigen::Vector3d::UnitZ());
   vision::AttitudeObservation a;
   a.gravity_camera = (error * truth).normalized();
   a.stamp_ns = stamp_ns;
