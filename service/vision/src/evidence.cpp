@@ -109,20 +109,26 @@ Eigen::Vector3d AttitudeAlignment::rotationRad() const {
   return w;
 }
 
+namespace {
+// What is left after the rotation w, RMS per tangent axis (two per fix), radians.
+double residualSigmaRad(const AttitudeAlignment::State& s, const Eigen::Vector3d& w) {
+  const double ss = std::max(0.0, s.rr - 2 * w.dot(s.atb) + w.dot(s.ata * w));
+  return std::sqrt(ss / (2.0 * s.fixes));
+}
+}  // namespace
+
 double AttitudeAlignment::sigmaRad() const {
   if (s_.fixes == 0) return 0;
-  const Eigen::Vector3d w = rotationRad();
-  const double ss = std::max(0.0, s_.rr - 2 * w.dot(s_.atb) + w.dot(s_.ata * w));
-  return std::sqrt(ss / (2.0 * s_.fixes));  // two tangent axes per fix
+  return residualSigmaRad(s_, rotationRad());
 }
 
 AttitudeObservation AttitudeAlignment::correct(const AttitudeObservation& attitude) const {
   AttitudeObservation a = attitude;
-  if (s_.fixes == 0) return a;  // nothing learned: as given, under the mounting floor
-  const Eigen::Vector3d w = rotationRad();
+  if (s_.fixes == 0) return a;              // nothing learned: as given, under the mounting floor
+  const Eigen::Vector3d w = rotationRad();  // one eigen-solve a frame, not two
   if (w.norm() > 0)
     a.gravity_camera = Eigen::AngleAxisd(w.norm(), w.normalized()) * a.gravity_camera;
-  a.sigma_rad = std::max(a.sigma_rad, sigmaRad());
+  a.sigma_rad = std::max(a.sigma_rad, residualSigmaRad(s_, w));
   a.aligned = true;
   return a;
 }
