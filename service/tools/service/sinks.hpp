@@ -13,6 +13,7 @@
 
 #include "irpos/app/config.hpp"
 #include "irpos/dds/publisher.hpp"
+#include "irpos/runtime/recorder_sink.hpp"
 #include "irpos/runtime/service.hpp"
 #include "irpos/vision/camera_model.hpp"
 #include "irpos/vision/site.hpp"
@@ -63,6 +64,19 @@ std::span<const SinkRow> sinkRows();
 std::vector<std::unique_ptr<OpenedSink>> openSinks(const SinkContext& context);
 
 namespace detail {
+// A recorder output (--record, --record-mcap): a RecorderSink, finished at close().
+class OpenedRecorderSink final : public OpenedSink {
+ public:
+  OpenedRecorderSink(const std::string& path, runtime::RecorderSink::Opener open_writer,
+                     runtime::RecorderOptions options)
+      : recorder_(path, std::move(open_writer), options) {}
+  runtime::FixSink& sink() override { return recorder_; }
+  void close() override { recorder_.close(); }
+
+ private:
+  runtime::RecorderSink recorder_;
+};
+
 // One per file: dashboard_sink_row.cpp, record_sink_row.cpp, mcap_sink_row.cpp.
 SinkRow dashboardRow();
 SinkRow recordRow();
