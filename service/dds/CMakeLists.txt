@@ -142,13 +142,17 @@ if(IRPOS_BUILD_TESTS AND CycloneDDS_FOUND AND CYCLONE_IDLC)
       list(APPEND cyclone_sources ${cyclone_gen}/${type}.c)
     endif()
   endforeach()
+  # The readers' shared part (arguments, participant, reader, wait for the first sample).
+  add_library(irpos_cyclone_first_sample STATIC interop/cyclone_first_sample.c)
+  target_include_directories(irpos_cyclone_first_sample PUBLIC interop)
+  target_link_libraries(irpos_cyclone_first_sample PUBLIC CycloneDDS::ddsc)
   add_executable(irpos_cyclone_pose_reader interop/cyclone_pose_reader.c ${cyclone_sources})
   target_include_directories(irpos_cyclone_pose_reader PRIVATE ${cyclone_gen})
-  target_link_libraries(irpos_cyclone_pose_reader PRIVATE CycloneDDS::ddsc)
+  target_link_libraries(irpos_cyclone_pose_reader PRIVATE irpos_cyclone_first_sample)
   add_executable(irpos_cyclone_site_reader interop/cyclone_site_reader.c ${cyclone_sources}
     ${cyclone_site_sources})
   target_include_directories(irpos_cyclone_site_reader PRIVATE ${cyclone_gen})
-  target_link_libraries(irpos_cyclone_site_reader PRIVATE CycloneDDS::ddsc)
+  target_link_libraries(irpos_cyclone_site_reader PRIVATE irpos_cyclone_first_sample)
 
   # PX4's topic, read from the reader's own copy of the IDL (interop/px4_msgs), not idl/'s.
   set(cyclone_px4_idl ${CMAKE_CURRENT_SOURCE_DIR}/interop)
@@ -163,7 +167,7 @@ if(IRPOS_BUILD_TESTS AND CycloneDDS_FOUND AND CYCLONE_IDLC)
   add_executable(irpos_cyclone_px4_reader interop/cyclone_px4_reader.c
     ${cyclone_gen}/px4_msgs/msg/VehicleOdometry.c)
   target_include_directories(irpos_cyclone_px4_reader PRIVATE ${cyclone_gen})
-  target_link_libraries(irpos_cyclone_px4_reader PRIVATE CycloneDDS::ddsc m)
+  target_link_libraries(irpos_cyclone_px4_reader PRIVATE irpos_cyclone_first_sample m)
 
   add_executable(irpos_dds_interop_tests src/interop_test.cpp)
   target_link_libraries(irpos_dds_interop_tests PRIVATE irpos_dds irpos_test_support
