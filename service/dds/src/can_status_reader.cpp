@@ -1,16 +1,10 @@
 #include "irpos/dds/can_status_reader.hpp"
 
-#include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <fastdds/dds/subscriber/Subscriber.hpp>
-#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
-#include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <stdexcept>
 
-#include "irpos/dds/qos.hpp"
 #include "irpos/dds/sample_listener.hpp"
 #include "irpos/dds/topic.hpp"
 #include "irpos/dds/topics.hpp"
@@ -67,28 +61,11 @@ class CanStatusReader::Listener final
 
 CanStatusReader::CanStatusReader(fdds::DomainParticipant& participant, const std::string& topic,
                                  Handler handler)
-    : participant_(participant), listener_(std::make_unique<Listener>(std::move(handler))) {
-  subscriber_ = participant_.create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-  if (subscriber_ == nullptr) {
-    throw std::runtime_error("cannot create the DDS subscriber for " + topic);
-  }
-  try {
-    // Matches the bridge's writer (reliable, volatile, keep-last 10); only the newest matters.
-    makeReader<irpos_msgs::msg::CanStatusPubSubType>(
-        participant_, *subscriber_, topic, rosDefaultReaderQos(*subscriber_, 1), listener_.get());
-    topic_ = dynamic_cast<fdds::Topic*>(participant_.lookup_topicdescription(topic));
-  } catch (...) {
-    participant_.delete_subscriber(subscriber_);
-    throw;
-  }
-}
+    : listener_(std::make_unique<Listener>(std::move(handler))),
+      // Matches the bridge's writer (reliable, volatile, keep-last 10); only the newest matters.
+      subscription_(participant, new irpos_msgs::msg::CanStatusPubSubType(), topic, 1,
+                    Delivery::kReliable, listener_.get()) {}
 
-CanStatusReader::~CanStatusReader() {
-  // The reader first (no more listener calls), then what it used; the listener goes last.
-  subscriber_->delete_contained_entities();
-  participant_.delete_subscriber(subscriber_);
-  // Refused (and left to the participant) while another reader or writer of ours uses it.
-  if (topic_ != nullptr) participant_.delete_topic(topic_);
-}
+CanStatusReader::~CanStatusReader() = default;
 
 }  // namespace irpos::dds

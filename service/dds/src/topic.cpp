@@ -9,7 +9,10 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <memory>
 #include <stdexcept>
+
+#include "irpos/dds/qos.hpp"
 
 namespace irpos::dds {
 
@@ -62,6 +65,36 @@ fdds::DataReader& makeReader(fdds::DomainParticipant& participant, fdds::Subscri
       &topicOf(participant, type, topic_name, type_name), qos, listener);
   if (reader == nullptr) throw std::runtime_error("cannot create DDS reader on " + topic_name);
   return *reader;
+}
+
+Subscription::Subscription(fdds::DomainParticipant& participant, fdds::TopicDataType* type,
+                           const std::string& topic_name, int depth, Delivery delivery,
+                           fdds::DataReaderListener* listener)
+    : participant_(participant) {
+  std::unique_ptr<fdds::TopicDataType> owned_type(type);  // topicOf takes it over
+  subscriber_ = participant_.create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (subscriber_ == nullptr) {
+    throw std::runtime_error("cannot create the DDS subscriber for " + topic_name);
+  }
+  try {
+    fdds::DataReaderQos qos = rosDefaultReaderQos(*subscriber_, depth);
+    if (delivery == Delivery::kBestEffort) {
+      qos.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
+    }
+    makeReader(participant_, *subscriber_, owned_type.release(), topic_name, qos, listener);
+    topic_ = dynamic_cast<fdds::Topic*>(participant_.lookup_topicdescription(topic_name));
+  } catch (...) {
+    subscriber_->delete_contained_entities();
+    participant_.delete_subscriber(subscriber_);
+    throw;
+  }
+}
+
+Subscription::~Subscription() {
+  subscriber_->delete_contained_entities();
+  participant_.delete_subscriber(subscriber_);
+  // Refused (and left to the participant) while another reader or writer of ours uses it.
+  if (topic_ != nullptr) participant_.delete_topic(topic_);
 }
 
 }  // namespace irpos::dds

@@ -8,11 +8,7 @@
 #include <optional>
 #include <string>
 
-namespace eprosima::fastdds::dds {
-class DomainParticipant;
-class Subscriber;
-class Topic;
-}  // namespace eprosima::fastdds::dds
+#include "irpos/dds/topic.hpp"
 
 namespace irpos::dds {
 
@@ -48,16 +44,14 @@ class CanStatusReader {
   // Throws std::runtime_error naming what could not be made.
   CanStatusReader(eprosima::fastdds::dds::DomainParticipant& participant, const std::string& topic,
                   Handler handler);
-  ~CanStatusReader();  // deletes its reader, subscriber and topic
+  ~CanStatusReader();
   CanStatusReader(const CanStatusReader&) = delete;
   CanStatusReader& operator=(const CanStatusReader&) = delete;
 
  private:
   class Listener;
-  eprosima::fastdds::dds::DomainParticipant& participant_;
-  std::unique_ptr<Listener> listener_;
-  eprosima::fastdds::dds::Topic* topic_ = nullptr;            // owned by participant_
-  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;  // owned by participant_
+  std::unique_ptr<Listener> listener_;  // outlives subscription_'s reader (declared first)
+  Subscription subscription_;
 };
 
 }  // namespace irpos::dds

@@ -10,11 +10,7 @@
 #include <memory>
 #include <string>
 
-namespace eprosima::fastdds::dds {
-class DomainParticipant;
-class Subscriber;
-class Topic;
-}  // namespace eprosima::fastdds::dds
+#include "irpos/dds/topic.hpp"
 
 namespace sensor_msgs::msg {
 class Imu;
@@ -44,16 +40,14 @@ class ImuReader {
   // writers alike; only the newest attitude matters. Throws std::runtime_error naming the topic.
   ImuReader(eprosima::fastdds::dds::DomainParticipant& participant, const std::string& topic,
             Handler handler);
-  ~ImuReader();  // deletes its reader, subscriber and topic
+  ~ImuReader();
   ImuReader(const ImuReader&) = delete;
   ImuReader& operator=(const ImuReader&) = delete;
 
  private:
   class Listener;
-  eprosima::fastdds::dds::DomainParticipant& participant_;
-  std::unique_ptr<Listener> listener_;
-  eprosima::fastdds::dds::Topic* topic_ = nullptr;            // owned by participant_
-  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;  // owned by participant_
+  std::unique_ptr<Listener> listener_;  // outlives subscription_'s reader (declared first)
+  Subscription subscription_;
 };
 
 }  // namespace irpos::dds

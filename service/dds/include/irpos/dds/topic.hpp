@@ -87,4 +87,30 @@ eprosima::fastdds::dds::DataReader& makeReader(
   return makeReader(participant, subscriber, new PubSubType(), topic_name, qos, listener);
 }
 
+// How a Subscription's reader is to deliver: the ROS 2 default (reliable), or best effort, which
+// also matches best-effort writers (MAVROS, rclcpp::SensorDataQoS) that a reliable reader would
+// not.
+enum class Delivery { kReliable, kBestEffort };
+
+// A reader on a participant that another part of the binary owns (the service's publisher): its
+// own subscriber and one reader of `type` on `topic_name` (ROS 2 default QoS, keep-last
+// `depth`), calling `listener`, which must outlive this. The destructor deletes them again,
+// the reader first, so no listener call comes after it; the topic too unless another reader or
+// writer of ours uses it. `participant` must outlive this; `type` is taken over, as topicOf().
+// Throws std::runtime_error naming the topic.
+class Subscription {
+ public:
+  Subscription(eprosima::fastdds::dds::DomainParticipant& participant,
+               eprosima::fastdds::dds::TopicDataType* type, const std::string& topic_name,
+               int depth, Delivery delivery, eprosima::fastdds::dds::DataReaderListener* listener);
+  ~Subscription();
+  Subscription(const Subscription&) = delete;
+  Subscription& operator=(const Subscription&) = delete;
+
+ private:
+  eprosima::fastdds::dds::DomainParticipant& participant_;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;  // owned by participant_
+  eprosima::fastdds::dds::Topic* topic_ = nullptr;            // owned by participant_
+};
+
 }  // namespace irpos::dds
