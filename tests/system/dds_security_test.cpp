@@ -21,8 +21,6 @@
 #include <netinet/ip.h>
 #include <netinet/udp.h>
 #include <poll.h>
-#include <sched.h>
-#include <sys/ioctl.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 
@@ -38,6 +36,7 @@
 #include "irpos/dds/security.hpp"
 #include "irpos/dds/topics.hpp"
 #include "irpos/testing/dds_reader.hpp"
+#include "irpos/testing/network_namespace.hpp"
 #include "irpos_msgs/msg/FixPubSubTypes.h"
 
 namespace irpos::systest {
@@ -482,31 +481,11 @@ TEST_F(DdsSecurity, CycloneReaderOfAnotherCaReadsNothing) {
 }
 #endif
 
-// Moves this (still single-threaded) process into a new network namespace with lo up; as root
-// directly, otherwise inside a new user namespace. "" on success, else why not.
-std::string enterOwnNetworkNamespace() {
-  if (unshare(CLONE_NEWNET) != 0 && unshare(CLONE_NEWUSER | CLONE_NEWNET) != 0) {
-    return std::string("unshare: ") + strerror(errno);
-  }
-  const int s = socket(AF_INET, SOCK_DGRAM, 0);
-  ifreq ifr{};
-  std::strncpy(ifr.ifr_name, "lo", IFNAMSIZ - 1);
-  std::string problem;
-  if (s < 0 || ioctl(s, SIOCGIFFLAGS, &ifr) != 0) {
-    problem = std::string("SIOCGIFFLAGS lo: ") + strerror(errno);
-  } else {
-    ifr.ifr_flags = static_cast<short>(ifr.ifr_flags | IFF_UP);
-    if (ioctl(s, SIOCSIFFLAGS, &ifr) != 0) problem = std::string("lo up: ") + strerror(errno);
-  }
-  if (s >= 0) close(s);
-  return problem;
-}
-
 }  // namespace
 }  // namespace irpos::systest
 
 int main(int argc, char** argv) {
-  irpos::systest::g_netns_problem = irpos::systest::enterOwnNetworkNamespace();
+  irpos::systest::g_netns_problem = irpos::testing::enterOwnNetworkNamespace();
   eprosima::fastrtps::LibrarySettingsAttributes library;
   library.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
   eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(library);
