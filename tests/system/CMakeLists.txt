@@ -38,7 +38,8 @@ if(TARGET irpos_cyclone_pose_reader)  # Cyclone DDS with its security plugins re
     IRPOS_CYCLONE_READER="$<TARGET_FILE:irpos_cyclone_pose_reader>")
   add_dependencies(irpos_dds_security_system_tests irpos_cyclone_pose_reader)
 endif()
-gtest_discover_tests(irpos_dds_security_system_tests PROPERTIES LABELS system TIMEOUT 60)
+# 120 s: the Cyclone reader may need three 15 s attempts (dds_security_test.cpp).
+gtest_discover_tests(irpos_dds_security_system_tests PROPERTIES LABELS system TIMEOUT 120)
 
 # The vehicle's attitude from an IMU in another process: this test's own Fast DDS participant
 # publishes sensor_msgs/Imu as MAVROS would, irpos-service (attitude.enable) uses it.

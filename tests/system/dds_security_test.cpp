@@ -31,6 +31,7 @@
 #include <cstring>
 #include <filesystem>
 #include <thread>
+#include <tuple>
 
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
 #include "irpos/dds/security.hpp"
@@ -433,11 +434,11 @@ std::string cycloneSecurityConfig(const fs::path& enclave) {
          "</Permissions></AccessControl></Security></Domain></CycloneDDS>";
 }
 
-// Runs the Cyclone reader on the v1 pose while a secured service writes it; its exit status and
-// output.
+// Runs the Cyclone reader on the v1 pose while a secured service writes it, for at most
+// `timeout_s`; its exit status and output.
 std::pair<int, std::string> cycloneReadsPose(std::uint32_t domain,
                                              const std::vector<sec::Property>& writer_props,
-                                             const fs::path& reader_enclave) {
+                                             const fs::path& reader_enclave, int timeout_s = 20) {
   Node service(domain, writer_props);
   const std::string topic = dds::topicNames("irpos", "v1").pose;
   fdds::DataWriter* w = service.poseWriter(topic);
@@ -455,8 +456,8 @@ std::pair<int, std::string> cycloneReadsPose(std::uint32_t domain,
     }
   });
   const std::string cmd = "CYCLONEDDS_URI='" + cycloneSecurityConfig(reader_enclave) + "' " +
-                          IRPOS_CYCLONE_READER + " " + std::to_string(domain) + " " + topic +
-                          " 20 2>&1";
+                          IRPOS_CYCLONE_READER + " " + std::to_string(domain) + " " + topic + " " +
+                          std::to_string(timeout_s) + " 2>&1";
   std::string out;
   FILE* p = popen(cmd.c_str(), "r");
   if (p == nullptr) return {-1, "popen failed"};
@@ -467,9 +468,21 @@ std::pair<int, std::string> cycloneReadsPose(std::uint32_t domain,
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
+// Up to three readers, one after the other: on a loaded machine the handshake stalls now and
+// then (1 to 2 runs in 4 at load 15, seen in Cyclone's trace): Cyclone sends its Final message,
+// Fast DDS 2.9.1 goes on resending its Reply as if it never came, and Cyclone 0.10, done on its
+// side, does not answer it again, so no secure discovery follows. A new participant starts a
+// new handshake (docs/security.md says so for users).
 TEST_F(DdsSecurity, CycloneReaderWithEnclaveReadsSecuredPose) {
-  const auto [rc, out] = cycloneReadsPose(domain_, enclave("/irpos/v1/service"),
-                                          root_ / "ks/enclaves/irpos/monitoring");
+  int rc = 1;
+  std::string out;
+  int attempts = 0;
+  while (rc == 1 && attempts < 3) {
+    ++attempts;
+    std::tie(rc, out) = cycloneReadsPose(domain_, enclave("/irpos/v1/service"),
+                                         root_ / "ks/enclaves/irpos/monitoring", 15);
+  }
+  std::printf("Cyclone reader: %d attempt(s)\n", attempts);
   ASSERT_EQ(rc, 0) << out;
   EXPECT_NE(out.find("frame_id=world sec=2 nanosec=0 x=12.346"), std::string::npos) << out;
 }
