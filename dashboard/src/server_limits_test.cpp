@@ -168,6 +168,7 @@ TEST(DashboardLimits, ClientsThatNeverReadStayBoundedAndDoNotStallOthers) {
   MjpegReader stuck_mjpeg(server.port(), "/stream.mjpg", 2048);
   WsReader stuck_ws(server.port(), "/ws", 2048);
   ASSERT_FALSE(stuck_ws.handshakeError());
+  const std::uint64_t published_when_stuck = server.published();
   // A good client meanwhile keeps getting fresh fixes.
   WsReader good(server.port());
   ASSERT_FALSE(good.handshakeError());
@@ -186,8 +187,12 @@ TEST(DashboardLimits, ClientsThatNeverReadStayBoundedAndDoNotStallOthers) {
   for (int i = 0; i < 5; ++i) ASSERT_TRUE(good_mjpeg.part());
 
   const auto metrics = get(server.port(), "/metrics").body();
-  // The stuck WebSocket client's fixes were replaced, not queued.
-  EXPECT_GT(metric(metrics, "irpos_dashboard_ws_fixes_dropped_total"), 100);
+  // The stuck WebSocket client's fixes were replaced, not queued (a queue replaces none). They
+  // are replaced only until its write times out and it is closed (write_timeout, 0.5 s of
+  // publishing): 300-360 of them idle, 93 at load 15 where the publisher makes fewer than the
+  // 500/s asked for; so a floor well below either, not a share of what was published.
+  EXPECT_GT(metric(metrics, "irpos_dashboard_ws_fixes_dropped_total"), 20)
+      << server.published() - published_when_stuck << " fixes published since it stopped reading";
   // The stuck MJPEG client's write timed out and it was closed.
   EXPECT_GE(metric(metrics, "irpos_dashboard_clients_timed_out_total"), 1);
   // What the stuck clients make the server hold: bounded (no queue of fixes or frames).
