@@ -10,6 +10,7 @@ add_library(irpos_vision
   src/pipeline.cpp
   src/pipeline_solve.cpp
   src/site.cpp
+  src/joint.cpp
   src/vision_config.cpp)
 add_library(irpos::vision ALIAS irpos_vision)
 target_include_directories(irpos_vision PUBLIC include)
@@ -28,7 +29,8 @@ if(IRPOS_BUILD_TESTS)
     src/evidence_test.cpp
     src/photometry_test.cpp
     src/pipeline_test.cpp
-    src/site_test.cpp)
+    src/site_test.cpp
+    src/joint_test.cpp)
   target_link_libraries(irpos_vision_tests PRIVATE irpos_vision GTest::gtest_main irpos_warnings)
   target_compile_definitions(irpos_vision_tests PRIVATE
     IRPOS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")

@@ -1,5 +1,6 @@
 #include "irpos/vision/site.hpp"
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
@@ -107,6 +108,13 @@ bool onePose(std::span<const Fix> per_set, const std::vector<int>& ks, const Riv
     }
   }
   return true;
+}
+
+// `ks` with `first` moved to the front.
+std::vector<int> firstOf(std::vector<int> ks, int first) {
+  const auto it = std::find(ks.begin(), ks.end(), first);
+  if (it != ks.end()) std::rotate(ks.begin(), it, it + 1);
+  return ks;
 }
 
 }  // namespace
@@ -218,7 +226,7 @@ bool continuesSite(const Fix& fix, const SiteTrack& track, const PlausibilityPar
 SiteChoice resolveSite(std::span<const Fix> per_set, const std::optional<SiteTrack>& track,
                        const PlausibilityParams& plausibility, const RivalParams& rivals,
                        const SiteParams& params) {
-  if (per_set.size() == 1) return {0, true};
+  if (per_set.size() == 1) return {0, true, false, {0}};
   std::vector<int> valid, continuing, too_fast;
   int ambiguous = -1;
   for (std::size_t k = 0; k < per_set.size(); ++k) {
@@ -239,8 +247,11 @@ SiteChoice resolveSite(std::span<const Fix> per_set, const std::optional<SiteTra
   }
   // 1. Continuity: a wrong set puts the camera where it cannot have flown since the last fix.
   if (!continuing.empty()) {
-    if (onePose(per_set, continuing, rivals, params)) return {pickOne(per_set, continuing, track)};
-    return {continuing.front(), false};
+    if (onePose(per_set, continuing, rivals, params)) {
+      const int k = pickOne(per_set, continuing, track);
+      return {k, true, false, firstOf(continuing, k)};
+    }
+    return {continuing.front(), false, false, {}};
   }
   if (valid.empty()) {
     int best = -1;
@@ -252,16 +263,74 @@ SiteChoice resolveSite(std::span<const Fix> per_set, const std::optional<SiteTra
         best = static_cast<int>(k);
       }
     }
-    if (best < 0) return {too_fast.front(), true, true};
-    return {best, true};
+    if (best < 0) return {too_fast.front(), true, true, {}};
+    return {best, true, false, {}};
   }
   // 2. Geometry and volume: each set's Pipeline rejected what its geometry cannot explain. A set
   // whose geometry fits the frame in two ways could be the one in view too.
   if (ambiguous < 0 && onePose(per_set, valid, rivals, params)) {
-    return {pickOne(per_set, valid, track)};
+    const int k = pickOne(per_set, valid, track);
+    return {k, true, false, firstOf(valid, k)};
   }
   // 3. More than one explanation, nothing to choose by: no fix, never a guess.
-  return {valid.front(), false};
+  return {valid.front(), false, false, {}};
+}
+
+std::optional<Fix> joinSets(const Fix& chosen, std::span<const Fix> per_set,
+                            std::span<const int> same_pose, const SiteMap& site,
+                            const VisionConfig& config, const SiteParams& params) {
+  if (!chosen.valid() || same_pose.size() < 2) return std::nullopt;
+  std::vector<JointPoint> points;
+  std::vector<int> joined;
+  for (const int k : same_pose) {
+    const Fix& f = per_set[static_cast<std::size_t>(k)];
+    if (!f.valid()) continue;
+    // A blob is one LED: a set whose triple shares a blob with a set already taken is a mixed
+    // explanation of the image, not a second view of the pose.
+    bool own_blobs = true;
+    for (const JointPoint& q : points) {
+      for (const cv::Point2d& px : f.image_points_px) {
+        own_blobs = own_blobs && cv::norm(px - q.image_px) >= params.joint_min_point_gap_px;
+      }
+    }
+    if (!own_blobs) continue;
+    const LedSet& set = site.sets[static_cast<std::size_t>(k)];
+    const auto leds = set.leds.imageOrder();
+    for (std::size_t i = 0; i < 3; ++i) {
+      points.push_back({set.world_from_set * leds[i], f.image_points_px[i]});
+    }
+    joined.push_back(k);
+  }
+  if (joined.size() < 2) return std::nullopt;
+  JointParams jp;
+  jp.centroid_sigma_px = config.centroid_sigma_px;
+  const auto pose =
+      solveJoint(config.camera, points, Pose{chosen.orientation, chosen.position_m}, jp);
+  if (!pose || pose->residual_px > config.plausibility.max_residual_px) return std::nullopt;
+  Fix j = chosen;
+  j.position_m = pose->world_from_camera.translation;
+  j.orientation = pose->world_from_camera.rotation;
+  if (!insideVolume(j.position_m, config.plausibility) ||
+      !sameCameraPose(j, chosen, config.rivals, params)) {
+    return std::nullopt;
+  }
+  // The chosen set's own pose is a measurement of this one: the joint pose must agree with it
+  // within its uncertainty, else the other set sees another pose (or a biased triple).
+  const Eigen::Vector3d moved = j.position_m - chosen.position_m;
+  const Eigen::LDLT<Eigen::Matrix3d> cov(chosen.position_cov_m2);
+  if (cov.info() != Eigen::Success || !(cov.vectorD().minCoeff() > 0) ||
+      moved.dot(cov.solve(moved)) > params.joint_max_sigmas * params.joint_max_sigmas) {
+    return std::nullopt;
+  }
+  j.position_cov_m2 = pose->position_cov_m2;
+  j.position_sigma_m = maxSigmaOf(j.position_cov_m2);
+  j.residual_px = pose->residual_px;
+  j.range_m = (j.position_m -
+               site.sets[static_cast<std::size_t>(joined.front())].world_from_set.translation)
+                  .norm();
+  j.joint_led_set = static_cast<std::uint8_t>(site.sets[static_cast<std::size_t>(joined[1])].id);
+  j.leds_in_pose = static_cast<std::uint8_t>(points.size());
+  return j;
 }
 
 double maxViewAngleRad(const CameraModel& camera) {
@@ -343,6 +412,7 @@ Fix SitePipeline::process(const cv::Mat& frame, const FrameInfo& info) {
     Fix f = pipelines_.front()->process(frame, info);
     last_index_ = 0;
     f.led_set = hasPose(f) ? static_cast<std::uint8_t>(site_.sets.front().id) : kNoLedSet;
+    f.leds_in_pose = hasPose(f) ? 3 : 0;
     return f;
   }
   const VisionConfig& c = config();
@@ -405,6 +475,11 @@ Fix SitePipeline::process(const cv::Mat& frame, const FrameInfo& info) {
     f.detail = "moved faster than max_speed_mps since the last fix";
   }
   f.led_set = hasPose(f) ? static_cast<std::uint8_t>(site_.sets[last_index_].id) : kNoLedSet;
+  f.leds_in_pose = hasPose(f) ? 3 : 0;
+  if (f.valid() && params_.joint_solve && choice.same_pose.size() > 1) {
+    // Two (or more) sets in view give this pose: all their LEDs together.
+    if (auto j = joinSets(f, results_, choice.same_pose, site_, c, params_)) f = *j;
+  }
   if (f.valid()) {
     track_ = SiteTrack{f.position_m, f.orientation, f.stamp_ns, choice.index,
                        maxSigmaOf(f.position_cov_m2)};

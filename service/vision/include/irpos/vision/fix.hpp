@@ -58,6 +58,12 @@ struct Fix {
   // The id of the LED set (site map, site.hpp) the pose is resected from; kNoLedSet without a
   // pose or when the set cannot be known. With no site map the one tripod is set 0.
   std::uint8_t led_set = kNoLedSet;
+  // Several LED sets in view (site.hpp): the id of the set whose LEDs were solved jointly with
+  // led_set's (the second one; kNoLedSet when the pose is led_set's three LEDs alone), and how
+  // many LEDs the pose rests on (3 per set: 3 from one set, 6 from two; 0 without a pose).
+  // position_cov_m2, position_sigma_m and residual_px are then of all those LEDs.
+  std::uint8_t joint_led_set = kNoLedSet;
+  std::uint8_t leds_in_pose = 0;
 
   // Detector output (valid from NoTriplet on):
   std::array<cv::Point2d, 3> image_points_px{};  // centroids of A, B, C, distorted pixels

@@ -15,6 +15,9 @@
 //     when the sets differ in geometry or height (docs/vision.md, "Several LED sets"); if exactly
 //     one pose is left (several sets may give it: two sets in view), it is the fix;
 //  3. else no fix: status Ambiguous, detail kUnknownSetDetail (or the Pipeline's own Ambiguous).
+// When rule 1 or 2 finds one pose given by several sets (two sets in view), the fix is solved
+// jointly from all their LEDs (joint.hpp, SitePipeline::process): Fix::joint_led_set and
+// Fix::leds_in_pose say so.
 // With one set the result is that set's Pipeline's, unchanged, with Fix::led_set set.
 #pragma once
 
@@ -26,6 +29,7 @@
 #include <string_view>
 #include <vector>
 
+#include "irpos/vision/joint.hpp"
 #include "irpos/vision/pipeline.hpp"
 
 namespace irpos::vision {
@@ -56,6 +60,16 @@ struct SiteParams {
   double continuity_s = 0.5;
   double max_turn_rate_dps = 360.0;  // orientation change bound for continuity, degrees/second
   double turn_margin_deg = 5.0;      // added to it (noise of two fixes), degrees
+  // Solve jointly from the LEDs of every set that gives the published pose (joint.hpp); false:
+  // the pose of one set, as before the joint solve.
+  bool joint_solve = true;
+  // Two sets' image points closer than this are one blob taken by both: they are not joined,
+  // pixels (a blob is one LED).
+  double joint_min_point_gap_px = 2.0;
+  // The joint pose must lie within this many sigmas (Mahalanobis distance, the single-set fix's
+  // position covariance) of the single-set fix it starts from: a second set that pulls the pose
+  // further does not see the same pose (a biased or wrong triple), and is not joined.
+  double joint_max_sigmas = 4.0;
 };
 
 // Every problem of the map, one per entry, each starting with its key ("sets[1].id: ...").
@@ -94,10 +108,25 @@ struct SiteChoice {
   // The result is a valid pose that does not continue a fix less than loss_timeout_s old: too
   // fast (Implausible), as the one-set pipeline says of a jump.
   bool too_fast = false;
+  // Every set (index) whose valid result is the published pose, `index` first: more than one
+  // when several sets in view give the same camera pose (the sets the joint solve may join).
+  std::vector<int> same_pose;
 };
 SiteChoice resolveSite(std::span<const Fix> per_set, const std::optional<SiteTrack>& track,
                        const PlausibilityParams& plausibility, const RivalParams& rivals,
                        const SiteParams& params);
+
+// The joint pose of `chosen` (the published single-set fix, from per_set[same_pose[0]]) and the
+// other sets of `same_pose` (index into `site` and `per_set`), or nullopt when nothing may be
+// joined: each set's three image points must be its own blobs (no point within
+// joint_min_point_gap_px of another set's), and the joint pose must fit every point
+// (JointPose::residual_px <= PlausibilityParams::max_residual_px), lie inside the flight volume,
+// within joint_max_sigmas of the chosen fix (its covariance) and still be its camera pose
+// (samePose, turn_margin_deg). Otherwise the chosen
+// fix stands alone: a joined set can refine the pose, never move it to another one.
+std::optional<Fix> joinSets(const Fix& chosen, std::span<const Fix> per_set,
+                            std::span<const int> same_pose, const SiteMap& site,
+                            const VisionConfig& config, const SiteParams& params);
 
 // The largest angle between the optical axis and the ray of any pixel of the image (its corners,
 // through the distortion), radians: what a camera can see off its axis.
