@@ -40,3 +40,8 @@ int64 source_stamp_ns          # the source's own capture timestamp (source cloc
 # Id of the LED set (site map) the pose is resected from; NO_LED_SET without a pose or when which
 # set is in view cannot be known (then status is STATUS_AMBIGUOUS). One tripod: 0.
 uint8 led_set
+# Several LED sets in view: the id of the set whose LEDs were solved jointly with led_set's
+# (NO_LED_SET: the pose is led_set's three LEDs alone), and how many LEDs the pose rests on (3 per
+# set: 6 for a joint fix of two; 0 without a pose). The covariance and residual are of all of them.
+uint8 joint_led_set
+uint8 leds_in_pose

@@ -130,6 +130,8 @@ irpos_msgs::msg::Fix toFixMsg(const vision::Fix& fix, std::string_view frame_id,
   m.total_us(static_cast<float>(t.total_us));
   m.source_stamp_ns(fix.stamp_ns);
   m.led_set(fix.led_set);
+  m.joint_led_set(fix.joint_led_set);
+  m.leds_in_pose(fix.leds_in_pose);
   return m;
 }
 
@@ -155,6 +157,8 @@ vision::Fix fromFixMsg(const irpos_msgs::msg::Fix& m) {
                      : static_cast<int>(m.blob_count());
   f.tracking = m.tracking();
   f.led_set = m.led_set();
+  f.joint_led_set = m.joint_led_set();
+  f.leds_in_pose = m.leds_in_pose();
   return f;
 }
 

@@ -30,6 +30,8 @@ Fix sampleFix() {
   f.blob_count = 7;
   f.tracking = true;
   f.led_set = 3;
+  f.joint_led_set = 4;
+  f.leds_in_pose = 6;
   f.timings = {1, 2, 3, 4, 5, 6, 7, 28.5};
   return f;
 }
@@ -110,6 +112,8 @@ TEST(Convert, FixMessageFieldByField) {
   EXPECT_EQ(m.residual_px(), 0.125);
   EXPECT_EQ(m.range_m(), 2.875);
   EXPECT_EQ(m.led_set(), 3);
+  EXPECT_EQ(m.joint_led_set(), 4);
+  EXPECT_EQ(m.leds_in_pose(), 6);
   const std::array<double, 6> pts{100.5, 200.25, 300, 201, 500.75, 199};
   EXPECT_EQ(m.image_points_px(), pts);
   EXPECT_EQ(m.blob_count(), 7u);
@@ -151,6 +155,8 @@ TEST(Convert, FixMessageRoundTrip) {
   EXPECT_EQ(back.residual_px, f.residual_px);
   EXPECT_EQ(back.range_m, f.range_m);
   EXPECT_EQ(back.led_set, f.led_set);
+  EXPECT_EQ(back.joint_led_set, f.joint_led_set);
+  EXPECT_EQ(back.leds_in_pose, f.leds_in_pose);
   EXPECT_EQ(back.image_points_px, f.image_points_px);
   EXPECT_EQ(back.blob_count, f.blob_count);
   EXPECT_EQ(back.tracking, f.tracking);

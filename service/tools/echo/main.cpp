@@ -59,6 +59,8 @@ nlohmann::json toJson(const FixMsg& m) {
            {m.orientation().x(), m.orientation().y(), m.orientation().z(), m.orientation().w()}},
           {"range_m", m.range_m()},
           {"led_set", m.led_set()},
+          {"joint_led_set", m.joint_led_set()},
+          {"leds_in_pose", m.leds_in_pose()},
           {"residual_px", m.residual_px()},
           {"total_us", m.total_us()}};
 }
