@@ -38,15 +38,24 @@ eval::Row evaluateSite(const std::string& name, std::uint64_t seed) {
   options.site = site.map;
   options.camera = config.camera;
   options.body = body::EstimatorParams{};
+  // The published set's own pose, for the joint-vs-single-set figures.
+  options.single_set_position = [pipeline](const vision::Fix& fix) {
+    std::optional<Eigen::Vector3d> p;
+    for (std::size_t k = 0; k < pipeline->site().sets.size(); ++k) {
+      if (pipeline->site().sets[k].id == fix.led_set) p = pipeline->setResult(k).position_m;
+    }
+    return p;
+  };
   const auto rows = eval::evaluate(*eval::simSource(*scenario), process, options);
   EXPECT_EQ(rows.size(), 1U);
   const eval::Row& r = rows.front();
   std::printf(
       "site seed %llu %-10s frames %zu expected %zu valid %zu wrong %zu identity %zu "
-      "handovers %zu max_gap %zu max_jump %.4f m resets %zu\n",
+      "handovers %zu max_gap %zu max_jump %.4f m resets %zu joint %zu rms %.5f single %.5f\n",
       static_cast<unsigned long long>(seed), name.c_str(), r.frames, r.expected, r.valid, r.wrong,
       r.identity_errors.value_or(999), r.handover->handovers, r.handover->max_gap_frames,
-      r.handover->max_jump_m, r.handover->resets.value_or(999));
+      r.handover->max_jump_m, r.handover->resets.value_or(999), r.joint->frames, r.joint->rms_m,
+      r.joint->single_set_rms_m);
   std::fflush(stdout);
   return r;
 }
@@ -67,6 +76,11 @@ TEST(Sites, HandoverIsNeverWrongAndHeldToItsFigures) {
   // 96.2 % before the ambiguity memory (449a9a9): it holds 1 s after the mid-turn frames where
   // two rival triples (both sets and a stray LED in view) explain the image; 85.6 % with it.
   EXPECT_GE(r.valid_rate, 0.85);
+  // Where both sets give one pose, it is solved from all six LEDs (docs/vision.md, rule 4): 2
+  // such frames at seed 1, joint RMS 0.87 mm against 4.6 mm of the single-set poses.
+  ASSERT_TRUE(r.joint);
+  EXPECT_GE(r.joint->frames, 2U);
+  EXPECT_LT(r.joint->rms_m, 0.5 * r.joint->single_set_rms_m);
 }
 
 }  // namespace

@@ -106,6 +106,8 @@ struct Group {
   std::size_t with_truth = 0;
   std::vector<double> times_us;
   HandoverTally handover;
+  JointFigures joint;  // sums of squares until the end
+  double joint_sq_m = 0, single_sq_m = 0;
 };
 
 }  // namespace
@@ -196,6 +198,13 @@ std::vector<Row> evaluate(const FrameSource& source, const Processor& process, c
           wrong_set = !rightSet(fix, *s.world_from_camera, *opt.site, opt.camera, opt.identity_px);
           if (wrong_set) ++*g.row.identity_errors;
         }
+        if (fix.leds_in_pose > 3 && opt.single_set_position) {
+          if (const auto single = opt.single_set_position(fix)) {
+            ++g.joint.frames;
+            g.joint_sq_m += err * err;
+            g.single_sq_m += (*single - s.world_from_camera->translation).squaredNorm();
+          }
+        }
         const double range = (s.world_from_camera->translation - origin.translation).norm();
         g.sq_m += err * err;
         g.sq_pct += std::pow(100.0 * err / range, 2);
@@ -226,6 +235,12 @@ std::vector<Row> evaluate(const FrameSource& source, const Processor& process, c
     if (opt.site) {
       r.handover = g.handover.figures();
       if (body && !r.handover->resets) r.handover->resets = 0;
+      r.joint = g.joint;
+      if (g.joint.frames > 0) {
+        const auto n_joint = static_cast<double>(g.joint.frames);
+        r.joint->rms_m = std::sqrt(g.joint_sq_m / n_joint);
+        r.joint->single_set_rms_m = std::sqrt(g.single_sq_m / n_joint);
+      }
     }
     r.valid_rate = r.expected ? static_cast<double>(r.valid) / static_cast<double>(r.expected) : 0;
     r.wrong_rate = r.frames ? static_cast<double>(r.wrong) / static_cast<double>(r.frames) : 0;
@@ -256,15 +271,19 @@ std::string formatTable(const std::vector<Row>& rows) {
   if (std::any_of(rows.begin(), rows.end(),
                   [](const Row& r) { return r.identity_errors.has_value(); })) {
     std::snprintf(line, sizeof line,
-                  "\nLED sets (a fix from a wrong set is wrong):\n%-16s %10s %10s %8s %10s %8s\n",
-                  "scenario", "id_errors", "handovers", "max_gap", "max_jump_m", "resets");
+                  "\nLED sets (a fix from a wrong set is wrong):\n%-16s %10s %10s %8s %10s %8s %8s "
+                  "%10s %10s\n",
+                  "scenario", "id_errors", "handovers", "max_gap", "max_jump_m", "resets", "joint",
+                  "joint_rms", "single_rms");
     out += line;
     for (const Row& r : rows) {
       if (!r.identity_errors) continue;
       const HandoverFigures h = r.handover.value_or(HandoverFigures{});
-      std::snprintf(line, sizeof line, "%-16s %10zu %10zu %8zu %10.4f %8s\n", r.name.c_str(),
-                    *r.identity_errors, h.handovers, h.max_gap_frames, h.max_jump_m,
-                    h.resets ? std::to_string(*h.resets).c_str() : "-");
+      const JointFigures jf = r.joint.value_or(JointFigures{});
+      std::snprintf(line, sizeof line, "%-16s %10zu %10zu %8zu %10.4f %8s %8zu %10.5f %10.5f\n",
+                    r.name.c_str(), *r.identity_errors, h.handovers, h.max_gap_frames, h.max_jump_m,
+                    h.resets ? std::to_string(*h.resets).c_str() : "-", jf.frames, jf.rms_m,
+                    jf.single_set_rms_m);
       out += line;
     }
   }
@@ -319,6 +338,11 @@ std::string formatJson(const std::vector<Row>& rows, const std::string& pipeline
            {"max_gap_frames", r.handover->max_gap_frames},
            {"max_jump_m", r.handover->max_jump_m}};
       if (r.handover->resets) h["resets"] = *r.handover->resets;
+    }
+    if (r.joint) {
+      j["scenarios"].back()["joint"] = {{"frames", r.joint->frames},
+                                        {"rms_error_m", r.joint->rms_m},
+                                        {"single_set_rms_error_m", r.joint->single_set_rms_m}};
     }
     if (r.body) {
       j["scenarios"].back()["body"] = {{"velocity_frames", r.body->velocity_frames},

@@ -78,6 +78,15 @@ struct BodyFigures {
   double max_range_m = 0;     // the range limit of these figures, metres (0: none)
 };
 
+// With Options::site: the valid fixes solved jointly from several LED sets (Fix::leds_in_pose >
+// 3) that have truth, against the single-set fix each joint solve started from (the published
+// set's own pose, Options::single_set_position) on the same frames.
+struct JointFigures {
+  std::size_t frames = 0;       // joint fixes with truth
+  double rms_m = 0;             // RMS 3-D error of the joint fixes, metres
+  double single_set_rms_m = 0;  // RMS 3-D error of the single-set poses of the same frames, metres
+};
+
 // One row of the report: a scenario, or one distance group of it.
 struct Row {
   std::string name;                  // scenario or replay name
@@ -103,6 +112,7 @@ struct Row {
   // the fix found them (a wrong set, or no such set): each also counts as wrong.
   std::optional<std::size_t> identity_errors;
   std::optional<HandoverFigures> handover;  // with Options::site: the hand-overs between sets
+  std::optional<JointFigures> joint;        // with Options::site: joint vs single-set fixes
 };
 
 struct Options {
@@ -114,6 +124,9 @@ struct Options {
   std::optional<vision::SiteMap> site;
   vision::CameraModel camera = vision::CameraModel::reference();
   double identity_px = 3.0;  // the fix's image points within this of its set's true LEDs
+  // With a site: for a joint fix, the position of the single-set fix it was solved from (the
+  // pipeline's own result for Fix::led_set), for JointFigures; unset: no joint figures.
+  std::function<std::optional<Eigen::Vector3d>(const vision::Fix&)> single_set_position;
   // A simulated flight-controller IMU: frames with ground truth get FrameInfo::attitude, the true
   // gravity direction turned by a fixed mounting error and by per-frame noise of this 1-sigma,
   // degrees. <= 0: no attitude (as without a flight-controller link).

@@ -357,6 +357,17 @@ int main(int argc, char** argv) {
     std::shared_ptr<vision::SitePipeline> kept;
     const eval::Processor processor =
         makeProcessor(pipeline, config, photometry, alignment, site, &kept);
+    options.single_set_position = nullptr;
+    if (kept && site) {
+      // The published set's own pose: what the joint solve started from.
+      options.single_set_position = [&kept](const vision::Fix& fix) {
+        std::optional<Eigen::Vector3d> p;
+        for (std::size_t k = 0; k < kept->site().sets.size(); ++k) {
+          if (kept->site().sets[k].id == fix.led_set) p = kept->setResult(k).position_m;
+        }
+        return p;
+      };
+    }
     if (dump) {
       options.on_wrong = [&, name = source.name()](std::size_t i, const eval::FrameSample& s,
                                                    const vision::Fix& fix) {
