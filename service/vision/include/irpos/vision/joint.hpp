@@ -26,7 +26,7 @@ struct JointPoint {
 };
 
 struct JointParams {
-  int max_iterations = 10;          // Gauss-Newton steps at most (from a single-set pose: 2-4)
+  int max_iterations = 10;          // Gauss-Newton steps at most
   double tolerance = 1e-10;         // stop when the step (radians and metres) is shorter
   double centroid_sigma_px = 0.05;  // 1-sigma centroid noise of every point, pixels
 };
