@@ -190,8 +190,22 @@ bool Pipeline::solveTriple(Fix& f, bool recent, const std::optional<AttitudeObse
 
   // Without the motion check: that one is for the chosen pose only (see locate()).
   const double max_sigma = f.position_sigma_m;
-  PlausibilityInput input{f.position_m, f.stamp_ns, f.residual_px, max_sigma, {}, f.blob_radius_px};
-  for (int i = 0; i < 3; ++i) input.led_distance_m[i] = (leds[i] - r.newton.position_m).norm();
+  PlausibilityInput input;
+  input.position_m = f.position_m;
+  input.stamp_ns = f.stamp_ns;
+  input.residual_px = f.residual_px;
+  input.max_position_sigma_m = max_sigma;
+  input.blob_radius_px = f.blob_radius_px;
+  input.blob_area_cov_px2 = f.blob_area_cov_px2;
+  const auto seen =
+      sightingsOf(r.newton.position_m, leds, f.blob_radius_px, cfg.photometry.led_axis_tripod);
+  for (std::size_t i = 0; i < 3; ++i) {
+    input.led_distance_m[i] = seen[i].range_m;
+    input.led_cos_emission[i] = seen[i].cos_emission;
+    // The LED in the camera frame: its angle off the optical axis (the lens's vignetting).
+    const Eigen::Vector3d in_camera = r.orientation.inverse() * (leds[i] - r.newton.position_m);
+    input.led_field_cos[i] = in_camera.norm() > 0 ? in_camera.z() / in_camera.norm() : 0.0;
+  }
   auto why = checkPlausibility(input, std::nullopt, cfg.plausibility);
   bool outside_aligned_gate = false;
   if (!why) {
@@ -206,9 +220,14 @@ bool Pipeline::solveTriple(Fix& f, bool recent, const std::optional<AttitudeObse
   }
   bool photometric = false;
   if (!why) {
-    why = checkPhotometry(
-        sightingsOf(r.newton.position_m, leds, f.blob_radius_px, cfg.photometry.led_axis_tripod),
-        photometry_, cfg.photometry);
+    why = checkPhotometry(seen, photometry_, cfg.photometry);
+    photometric = why.has_value();
+  }
+  // Before anything is learned too: the blobs' sizes against the pose's irradiances, and no
+  // blob two LEDs merged. A rival like a photometric rejection: the rules have margins, and a
+  // look-alike left alone by removing the triple it rivalled would be published.
+  if (!why) {
+    why = checkBlobEvidence(input, cfg.plausibility);
     photometric = why.has_value();
   }
   // Not a photometric rival: a blob of another shape than an LED's is no LED at all.

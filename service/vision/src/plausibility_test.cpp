@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <limits>
+#include <string_view>
 
 namespace irpos::vision {
 namespace {
@@ -10,7 +12,48 @@ namespace {
 constexpr std::int64_t kMs = 1'000'000;
 
 PlausibilityInput at(double x, double y, double z, std::int64_t stamp_ns = 0) {
-  return {{x, y, z}, stamp_ns, 0.1, 0.01, {5, 4.5, 5}, {3, 3, 3}};
+  PlausibilityInput c;
+  c.position_m = {x, y, z};
+  c.stamp_ns = stamp_ns;
+  c.residual_px = 0.1;
+  c.max_position_sigma_m = 0.01;
+  c.led_distance_m = {5, 4.5, 5};
+  c.blob_radius_px = {3, 3, 3};
+  return c;
+}
+
+// The triple of a pose: per LED its distance, emission cosine, field cosine, blob radius and the
+// blob's area covariance (xx, yy, xy).
+struct Led {
+  double distance_m;
+  double cos_emission;
+  double field_cos;
+  double radius_px;
+  std::array<double, 3> cov_px2;
+};
+
+PlausibilityInput triple(const std::array<Led, 3>& leds) {
+  PlausibilityInput c = at(2, 0, 0);
+  for (std::size_t i = 0; i < 3; ++i) {
+    c.led_distance_m[i] = leds[i].distance_m;
+    c.led_cos_emission[i] = leds[i].cos_emission;
+    c.led_field_cos[i] = leds[i].field_cos;
+    c.blob_radius_px[i] = leds[i].radius_px;
+    c.blob_area_cov_px2[i] = leds[i].cov_px2;
+  }
+  return c;
+}
+
+// Neither checkPlausibility nor checkBlobEvidence has anything against the triple.
+bool accepted(const PlausibilityInput& c, const PlausibilityParams& p = {}) {
+  return !checkPlausibility(c, std::nullopt, p) && !checkBlobEvidence(c, p);
+}
+
+bool rejectedFor(const PlausibilityInput& c, std::string_view why,
+                 const PlausibilityParams& p = {}) {
+  EXPECT_FALSE(checkPlausibility(c, std::nullopt, p)) << "the other checks pass";
+  const auto got = checkBlobEvidence(c, p);
+  return got && got->find(why) != std::string_view::npos;
 }
 
 TEST(Plausibility, InsideTheVolumeIsPlausible) {
@@ -91,11 +134,99 @@ TEST(Plausibility, BlobSizesMustFitTheLedDistances) {
   EXPECT_FALSE(checkPlausibility(c, std::nullopt, {}));
 }
 
+// Issue #11, F4 (tests/external_render/FINDINGS.md): before the photometry is learned, a merged
+// A+B blob taken as B, LED C and a halogen ceiling spot taken as A resected 12 m short. The pose
+// puts the spot nearer and more directly lit than C (irradiance 1.5-1.8x C's), yet its blob has
+// less than half C's area. The distance rule misses it (2.39 * 1.25 > 2.90 m); irradiance does
+// not.
+TEST(Plausibility, AMoreBrightlyLitLedMustNotLookSmaller) {
+  // seq 96 of the independent renderer's close_pairs_blinds, seed 3 (the wrong pose).
+  const auto spot = triple({Led{2.39, 0.92, 0.954, 2.03, {1.1, 1.1, -0.2}},
+                            Led{2.21, 0.77, 1.000, 4.18, {9.2, 2.4, 0.2}},
+                            Led{2.90, 0.76, 0.999, 2.98, {2.3, 2.3, 0.0}}});
+  EXPECT_TRUE(rejectedFor(spot, "more brightly lit"));
+  EXPECT_GT(sizeIrradianceExcess(spot), 2.5);
+  PlausibilityParams off;
+  off.size_irradiance_ratio = 0;
+  off.max_row_stretch = 0;
+  EXPECT_TRUE(accepted(spot, off)) << "the distance rule alone passes it";
+
+  // The right fix that came nearest (seed 7, calibration_blinds seq 84): C's blob 0.7x A's area
+  // at about A's irradiance; within the margin. (Its C blob is stretched along the rows, merged
+  // with something beside the LED: the shape rule refuses it, a frame lost, not a wrong fix.)
+  const auto right = triple({Led{6.34, 0.98, 0.996, 4.11, {4.4, 4.2, 0.2}},
+                             Led{5.77, 0.99, 1.000, 4.30, {4.4, 5.0, 0.0}},
+                             Led{6.24, 1.00, 0.997, 3.43, {4.6, 2.1, 0.3}}});
+  EXPECT_FALSE(rejectedFor(right, "more brightly lit"));
+  EXPECT_LT(sizeIrradianceExcess(right), 1.5);
+  EXPECT_TRUE(rejectedFor(right, "merged"));
+}
+
+// The lens's vignetting is not calibrated: an LED near the edge of the image may be twice as
+// bright at the lens as one in the centre and still give the much smaller blob (cos^4 of 41 deg
+// is 0.32). Such a pose is not rejected.
+TEST(Plausibility, VignettingMayDimTheLedAtTheEdge) {
+  auto c = triple({Led{1.2, 0.95, 0.75, 4.0, {4.0, 4.0, 0.0}},
+                   Led{1.3, 0.90, 0.95, 6.0, {9.0, 9.0, 0.0}},
+                   Led{1.4, 0.60, 1.00, 6.2, {9.6, 9.6, 0.0}}});
+  EXPECT_TRUE(accepted(c, {}));
+  // The same LED in the centre: 2.15x C's irradiance, and 0.42x its area.
+  c.led_field_cos[0] = 1.0;
+  EXPECT_TRUE(rejectedFor(c, "more brightly lit"));
+}
+
+// F4 at seq 36-56: the sizes agree with the wrong pose's irradiances, but the merged A+B blob
+// is two LED images side by side along the rows (elongation 2.3), its neighbours round.
+TEST(Plausibility, TwoMergedLedsAreNotOneLed) {
+  // seq 48 of close_pairs_blinds, seed 3 (the wrong pose: the spot, the merged pair, C).
+  const auto merged = triple({Led{1.43, 0.98, 0.868, 3.61, {3.1, 3.6, 0.0}},
+                              Led{1.15, 0.79, 1.000, 4.72, {13.1, 4.3, 4.0}},
+                              Led{1.84, 0.76, 0.998, 3.24, {2.5, 2.9, 0.1}}});
+  EXPECT_TRUE(rejectedFor(merged, "merged"));
+  PlausibilityParams off;
+  off.max_row_stretch = 0;
+  EXPECT_TRUE(accepted(merged, off)) << "its sizes fit the pose";
+
+  // A motion blur of 10 px along the rows stretches all three alike (+L^2/12 to xx): each blob
+  // is as elongated as the merged pair, and the triple is plausible.
+  constexpr double kBlur = 100.0 / 12.0;
+  const auto blurred = triple({Led{5.0, 0.95, 1.0, 3.0, {2.3 + kBlur, 2.3, 0.0}},
+                               Led{4.5, 0.95, 1.0, 3.1, {2.4 + kBlur, 2.4, 0.0}},
+                               Led{5.0, 0.95, 1.0, 3.0, {2.3 + kBlur, 2.3, 0.0}}});
+  EXPECT_TRUE(accepted(blurred, {}));
+  // ...and the merged pair under the same blur is still two LEDs.
+  auto merged_blurred = merged;
+  for (auto& cov : merged_blurred.blob_area_cov_px2) cov[0] += kBlur;
+  EXPECT_TRUE(rejectedFor(merged_blurred, "merged"));
+}
+
+// Blooming spills a saturated core's charge down its column: the simulator's 1.2 m views give the
+// front LED's blob an elongation of 2.3 (calibration_flight, seed 1), vertical. Not a merged pair.
+TEST(Plausibility, ABloomingStreakIsNotAMergedPair) {
+  const auto c = triple({Led{1.30, 0.92, 0.90, 8.1, {12.2, 23.6, 0.4}},
+                         Led{0.73, 0.97, 1.00, 17.5, {37.9, 197.3, -0.2}},
+                         Led{1.30, 0.92, 0.90, 8.1, {12.2, 23.6, -0.4}}});
+  EXPECT_TRUE(accepted(c, {}));
+  // The same spread along the rows is a merged pair.
+  auto sideways = c;
+  sideways.blob_area_cov_px2[1] = {197.3, 37.9, 0.2};
+  EXPECT_TRUE(rejectedFor(sideways, "merged"));
+}
+
 TEST(Plausibility, ValidateNamesBadParameters) {
   PlausibilityParams p;
   EXPECT_EQ(validate(p), "");
   p.volume_min_m.x() = 100;
   EXPECT_NE(validate(p).find("volume"), std::string::npos);
+  p = {};
+  p.size_irradiance_ratio = 0.5;
+  EXPECT_NE(validate(p).find("size_irradiance_ratio"), std::string::npos);
+  p = {};
+  p.max_row_stretch = -1;
+  EXPECT_NE(validate(p).find("max_row_stretch"), std::string::npos);
+  p = {};
+  p.stretch_min_area_px = 0;
+  EXPECT_NE(validate(p).find("stretch_min_area_px"), std::string::npos);
 }
 
 }  // namespace
