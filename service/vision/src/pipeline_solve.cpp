@@ -224,11 +224,13 @@ bool Pipeline::solveTriple(Fix& f, bool recent, const std::optional<AttitudeObse
     photometric = why.has_value();
   }
   // Before anything is learned too: the blobs' sizes against the pose's irradiances, and no
-  // blob two LEDs merged. A rival like a photometric rejection: the rules have margins, and a
-  // look-alike left alone by removing the triple it rivalled would be published.
+  // blob two LEDs merged. A size rejection stays a rival, like a photometric one: the rule has a
+  // margin, and a look-alike left alone by removing the triple it rivalled would be published
+  // (stray_leds_hidden). A merged pair is no LED at all, like a blob of another shape.
   if (!why) {
     why = checkBlobEvidence(input, cfg.plausibility);
-    photometric = why.has_value();
+    photometric = why.has_value() && cfg.plausibility.size_irradiance_ratio > 0 &&
+                  sizeIrradianceExcess(input) > cfg.plausibility.size_irradiance_ratio;
   }
   // Not a photometric rival: a blob of another shape than an LED's is no LED at all.
   if (!why) {

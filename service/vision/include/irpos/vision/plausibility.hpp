@@ -124,8 +124,9 @@ double rowStretchExcess(const PlausibilityInput& candidate, const PlausibilityPa
 
 // The two rules above (size_irradiance_ratio, max_row_stretch): nullopt if the blobs can be the
 // LEDs where the pose puts them, otherwise why not (static text). Not part of checkPlausibility:
-// like the learned photometry, a triple they reject still explains the frame (a rival), so that
-// removing it never leaves a look-alike alone (docs/vision.md, "Blob sizes and irradiance").
+// like the learned photometry, a triple the size rule rejects still explains the frame (a rival
+// in Pipeline), so that removing it never leaves a look-alike alone (docs/vision.md,
+// "Plausibility").
 std::optional<std::string_view> checkBlobEvidence(const PlausibilityInput& candidate,
                                                   const PlausibilityParams& params);
 
