@@ -42,11 +42,18 @@ set(xr_score ${IRPOS_NUMPY_PYTHON} ${xr}/score.py --eval $<TARGET_FILE:irpos-eva
 add_test(NAME external_render_strict
   COMMAND ${xr_score} --lab blinds --suffix _blinds --folders close_pairs fast_turns
     --frames 30 --stride 4 --strict close_pairs fast_turns --dump-prefix ${xr_root}/strict)
+# The same flight before anything is learned (FINDINGS.md F4: a merged A+B blob, LED C and a
+# ceiling spot gave 13 wrong fixes in these 30 frames; 0 since the size-irradiance and merged-pair
+# rules, docs/vision.md "Plausibility"). Its own folder (suffix), so it can run beside the above.
+add_test(NAME external_render_strict_unlearned
+  COMMAND ${xr_score} --unlearned --lab blinds --suffix _blinds_unlearned --folders close_pairs
+    --frames 30 --stride 4 --strict close_pairs --dump-prefix ${xr_root}/unlearned)
 # The sunny lab (FINDINGS.md F3: sunlit window panes of both windows taken for the LEDs at
 # 1-2 m, with the vehicle's attitude given): 7 wrong fixes at ec1b203, 1 at 992d45f, 0 since the
 # learned LED shape (docs/vision.md, "Learned photometry", Shape). Strict now: any wrong fix fails.
 add_test(NAME external_render_sunny_known
   COMMAND ${xr_score} --lab sunny --folders close_pairs --frames 40 --stride 2
     --eval-arg=--imu-sigma-deg --eval-arg=0.5 --strict close_pairs --dump-prefix ${xr_root}/sunny)
-set_tests_properties(external_render_strict external_render_sunny_known PROPERTIES
+set_tests_properties(external_render_strict external_render_strict_unlearned
+  external_render_sunny_known PROPERTIES
   LABELS integration FIXTURES_REQUIRED external_render_calibration)

@@ -21,10 +21,10 @@ sys.path.insert(0, HERE)
 import xrender  # noqa: E402
 
 
-def run_eval(eval_bin, root, folders, calibration_flight, dumps, extra):
+def run_eval(eval_bin, root, folders, calibration_flight, dumps, extra, unlearned=False):
     cal = os.path.join(root, calibration_flight)
     cmd = [eval_bin, "--json", "-q", "--calibration", os.path.join(cal, "calibration.yaml"),
-           "--photometry-from", cal, "--dump-wrong", dumps + ".wrong.txt",
+           "--photometry-from", "none" if unlearned else cal, "--dump-wrong", dumps + ".wrong.txt",
            "--dump-missed", dumps + ".missed.txt"] + extra
     for f in folders:
         cmd += ["--dir", os.path.join(root, f)]
@@ -119,6 +119,10 @@ def main():
     ap.add_argument("--dump-prefix", help="irpos-eval's dumps: PREFIX.wrong.txt, PREFIX.missed.txt "
                                           "(default ROOT/dump)")
     ap.add_argument("--eval-arg", action="append", default=[], help="extra irpos-eval argument")
+    ap.add_argument("--unlearned", action="store_true",
+                    help="learn no photometry (irpos-eval --photometry-from none): a service "
+                         "started without its state file; the calibration flight still gives "
+                         "the camera file")
     a = ap.parse_args()
     flights = a.folders if a.folders else [f for f in xrender.FLIGHTS if not f.startswith("calibration")]
     folders = [f + a.suffix for f in flights]
@@ -129,7 +133,7 @@ def main():
         for fl, f in zip(flights, folders):
             xrender.render_folder(fl, os.path.join(a.root, f), a.seed, a.frames, a.stride, 0, True, a.lab)
     report = run_eval(os.path.abspath(a.eval), a.root, folders, a.calibration_flight,
-                      a.dump_prefix or os.path.join(a.root, "dump"), a.eval_arg)
+                      a.dump_prefix or os.path.join(a.root, "dump"), a.eval_arg, a.unlearned)
     summary = summarise(report, a.root, folders)
     print(table(summary, a.seed))
     if a.json_out:
