@@ -10,7 +10,13 @@
 //    fix_expected = 0.
 //  - stray_leds_hidden: the same, with one LED hidden in every frame and a stray near where it
 //    would be: the stray "takes its place". fix_expected = 0 throughout: no fix is the
-//    requirement.
+//    requirement. Its strays are new in every frame: nothing can learn where they are.
+//  - stray_leds_static: a lab whose stray IR sources do not move, as a real lab's do not: four
+//    stray LEDs fixed near the tripod for the whole scenario, one within 0.3 m of each LED and one
+//    elsewhere, and the lamp. First a 10 s survey flight (tracking on, all three LEDs in view,
+//    the strays seen from many positions), then the snapshots at 2-10 m with one LED hidden in
+//    every frame: the stray beside it "takes its place". fix_expected = 0 in every snapshot: no
+//    fix is the requirement.
 //  - occlusion_flight: 30 s of the figure-eight flight (tracking on) in a hall with paned
 //    windows, lamps, two stray LEDs and floor reflections; every 1.5 s one or two LEDs are hidden
 //    for 0.1-0.5 s.
@@ -147,6 +153,65 @@ std::vector<FrameSpec> buildStrayLeds(const Renderer& renderer, const Scene& sce
                      const Eigen::Vector3d near(dx, dy, dz);
                      f.strays.front().position_m = cfg.world_from_tripod * (led + near);
                    });
+}
+
+Scene strayHiddenScene(const SimConfig& cfg) {
+  Scene s = strayScene(cfg);
+  Rng rng(frameSeed(cfg.seed, kStrayStream ^ 1U, 1U << 20));
+  const auto leds = cfg.leds.imageOrder();
+  for (const auto& led : leds) {
+    // Within 0.3 m of the LED (each axis), as the per-frame strays of the snapshots were, and at
+    // least 0.2 m from every LED, as randomStray: a static stray nearer than that merges with its
+    // LED beyond a few metres in every view, so the lab gives no fix even with every LED in view
+    // (seed 7 drew one 5.6 cm from A: its survey had not one frame where a fix was possible).
+    // One draw a statement: z, y, x.
+    Eigen::Vector3d near = Eigen::Vector3d::Zero();
+    for (int tries = 0; tries < 20; ++tries) {
+      const double dz = rng.uniform(-0.3, 0.3);
+      const double dy = rng.uniform(-0.3, 0.3);
+      const double dx = rng.uniform(-0.3, 0.3);
+      near = led + Eigen::Vector3d(dx, dy, dz);
+      bool clear = true;
+      for (const auto& l : leds) clear = clear && (near - l).norm() > 0.2;
+      if (clear) break;
+    }
+    StrayLed st;
+    st.position_m = cfg.world_from_tripod * near;
+    st.intensity = rng.uniform(0.5, 1.5);
+    s.strays.push_back(st);
+  }
+  s.strays.push_back(randomStray(rng, cfg));
+  return s;
+}
+
+std::vector<FrameSpec> buildStrayLedsHidden(const Renderer& renderer, const Scene& scene) {
+  const SimConfig& cfg = renderer.config();
+  // The survey: 10 s from 2 to 10 m and back, sideways and up and down within the views the
+  // LEDs allow, every LED in view; the static strays are seen from ~600 positions.
+  const auto n = static_cast<std::size_t>(std::lround(kStraySurveyS * cfg.fps));
+  std::vector<FrameSpec> frames(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double u = static_cast<double>(i) / static_cast<double>(n);
+    const double range = 2.0 * std::pow(5.0, 0.5 - 0.5 * std::cos(2 * std::numbers::pi * u));
+    const double h = 0.5 * maxHeight(range) * std::sin(3 * std::numbers::pi * u);
+    const double az =
+        0.5 * maxAzimuth(renderer, range, std::abs(h)) * std::sin(2 * std::numbers::pi * u);
+    const double ground = std::sqrt(range * range - h * h);
+    Attitude att;
+    att.roll_rad = 3.0 * kDeg * std::sin(2 * std::numbers::pi * 2.3 * u);
+    att.pitch_rad = 2.0 * kDeg * std::sin(2 * std::numbers::pi * 1.7 * u + 1.0);
+    frames[i].world_from_camera = aimAtLeds(
+        renderer, Eigen::Vector3d(ground * std::cos(az), ground * std::sin(az), h), att, 30.0);
+  }
+  // Then the snapshots, one LED hidden in each (the static stray beside it stands in).
+  std::vector<FrameSpec> shots =
+      snapshots(renderer, scene, kStrayStream ^ 1U, [&](FrameSpec& f, Rng&, std::size_t index) {
+        f.strays.clear();
+        f.led_hidden = {};
+        f.led_hidden[index % 3] = true;
+      });
+  frames.insert(frames.end(), shots.begin(), shots.end());
+  return frames;
 }
 
 Scene hallScene(const SimConfig& cfg) {

@@ -92,9 +92,9 @@ double floorZWorld(const SimConfig& config) {
 }
 
 std::vector<std::string> scenarioNames() {
-  return {"distance_sweep",   "figure_eight",      "distractors", "roll",
-          "occlusion",        "window_panes",      "stray_leds",  "stray_leds_hidden",
-          "occlusion_flight", "calibration_flight"};
+  return {"distance_sweep",   "figure_eight",       "distractors",      "roll",
+          "occlusion",        "window_panes",       "stray_leds",       "stray_leds_hidden",
+          "occlusion_flight", "calibration_flight", "stray_leds_static"};
 }
 
 std::unique_ptr<Scenario> makeScenario(const std::string& name, const SimConfig& config) {
@@ -121,6 +121,9 @@ std::unique_ptr<Scenario> makeScenario(const std::string& name, const SimConfig&
   } else if (name == "stray_leds" || name == "stray_leds_hidden") {
     scene = strayScene(config);
     frames = buildStrayLeds(*renderer, scene, name == "stray_leds_hidden");
+  } else if (name == "stray_leds_static") {
+    scene = strayHiddenScene(config);
+    frames = buildStrayLedsHidden(*renderer, scene);
   } else if (name == "calibration_flight") {
     frames = buildCalibrationFlight(*renderer);
   } else if (name == "occlusion_flight") {

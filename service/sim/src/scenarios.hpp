@@ -102,6 +102,11 @@ Scene windowPanesScene(const SimConfig& config);
 std::vector<FrameSpec> buildWindowPanes(const Renderer& renderer, const Scene& scene);
 Scene strayScene(const SimConfig& config);
 std::vector<FrameSpec> buildStrayLeds(const Renderer& renderer, const Scene& scene, bool hide_one);
+// stray_leds_static: its scene (the lamp and four static strays) and its frames (a survey flight
+// with every LED in view, then snapshots with one LED hidden each).
+Scene strayHiddenScene(const SimConfig& cfg);
+inline constexpr double kStraySurveyS = 10.0;  // stray_leds_static's survey flight, seconds
+std::vector<FrameSpec> buildStrayLedsHidden(const Renderer& renderer, const Scene& scene);
 Scene hallScene(const SimConfig& config);
 std::vector<FrameSpec> buildOcclusionFlight(const Renderer& renderer);
 inline constexpr std::array<double, 5> kHardDistancesM{2, 4, 6, 8, 10};

@@ -25,7 +25,8 @@ TEST(Scenarios, NamesAndCounts) {
       {"distractors", 600},       {"roll", 600},
       {"occlusion", 540},         {"window_panes", 600},
       {"stray_leds", 600},        {"stray_leds_hidden", 600},
-      {"occlusion_flight", 1800}, {"calibration_flight", 3600}};
+      {"occlusion_flight", 1800}, {"calibration_flight", 3600},
+      {"stray_leds_static", 1200}};
   ASSERT_EQ(scenarioNames().size(), expected.size());
   for (const auto& [name, count] : expected) {
     const auto s = makeScenario(name);
@@ -70,7 +71,8 @@ TEST(Scenarios, VisibilityAndFixExpected) {
         ASSERT_TRUE(all) << name << " frame " << i;
       }
       fixes += t.fix_expected;
-      if (name == "occlusion" || name == "occlusion_flight" || name == "stray_leds_hidden") {
+      if (name == "occlusion" || name == "occlusion_flight" || name == "stray_leds_hidden" ||
+          name == "stray_leds_static") {
         continue;
       }
       for (const auto& p : t.led_pixels_px) ASSERT_TRUE(inside(p, 20)) << name << " frame " << i;
@@ -95,6 +97,11 @@ TEST(Scenarios, VisibilityAndFixExpected) {
       EXPECT_GE(fixes, s->frameCount() * 60 / 100) << name;
     } else if (name == "stray_leds_hidden") {
       EXPECT_EQ(fixes, 0U) << name;
+    } else if (name == "stray_leds_static") {
+      // Only in the survey (the snapshots hide an LED each): most of it, the rest is frames
+      // where a static stray stands beside an LED as a look-alike.
+      EXPECT_GE(fixes, 600U * 25 / 100) << name;
+      EXPECT_LE(fixes, 600U) << name;
     } else if (name != "occlusion") {
       EXPECT_EQ(fixes, s->frameCount()) << name;
     }
@@ -188,6 +195,49 @@ TEST(Scenarios, StrayLedsNearTheTripod) {
     EXPECT_EQ(n, 2) << "frame " << i;
     EXPECT_FALSE(h.led_visible[i % 3]) << "frame " << i;
     EXPECT_FALSE(h.fix_expected) << "frame " << i;
+  }
+}
+
+// stray_leds_static: a survey with every LED in view, then the snapshots of stray_leds with one
+// LED hidden in each.
+TEST(Scenarios, StrayLedsStaticSurveysThenHidesOneLedAFrame) {
+  const auto s = makeScenario("stray_leds_static");
+  const std::size_t survey = 600;  // kStraySurveyS at 60 fps
+  ASSERT_EQ(s->frameCount(), survey + 600);
+  for (std::size_t i = 0; i < s->frameCount(); ++i) {
+    const GroundTruth h = s->truth(i);
+    const int n = h.led_visible[0] + h.led_visible[1] + h.led_visible[2];
+    if (i < survey) {
+      EXPECT_EQ(n, 3) << "frame " << i;
+      EXPECT_TRUE(i == 0 || h.continues_previous) << "frame " << i;
+      continue;
+    }
+    EXPECT_EQ(n, 2) << "frame " << i;
+    EXPECT_FALSE(h.led_visible[(i - survey) % 3]) << "frame " << i;
+    EXPECT_FALSE(h.fix_expected) << "frame " << i;
+    EXPECT_FALSE(h.continues_previous) << "frame " << i;
+  }
+}
+
+// The strays of stray_leds_static do not move (a real lab's): they are the scene's, one within
+// 0.3 m (each axis) of each LED, the same in the survey, where every LED is seen, and in the
+// snapshots, where one is hidden.
+TEST(Scenarios, StrayLedsStaticHasStaticStraysBesideEachLed) {
+  const SimConfig cfg;
+  const Scene scene = strayHiddenScene(cfg);
+  ASSERT_EQ(scene.strays.size(), 4U);
+  const auto leds = cfg.leds.imageOrder();
+  for (std::size_t k = 0; k < 3; ++k) {
+    const Eigen::Vector3d d =
+        cfg.world_from_tripod.inverse() * scene.strays[k].position_m - leds[k];
+    EXPECT_LE(d.cwiseAbs().maxCoeff(), 0.3) << "LED " << k;
+    for (const auto& l : leds) {
+      EXPECT_GT((cfg.world_from_tripod.inverse() * scene.strays[k].position_m - l).norm(), 0.2);
+    }
+  }
+  const Renderer renderer(cfg);
+  for (const FrameSpec& f : buildStrayLedsHidden(renderer, scene)) {
+    EXPECT_TRUE(f.strays.empty());  // none of its own: only the scene's, static
   }
 }
 
