@@ -7,6 +7,7 @@ add_library(irpos_vision
   src/plausibility.cpp
   src/evidence.cpp
   src/photometry.cpp
+  src/stray_map.cpp
   src/pipeline.cpp
   src/pipeline_solve.cpp
   src/site.cpp
@@ -27,6 +28,7 @@ if(IRPOS_BUILD_TESTS)
     src/plausibility_test.cpp
     src/evidence_test.cpp
     src/photometry_test.cpp
+    src/stray_map_test.cpp
     src/pipeline_test.cpp
     src/site_test.cpp)
   target_link_libraries(irpos_vision_tests PRIVATE irpos_vision GTest::gtest_main irpos_warnings)

@@ -248,6 +248,12 @@ int main(int argc, char** argv) {
                  "give the pipeline a simulated flight-controller attitude from the ground truth "
                  "(1-sigma noise in degrees, plus a fixed 1 deg mounting error); 0: none")
       ->check(CLI::Range(0.0, 30.0));
+  int stray_map_entries = vision::StrayMapParams{}.max_entries;
+  app.add_option("--stray-map-entries", stray_map_entries,
+                 "entries of the learned map of static IR sources (vision.stray_map_entries); "
+                 "0: no map (the pipeline as before it)")
+      ->check(CLI::Range(0, 4096))
+      ->capture_default_str();
   bool body = false;
   std::vector<double> body_rpy_deg{0, 0, 0}, body_offset_m{0, 0, 0};
   body::VelocityFilterParams filter;
@@ -375,6 +381,7 @@ int main(int argc, char** argv) {
   try {
     vision::VisionConfig config;
     config.tracking.enabled = !no_tracking;
+    config.stray_map.max_entries = stray_map_entries;
     if (camera == "second") config.camera = sim::secondCamera();
     if (!calibration.empty()) config.camera = vision::loadCameraModel(calibration);
     if (photometry_from != "none" && pipeline == "irpos") {

@@ -119,6 +119,7 @@ std::optional<Fix> Pipeline::auditTrack(const cv::Mat& gray, const Fix& tracked,
   const bool new_track = new_track_;
   const bool attitude_confirmed = attitude_confirmed_;
   const std::vector<Blob> tracked_blobs = blobs_;
+  const cv::Rect tracked_roi = search_roi_;
   const Fix full = locate(gray, cv::Rect(0, 0, gray.cols, gray.rows), false, info);
   const bool same = full.valid() &&
                     samePose(full.position_m, tracked.position_m, tracked.range_m, config_.rivals);
@@ -126,6 +127,7 @@ std::optional<Fix> Pipeline::auditTrack(const cv::Mat& gray, const Fix& tracked,
     new_track_ = new_track;
     attitude_confirmed_ = attitude_confirmed;
     blobs_ = tracked_blobs;
+    search_roi_ = tracked_roi;
     return tracked;
   }
   // Not confirmed by the whole frame: drop the track; this frame gives no fix (the full search's
@@ -165,6 +167,7 @@ void Pipeline::admitToTrack(Fix& fix) {
     last_ = Last{fix, tripod_from_world_ * fix.position_m, 0, track_frames, image_step_px};
     candidate_.reset();
     learnPhotometry(*last_);
+    learnStrays(*last_);
   } else if (last_) {
     ++last_->frames_since;
   }
@@ -179,6 +182,7 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
   new_track_ = false;
   attitude_confirmed_ = false;
   rival_ambiguous_ = false;
+  search_roi_ = roi;
   const auto& cfg = config_;
 
   detail::StageClock clock;
@@ -285,6 +289,14 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
     Fix c = candidateFix(cand.abc);
     bool marginal = false;
     const bool only_photometry = solveTriple(c, recent, attitude, &marginal);
+    // A pose that contradicts the map of static sources is no fix, but it still explains the
+    // frame as well as the others: a rival, so that it cannot leave a look-alike alone to win.
+    if (c.valid()) {
+      if (const auto why = strayContradiction(c, cand.abc)) {
+        c = rejected(c, FixStatus::Implausible, *why);
+        marginal = true;
+      }
+    }
     if (only_photometry && !attitude && !photometric_rival) photometric_rival = c;
     spent.undistort_us += c.timings.undistort_us;
     spent.resection_us += c.timings.resection_us;
@@ -320,7 +332,17 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
       Fix x = candidateFix(*swapped);
       solveTriple(x, recent, attitude);
       spent.resection_us += x.timings.resection_us;
-      if (x.valid() && !samePose(x.position_m, c.position_m, c.range_m, cfg.rivals)) rival = x;
+      bool contradicted = false;
+      if (x.valid()) {
+        if (const auto why = strayContradiction(x, *swapped)) {
+          x = rejected(x, FixStatus::Implausible, *why);
+          contradicted = true;
+        }
+      }
+      if ((x.valid() || contradicted) &&
+          !samePose(x.position_m, c.position_m, c.range_m, cfg.rivals)) {
+        rival = x;
+      }
     }
     if (rival) {
       // The learned photometry may tell: each labelling predicts other LED distances, so other
@@ -443,6 +465,41 @@ void Pipeline::learnPhotometry(const Last& last) {
   for (std::size_t i = 0; i < 3; ++i) {
     photometry_.addShape({last.fix.blob_radius_px[i], last.fix.blob_area_cov_px2[i]});
   }
+}
+
+void Pipeline::learnStrays(const Last& last) {
+  const StrayMapParams& p = config_.stray_map;
+  // The same confidence as the photometry: a track the full-frame audit has confirmed, so that
+  // a wrong triple's look-alikes (or a hidden LED's stand-in) are not mapped.
+  if (p.max_entries <= 0 || last.track_frames < config_.photometry.learn_after_frames) return;
+  const Fix& fx = last.fix;
+  const Pose tripod_from_camera = tripod_from_world_ * Pose{fx.orientation, fx.position_m};
+  const double f = 0.5 * (config_.camera.fx_px + config_.camera.fy_px);
+  // The pose's orientation is known to about its position sigma over the range (the camera must
+  // keep pointing at the LEDs), the blob's direction to its centroid noise.
+  const double sigma_rad = std::hypot(fx.range_m > 0 ? fx.position_sigma_m / fx.range_m : 0.0,
+                                      config_.centroid_sigma_px / f);
+  const cv::Rect& roi = search_roi_;
+  for (const Blob& b : blobs_) {
+    if (!ledShaped(b, config_.triplet)) continue;
+    // Only blobs seen whole: one cut by the tracking window's (or the image's) edge has its
+    // centre elsewhere, and its ray would map a point where nothing is.
+    if (b.bbox.x <= roi.x || b.bbox.y <= roi.y || b.bbox.br().x >= roi.br().x ||
+        b.bbox.br().y >= roi.br().y) {
+      continue;
+    }
+    // The triple's own blobs are the LEDs: never a ray.
+    bool led = false;
+    for (const auto& pt : fx.image_points_px) {
+      led = led || cv::norm(b.centroid_px - pt) <= b.radius_px + 1.0;
+    }
+    if (led) continue;
+    const UndistortedPoint u = undistortPoint(config_.camera, b.centroid_px);
+    strays_.add({tripod_from_camera.translation,
+                 tripod_from_camera.rotation * bearingFromNormalized(u.normalized), sigma_rad},
+                p);
+  }
+  mapped_strays_ = strays_.mapped(config_.leds.imageOrder(), p);
 }
 
 bool Pipeline::lastFixRecent(std::int64_t stamp_ns) const {

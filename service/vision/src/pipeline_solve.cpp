@@ -56,6 +56,44 @@ bool Pipeline::mirrorConfirmed(const Fix& fix, const std::array<int, 3>& abc) co
   return in_view > 0 && matched == in_view;
 }
 
+std::optional<std::string_view> Pipeline::strayContradiction(const Fix& x,
+                                                             const std::array<int, 3>& abc) const {
+  if (mapped_strays_.empty()) return std::nullopt;
+  const Pose tripod_from_camera = tripod_from_world_ * Pose{x.orientation, x.position_m};
+  const cv::Rect& roi = search_roi_;
+  const bool full_frame = roi.x == 0 && roi.y == 0 && roi.width == config_.camera.width_px &&
+                          roi.height == config_.camera.height_px;
+  for (const StraySource& s : mapped_strays_) {
+    const auto pred = StrayMap::predict(s, tripod_from_camera, x.position_sigma_m, config_.camera,
+                                        config_.stray_map);
+    if (!pred) continue;
+    const double g = config_.stray_map.gate_sigmas * pred->sigma_px;
+    const cv::Point2d& q = pred->image_px;
+    // Only where the searched area (the tracking window, or the frame) holds the whole gate.
+    if (q.x - g < roi.x || q.y - g < roi.y || q.x + g > roi.x + roi.width - 1 ||
+        q.y + g > roi.y + roi.height - 1) {
+      continue;
+    }
+    int nearest = -1;
+    double best = g;
+    for (int b = 0; b < static_cast<int>(blobs_.size()); ++b) {
+      const double d = cv::norm(blobs_[b].centroid_px - q);
+      if (d <= best) best = d, nearest = b;
+    }
+    // Only a search of the whole frame may call a source missing: the tracking window cuts an
+    // extended source (a lamp) at its edge, and the cut blob's centre is elsewhere (measured:
+    // occlusion 99.2 -> 87.8 % valid with the window's blobs counted).
+    if (nearest < 0 && full_frame) {
+      return "a mapped static IR source is not where this pose puts it";
+    }
+    if (nearest < 0) continue;
+    if (nearest == abc[0] || nearest == abc[1] || nearest == abc[2]) {
+      return "an LED of this pose is where a mapped static IR source appears";
+    }
+  }
+  return std::nullopt;
+}
+
 namespace detail {
 
 UndistortedTriple undistortTriple(const std::array<cv::Point2d, 3>& image_px,

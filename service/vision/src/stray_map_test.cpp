@@ -13,6 +13,13 @@ namespace {
 
 const std::array<Eigen::Vector3d, 3> kLeds = LedLayout{}.imageOrder();
 
+// The map is off by default (max_entries 0); the measured setting.
+StrayMapParams on() {
+  StrayMapParams p;
+  p.max_entries = 32;
+  return p;
+}
+
 // A camera in front of the tripod at `range` and azimuth `az` (tripod frame), looking at the
 // tripod origin; a ray to `source` from it with Gaussian angular noise of sigma radians.
 Eigen::Vector3d eyeAt(double range, double az, double h = 0.3) {
@@ -46,7 +53,7 @@ Pose lookingAtTripod(const Eigen::Vector3d& eye) {
 
 TEST(StrayMap, RaysFromSeveralPositionsTriangulateAStaticSource) {
   std::mt19937 rng(3);
-  const StrayMapParams p;
+  const StrayMapParams p = on();
   const Eigen::Vector3d source(-0.2, 0.65, 0.1);
   StrayMap map;
   // A flight from 3 to 8 m, sweeping +-20 deg: the rays meet at the source.
@@ -66,7 +73,7 @@ TEST(StrayMap, RaysFromSeveralPositionsTriangulateAStaticSource) {
 
 TEST(StrayMap, TooFewRaysAreNotAMappedSource) {
   std::mt19937 rng(4);
-  const StrayMapParams p;
+  const StrayMapParams p = on();
   const Eigen::Vector3d source(-0.4, -0.8, 0.2);
   StrayMap map;
   for (int i = 0; i + 1 < p.min_rays; ++i) {
@@ -81,7 +88,7 @@ TEST(StrayMap, TooFewRaysAreNotAMappedSource) {
 // moves): its rays do not meet in one point, so it is never mapped.
 TEST(StrayMap, RaysThatDoNotConvergeAreNotMapped) {
   std::mt19937 rng(5);
-  const StrayMapParams p;
+  const StrayMapParams p = on();
   StrayMap map;
   for (int i = 0; i < 40; ++i) {
     const double u = i / 40.0;
@@ -96,7 +103,7 @@ TEST(StrayMap, RaysThatDoNotConvergeAreNotMapped) {
 // mapped (here rays to the front LED itself, as a wrong triple's fixes could give).
 TEST(StrayMap, AnEntryAtAnLedIsNeverMapped) {
   std::mt19937 rng(6);
-  const StrayMapParams p;
+  const StrayMapParams p = on();
   StrayMap map, beside;
   for (int i = 0; i < 30; ++i) {
     const double u = i / 30.0;
@@ -114,7 +121,7 @@ TEST(StrayMap, AnEntryAtAnLedIsNeverMapped) {
 TEST(StrayMap, MemoryIsBoundedAndKeepsSupportedSources) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> any(-2.0, 2.0);
-  StrayMapParams p;
+  StrayMapParams p = on();
   p.max_entries = 8;
   const Eigen::Vector3d source(-0.5, 1.0, 0.4);
   StrayMap map;
@@ -137,7 +144,7 @@ TEST(StrayMap, MemoryIsBoundedAndKeepsSupportedSources) {
 // the pose's position sigma by the source's parallax against the LEDs (none at the LEDs' depth).
 TEST(StrayMap, PredictionIsTheProjectionWithTheParallaxOfThePoseError) {
   const CameraModel cam = CameraModel::reference();
-  const StrayMapParams p;
+  const StrayMapParams p = on();
   StraySource s;
   s.position_m = {-1.0, 0.4, 0.2};  // 1 m behind the tripod
   s.cov_m2 = Eigen::Matrix3d::Identity() * 1e-6;

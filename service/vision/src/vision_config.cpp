@@ -41,6 +41,7 @@ std::string validate(const VisionConfig& c) {
   add("orientation", validate(c.orientation));
   add("rivals", validate(c.rivals));
   add("photometry", validate(c.photometry));
+  add("stray_map", validate(c.stray_map));
   const auto leds = c.leds.imageOrder();
   for (const auto& p : leds) {
     if (!p.allFinite()) add("leds", "positions must be finite");

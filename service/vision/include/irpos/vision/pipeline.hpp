@@ -15,6 +15,7 @@
 #include "irpos/vision/photometry.hpp"
 #include "irpos/vision/plausibility.hpp"
 #include "irpos/vision/resection.hpp"
+#include "irpos/vision/stray_map.hpp"
 #include "irpos/vision/threshold.hpp"
 #include "irpos/vision/triplet.hpp"
 
@@ -43,6 +44,9 @@ struct VisionConfig {
   OrientationPrior orientation;     // camera roll/pitch bounds, use of the vehicle's attitude
   RivalParams rivals;               // when two plausible triples are one pose, when ambiguous
   PhotometricParams photometry;     // blob sizes against the learned LED photometry
+  // The learned map of static IR sources that are not the LEDs (stray_map.hpp): learned from the
+  // same confirmed fixes as the photometry; a pose that contradicts it is no fix (a rival still).
+  StrayMapParams stray_map;
   TrackingParams tracking;
   // Solve AP3P as a cross-check on every frame. Off: only where Newton has no recent fix to start
   // from (cold start, after a loss) or fails; from the last fix Newton converges to the nearest
@@ -115,6 +119,9 @@ class Pipeline {
   // the photometry across reset(); setAttitudeAlignment starts from a learned one.
   const AttitudeAlignment& attitudeAlignment() const { return alignment_; }
   void setAttitudeAlignment(const AttitudeAlignment& alignment) { alignment_ = alignment; }
+  // The static IR sources learned so far (kept across reset(), not saved: see docs/vision.md).
+  const StrayMap& strayMap() const { return strays_; }
+  const std::vector<StraySource>& mappedStrays() const { return mapped_strays_; }
 
   // The latest attitude from the flight controller, for frames whose FrameInfo has none (used
   // while it is within OrientationPrior::max_attitude_age_s of the frame). Not fed from DDS or
@@ -162,6 +169,13 @@ class Pipeline {
   // Adds a fix of a long enough track to the learned photometry (and, with the frame's raw
   // attitude, to the learned alignment).
   void learnPhotometry(const Last& last);
+  // Adds the non-LED blobs of a fix of a long enough track to the map of static sources.
+  void learnStrays(const Last& last);
+  // Why the pose of `x` (from blobs abc) contradicts the map of static sources: a mapped source
+  // in clear view of the searched area with no blob where the pose puts it, or with an LED's blob
+  // of the triple there. nullopt: no contradiction (or no map).
+  std::optional<std::string_view> strayContradiction(const Fix& x,
+                                                     const std::array<int, 3>& abc) const;
 
   VisionConfig config_;
   Pose tripod_from_world_;
@@ -192,6 +206,9 @@ class Pipeline {
   bool rival_ambiguous_ = false;  // the last locate() found two plausible poses (AMBIGUOUS)
   PhotometricModel photometry_;   // learned from confirmed fixes
   AttitudeAlignment alignment_;   // learned from confirmed fixes with a current attitude
+  StrayMap strays_;               // static non-LED sources, learned from confirmed fixes
+  std::vector<StraySource> mapped_strays_;  // strays_.mapped(), updated as it learns
+  cv::Rect search_roi_;                     // the area the current locate() searches, pixels
   // The current frame's attitude as given (uncorrected), for learning the alignment.
   std::optional<AttitudeObservation> frame_attitude_;
   SharedSearch* shared_ = nullptr;  // from shareSearch

@@ -19,8 +19,10 @@ namespace irpos::vision {
 struct StrayMapParams {
   // Entries (mapped sources and sources still being triangulated) kept at most; a new ray that
   // meets none of them replaces the entry with the fewest rays when the map is full. 0: no map,
-  // no check.
-  int max_entries = 32;
+  // no check. Off by default: measured on, it costs valid fixes where a mapped source is
+  // sometimes not seen where it should be (docs/accuracy.md, "Static IR sources"); 32 is the
+  // measured setting.
+  int max_entries = 0;
   // Rays an entry needs before it counts as a mapped source (and a pose is checked against it).
   int min_rays = 10;
   // Gate, in standard deviations: a ray meets an entry, a blob is a mapped source's image, an LED
@@ -35,7 +37,7 @@ std::string validate(const StrayMapParams& p);
 
 // One sighting of a blob that is not an LED, from a confirmed fix.
 struct StrayRay {
-  Eigen::Vector3d origin_m = Eigen::Vector3d::Zero();  // camera centre, tripod frame, metres
+  Eigen::Vector3d origin_m = Eigen::Vector3d::Zero();    // camera centre, tripod frame, metres
   Eigen::Vector3d direction = Eigen::Vector3d::UnitX();  // unit bearing of the blob, tripod frame
   // 1-sigma of the direction, radians: the pose's orientation (position sigma / range: the
   // camera must keep pointing at the LEDs) and the blob centroid's noise over the focal length.
@@ -45,8 +47,8 @@ struct StrayRay {
 // A mapped static source.
 struct StraySource {
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  // triangulated point, tripod frame, m
-  Eigen::Matrix3d cov_m2 = Eigen::Matrix3d::Zero();       // its covariance, m^2
-  int rays = 0;                                           // rays it was triangulated from
+  Eigen::Matrix3d cov_m2 = Eigen::Matrix3d::Zero();      // its covariance, m^2
+  int rays = 0;                                          // rays it was triangulated from
   // 1-sigma of one sighting's direction, radians: the rays' mean sigma_rad, scaled by the
   // observed spread where the rays scatter more than their sigma says (reduced chi^2 > 1).
   double sighting_sigma_rad = 0;
