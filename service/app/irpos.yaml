@@ -77,6 +77,7 @@ vision:
   same_pose_range_fraction: 0.05
   evidence_margin: 10         # a rival pose this close in evidence to the best: AMBIGUOUS (10: any)
   ambiguity_memory_s: 1.0     # after an AMBIGUOUS frame no fix for this long, s (0: off, <= 10)
+  stray_map_entries: 0        # learned map of static IR sources, entries (0: off, e.g. 32; <= 4096)
 
 record:                       # recording into a replay folder (docs/replay-format.md), an MCAP file
   dir: ""                     # folder (created; a recording there is replaced); empty: off

@@ -20,10 +20,13 @@ enum class Attitude { None, Imu };
 // The irpos pipeline as irpos-eval runs it: reset on frames that do not continue the last one,
 // the installation's photometry learned on the calibration flight.
 // max_ranked: vision::TripletParams::max_ranked (0: the default, off).
+// stray_map_entries: vision::StrayMapParams::max_entries (-1: the default).
 std::vector<eval::Row> evaluateScenario(const std::string& name, std::uint64_t seed = 1,
-                                        Attitude attitude = Attitude::Imu, int max_ranked = 0) {
+                                        Attitude attitude = Attitude::Imu, int max_ranked = 0,
+                                        int stray_map_entries = -1) {
   vision::VisionConfig config;
   config.triplet.max_ranked = max_ranked;
+  if (stray_map_entries >= 0) config.stray_map.max_entries = stray_map_entries;
   sim::SimConfig sim_config;
   sim_config.camera = config.camera;
   sim_config.seed = seed;
@@ -95,7 +98,22 @@ std::size_t knownWrongWithImu(const std::string& scenario) {
   // 2 in occlusion_flight (docs/accuracy.md "Frames of an independent renderer"); 2 since the
   // learned alignment.
   if (scenario == "window_panes") return 2;
+  // Static strays beside each LED (22 + 120 with the stray map off, the default; with it on,
+  // 0 + 35: Accuracy.StrayLedsStaticTheMappedStraysStandInForNoLed). Seed 7's survey starts on
+  // a wrong track (a stray 0.24 m in front of the front LED) that passes every check.
+  if (scenario == "stray_leds_static") return 142;
   return 0;
+}
+
+// Issue #11, mechanism 3: stray_leds_static's strays do not move, and its survey flight sees them
+// with every LED in view. Without the learned map of static sources the stray beside a hidden LED
+// stands in for it (22 wrong fixes at seed 1 with the attitude); with it, a pose that puts the
+// mapped strays where no blob is gives no fix.
+TEST(Accuracy, StrayLedsStaticTheMappedStraysStandInForNoLed) {
+  const Totals without = total(evaluateScenario("stray_leds_static", 1, Attitude::Imu, 0, 0));
+  EXPECT_GT(without.wrong, 0U) << "the scenario no longer shows the mechanism";
+  const Totals with = total(evaluateScenario("stray_leds_static", 1, Attitude::Imu, 0, 32));
+  EXPECT_EQ(with.wrong, 0U);
 }
 
 TEST(Accuracy, DistanceSweepRmsErrorAt10And15m) {
@@ -149,7 +167,8 @@ TEST(Accuracy, EveryRivalResectedWindowPanesGivesNoWrongFix) {
 // Without the attitude (no flight-controller link): the scenarios whose look-alikes only the
 // attitude tells apart still give wrong fixes (docs/accuracy.md); every other one gives none.
 TEST(Accuracy, WithoutTheAttitudeOnlyTheLookAlikeScenariosGiveWrongFixes) {
-  const std::map<std::string, std::size_t> known{{"stray_leds", 2}, {"stray_leds_hidden", 83}};
+  const std::map<std::string, std::size_t> known{
+      {"stray_leds", 2}, {"stray_leds_hidden", 83}, {"stray_leds_static", 3}};
   for (const std::string& name : sim::scenarioNames()) {
     const Totals t = total(evaluateScenario(name, 1, Attitude::None));
     const auto k = known.find(name);

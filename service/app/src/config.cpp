@@ -97,7 +97,8 @@ ServiceConfig parseConfig(const std::string& yaml, const std::string& name) {
                      {"same_pose_m", scalar(v.same_pose_m, errors)},
                      {"same_pose_range_fraction", scalar(v.same_pose_range_fraction, errors)},
                      {"evidence_margin", scalar(v.evidence_margin, errors)},
-                     {"ambiguity_memory_s", scalar(v.ambiguity_memory_s, errors)}};
+                     {"ambiguity_memory_s", scalar(v.ambiguity_memory_s, errors)},
+                     {"stray_map_entries", scalar(v.stray_map_entries, errors)}};
   Table dds = dds::ddsSettingsRows(c.dds, errors);
   dds.emplace("frame_id", scalar(c.dds.frame_id, errors));
   const Table sim{{"loop", scalar(c.sim_loop, errors)}};
@@ -252,6 +253,7 @@ vision::VisionConfig toVisionConfig(const ServiceConfig& c, const vision::Camera
   vc.rivals.same_pose_range_fraction = c.vision.same_pose_range_fraction;
   vc.rivals.evidence_margin = c.vision.evidence_margin;
   vc.rivals.ambiguity_memory_s = c.vision.ambiguity_memory_s;
+  vc.stray_map.max_entries = c.vision.stray_map_entries;
   return vc;
 }
 

@@ -398,6 +398,7 @@ TEST(Config, EachBadEvidenceKeyIsNamed) {
   c.vision.evidence_margin = std::numeric_limits<double>::quiet_NaN();
   c.vision.ambiguity_memory_s = -0.5;
   c.vision.max_ranked_triples = 129;
+  c.vision.stray_map_entries = -1;
   const auto e = validate(c);
   EXPECT_TRUE(mentions(e, "vision.loss_timeout_s: 0 ")) << join(e);
   EXPECT_TRUE(mentions(e, "vision.confirm_frames: 4 ")) << join(e);
@@ -409,7 +410,8 @@ TEST(Config, EachBadEvidenceKeyIsNamed) {
   EXPECT_TRUE(mentions(e, "vision.evidence_margin: nan ")) << join(e);
   EXPECT_TRUE(mentions(e, "vision.ambiguity_memory_s: -0.5 ")) << join(e);
   EXPECT_TRUE(mentions(e, "vision.max_ranked_triples: 129 ")) << join(e);
-  EXPECT_EQ(e.size(), 10u) << join(e);
+  EXPECT_TRUE(mentions(e, "vision.stray_map_entries: -1 ")) << join(e);
+  EXPECT_EQ(e.size(), 11u) << join(e);
 }
 
 TEST(Config, EvidenceKeysReachTheVisionConfig) {
@@ -417,7 +419,7 @@ TEST(Config, EvidenceKeysReachTheVisionConfig) {
       "vision:\n  loss_timeout_s: 0.2\n  confirm_frames: 3\n  max_abs_roll_deg: 40\n"
       "  max_abs_pitch_deg: 30\n  max_elongation: 2.5\n  same_pose_m: 0.2\n"
       "  same_pose_range_fraction: 0.03\n  evidence_margin: 0.2\n  ambiguity_memory_s: 0.25\n"
-      "  max_ranked_triples: 64\n",
+      "  max_ranked_triples: 64\n  stray_map_entries: 8\n",
       "test.yaml");
   const vision::VisionConfig vc = toVisionConfig(c, vision::CameraModel::reference());
   EXPECT_EQ(vc.plausibility.loss_timeout_s, 0.2);
@@ -430,6 +432,7 @@ TEST(Config, EvidenceKeysReachTheVisionConfig) {
   EXPECT_EQ(vc.rivals.evidence_margin, 0.2);
   EXPECT_EQ(vc.rivals.ambiguity_memory_s, 0.25);
   EXPECT_EQ(vc.triplet.max_ranked, 64);
+  EXPECT_EQ(vc.stray_map.max_entries, 8);
 }
 
 TEST(Config, BadSourcesAreNamed) {

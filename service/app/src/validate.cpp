@@ -281,6 +281,10 @@ std::vector<std::string> validate(const ServiceConfig& c) {
   bounded("vision.same_pose_range_fraction", v.same_pose_range_fraction, 0, 1, "must be in [0, 1]");
   bounded("vision.evidence_margin", v.evidence_margin, 0, 10, "must be in [0, 10]");
   bounded("vision.ambiguity_memory_s", v.ambiguity_memory_s, 0, 10, "must be in [0, 10] s");
+  if (v.stray_map_entries < 0 || v.stray_map_entries > 4096) {
+    e.push_back("vision.stray_map_entries: " + std::to_string(v.stray_map_entries) +
+                " must be 0..4096");
+  }
   if (e.empty()) {
     // Anything the vision core refuses beyond the checks above (reported with its own names).
     std::istringstream why(vision::validate(toVisionConfig(c, vision::CameraModel::reference())));

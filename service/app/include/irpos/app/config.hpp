@@ -68,6 +68,10 @@ struct VisionSettings {
   // After a frame two plausible poses explained, no fix for this long, seconds (0: off): the
   // survivor of the two may be the look-alike (vision::RivalParams::ambiguity_memory_s).
   double ambiguity_memory_s = vision::RivalParams{}.ambiguity_memory_s;
+  // Entries of the learned map of static IR sources (vision::StrayMapParams::max_entries, 0: no
+  // map): a pose that puts a mapped source where no blob is, or an LED where one appears, is no
+  // fix.
+  int stray_map_entries = vision::StrayMapParams{}.max_entries;
 };
 
 // Recording of the processed frames into a replay folder and/or an MCAP file
