@@ -16,6 +16,7 @@
 #include "irpos/app/config.hpp"
 #include "irpos/runtime/dds_sink.hpp"
 #include "irpos/testing/sanitizers.hpp"
+#include "irpos/vision/plausibility.hpp"
 
 namespace irpos::runtime {
 namespace {
@@ -87,8 +88,23 @@ TEST(Service, EveryFrameIsPublishedOrCountedAsDropped) {
   EXPECT_EQ(sink.fixes + s.stats.dropped, 600u);
   EXPECT_EQ(sink.sequences.size(), sink.fixes);  // no frame twice
   EXPECT_TRUE(sink.sequences.count(599));        // the last frame is not lost
-  EXPECT_EQ(sink.valid, sink.fixes);             // roll: every frame has a fix
-  EXPECT_GE(sink.statuses, 1u);                  // at least the final status
+  // roll: every frame has a fix, but for the start of a new track after a gap. Frames are
+  // dropped when the pipeline is busy (latest wins), and after a gap longer than loss_timeout_s a
+  // pose that moved on is a new track, unpublished until confirm_frames confirm it: on a loaded
+  // machine 1 frame in 3 runs of 40 (never when idle, where nothing is dropped).
+  const vision::PlausibilityParams track{};
+  std::size_t long_gaps = 0;
+  std::uint64_t previous = 0;
+  for (const std::uint64_t seq : sink.sequences) {
+    if (seq != *sink.sequences.begin() &&
+        static_cast<double>(seq - previous) / 60.0 > track.loss_timeout_s) {  // sim: 60 fps
+      ++long_gaps;
+    }
+    previous = seq;
+  }
+  EXPECT_GE(sink.valid + static_cast<std::size_t>(track.confirm_frames - 1) * long_gaps, sink.fixes)
+      << long_gaps << " gaps longer than loss_timeout_s in the processed frames";
+  EXPECT_GE(sink.statuses, 1u);  // at least the final status
   EXPECT_EQ(sink.last_status.stats.frames_out, sink.fixes);
   // Sinks see the frame itself, its blobs (three LEDs at least) and the simulator's truth.
   EXPECT_EQ(sink.with_image, sink.fixes);
