@@ -8,20 +8,12 @@
 
 #include "irpos/vision/pipeline.hpp"
 #include "irpos/vision/site.hpp"
+#include "test_poses.hpp"
 
 namespace irpos::vision {
 namespace {
 
-Pose lookingAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
-  const Eigen::Vector3d z = (target - eye).normalized();
-  const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
-  const Eigen::Vector3d y = z.cross(x);
-  Eigen::Matrix3d r;
-  r.col(0) = x;
-  r.col(1) = y;
-  r.col(2) = z;
-  return Pose{Eigen::Quaterniond(r), eye};
-}
+using testing::lookingAt;
 
 LedSet setAt(int id, const Eigen::Vector3d& t, double yaw_deg) {
   LedSet s;

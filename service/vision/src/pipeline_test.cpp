@@ -8,22 +8,12 @@
 #include <string>
 
 #include "test_frames.hpp"
+#include "test_poses.hpp"
 
 namespace irpos::vision {
 namespace {
 
-// Camera at `position` (tripod frame) looking at the tripod origin, rolled about its axis and
-// turned away from the tripod by `pan_rad` about its y axis.
-Pose lookingAtTripod(const Eigen::Vector3d& position, double roll_rad = 0, double pan_rad = 0) {
-  const Eigen::Vector3d z = (-position).normalized();
-  const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
-  const Eigen::Vector3d y = z.cross(x);
-  Eigen::Matrix3d r;
-  r << x, y, z;
-  const Eigen::Quaterniond q(r * Eigen::AngleAxisd(roll_rad, Eigen::Vector3d::UnitZ()) *
-                             Eigen::AngleAxisd(pan_rad, Eigen::Vector3d::UnitY()));
-  return {q, position};
-}
+using testing::lookingAtTripod;
 
 // Renders the three LEDs as saturated spots; hides LED `hidden` (0..2) if given. With
 // `floor_m` > 0, also their reflections in a floor that far below the LEDs, just as bright.

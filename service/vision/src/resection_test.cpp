@@ -12,6 +12,8 @@
 #include <random>
 #include <string>
 
+#include "test_poses.hpp"
+
 namespace irpos::vision {
 namespace {
 
@@ -22,18 +24,7 @@ LedPoints defaultLeds() {
   return LedLayout{}.imageOrder();
 }
 
-// tripod_from_camera for a camera at `centre` looking at `target`, upright (camera y = down as
-// far as possible), then rolled about its optical axis.
-Pose lookAt(const Eigen::Vector3d& centre, const Eigen::Vector3d& target, double roll_rad = 0) {
-  const Eigen::Vector3d z = (target - centre).normalized();
-  const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();  // image right
-  const Eigen::Vector3d y = z.cross(x);                                      // image down
-  Eigen::Matrix3d r;
-  r << x, y, z;
-  const Eigen::Quaterniond q = Eigen::Quaterniond(r) * Eigen::Quaterniond(Eigen::AngleAxisd(
-                                                           roll_rad, Eigen::Vector3d::UnitZ()));
-  return {q.normalized(), centre};
-}
+using testing::lookingAt;
 
 Bearings bearingsAt(const Pose& tripod_from_camera, const LedPoints& leds) {
   const Pose camera_from_tripod = tripod_from_camera.inverse();
@@ -66,7 +57,7 @@ class PoseSampler {
       const Eigen::Vector3d centre(range * std::cos(azimuth), range * std::sin(azimuth),
                                    uniform(-1.5, 1.5));
       const Eigen::Vector3d target(uniform(-0.2, 0.2), uniform(-0.2, 0.2), uniform(-0.2, 0.2));
-      const Pose pose = lookAt(centre, target, uniform(-80.0, 80.0) * kDeg);
+      const Pose pose = lookingAt(centre, target, uniform(-80.0, 80.0) * kDeg);
       // Close and steep, a large roll can swap A and C in the image; such poses are excluded by
       // the paper's constraints, so they are not round-trip cases.
       if (isAdmissible(pose, leds)) return pose;
@@ -96,7 +87,7 @@ TEST(ResectionAngles, OnAxisLevelCameraHasZeroPhi3) {
     EXPECT_NEAR(at.phi3_rad, 0.0, 1e-15) << d;
 
     const ResectionAngles from =
-        anglesFromBearings(bearingsAt(lookAt(n, Eigen::Vector3d::Zero()), leds));
+        anglesFromBearings(bearingsAt(lookingAt(n, Eigen::Vector3d::Zero()), leds));
     EXPECT_NEAR(from.phi1_rad, at.phi1_rad, 1e-15);
     EXPECT_NEAR(from.phi2_rad, at.phi2_rad, 1e-15);
     EXPECT_NEAR(from.phi3_rad, 0.0, 1e-15);
@@ -421,7 +412,7 @@ TEST(ResectionAp3p, AdmissibleSolutionAgreesWithNewton) {
 
 TEST(ResectionAp3p, EverySolutionReprojectsTheBearings) {
   const LedPoints leds = defaultLeds();
-  const Pose pose = lookAt({6, 2, 1}, {0.1, 0, 0}, 20 * kDeg);
+  const Pose pose = lookingAt({6, 2, 1}, {0.1, 0, 0}, 20 * kDeg);
   const Bearings b = bearingsAt(pose, leds);
   for (const CameraPoseSolution& s : solveAp3p(b, leds)) {
     const Bearings again = bearingsAt(s.tripod_from_camera, leds);
@@ -431,7 +422,7 @@ TEST(ResectionAp3p, EverySolutionReprojectsTheBearings) {
 
 TEST(ResectionAp3p, DegenerateInputsGiveNoSolution) {
   const LedPoints leds = defaultLeds();
-  const Bearings good = bearingsAt(lookAt({5, 0, 0}, Eigen::Vector3d::Zero()), leds);
+  const Bearings good = bearingsAt(lookingAt({5, 0, 0}, Eigen::Vector3d::Zero()), leds);
   Bearings behind = good;
   behind[1].z() = -behind[1].z();
   EXPECT_TRUE(solveAp3p(behind, leds).empty());
@@ -450,15 +441,15 @@ TEST(ResectionAp3p, DegenerateInputsGiveNoSolution) {
 
 TEST(ResectionChoice, AdmissibilityConstraints) {
   const LedPoints leds = defaultLeds();
-  EXPECT_TRUE(isAdmissible(lookAt({5, 0, 0}, Eigen::Vector3d::Zero()), leds));
-  EXPECT_TRUE(isAdmissible(lookAt({5, 0, 0}, Eigen::Vector3d::Zero(), 85 * kDeg), leds));
+  EXPECT_TRUE(isAdmissible(lookingAt({5, 0, 0}, Eigen::Vector3d::Zero()), leds));
+  EXPECT_TRUE(isAdmissible(lookingAt({5, 0, 0}, Eigen::Vector3d::Zero(), 85 * kDeg), leds));
   // Behind the tripod (looking at it from -x).
-  EXPECT_FALSE(isAdmissible(lookAt({-5, 0, 0}, Eigen::Vector3d::Zero()), leds));
+  EXPECT_FALSE(isAdmissible(lookingAt({-5, 0, 0}, Eigen::Vector3d::Zero()), leds));
   // In front but looking away.
-  EXPECT_FALSE(isAdmissible(lookAt({5, 0, 0}, {10, 0, 0}), leds));
+  EXPECT_FALSE(isAdmissible(lookingAt({5, 0, 0}, {10, 0, 0}), leds));
   // Rolled beyond 90 deg: A and C swap in the image.
-  EXPECT_FALSE(isAdmissible(lookAt({5, 0, 0}, Eigen::Vector3d::Zero(), 95 * kDeg), leds));
-  EXPECT_FALSE(isAdmissible(lookAt({5, 0, 0}, Eigen::Vector3d::Zero(), 180 * kDeg), leds));
+  EXPECT_FALSE(isAdmissible(lookingAt({5, 0, 0}, Eigen::Vector3d::Zero(), 95 * kDeg), leds));
+  EXPECT_FALSE(isAdmissible(lookingAt({5, 0, 0}, Eigen::Vector3d::Zero(), 180 * kDeg), leds));
   // Non-finite pose.
   EXPECT_FALSE(isAdmissible(Pose{Eigen::Quaterniond::Identity(), {kNaN, 0, 0}}, leds));
 }
@@ -467,16 +458,16 @@ TEST(ResectionChoice, FrontSideFollowsTheLayout) {
   // A layout whose front arm points along +y: A on +x, C on -x.
   const LedPoints rotated{Eigen::Vector3d(0.5, 0, 0), Eigen::Vector3d(0, 0.5, 0),
                           Eigen::Vector3d(-0.5, 0, 0)};
-  EXPECT_TRUE(isAdmissible(lookAt({0, 5, 0}, Eigen::Vector3d::Zero()), rotated));
-  EXPECT_FALSE(isAdmissible(lookAt({5, 0, 0}, Eigen::Vector3d::Zero()), rotated));
-  EXPECT_FALSE(isAdmissible(lookAt({0, -5, 0}, Eigen::Vector3d::Zero()), rotated));
+  EXPECT_TRUE(isAdmissible(lookingAt({0, 5, 0}, Eigen::Vector3d::Zero()), rotated));
+  EXPECT_FALSE(isAdmissible(lookingAt({5, 0, 0}, Eigen::Vector3d::Zero()), rotated));
+  EXPECT_FALSE(isAdmissible(lookingAt({0, -5, 0}, Eigen::Vector3d::Zero()), rotated));
 }
 
 TEST(ResectionChoice, PicksNearestToPreviousElseMostFrontal) {
   const LedPoints leds = defaultLeds();
-  const CameraPoseSolution frontal{lookAt({6, 0.5, 0}, Eigen::Vector3d::Zero())};
-  const CameraPoseSolution oblique{lookAt({3, 3, 0.5}, Eigen::Vector3d::Zero())};
-  const CameraPoseSolution behind{lookAt({-4, 0, 0}, Eigen::Vector3d::Zero())};
+  const CameraPoseSolution frontal{lookingAt({6, 0.5, 0}, Eigen::Vector3d::Zero())};
+  const CameraPoseSolution oblique{lookingAt({3, 3, 0.5}, Eigen::Vector3d::Zero())};
+  const CameraPoseSolution behind{lookingAt({-4, 0, 0}, Eigen::Vector3d::Zero())};
   const std::vector<CameraPoseSolution> all{behind, oblique, frontal};
 
   std::optional<CameraPoseSolution> c = chooseSolution(all, std::nullopt, leds);
@@ -517,7 +508,7 @@ TEST(ResectionOrientation, RecoversTrueRotation) {
 
 TEST(ResectionOrientation, DegenerateInputIsNonFinite) {
   const LedPoints leds = defaultLeds();
-  const Pose pose = lookAt({5, 0, 0}, Eigen::Vector3d::Zero());
+  const Pose pose = lookingAt({5, 0, 0}, Eigen::Vector3d::Zero());
   Bearings b = bearingsAt(pose, leds);
   b[0].y() = kNaN;
   EXPECT_FALSE(orientationFromBearings(pose.translation, b, leds).coeffs().allFinite());
@@ -604,9 +595,9 @@ TEST(ResectionCovariance, GrowsWithRange) {
   // Angles shrink as 1/range, their sensitivity to the range as 1/range^2: the dominant (range)
   // standard deviation grows ~ range^2, i.e. sqrt(trace) x4 from 5 m to 10 m.
   const std::optional<Eigen::Matrix3d> at5 =
-      covarianceAt(lookAt({5, 0, 0.5}, Eigen::Vector3d::Zero()));
+      covarianceAt(lookingAt({5, 0, 0.5}, Eigen::Vector3d::Zero()));
   const std::optional<Eigen::Matrix3d> at10 =
-      covarianceAt(lookAt({10, 0, 1.0}, Eigen::Vector3d::Zero()));
+      covarianceAt(lookingAt({10, 0, 1.0}, Eigen::Vector3d::Zero()));
   ASSERT_TRUE(at5.has_value());
   ASSERT_TRUE(at10.has_value());
   const double ratio = std::sqrt(at10->trace() / at5->trace());
@@ -619,8 +610,8 @@ TEST(ResectionCovariance, GrowsWithRange) {
 TEST(ResectionCovariance, MatchesMonteCarlo) {
   const LedPoints leds = defaultLeds();
   const NewtonParams params;
-  for (const Pose& pose : {lookAt({5, 1, 0.5}, Eigen::Vector3d::Zero(), 10 * kDeg),
-                           lookAt({10, -3, -1}, {0.1, 0, 0}, -30 * kDeg)}) {
+  for (const Pose& pose : {lookingAt({5, 1, 0.5}, Eigen::Vector3d::Zero(), 10 * kDeg),
+                           lookingAt({10, -3, -1}, {0.1, 0, 0}, -30 * kDeg)}) {
     const std::array<Eigen::Vector2d, 3> xy = normalizedPoints(bearingsAt(pose, leds));
     const std::optional<Eigen::Matrix3d> predicted =
         positionCovariance(xy, isotropicImageCov(), pose.translation, leds);
@@ -657,7 +648,7 @@ TEST(ResectionCovariance, MatchesMonteCarlo) {
 
 TEST(ResectionCovariance, DegenerateInputsGiveNullopt) {
   const LedPoints leds = defaultLeds();
-  const Pose pose = lookAt({5, 0, 0}, Eigen::Vector3d::Zero());
+  const Pose pose = lookingAt({5, 0, 0}, Eigen::Vector3d::Zero());
   const std::array<Eigen::Vector2d, 3> xy = normalizedPoints(bearingsAt(pose, leds));
   // Position on the line through A and C: the model angles are undefined.
   EXPECT_FALSE(positionCovariance(xy, isotropicImageCov(), {0, 2, 0}, leds).has_value());

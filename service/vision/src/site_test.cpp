@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "test_frames.hpp"
+#include "test_poses.hpp"
 
 namespace irpos::vision {
 namespace {
@@ -176,15 +177,7 @@ TEST(ResolveSite, WithoutAnyFixTheMostInformativeFailureIsPublished) {
   EXPECT_EQ(c.index, 1);
 }
 
-// Camera at `eye` (world) looking at `target`, level.
-Pose lookingAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
-  const Eigen::Vector3d z = (target - eye).normalized();
-  const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
-  const Eigen::Vector3d y = z.cross(x);
-  Eigen::Matrix3d r;
-  r << x, y, z;
-  return {Eigen::Quaterniond(r), eye};
-}
+using testing::lookingAt;
 
 // The LEDs of `set` as saturated spots, seen from world_from_camera.
 cv::Mat render(const LedSet& set, const Pose& world_from_camera) {

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "irpos/vision/resection.hpp"
+#include "test_poses.hpp"
 
 namespace irpos::vision {
 namespace {
@@ -38,18 +39,7 @@ StrayRay noisyRay(const Eigen::Vector3d& eye, const Eigen::Vector3d& source, dou
   return {eye, d, sigma};
 }
 
-// tripod_from_camera for a camera at eye looking at the tripod origin (OpenCV optical frame:
-// z forward, x right, y down; world z up).
-Pose lookingAtTripod(const Eigen::Vector3d& eye) {
-  const Eigen::Vector3d z = (-eye).normalized();
-  const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
-  const Eigen::Vector3d y = z.cross(x);
-  Eigen::Matrix3d r;
-  r.col(0) = x;
-  r.col(1) = y;
-  r.col(2) = z;
-  return {Eigen::Quaterniond(r), eye};
-}
+using testing::lookingAtTripod;
 
 TEST(StrayMap, RaysFromSeveralPositionsTriangulateAStaticSource) {
   std::mt19937 rng(3);
