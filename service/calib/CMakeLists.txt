@@ -17,6 +17,7 @@ if(IRPOS_BUILD_TESTS)
 
   add_executable(irpos_calib_tests src/calibration_test.cpp)
   target_link_libraries(irpos_calib_tests
-    PRIVATE irpos_calib irpos_calib_render opencv_imgcodecs GTest::gtest_main irpos_warnings)
+    PRIVATE irpos_calib irpos_calib_render irpos_test_support opencv_imgcodecs GTest::gtest_main
+    irpos_warnings)
   gtest_discover_tests(irpos_calib_tests PROPERTIES LABELS unit)
 endif()

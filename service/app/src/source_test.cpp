@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "irpos/app/config.hpp"
+#include "irpos/testing/temp_dir.hpp"
 #include "sources_detail.hpp"
 
 // libgphoto2's camera autodetection, as OpenCV's gphoto2 backend calls it (libopencv_videoio
@@ -38,24 +39,7 @@ std::string openError(const std::string& uri, const SourceOptions& o = {}) {
   return "";
 }
 
-// A fresh folder under the test temp dir, removed afterwards.
-class TempDir {
- public:
-  explicit TempDir(const std::string& name)
-      : path_(fs::temp_directory_path() /
-              ("irpos_app_test_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using ::irpos::testing::TempDir;
 
 TEST(SimSource, FramesHaveIncreasingSequenceAndStamps) {
   auto src = openSource("sim:figure_eight", {});
@@ -110,7 +94,7 @@ TEST(SimSource, DefaultScenario) {
 }
 
 TEST(DirSource, CorruptFrameIsSkippedAndCounted) {
-  TempDir tmp("dir");
+  const TempDir tmp;
   fs::copy(fs::path(IRPOS_TEST_DATA_DIR) / "golden", tmp.path(), fs::copy_options::recursive);
   {
     std::ofstream garbage(tmp.path() / "frame_000002.png", std::ios::trunc);
@@ -152,7 +136,7 @@ TEST(Sources, ErrorsNameTheUriAndTheProblem) {
   e = openError("/dev/video0");
   EXPECT_NE(e.find("no scheme"), std::string::npos) << e;
 
-  TempDir tmp("garbage");
+  const TempDir tmp;
   const auto bad = (tmp.path() / "bad.avi").string();
   std::ofstream(bad) << "garbage";
   e = openError("file:" + bad);
@@ -265,7 +249,7 @@ TEST(Sources, OnlyLiveSourcesReconnect) {
 }
 
 TEST(FileSource, VideoIsReadAsMono) {
-  TempDir tmp("video");
+  const TempDir tmp;
   const auto path = (tmp.path() / "clip.avi").string();
   {
     cv::VideoWriter w(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 60, {64, 48}, true);
@@ -290,7 +274,7 @@ TEST(FileSource, VideoIsReadAsMono) {
 // would hand the name to gphoto2, which autodetects USB cameras (port plugins, a bus
 // enumeration, and what libusb hands it leaked) for a file that is no camera.
 TEST(FileSource, AFileThatIsNoVideoAsksNoCameraDriver) {
-  TempDir tmp("nocamera");
+  const TempDir tmp;
   const auto bad = (tmp.path() / "bad.avi").string();
   std::ofstream(bad) << "garbage";
   const int before = gphoto2_autodetect_calls;

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 
+#include "irpos/testing/temp_dir.hpp"
 #include "render_board.hpp"
 
 namespace irpos::calib {
@@ -133,25 +134,11 @@ TEST(Calibration, TooFewViewsAreRejected) {
   EXPECT_NE(why.find("at least 10"), std::string::npos) << why;
 }
 
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            ("irpos_calib_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using ::irpos::testing::TempDir;
 
 TEST(Calibration, FolderSkipsAndNamesUnreadableImages) {
   const BoardSpec board;
-  TempDir dir;
+  const TempDir dir;
   const auto poses = testing::goodPoses(truthCamera(), board);
   for (std::size_t i = 0; i < 4; ++i) {
     cv::imwrite((dir.path() / ("view_" + std::to_string(i) + ".png")).string(),
@@ -184,7 +171,7 @@ TEST(Calibration, FolderSkipsAndNamesUnreadableImages) {
 // a huge file is skipped with its size named, not read whole (issue 17, hostile input).
 TEST(Calibration, FolderSkipsImagesOverTheSizeLimit) {
   const BoardSpec board;
-  TempDir dir;
+  const TempDir dir;
   const fs::path big = dir.path() / "huge.png";
   std::ofstream(big).close();
   fs::resize_file(big, (64u << 20) + 1);  // sparse: no 64 MiB written
@@ -232,7 +219,7 @@ std::string claiming30000(const std::string& format) {
 // the file and both sizes named; the other images still make the views.
 TEST(Calibration, FolderSkipsImagesWhoseHeaderClaimsAHugeSize) {
   const BoardSpec board;
-  TempDir dir;
+  const TempDir dir;
   const auto poses = testing::goodPoses(truthCamera(), board);
   for (std::size_t i = 0; i < 2; ++i) {
     cv::imwrite((dir.path() / ("view_" + std::to_string(i) + ".png")).string(),

@@ -13,6 +13,7 @@
 #include "irpos/replay/fixes.hpp"
 #include "irpos/replay/replay.hpp"
 #include "irpos/runtime/dds_sink.hpp"
+#include "irpos/testing/temp_dir.hpp"
 
 namespace irpos::runtime {
 namespace {
@@ -63,21 +64,7 @@ class LockstepFrames final : public app::FrameSource {
   std::size_t given_ = 0;
 };
 
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            ("irpos_rec_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  std::string str() const { return path_.string(); }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using ::irpos::testing::TempDir;
 
 app::SourceOptions unpaced() {
   app::SourceOptions o;
@@ -91,13 +78,14 @@ app::SourceOptions unpaced() {
 // calibration) and compares every fix bit for bit with what the service published and with
 // fixes.csv.
 void recordAndReplay(const std::string& scenario, std::size_t frames) {
-  TempDir dir;
-  const vision::VisionConfig config;  // the service's defaults; camera: the reference camera
+  const TempDir tmp;
+  const std::string dir = tmp / "rec";  // the recorder makes the folder
+  const vision::VisionConfig config;    // the service's defaults; camera: the reference camera
   FixCollector published;
   RecorderOptions ro;
   ro.queue_frames = frames;  // no drops here: this test is about fidelity
   RecorderSink recorder(
-      dir.str(), [&] { return openReplayRecording(dir.str(), config.camera); }, ro);
+      dir, [&] { return openReplayRecording(dir, config.camera); }, ro);
   {
     FanoutSink fanout;
     fanout.add(published);
@@ -115,10 +103,10 @@ void recordAndReplay(const std::string& scenario, std::size_t frames) {
   ASSERT_EQ(rs.recorded, published.fixes.size());
   ASSERT_EQ(published.fixes.size(), frames);
 
-  const auto recorded = replay::readFixes(dir.str());
+  const auto recorded = replay::readFixes(dir);
   ASSERT_TRUE(recorded.has_value());
   ASSERT_EQ(recorded->size(), published.fixes.size());
-  const auto reader = replay::ReplayReader::open(dir.str());
+  const auto reader = replay::ReplayReader::open(dir);
   const auto camera = reader.calibration();
   ASSERT_TRUE(camera.has_value());
   EXPECT_EQ(camera->fx_px, config.camera.fx_px);
@@ -127,7 +115,7 @@ void recordAndReplay(const std::string& scenario, std::size_t frames) {
   vision::VisionConfig replay_config = config;
   replay_config.camera = *camera;
   vision::Pipeline pipeline(replay_config);
-  auto source = app::openSource("dir:" + dir.str(), unpaced());
+  auto source = app::openSource("dir:" + dir, unpaced());
   std::size_t i = 0, valid = 0, resets = 0;
   while (auto frame = source->next()) {
     ASSERT_LT(i, published.fixes.size());
@@ -289,8 +277,7 @@ TEST(RecorderSink, DropsShowInTheStatusReportAndTheStatusTopic) {
 }
 
 TEST(RecorderSink, UnwritableFolderIsReportedAndFramesGoOn) {
-  TempDir dir;
-  fs::create_directories(dir.path());
+  const TempDir dir;
   std::ofstream(dir.path() / "file") << "x";
   const std::string bad = (dir.path() / "file" / "rec").string();  // ENOTDIR, also for root
   RecorderSink sink(bad,
@@ -305,9 +292,10 @@ TEST(RecorderSink, UnwritableFolderIsReportedAndFramesGoOn) {
 }
 
 TEST(RecorderSink, ColourFramesAreCountedNotRecorded) {
-  TempDir dir;
-  RecorderSink sink(
-      dir.str(), [&] { return openReplayRecording(dir.str(), vision::CameraModel::reference()); });
+  const TempDir tmp;
+  const std::string dir = tmp / "rec";
+  RecorderSink sink(dir,
+                    [&] { return openReplayRecording(dir, vision::CameraModel::reference()); });
   const cv::Mat colour(8, 8, CV_8UC3);
   const std::vector<vision::Blob> blobs;
   const vision::Fix fix;
@@ -316,7 +304,7 @@ TEST(RecorderSink, ColourFramesAreCountedNotRecorded) {
   sink.close();
   EXPECT_EQ(sink.stats().unsupported, 1U);
   EXPECT_EQ(sink.stats().recorded, 2U);
-  EXPECT_EQ(replay::ReplayReader::open(dir.str()).size(), 2U);
+  EXPECT_EQ(replay::ReplayReader::open(dir).size(), 2U);
 }
 
 }  // namespace
