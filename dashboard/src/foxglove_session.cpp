@@ -2,6 +2,8 @@
 
 #include <array>
 
+#include "ws_accept.hpp"
+
 namespace irpos::dashboard {
 
 template <class Stream>
@@ -27,19 +29,10 @@ FoxgloveSession<Stream>::~FoxgloveSession() {
 
 template <class Stream>
 void FoxgloveSession<Stream>::run(Request&& req) {
-  beast::get_lowest_layer(ws_).expires_never();  // the websocket timeouts take over
-  websocket::stream_base::timeout timeouts{};
-  timeouts.handshake_timeout = state_->options.write_timeout;
-  timeouts.idle_timeout = state_->options.idle_timeout;
-  timeouts.keep_alive_pings = true;
-  ws_.set_option(timeouts);
-  ws_.set_option(
-      websocket::stream_base::decorator([protocol = subprotocol_](websocket::response_type& res) {
-        res.set(http::field::server, "irpos-dashboard");
-        res.set(http::field::sec_websocket_protocol,
-                beast::string_view(protocol.data(), protocol.size()));
-      }));
-  ws_.read_message_max(state_->options.ws_message_limit);
+  prepareAccept(ws_, state_->options, [protocol = subprotocol_](websocket::response_type& res) {
+    res.set(http::field::sec_websocket_protocol,
+            beast::string_view(protocol.data(), protocol.size()));
+  });
   ws_.async_accept(req, beast::bind_front_handler(&FoxgloveSession::onAccept, shared_from_this()));
 }
 

@@ -1,5 +1,7 @@
 #include "ws_session.hpp"
 
+#include "ws_accept.hpp"
+
 namespace irpos::dashboard {
 
 template <class Stream>
@@ -17,15 +19,7 @@ WsSession<Stream>::~WsSession() {
 
 template <class Stream>
 void WsSession<Stream>::run(Request&& req) {
-  beast::get_lowest_layer(ws_).expires_never();  // the websocket timeouts take over
-  websocket::stream_base::timeout timeouts{};
-  timeouts.handshake_timeout = state_->options.write_timeout;
-  timeouts.idle_timeout = state_->options.idle_timeout;
-  timeouts.keep_alive_pings = true;
-  ws_.set_option(timeouts);
-  ws_.set_option(websocket::stream_base::decorator(
-      [](websocket::response_type& res) { res.set(http::field::server, "irpos-dashboard"); }));
-  ws_.read_message_max(state_->options.ws_message_limit);
+  prepareAccept(ws_, state_->options, [](websocket::response_type&) {});
   ws_.text(true);
   ws_.async_accept(req, beast::bind_front_handler(&WsSession::onAccept, shared_from_this()));
 }
