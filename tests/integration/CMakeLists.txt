@@ -39,5 +39,18 @@ add_test(NAME irpos_eval_cli_garbage_calibration
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:irpos-eval>
     "-DARGS=--calibration|${garbage_calibration}|--scenario|roll|--frames|1"
     -DEXPECT_RC=2 "-DEXPECT_STDERR=calibration '${garbage_calibration}'" -P ${run_cli})
+# A calibration flight recorded with another camera is learned with that folder's
+# calibration.yaml, not with the reference camera: here one whose image size is not the frames',
+# which must be named (exit 2), not learned from silently with the wrong intrinsics.
+set(other_camera_flight ${CMAKE_CURRENT_BINARY_DIR}/other_camera_flight)
+file(COPY ${golden}/ DESTINATION ${other_camera_flight})
+file(READ ${golden}/calibration.yaml golden_calibration)
+string(REPLACE "image_width: 752" "image_width: 640" other_calibration "${golden_calibration}")
+file(WRITE ${other_camera_flight}/calibration.yaml "${other_calibration}")
+add_test(NAME irpos_eval_cli_photometry_from_uses_the_folders_camera
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:irpos-eval>
+    "-DARGS=--photometry-from|${other_camera_flight}|--scenario|roll|--frames|1"
+    -DEXPECT_RC=2 "-DEXPECT_STDERR=its calibration.yaml" -P ${run_cli})
 set_tests_properties(irpos_eval_cli_unknown_scenario irpos_eval_cli_missing_dir
-  irpos_eval_cli_golden_json irpos_eval_cli_garbage_calibration PROPERTIES LABELS integration)
+  irpos_eval_cli_golden_json irpos_eval_cli_garbage_calibration
+  irpos_eval_cli_photometry_from_uses_the_folders_camera PROPERTIES LABELS integration)

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "body_track.hpp"
 #include "evaluation.hpp"
@@ -154,6 +155,26 @@ void writeMissedFix(std::FILE* out, const std::string& scenario, std::size_t ind
   std::fprintf(out, "\n");
 }
 
+// The configuration for replay folder `reader`: the camera of `calibration` if given, else the
+// folder's calibration.yaml, else config's camera (the reference camera). A camera of another
+// image size than the folder's frames is an error here, once, instead of BAD_INPUT on every
+// frame without a word.
+vision::VisionConfig folderConfig(const replay::ReplayReader& reader,
+                                  const vision::VisionConfig& config,
+                                  const std::string& calibration) {
+  vision::VisionConfig dir_config = config;
+  std::string camera_name = "calibration '" + calibration + "'";
+  if (calibration.empty()) {
+    const auto cam = reader.calibration();
+    if (cam) dir_config.camera = *cam;
+    camera_name = cam ? "its calibration.yaml" : "the reference camera (no --calibration)";
+  }
+  if (const auto why = replay::frameSizeMismatch(reader, dir_config.camera, camera_name)) {
+    throw vision::CalibrationError(*why);
+  }
+  return dir_config;
+}
+
 // The installation's calibration flight: `from` is a scenario name or a replay folder. The
 // pipeline tracks through it and learns the LEDs' photometry from its confirmed fixes, and, with
 // the simulated IMU of the evaluated flights (imu_sigma_deg > 0: the same installation, the same
@@ -162,9 +183,17 @@ struct Learned {
   vision::PhotometricModel photometry;
   vision::AttitudeAlignment alignment;
 };
-Learned learnPhotometry(const std::string& from, vision::VisionConfig config, std::uint64_t seed,
-                        double imu_sigma_deg) {
+Learned learnPhotometry(const std::string& from, vision::VisionConfig config,
+                        const std::string& calibration, std::uint64_t seed, double imu_sigma_deg) {
   config.tracking.enabled = true;
+  const auto names = sim::scenarioNames();
+  const bool is_scenario = std::find(names.begin(), names.end(), from) != names.end();
+  std::optional<replay::ReplayReader> reader;
+  if (!is_scenario) {
+    // A recorded flight is learned with its own camera, as it would be evaluated (--dir).
+    reader.emplace(replay::ReplayReader::open(from));
+    config = folderConfig(*reader, config, calibration);
+  }
   vision::Pipeline pipeline(config);
   eval::Options options;
   options.imu_sigma_deg = imu_sigma_deg;
@@ -172,16 +201,14 @@ Learned learnPhotometry(const std::string& from, vision::VisionConfig config, st
     if (restart) pipeline.reset();
     return pipeline.process(m, i);
   };
-  const auto names = sim::scenarioNames();
-  if (std::find(names.begin(), names.end(), from) != names.end()) {
+  if (is_scenario) {
     sim::SimConfig sc;
     sc.camera = config.camera;
     sc.seed = seed + 1000;  // the calibration flight is another flight than the evaluated ones
     const auto scenario = sim::makeScenario(from, sc);
     eval::evaluate(*eval::simSource(*scenario), process, options);
   } else {
-    const auto reader = replay::ReplayReader::open(from);
-    eval::evaluate(*eval::replaySource(reader, from, true), process, options);
+    eval::evaluate(*eval::replaySource(*reader, from, true), process, options);
   }
   return {pipeline.photometry(), pipeline.attitudeAlignment()};
 }
@@ -240,8 +267,9 @@ int main(int argc, char** argv) {
                  "write one line per wrong fix to FILE: the chosen blobs, the resected and the "
                  "true pose, and which true LED each blob is");
   app.add_option("--photometry-from", photometry_from,
-                 "the installation's calibration flight: a scenario or replay folder processed "
-                 "(tracking on) before the evaluation; the LED photometry learned on it "
+                 "the installation's calibration flight: a scenario or replay folder (with "
+                 "--calibration's camera, else its calibration.yaml) processed (tracking on) "
+                 "before the evaluation; the LED photometry learned on it "
                  "(vision::PhotometricModel) starts every evaluated pipeline. 'none': start "
                  "unlearned (the pipelines still learn on their own flights)");
   app.add_option("--imu-sigma-deg", imu_sigma_deg,
@@ -396,7 +424,7 @@ int main(int argc, char** argv) {
     if (camera == "second") config.camera = sim::secondCamera();
     if (!calibration.empty()) config.camera = vision::loadCameraModel(calibration);
     if (photometry_from != "none" && pipeline == "irpos") {
-      Learned learned = learnPhotometry(photometry_from, config, seed, imu_sigma_deg);
+      Learned learned = learnPhotometry(photometry_from, config, calibration, seed, imu_sigma_deg);
       photometry = learned.photometry;
       alignment = learned.alignment;
       if (imu_sigma_deg > 0) {
@@ -441,17 +469,7 @@ int main(int argc, char** argv) {
     }
     for (const auto& dir : dirs) {
       const auto reader = replay::ReplayReader::open(dir);
-      vision::VisionConfig dir_config = config;
-      std::string camera_name = "calibration '" + calibration + "'";
-      if (calibration.empty()) {
-        const auto cam = reader.calibration();
-        if (cam) dir_config.camera = *cam;
-        camera_name = cam ? "its calibration.yaml" : "the reference camera (no --calibration)";
-      }
-      // Once, here, instead of BAD_INPUT on every frame without a word.
-      if (const auto why = replay::frameSizeMismatch(reader, dir_config.camera, camera_name)) {
-        throw vision::CalibrationError(*why);
-      }
+      const vision::VisionConfig dir_config = folderConfig(reader, config, calibration);
       run(*eval::replaySource(reader, dir, !independent), dir_config);
     }
   } catch (const std::exception& e) {
