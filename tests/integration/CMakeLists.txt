@@ -29,9 +29,14 @@ file(WRITE ${garbage_calibration} "this: is: not [ a calibration\n  }}} %%% :::\
 add_test(NAME irpos_eval_cli_unknown_scenario
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:irpos-eval> "-DARGS=--scenario|nope"
     -DEXPECT_RC=2 "-DEXPECT_STDERR=--scenario: nope not in" -P ${run_cli})
+# Bad input is said before the calibration flight is learned (a minute or more), not after it.
 add_test(NAME irpos_eval_cli_missing_dir
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:irpos-eval> "-DARGS=--dir|/nonexistent"
-    -DEXPECT_RC=2 "-DEXPECT_STDERR='/nonexistent'" -P ${run_cli})
+    -DEXPECT_RC=2 "-DEXPECT_STDERR='/nonexistent'" "-DREJECT_STDERR=photometry learned"
+    -P ${run_cli})
+add_test(NAME irpos_eval_cli_site_scenario_needs_irpos
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:irpos-eval> "-DARGS=--scenario|hall|-p|paper"
+    -DEXPECT_RC=2 "-DEXPECT_STDERR=scenario hall has several LED sets" -P ${run_cli})
 add_test(NAME irpos_eval_cli_golden_json
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:irpos-eval> "-DARGS=--dir|${golden}|--json"
     -DEXPECT_RC=0 -DEXPECT_JSON_SCENARIOS=6 -P ${run_cli})
@@ -52,5 +57,5 @@ add_test(NAME irpos_eval_cli_photometry_from_uses_the_folders_camera
     "-DARGS=--photometry-from|${other_camera_flight}|--scenario|roll|--frames|1"
     -DEXPECT_RC=2 "-DEXPECT_STDERR=its calibration.yaml" -P ${run_cli})
 set_tests_properties(irpos_eval_cli_unknown_scenario irpos_eval_cli_missing_dir
-  irpos_eval_cli_golden_json irpos_eval_cli_garbage_calibration
+  irpos_eval_cli_site_scenario_needs_irpos irpos_eval_cli_golden_json irpos_eval_cli_garbage_calibration
   irpos_eval_cli_photometry_from_uses_the_folders_camera PROPERTIES LABELS integration)

@@ -1,6 +1,7 @@
 # Runs a command line tool and checks its exit code and output; a ctest command:
 #   cmake -DEXE=<binary> -DARGS=<arg|arg|...> -DEXPECT_RC=<code>
-#         [-DEXPECT_STDERR=<regex>] [-DEXPECT_JSON_SCENARIOS=<rows>] -P run_cli.cmake
+#         [-DEXPECT_STDERR=<regex>] [-DREJECT_STDERR=<regex>] [-DEXPECT_JSON_SCENARIOS=<rows>]
+#         -P run_cli.cmake
 # ARGS is separated by '|' (a ';' would be split by add_test). EXPECT_JSON_SCENARIOS: stdout must
 # parse as JSON with a "scenarios" array of that many objects, each with "name" and "frames".
 cmake_minimum_required(VERSION 3.25)
@@ -18,6 +19,9 @@ if(NOT rc STREQUAL EXPECT_RC)
 endif()
 if(DEFINED EXPECT_STDERR AND NOT err MATCHES "${EXPECT_STDERR}")
   message(FATAL_ERROR "stderr does not match '${EXPECT_STDERR}'")
+endif()
+if(DEFINED REJECT_STDERR AND err MATCHES "${REJECT_STDERR}")
+  message(FATAL_ERROR "stderr matches '${REJECT_STDERR}', which it must not")
 endif()
 if(DEFINED EXPECT_JSON_SCENARIOS)
   # string(JSON) without ERROR_VARIABLE stops with an error on invalid JSON or a missing member.

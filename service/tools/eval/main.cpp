@@ -423,6 +423,20 @@ int main(int argc, char** argv) {
     config.stray_map.max_entries = stray_map_entries;
     if (camera == "second") config.camera = sim::secondCamera();
     if (!calibration.empty()) config.camera = vision::loadCameraModel(calibration);
+    // The scenarios and folders are checked (folders opened, their cameras resolved) before the
+    // calibration flight is learned (a minute or more), so bad input is said at once.
+    for (const auto& name : scenarios) {
+      if (pipeline != "irpos" && sim::scenarioSite(name)) {
+        throw std::invalid_argument("scenario " + name +
+                                    " has several LED sets: only -p irpos knows a site map");
+      }
+    }
+    std::vector<std::pair<replay::ReplayReader, vision::VisionConfig>> folders;
+    for (const auto& dir : dirs) {
+      auto reader = replay::ReplayReader::open(dir);
+      vision::VisionConfig dir_config = folderConfig(reader, config, calibration);
+      folders.emplace_back(std::move(reader), std::move(dir_config));
+    }
     if (photometry_from != "none" && pipeline == "irpos") {
       Learned learned = learnPhotometry(photometry_from, config, calibration, seed, imu_sigma_deg);
       photometry = learned.photometry;
@@ -449,11 +463,6 @@ int main(int argc, char** argv) {
       sc.seed = seed;
       const auto scenario = sim::makeScenario(name, sc);
       if (const auto site = sim::scenarioSite(name)) {
-        if (pipeline != "irpos") {
-          throw std::invalid_argument("scenario " + name +
-                                      " has several LED sets: only -p irpos "
-                                      "knows a site map");
-        }
         // The flight area and the level-flight prior of the site; no floor reflections (the
         // sets stand at different heights, and the simulator draws none for them).
         vision::VisionConfig site_config = config;
@@ -467,10 +476,8 @@ int main(int argc, char** argv) {
       }
       run(*eval::simSource(*scenario), config);
     }
-    for (const auto& dir : dirs) {
-      const auto reader = replay::ReplayReader::open(dir);
-      const vision::VisionConfig dir_config = folderConfig(reader, config, calibration);
-      run(*eval::replaySource(reader, dir, !independent), dir_config);
+    for (std::size_t i = 0; i < dirs.size(); ++i) {
+      run(*eval::replaySource(folders[i].first, dirs[i], !independent), folders[i].second);
     }
   } catch (const std::exception& e) {
     std::cerr << "irpos-eval: " << e.what() << "\n";
