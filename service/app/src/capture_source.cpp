@@ -1,6 +1,9 @@
-// The cv::VideoCapture reader that file: and v4l2: share, converted to 8-bit mono.
+// The cv::VideoCapture reader that file:, v4l2: and gst: share, converted to 8-bit mono.
+#include <condition_variable>
+#include <mutex>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <thread>
 
 #include "irpos/app/clock.hpp"
 #include "sources_detail.hpp"
@@ -29,19 +32,120 @@ std::optional<cv::Mat> toGray(const cv::Mat& in) {
   return out;
 }
 
+// A camera's reads on a thread of their own, one read for each read() call, so that a read that
+// blocks (an RTSP camera that stops sending without closing the stream, a hung USB camera)
+// does not hold shutdown: interrupt() makes a waiting read() return at once. The thread owns
+// the capture through the shared state; a source destroyed while a read still blocks leaves the
+// thread behind, detached, to end when that read returns (or with the process), so nothing it
+// touches is freed under it.
+class CameraReader {
+ public:
+  struct Result {
+    bool ok = false;  // VideoCapture::read succeeded with a non-empty image
+    cv::Mat raw;      // as read (the capture's own buffer may be reused: copy before keeping)
+    std::int64_t stamp_ns = 0;  // steady clock when the read returned, ns
+  };
+
+  explicit CameraReader(cv::VideoCapture capture) : shared_(std::make_shared<Shared>()) {
+    shared_->capture = std::move(capture);
+    thread_ = std::thread([s = shared_] { loop(*s); });
+  }
+  ~CameraReader() {
+    bool reading = false;
+    {
+      std::lock_guard lock(shared_->mutex);
+      shared_->stopped = true;
+      reading = shared_->reading;
+    }
+    shared_->cv.notify_all();
+    if (reading) {
+      thread_.detach();  // blocked in the camera: it ends when the read returns
+    } else {
+      thread_.join();  // waiting for work: it sees `stopped` and ends now
+    }
+  }
+  CameraReader(const CameraReader&) = delete;
+  CameraReader& operator=(const CameraReader&) = delete;
+
+  // The next read's result; nullopt once interrupted.
+  std::optional<Result> read() {
+    std::unique_lock lock(shared_->mutex);
+    if (shared_->stopped) return std::nullopt;
+    shared_->wanted = true;
+    shared_->cv.notify_all();
+    shared_->cv.wait(lock, [this] { return shared_->done || shared_->stopped; });
+    if (!shared_->done) return std::nullopt;
+    shared_->done = false;
+    return std::move(shared_->result);
+  }
+  // Any thread: a read() waiting now, and every later one, returns nullopt.
+  void interrupt() {
+    {
+      std::lock_guard lock(shared_->mutex);
+      shared_->stopped = true;
+    }
+    shared_->cv.notify_all();
+  }
+
+ private:
+  struct Shared {
+    std::mutex mutex;
+    std::condition_variable cv;
+    cv::VideoCapture capture;  // used by the reader thread only
+    bool wanted = false;       // read() asks for a frame
+    bool reading = false;      // the thread is inside capture.read()
+    bool done = false;         // `result` holds a frame read() has not taken yet
+    bool stopped = false;      // interrupted or destroyed
+    Result result;
+  };
+
+  static void loop(Shared& s) {
+    std::unique_lock lock(s.mutex);
+    while (true) {
+      s.cv.wait(lock, [&s] { return s.wanted || s.stopped; });
+      if (s.stopped) return;
+      s.wanted = false;
+      s.reading = true;
+      lock.unlock();
+      Result r;
+      r.ok = s.capture.read(r.raw) && !r.raw.empty();
+      r.stamp_ns = steadyNowNs();
+      lock.lock();
+      s.reading = false;
+      if (s.stopped) return;
+      s.result = std::move(r);
+      s.done = true;
+      s.cv.notify_all();
+    }
+  }
+
+  std::shared_ptr<Shared> shared_;
+  std::thread thread_;
+};
+
 class CaptureSource final : public FrameSource {
  public:
   CaptureSource(const std::string& uri, cv::VideoCapture capture, bool live, bool realtime)
-      : FrameSource(uri), capture_(std::move(capture)), live_(live), realtime_(realtime) {
-    const double fps = capture_.get(cv::CAP_PROP_FPS);
+      : FrameSource(uri), live_(live), realtime_(realtime) {
+    const double fps = capture.get(cv::CAP_PROP_FPS);
     period_ = framePeriod(fps > 0 && fps < 1000 ? fps : 30.0);
+    // A camera's read may block for ever; a file's returns.
+    if (live_) {
+      reader_.emplace(std::move(capture));
+    } else {
+      capture_ = std::move(capture);
+    }
     setState(SourceState::kStreaming);
   }
 
   std::optional<Frame> next() override {
     if (state() != SourceState::kStreaming) return std::nullopt;
-    cv::Mat raw;
-    if (!capture_.read(raw) || raw.empty()) {
+    std::optional<CameraReader::Result> read = readOne();
+    if (!read) {
+      setState(SourceState::kLost, uri() + ": interrupted (shutting down)");
+      return std::nullopt;
+    }
+    if (!read->ok) {
       if (live_) {
         setState(SourceState::kLost, uri() + ": no frame from the camera (disconnected?)");
       } else {
@@ -49,7 +153,8 @@ class CaptureSource final : public FrameSource {
       }
       return std::nullopt;
     }
-    const std::int64_t now = steadyNowNs();
+    cv::Mat& raw = read->raw;
+    const std::int64_t now = read->stamp_ns;
     // A camera that only streams MJPEG gives the compressed buffer as one row without RGB
     // conversion.
     if (raw.rows == 1 && raw.type() == CV_8UC1) raw = cv::imdecode(raw, cv::IMREAD_GRAYSCALE);
@@ -70,8 +175,21 @@ class CaptureSource final : public FrameSource {
     return f;
   }
 
+  void interrupt() override {
+    if (reader_) reader_->interrupt();
+  }
+
  private:
-  cv::VideoCapture capture_;
+  std::optional<CameraReader::Result> readOne() {
+    if (reader_) return reader_->read();
+    CameraReader::Result r;
+    r.ok = capture_.read(r.raw) && !r.raw.empty();
+    r.stamp_ns = steadyNowNs();
+    return r;
+  }
+
+  cv::VideoCapture capture_;            // a file's capture, read here
+  std::optional<CameraReader> reader_;  // a camera's capture, read on its own thread
   bool live_;
   bool realtime_;
   nanoseconds period_{};

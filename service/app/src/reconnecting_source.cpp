@@ -29,6 +29,9 @@ void ReconnectingSource::interrupt() {
   {
     std::lock_guard lock(stop_mutex_);
     stopped_ = true;
+    // A camera read that blocks (a stalled network camera) returns too. inner_ changes only
+    // under this lock, so it is not destroyed while this runs.
+    if (inner_) inner_->interrupt();
   }
   stop_cv_.notify_all();
 }
@@ -46,7 +49,10 @@ std::optional<Frame> ReconnectingSource::next() {
     }
     if (failures_ > 0) setState(SourceState::kOpening);
     try {
-      inner_ = open_();
+      std::unique_ptr<FrameSource> opened = open_();
+      std::lock_guard lock(stop_mutex_);
+      if (stopped_) return std::nullopt;  // interrupted while opening: it would not be woken
+      inner_ = std::move(opened);
     } catch (const std::exception& e) {
       ++failures_;
       retry_at_ = std::chrono::steady_clock::now() + backoff_.delay(failures_);
@@ -70,6 +76,10 @@ std::optional<Frame> ReconnectingSource::next() {
     });
     return f;
   }
+  {
+    std::lock_guard lock(stop_mutex_);
+    if (stopped_) return std::nullopt;  // interrupted: shutting down, not a lost camera
+  }
   const SourceStatus inner = inner_->status();
   if (inner.state == SourceState::kEnded) {
     setState(SourceState::kEnded);
@@ -77,7 +87,10 @@ std::optional<Frame> ReconnectingSource::next() {
   }
   // Lost (or stuck opening): drop it and reopen after the backoff.
   const std::string why = inner.last_error.empty() ? uri() + ": no frame" : inner.last_error;
-  inner_.reset();
+  {
+    std::lock_guard lock(stop_mutex_);
+    inner_.reset();
+  }
   ++failures_;
   just_reopened_ = true;
   retry_at_ = std::chrono::steady_clock::now() + backoff_.delay(failures_);

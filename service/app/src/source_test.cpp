@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -218,6 +219,35 @@ TEST(GstSource, APipelineGivesMonoFramesAndItsEndIsALostCamera) {
   SourceOptions o;
   auto service_source = openServiceSource("gst:videotestsrc ! appsink", o);
   EXPECT_NE(dynamic_cast<ReconnectingSource*>(service_source.get()), nullptr);
+}
+
+// A camera whose read blocks (here a live source of one frame in 5 s, as a network camera that
+// stops sending without closing) does not hold shutdown: interrupt() ends the waiting next() at
+// once, with no frame, through the ReconnectingSource the service wraps it in; without it, the
+// next() would wait for the next frame and return it. The source is then destroyed without
+// waiting for the read.
+TEST(GstSource, InterruptEndsAReadThatBlocks) {
+  const std::string uri =
+      "gst:videotestsrc is-live=true ! "
+      "video/x-raw,format=GRAY8,width=752,height=480,framerate=1/5 ! appsink";
+  SourceOptions o;
+  auto src = openServiceSource(uri, o);
+  ASSERT_TRUE(src->next().has_value());  // the frame after the one the open took, within 5 s
+  std::atomic<bool> returned{false};
+  std::optional<Frame> late;
+  std::thread reader([&] {
+    late = src->next();
+    returned = true;
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_FALSE(returned.load()) << "the read did not block: the test shows nothing";
+  src->interrupt();
+  reader.join();
+  EXPECT_FALSE(late.has_value()) << "the read was not interrupted: it waited for the next frame";
+  EXPECT_FALSE(src->next().has_value());
+  const auto d0 = std::chrono::steady_clock::now();
+  src.reset();  // a read still blocked is left to its thread, not waited for
+  EXPECT_LT(std::chrono::steady_clock::now() - d0, std::chrono::seconds(3));
 }
 
 // What is wrong with a pipeline is said before anything opens (validate) or when it opens.

@@ -25,14 +25,15 @@ class ReconnectingSource final : public FrameSource {
 
   // A frame, or nullopt while the source is lost (after one wait-and-reopen attempt) or ended.
   std::optional<Frame> next() override;
-  // Wakes a next() waiting for its backoff; from then on next() returns nullopt.
+  // Wakes a next() waiting for its backoff or blocked in the camera's read (the inner source's
+  // interrupt()); from then on next() returns nullopt.
   void interrupt() override;
 
  private:
   Opener open_;
   common::Backoff backoff_;
-  std::unique_ptr<FrameSource> inner_;
-  std::uint64_t failures_ = 0;  // consecutive failed attempts
+  std::unique_ptr<FrameSource> inner_;  // set and reset under stop_mutex_ (interrupt() uses it)
+  std::uint64_t failures_ = 0;          // consecutive failed attempts
   bool opened_once_ = false;
   bool just_reopened_ = false;  // the next frame follows a gap: mark it as a discontinuity
   std::chrono::steady_clock::time_point retry_at_{};
