@@ -10,7 +10,7 @@
 #         the service's threads and the recorders (Service, FanoutSink, RecorderSink,
 #         McapRecording), the CAN
 #         bridge (Bridge), the IMU feed (AttitudeFeed), a camera's reopening
-#         (ReconnectingSource); with IRPOS_SANITIZE_DASHBOARD=1 also the dashboard's frame hub
+#         (ReconnectingSource) and its reader thread (LiveCapture); with IRPOS_SANITIZE_DASHBOARD=1 also the dashboard's frame hub
 #         and sessions over HTTP, WebSocket and TLS (DashboardServer, DashboardLimits,
 #         DashboardHostile, DashboardHosts, DashboardTls, DashboardFdLimit, DashboardFoxglove).
 # Environment: IRPOS_JOBS (default: nproc) for the build and ctest; IRPOS_CCACHE=0 without ccache;
@@ -32,6 +32,7 @@ tsan_targets=(irpos_app_tests irpos_runtime_tests irpos_can_bridge_tests)
 # The suites of those executables that run threads of ours (the rest are pure functions, which
 # the asan run covers).
 tsan_tests='FrameSlot|Service|FanoutSink|RecorderSink|McapRecording|AttitudeFeed|ReconnectingSource'
+tsan_tests+='|LiveCapture'
 tsan_tests+='|Bridge'
 # The dashboard (irpos_dashboard_tests, its suites below) only with IRPOS_SANITIZE_DASHBOARD=1:
 # its clang build (Boost.Beast, the Foxglove endpoint) has not yet passed once with -Werror, and

@@ -300,6 +300,42 @@ TEST(FileSource, VideoIsReadAsMono) {
   EXPECT_EQ(src->state(), SourceState::kEnded);
 }
 
+// A camera's reads run on the source's own reader thread (so that interrupt() can end one that
+// blocks): here a clip read as a camera (live), the reader's hand-over is what TSan checks
+// (scripts/sanitize.sh runs this suite). Every frame comes, in order; the end is a lost camera;
+// after interrupt() no read is made.
+TEST(LiveCapture, ReadsComeFromTheReaderThreadInOrder) {
+  const TempDir tmp;
+  const auto path = (tmp.path() / "clip.avi").string();
+  {
+    cv::VideoWriter w(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 60, {64, 48}, true);
+    if (!w.isOpened()) GTEST_SKIP() << "OpenCV cannot write MJPG AVI here";
+    for (int i = 0; i < 5; ++i) w.write(cv::Mat(48, 64, CV_8UC3, cv::Scalar(i * 40, 0, 0)));
+  }
+  auto camera = detail::captureSource("clip", cv::VideoCapture(path, cv::CAP_FFMPEG), true, false);
+  std::uint64_t n = 0;
+  std::int64_t last_stamp = 0;
+  while (auto f = camera->next()) {
+    EXPECT_EQ(f->image.type(), CV_8UC1);
+    EXPECT_EQ(f->sequence, n);
+    EXPECT_GE(f->stamp_ns, last_stamp);
+    last_stamp = f->stamp_ns;
+    ++n;
+  }
+  EXPECT_EQ(n, 5u);
+  EXPECT_EQ(camera->state(), SourceState::kLost);
+  EXPECT_NE(camera->lastError().find("clip: no frame from the camera"), std::string::npos)
+      << camera->lastError();
+
+  auto interrupted =
+      detail::captureSource("clip", cv::VideoCapture(path, cv::CAP_FFMPEG), true, false);
+  std::thread other([&] { interrupted->interrupt(); });
+  other.join();
+  EXPECT_FALSE(interrupted->next().has_value());
+  EXPECT_NE(interrupted->lastError().find("interrupted"), std::string::npos)
+      << interrupted->lastError();
+}
+
 // A file that no file reader takes is refused without asking a camera driver: OpenCV's catch-all
 // would hand the name to gphoto2, which autodetects USB cameras (port plugins, a bus
 // enumeration, and what libusb hands it leaked) for a file that is no camera.
