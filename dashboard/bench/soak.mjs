@@ -30,6 +30,11 @@ const { values: opt } = parseArgs({
     'stay-s': { type: 'string', default: '20' },     // a viewer stays 0.25..1 x this, then leaves
     'slow-bytes-per-s': { type: 'string', default: '8000' },
     csv: { type: 'string' },
+    // The DDS domain of the service (default: from the pid); a CAN bridge beside it
+    // (tests/system/can_uml/soak.sh) must use the same one.
+    'domain-id': { type: 'string' },
+    'service-log': { type: 'string' },               // the service's whole log, written at the end
+    'start-timeout-s': { type: 'string', default: '15' },  // until the service listens
     check: { type: 'boolean', default: false },
     // Bounds of --check (why: docs/benchmarks.md).
     'max-rss-growth-mb': { type: 'string', default: '16' },
@@ -140,6 +145,21 @@ async function viewer(i, service, stats, running) {
   }
 }
 
+// The sampler's GET, tried again (5 times, 0.5 s apart) when the connection fails: fetch reuses
+// a kept-alive connection that the server may be closing at that moment (its idle timeout), and
+// an emulated kernel (the CAN soak in user-mode-linux) widens that window. Retries are counted.
+async function sampleFetch(url, retries) {
+  for (let attempt = 0; ; ++attempt) {
+    try {
+      return await fetch(url);
+    } catch (e) {
+      if (attempt === 4) throw e;
+      retries.count += 1;
+      await sleep(500);
+    }
+  }
+}
+
 const descriptors = (pid) => readdirSync(`/proc/${pid}/fd`).length;
 const threads = (pid) => Number(/Threads:\s+(\d+)/.exec(readFileSync(`/proc/${pid}/status`, 'utf8'))[1]);
 const metricOf = (text, name) => {
@@ -154,7 +174,8 @@ async function main() {
   const config = path.join(configDir, 'irpos.yaml');
   writeFileSync(config, `dashboard:\n  max_clients: ${num('viewers') + 8}\n`);
   const service = await startService({ exe: opt.service, xmlProfiles: opt['xml-profiles'],
-    source: opt.source, extraArgs: ['--config', config] });
+    source: opt.source, domain: opt['domain-id'] === undefined ? undefined : num('domain-id'),
+    extraArgs: ['--config', config], startTimeoutMs: num('start-timeout-s') * 1000 });
   rmSync(configDir, { recursive: true });
   const pid = service.child.pid;
   log(`service at ${service.url}, pid ${pid}; ${durationS} s, sampling every ${sampleS} s`);
@@ -172,14 +193,17 @@ async function main() {
   }, num('slow-bytes-per-s'));
 
   const samples = [];
+  const samplerRetries = { count: 0 };
   const start = performance.now() / 1000;
   let last = null;
   while (performance.now() / 1000 - start < durationS) {
     await sleep(sampleS * 1000);
     const t = performance.now() / 1000 - start;
-    const metrics = await (await fetch(new URL('metrics', service.url))).text();
+    const metrics = await (await sampleFetch(new URL('metrics', service.url), samplerRetries)).text();
     const processed = metricOf(metrics, 'irpos_frames_processed_total');
     const dropped = metricOf(metrics, 'irpos_frames_dropped_total');
+    // The CAN bridge's counters as the service sees them (irpos/can_status), when one runs.
+    const can = (await (await sampleFetch(new URL('api/status', service.url), samplerRetries)).json()).can;
     const ages = slow.ages.splice(0);
     const s = {
       t_s: Math.round(t),
@@ -192,8 +216,12 @@ async function main() {
       evicted: metricOf(metrics, 'irpos_dashboard_clients_evicted_total'),
       slow_fixes: ages.length,
       slow_age_max_s: ages.length ? Number(Math.max(...ages).toFixed(2)) : null,
+      can_sent: can ? can.sent : null,
+      can_rate: can && last?.canSent != null ? Number(((can.sent - last.canSent) / (t - last.t)).toFixed(1)) : null,
+      can_dropped: can ? can.dropped : null,
+      can_state: can ? can.state : null,
     };
-    last = { processed, dropped, t };
+    last = { processed, dropped, t, canSent: can ? can.sent : null };
     samples.push(s);
     log(JSON.stringify(s));
   }
@@ -202,6 +230,10 @@ async function main() {
   await Promise.race([Promise.all(viewers), sleep(15000)]);
   await slowClient.close();
   const exitCode = await stopService(service);
+  // "stopped: N frames in, M out, D dropped": M fixes were published, the figure a consumer on
+  // the same domain (the CAN bridge of the CAN soak) must account for.
+  const stopped = /stopped: (\d+) frames in, (\d+) out, (\d+) dropped/.exec(service.log());
+  if (opt['service-log']) writeFileSync(opt['service-log'], service.log());
 
   if (opt.csv) {
     const cols = Object.keys(samples[0]);
@@ -232,6 +264,8 @@ async function main() {
     slow_reader: { fixes: slow.fixes + samples.reduce((a, s) => a + s.slow_fixes, 0),
       age_max_s: slowAges.length ? max(slowAges) : null },
     service_exit_code: exitCode,
+    fixes_published: stopped ? Number(stopped[2]) : null,
+    sampler_retries: samplerRetries.count,
   };
   const problems = [];
   if (opt.check) {
@@ -243,6 +277,7 @@ async function main() {
     if (!(summary.slow_reader.age_max_s <= num('max-slow-age-s'))) problems.push(`the slow reader got a fix ${summary.slow_reader.age_max_s} s old`);
     if (summary.viewers.errors.length) problems.push(`${summary.viewers.errors.length} viewer errors`);
     if (exitCode !== 0) problems.push(`irpos-service exited ${exitCode}`);
+    if (summary.fixes_published === null) problems.push('no "stopped: ..." line in the service log');
   }
   summary.problems = problems;
   console.log(JSON.stringify(summary, null, 2));

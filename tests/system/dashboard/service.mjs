@@ -8,10 +8,10 @@ import { readFileSync } from 'node:fs';
 
 const LISTENING = /dashboard: listening on (https?:\/\/[^\s/]+\/)/;
 
-// options: exe, xmlProfiles, source ('sim:figure_eight'), port (0: ephemeral), extraArgs,
-// startTimeoutMs. Resolves to { child, url, port, log() }.
+// options: exe, xmlProfiles, source ('sim:figure_eight'), port (0: ephemeral), domain (default
+// from the pid), extraArgs, startTimeoutMs. Resolves to { child, url, port, log() }.
 export async function startService(options) {
-  const domain = 1 + (process.pid % 200);
+  const domain = options.domain ?? 1 + (process.pid % 200);
   const args = [
     '--source', options.source ?? 'sim:figure_eight',
     '--domain-id', String(domain),
