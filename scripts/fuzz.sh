@@ -6,8 +6,7 @@
 # leaves the input in build-asan/findings/<target>/; docs/fuzzing.md says how to minimise it and
 # keep it.
 # Usage: scripts/fuzz.sh [seconds-per-target] [target...]   (default 30 s, every target; 0: build
-# and replay the corpus only). Without targets: every one, the dashboard's two only with
-# IRPOS_SANITIZE_DASHBOARD=1 (as scripts/sanitize.sh).
+# and replay the corpus only). Without targets: every one (tests/fuzz/fuzz_*).
 # Environment: IRPOS_JOBS (default: nproc) for the build and the number of fuzzers at a time;
 # IRPOS_CCACHE=0 without ccache.
 set -euo pipefail
@@ -22,10 +21,6 @@ scripts/configure-clang.sh asan
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
   mapfile -t targets < <(cd tests/fuzz && ls fuzz_*.c fuzz_*.cpp | sed 's/\.c\(pp\)\{0,1\}$//')
-  # The dashboard's targets need its clang build, which is opt-in (scripts/sanitize.sh says why).
-  if [ "${IRPOS_SANITIZE_DASHBOARD:-0}" = 0 ]; then
-    mapfile -t targets < <(printf '%s\n' "${targets[@]}" | grep -v -e '^fuzz_dashboard_' -e '^fuzz_foxglove_')
-  fi
 fi
 start=$SECONDS
 cmake --build "$build" -j "$jobs" --target "${targets[@]}"
