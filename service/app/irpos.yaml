@@ -20,6 +20,11 @@ source: sim:figure_eight
 # its own pace and late frames are dropped, as for a camera (v4l2: always drops: latest wins).
 drop_late_frames: false
 
+# A camera (v4l2:, gst:) that gives no frame for this long is lost and reopened with backoff, as
+# one that disappears: a network camera that stops sending without closing the stream. Seconds
+# (0.1..3600; 0: wait for ever).
+camera_stall_timeout_s: 5
+
 # Camera calibration (OpenCV FileStorage YAML or ROS camera_info YAML). Empty: a dir: source's
 # calibration.yaml, else the reference camera (752x480, fx = fy = 345 px).
 calibration: ""

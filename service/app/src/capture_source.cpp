@@ -32,20 +32,35 @@ std::optional<cv::Mat> toGray(const cv::Mat& in) {
   return out;
 }
 
+// What one read gave.
+struct ReadResult {
+  enum class Outcome {
+    kFrame,        // `raw` holds an image
+    kNoFrame,      // VideoCapture::read failed or gave an empty image (a file's end, a lost camera)
+    kInterrupted,  // interrupt() came first
+    kStalled,      // no answer within the stall timeout: the read still waits in the camera
+  };
+  Outcome outcome = Outcome::kNoFrame;
+  cv::Mat raw;                // as read (the capture may reuse its buffer: copy before keeping)
+  std::int64_t stamp_ns = 0;  // steady clock when the read returned, ns
+};
+
+ReadResult readFrom(cv::VideoCapture& capture) {
+  ReadResult r;
+  const bool ok = capture.read(r.raw) && !r.raw.empty();
+  r.stamp_ns = steadyNowNs();
+  r.outcome = ok ? ReadResult::Outcome::kFrame : ReadResult::Outcome::kNoFrame;
+  return r;
+}
+
 // A camera's reads on a thread of their own, one read for each read() call, so that a read that
 // blocks (an RTSP camera that stops sending without closing the stream, a hung USB camera)
-// does not hold shutdown: interrupt() makes a waiting read() return at once. The thread owns
-// the capture through the shared state; a source destroyed while a read still blocks leaves the
-// thread behind, detached, to end when that read returns (or with the process), so nothing it
-// touches is freed under it.
+// neither holds shutdown (interrupt() makes a waiting read() return at once) nor hides the loss
+// (read() gives up after the stall timeout). The thread owns the capture through the shared
+// state; a source destroyed while a read still blocks leaves the thread behind, detached, to end
+// when that read returns (or with the process), so nothing it touches is freed under it.
 class CameraReader {
  public:
-  struct Result {
-    bool ok = false;  // VideoCapture::read succeeded with a non-empty image
-    cv::Mat raw;      // as read (the capture's own buffer may be reused: copy before keeping)
-    std::int64_t stamp_ns = 0;  // steady clock when the read returned, ns
-  };
-
   explicit CameraReader(cv::VideoCapture capture) : shared_(std::make_shared<Shared>()) {
     shared_->capture = std::move(capture);
     thread_ = std::thread([s = shared_] { loop(*s); });
@@ -67,18 +82,27 @@ class CameraReader {
   CameraReader(const CameraReader&) = delete;
   CameraReader& operator=(const CameraReader&) = delete;
 
-  // The next read's result; nullopt once interrupted.
-  std::optional<Result> read() {
+  // The next read's result, waiting at most `stall_timeout` (0: for ever) for it. After
+  // kStalled the read goes on in the camera: make no further read() (the source is lost).
+  ReadResult read(std::chrono::nanoseconds stall_timeout) {
     std::unique_lock lock(shared_->mutex);
-    if (shared_->stopped) return std::nullopt;
+    ReadResult r;
+    r.outcome = ReadResult::Outcome::kInterrupted;
+    if (shared_->stopped) return r;
     shared_->wanted = true;
     shared_->cv.notify_all();
-    shared_->cv.wait(lock, [this] { return shared_->done || shared_->stopped; });
-    if (!shared_->done) return std::nullopt;
+    const auto answered = [this] { return shared_->done || shared_->stopped; };
+    if (stall_timeout.count() <= 0) {
+      shared_->cv.wait(lock, answered);
+    } else if (!shared_->cv.wait_for(lock, stall_timeout, answered)) {
+      r.outcome = ReadResult::Outcome::kStalled;
+      return r;
+    }
+    if (!shared_->done) return r;
     shared_->done = false;
     return std::move(shared_->result);
   }
-  // Any thread: a read() waiting now, and every later one, returns nullopt.
+  // Any thread: a read() waiting now, and every later one, returns kInterrupted.
   void interrupt() {
     {
       std::lock_guard lock(shared_->mutex);
@@ -96,7 +120,7 @@ class CameraReader {
     bool reading = false;      // the thread is inside capture.read()
     bool done = false;         // `result` holds a frame read() has not taken yet
     bool stopped = false;      // interrupted or destroyed
-    Result result;
+    ReadResult result;
   };
 
   static void loop(Shared& s) {
@@ -107,9 +131,7 @@ class CameraReader {
       s.wanted = false;
       s.reading = true;
       lock.unlock();
-      Result r;
-      r.ok = s.capture.read(r.raw) && !r.raw.empty();
-      r.stamp_ns = steadyNowNs();
+      ReadResult r = readFrom(s.capture);
       lock.lock();
       s.reading = false;
       if (s.stopped) return;
@@ -125,8 +147,9 @@ class CameraReader {
 
 class CaptureSource final : public FrameSource {
  public:
-  CaptureSource(const std::string& uri, cv::VideoCapture capture, bool live, bool realtime)
-      : FrameSource(uri), live_(live), realtime_(realtime) {
+  CaptureSource(const std::string& uri, cv::VideoCapture capture, bool live, bool realtime,
+                std::chrono::nanoseconds stall_timeout)
+      : FrameSource(uri), live_(live), realtime_(realtime), stall_timeout_(stall_timeout) {
     const double fps = capture.get(cv::CAP_PROP_FPS);
     period_ = framePeriod(fps > 0 && fps < 1000 ? fps : 30.0);
     // A camera's read may block for ever; a file's returns.
@@ -140,21 +163,29 @@ class CaptureSource final : public FrameSource {
 
   std::optional<Frame> next() override {
     if (state() != SourceState::kStreaming) return std::nullopt;
-    std::optional<CameraReader::Result> read = readOne();
-    if (!read) {
-      setState(SourceState::kLost, uri() + ": interrupted (shutting down)");
-      return std::nullopt;
+    ReadResult read = reader_ ? reader_->read(stall_timeout_) : readFrom(capture_);
+    switch (read.outcome) {
+      case ReadResult::Outcome::kFrame:
+        break;
+      case ReadResult::Outcome::kNoFrame:
+        if (live_) {
+          setState(SourceState::kLost, uri() + ": no frame from the camera (disconnected?)");
+        } else {
+          setState(SourceState::kEnded);
+        }
+        return std::nullopt;
+      case ReadResult::Outcome::kInterrupted:
+        setState(SourceState::kLost, uri() + ": interrupted (shutting down)");
+        return std::nullopt;
+      case ReadResult::Outcome::kStalled:
+        setState(SourceState::kLost,
+                 uri() + ": no frame from the camera for " +
+                     std::to_string(std::chrono::duration<double>(stall_timeout_).count()) +
+                     " s (stalled; camera_stall_timeout_s)");
+        return std::nullopt;
     }
-    if (!read->ok) {
-      if (live_) {
-        setState(SourceState::kLost, uri() + ": no frame from the camera (disconnected?)");
-      } else {
-        setState(SourceState::kEnded);
-      }
-      return std::nullopt;
-    }
-    cv::Mat& raw = read->raw;
-    const std::int64_t now = read->stamp_ns;
+    cv::Mat& raw = read.raw;
+    const std::int64_t now = read.stamp_ns;
     // A camera that only streams MJPEG gives the compressed buffer as one row without RGB
     // conversion.
     if (raw.rows == 1 && raw.type() == CV_8UC1) raw = cv::imdecode(raw, cv::IMREAD_GRAYSCALE);
@@ -180,18 +211,11 @@ class CaptureSource final : public FrameSource {
   }
 
  private:
-  std::optional<CameraReader::Result> readOne() {
-    if (reader_) return reader_->read();
-    CameraReader::Result r;
-    r.ok = capture_.read(r.raw) && !r.raw.empty();
-    r.stamp_ns = steadyNowNs();
-    return r;
-  }
-
   cv::VideoCapture capture_;            // a file's capture, read here
   std::optional<CameraReader> reader_;  // a camera's capture, read on its own thread
   bool live_;
   bool realtime_;
+  std::chrono::nanoseconds stall_timeout_;  // a camera's read given up after this (0: never)
   nanoseconds period_{};
   Pacer pacer_;
   std::uint64_t sequence_ = 0;
@@ -200,8 +224,9 @@ class CaptureSource final : public FrameSource {
 }  // namespace
 
 std::unique_ptr<FrameSource> captureSource(const std::string& uri, cv::VideoCapture capture,
-                                           bool live, bool realtime) {
-  return std::make_unique<CaptureSource>(uri, std::move(capture), live, realtime);
+                                           bool live, bool realtime,
+                                           std::chrono::nanoseconds stall_timeout) {
+  return std::make_unique<CaptureSource>(uri, std::move(capture), live, realtime, stall_timeout);
 }
 
 }  // namespace irpos::app::detail

@@ -147,6 +147,7 @@ ServiceConfig parseConfig(const std::string& yaml, const std::string& name) {
                   {"site", scalar(c.site, errors)},
                   {"sim", section(sim, errors)},
                   {"drop_late_frames", scalar(c.drop_late_frames, errors)},
+                  {"camera_stall_timeout_s", scalar(c.camera_stall_timeout_s, errors)},
                   {"v4l2", section(v4l2, errors)},
                   {"dds", section(dds, errors)},
                   {"status_period_s", scalar(c.status_period_s, errors)},
@@ -206,6 +207,8 @@ SourceOptions sourceOptions(const ServiceConfig& config, const vision::CameraMod
   o.loop = config.sim_loop;
   o.exposure_us = config.v4l2.exposure_us;
   o.gain = config.v4l2.gain;
+  o.stall_timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(
+      std::chrono::duration<double>(config.camera_stall_timeout_s));
   o.camera = camera;
   o.leds = config.vision.leds;
   o.world_from_tripod = worldFromTripod(config.vision);

@@ -36,7 +36,7 @@ std::unique_ptr<FrameSource> openPipeline(const std::string& uri, const std::str
                       ": the GStreamer pipeline does not start (an element or plugin missing, a "
                       "camera absent or busy; GStreamer's log above says which)");
   }
-  return captureSource(uri, std::move(cap), true, o.realtime);
+  return captureSource(uri, std::move(cap), true, o.realtime, o.stall_timeout);
 }
 
 }  // namespace

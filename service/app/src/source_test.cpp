@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/videoio.hpp>
@@ -231,6 +232,7 @@ TEST(GstSource, InterruptEndsAReadThatBlocks) {
       "gst:videotestsrc is-live=true ! "
       "video/x-raw,format=GRAY8,width=752,height=480,framerate=1/5 ! appsink";
   SourceOptions o;
+  o.stall_timeout = {};  // wait for every frame (the stall check is the next test's)
   auto src = openServiceSource(uri, o);
   ASSERT_TRUE(src->next().has_value());  // the frame after the one the open took, within 5 s
   std::atomic<bool> returned{false};
@@ -248,6 +250,56 @@ TEST(GstSource, InterruptEndsAReadThatBlocks) {
   const auto d0 = std::chrono::steady_clock::now();
   src.reset();  // a read still blocked is left to its thread, not waited for
   EXPECT_LT(std::chrono::steady_clock::now() - d0, std::chrono::seconds(3));
+  // The left read ends with the next frame; the test process should not end under it.
+  std::this_thread::sleep_for(std::chrono::seconds(5));
+}
+
+// A camera that stops sending without closing (here one frame in 2 s against a 0.5 s stall
+// timeout) is lost, named, and the service's ReconnectingSource reopens it; with the stall
+// check off (0) the read waits for the frame.
+TEST(GstSource, ACameraThatStallsIsLostAndReopened) {
+  const std::string uri =
+      "gst:videotestsrc is-live=true ! "
+      "video/x-raw,format=GRAY8,width=752,height=480,framerate=1/2 ! appsink";
+  ServiceConfig c;
+  c.source = uri;
+  c.camera_stall_timeout_s = 0.5;
+  EXPECT_TRUE(validate(c).empty());
+  SourceOptions o = sourceOptions(c, vision::CameraModel::reference());
+  {
+    auto camera = openSource(uri, o);
+    while (camera->next()) {
+    }
+    EXPECT_EQ(camera->state(), SourceState::kLost);
+    EXPECT_NE(camera->lastError().find("no frame from the camera for 0.5"), std::string::npos)
+        << camera->lastError();
+    EXPECT_NE(camera->lastError().find("camera_stall_timeout_s"), std::string::npos);
+
+    auto service_source = openServiceSource(uri, o);
+    for (int i = 0; i < 4 && service_source->status().reconnects == 0; ++i) service_source->next();
+    EXPECT_GE(service_source->status().reconnects, 1u) << service_source->lastError();
+
+    o.stall_timeout = {};
+    auto patient = openSource(uri, o);
+    EXPECT_TRUE(patient->next().has_value()) << patient->lastError();
+  }
+  // The reads left to their threads end with the next frame; the process should not end first.
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+}
+
+TEST(Config, CameraStallTimeoutIsValidated) {
+  ServiceConfig c;
+  EXPECT_EQ(c.camera_stall_timeout_s, kDefaultCameraStallTimeoutS);
+  EXPECT_EQ(loadConfig(IRPOS_APP_EXAMPLE_YAML).camera_stall_timeout_s, kDefaultCameraStallTimeoutS);
+  c.camera_stall_timeout_s = 0;
+  EXPECT_TRUE(validate(c).empty());
+  for (double bad : {0.05, -1.0, 4000.0, std::nan("")}) {
+    c.camera_stall_timeout_s = bad;
+    const auto problems = validate(c);
+    ASSERT_EQ(problems.size(), 1u) << bad;
+    EXPECT_NE(problems.front().find("camera_stall_timeout_s"), std::string::npos)
+        << problems.front();
+  }
 }
 
 // What is wrong with a pipeline is said before anything opens (validate) or when it opens.

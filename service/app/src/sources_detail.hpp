@@ -40,10 +40,12 @@ inline std::chrono::nanoseconds framePeriod(double fps) {
 }
 
 // A cv::VideoCapture as a FrameSource, converted to 8-bit mono. A file (`live` false) ends at its
-// last frame and is paced at its frame rate when `realtime`; a camera that stops delivering is
-// lost.
+// last frame and is paced at its frame rate when `realtime`. A camera is read on a thread of its
+// own (interrupt() ends a read that blocks); it is lost when a read fails or gives no frame
+// within `stall_timeout` (0: waits for ever).
 std::unique_ptr<FrameSource> captureSource(const std::string& uri, cv::VideoCapture capture,
-                                           bool live, bool realtime);
+                                           bool live, bool realtime,
+                                           std::chrono::nanoseconds stall_timeout = {});
 
 // The OpenCV backends a file: source tries, in order, from those OpenCV can open a name with
 // (cv::videoio_registry::getStreamBackends()): FFmpeg first, then the others that read files

@@ -30,7 +30,7 @@ std::unique_ptr<FrameSource> openV4l2(const std::string& uri, const std::string&
   set(cv::CAP_PROP_AUTO_EXPOSURE, 1, "manual exposure");
   set(cv::CAP_PROP_EXPOSURE, o.exposure_us / 100.0, "exposure (100 us units)");
   set(cv::CAP_PROP_GAIN, o.gain, "gain");
-  return captureSource(uri, std::move(cap), true, o.realtime);
+  return captureSource(uri, std::move(cap), true, o.realtime, o.stall_timeout);
 }
 
 }  // namespace

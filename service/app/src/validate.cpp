@@ -191,6 +191,10 @@ std::vector<std::string> validate(const ServiceConfig& c) {
     vision::SiteMap site;
     for (const std::string& p : loadSiteMap(c.site, site)) e.push_back("site: " + p);
   }
+  // 0 turns the stall check off; otherwise from a tenth of a second (a few frames) to an hour.
+  if (c.camera_stall_timeout_s != 0) {
+    range("camera_stall_timeout_s", c.camera_stall_timeout_s, 0.1, 3600);
+  }
   range("v4l2.exposure_us", c.v4l2.exposure_us, 1, 1000000);
   range("v4l2.gain", c.v4l2.gain, 0, 1000000);
   for (std::string& p : dds::validateDdsSettings(c.dds)) e.push_back(std::move(p));

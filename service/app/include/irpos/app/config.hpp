@@ -181,6 +181,9 @@ struct ServiceConfig {
   // pace like a camera, and frames the vision thread has not taken are dropped (latest wins).
   // Live sources always drop.
   bool drop_late_frames = false;
+  // A camera (v4l2:, gst:) that gives no frame for this long is lost and reopened with backoff:
+  // a network camera that stops sending without closing the stream, seconds (0: never; 0.1..3600).
+  double camera_stall_timeout_s = kDefaultCameraStallTimeoutS;
   V4l2Settings v4l2;              // manual exposure and gain for v4l2: sources
   DdsSettings dds;                // DDS domain, topic names, transport
   double status_period_s = 1.0;   // period of the status topic, seconds (0.1..60)

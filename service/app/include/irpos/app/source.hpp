@@ -6,6 +6,7 @@
 // (DEVELOPERS.md, "Where to change what").
 #pragma once
 
+#include <chrono>
 #include <memory>
 #include <optional>
 #include <span>
@@ -23,6 +24,9 @@ namespace irpos::app {
 // Manual camera controls (v4l2:); also the defaults of the config's v4l2 section.
 inline constexpr int kDefaultExposureUs = 100;  // the paper's very short manual exposure, us
 inline constexpr int kDefaultGain = 0;          // analogue gain, device units
+// A camera that gives no frame for this long is lost, seconds: well above a network camera's
+// first frame after connecting (a key frame, 1-3 s), far below a watcher's patience.
+inline constexpr double kDefaultCameraStallTimeoutS = 5.0;
 
 // What the openers need; sourceOptions() (config.hpp) fills it from the service configuration.
 struct SourceOptions {
@@ -31,6 +35,10 @@ struct SourceOptions {
                                          // fast as read)
   int exposure_us = kDefaultExposureUs;  // v4l2: manual exposure, microseconds
   int gain = kDefaultGain;               // v4l2: manual gain, device units
+  // v4l2, gst: a camera that gives no frame for this long is lost (and reopened by the service):
+  // a network camera that stops sending without closing the stream. 0: wait for ever.
+  std::chrono::nanoseconds stall_timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(
+      std::chrono::duration<double>(kDefaultCameraStallTimeoutS));
   vision::CameraModel camera = vision::CameraModel::reference();  // sim: rendering camera
   vision::LedLayout leds;                                         // sim: LED layout
   vision::Pose world_from_tripod;                                 // sim: tripod pose
