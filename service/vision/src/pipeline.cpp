@@ -166,8 +166,10 @@ void Pipeline::admitToTrack(Fix& fix) {
     }
     last_ = Last{fix, tripod_from_world_ * fix.position_m, 0, track_frames, image_step_px};
     candidate_.reset();
-    learnPhotometry(*last_);
-    learnStrays(*last_);
+    if (confidentToLearnFrom(*last_)) {
+      learnPhotometry(*last_);
+      learnStrays(*last_);
+    }
   } else if (last_) {
     ++last_->frames_since;
   }
@@ -447,10 +449,14 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
   return chosen;
 }
 
+bool Pipeline::confidentToLearnFrom(const Last& last) const {
+  // A track the full-frame audit has confirmed (see PhotometricParams::learn_after_frames), so
+  // that a wrong triple's blobs, or a hidden LED's stand-in, teach nothing.
+  return last.track_frames >= config_.photometry.learn_after_frames;
+}
+
 void Pipeline::learnPhotometry(const Last& last) {
   const PhotometricParams& p = config_.photometry;
-  // A track confirmed by the full-frame audit (see PhotometricParams::learn_after_frames).
-  if (last.track_frames < p.learn_after_frames) return;
   if (config_.orientation.learn_alignment && frame_attitude_) {
     // The raw attitude: the alignment is the whole difference, not what a previous estimate of
     // it left.
@@ -469,9 +475,7 @@ void Pipeline::learnPhotometry(const Last& last) {
 
 void Pipeline::learnStrays(const Last& last) {
   const StrayMapParams& p = config_.stray_map;
-  // The same confidence as the photometry: a track the full-frame audit has confirmed, so that
-  // a wrong triple's look-alikes (or a hidden LED's stand-in) are not mapped.
-  if (p.max_entries <= 0 || last.track_frames < config_.photometry.learn_after_frames) return;
+  if (p.max_entries <= 0) return;
   const Fix& fx = last.fix;
   const Pose tripod_from_camera = tripod_from_world_ * Pose{fx.orientation, fx.position_m};
   const double f = 0.5 * (config_.camera.fx_px + config_.camera.fy_px);
@@ -480,6 +484,7 @@ void Pipeline::learnStrays(const Last& last) {
   const double sigma_rad = std::hypot(fx.range_m > 0 ? fx.position_sigma_m / fx.range_m : 0.0,
                                       config_.centroid_sigma_px / f);
   const cv::Rect& roi = search_roi_;
+  bool changed = false;  // some entry took a ray
   for (const Blob& b : blobs_) {
     if (!ledShaped(b, config_.triplet)) continue;
     // Only blobs seen whole: one cut by the tracking window's (or the image's) edge has its
@@ -495,11 +500,14 @@ void Pipeline::learnStrays(const Last& last) {
     }
     if (led) continue;
     const UndistortedPoint u = undistortPoint(config_.camera, b.centroid_px);
-    strays_.add({tripod_from_camera.translation,
-                 tripod_from_camera.rotation * bearingFromNormalized(u.normalized), sigma_rad},
-                p);
+    changed =
+        strays_.add({tripod_from_camera.translation,
+                     tripod_from_camera.rotation * bearingFromNormalized(u.normalized), sigma_rad},
+                    p) ||
+        changed;
   }
-  mapped_strays_ = strays_.mapped(config_.leds.imageOrder(), p);
+  // The triangulation and its chi^2 test per entry: only when an entry took a ray.
+  if (changed) mapped_strays_ = strays_.mapped(config_.leds.imageOrder(), p);
 }
 
 bool Pipeline::lastFixRecent(std::int64_t stamp_ns) const {

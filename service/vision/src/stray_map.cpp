@@ -45,8 +45,8 @@ double StrayMap::chi2(const Entry& e, const Eigen::Vector3d& x) {
   return std::max(0.0, x.dot(e.a * x) - 2.0 * x.dot(e.b) + e.s);
 }
 
-void StrayMap::add(const StrayRay& ray, const StrayMapParams& p) {
-  if (p.max_entries <= 0 || !(ray.sigma_rad > 0)) return;
+bool StrayMap::add(const StrayRay& ray, const StrayMapParams& p) {
+  if (p.max_entries <= 0 || !(ray.sigma_rad > 0)) return false;
   ++added_;
   const Eigen::Vector3d d = ray.direction.normalized();
   const Eigen::Vector3d& c = ray.origin_m;
@@ -104,7 +104,7 @@ void StrayMap::add(const StrayRay& ray, const StrayMapParams& p) {
     ++e.n;
     e.sigma_sum_rad += ray.sigma_rad;
     e.last_added = added_;
-    return;
+    return true;
   }
   Entry fresh;
   fresh.first = ray;
@@ -114,14 +114,16 @@ void StrayMap::add(const StrayRay& ray, const StrayMapParams& p) {
   fresh.last_added = added_;
   if (entries_.size() < static_cast<std::size_t>(p.max_entries)) {
     entries_.push_back(fresh);
-    return;
+    return true;
   }
   // Full: the least supported entry goes (the oldest of those), never a better one.
   auto victim =
       std::min_element(entries_.begin(), entries_.end(), [](const Entry& a, const Entry& b) {
         return a.n != b.n ? a.n < b.n : a.last_added < b.last_added;
       });
-  if (victim->n <= 1) *victim = fresh;
+  if (victim->n > 1) return false;
+  *victim = fresh;
+  return true;
 }
 
 std::vector<StraySource> StrayMap::mapped(const std::array<Eigen::Vector3d, 3>& leds,

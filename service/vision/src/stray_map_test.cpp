@@ -140,6 +140,36 @@ TEST(StrayMap, MemoryIsBoundedAndKeepsSupportedSources) {
   EXPECT_LT((m[0].position_m - source).norm(), 0.02);
 }
 
+// add() says whether the map changed (the pipeline recomputes mapped() only then): a ray that
+// joins or starts an entry does; one dropped (map off, no sigma, full of supported entries) not.
+TEST(StrayMap, AddSaysWhetherAnEntryChanged) {
+  std::mt19937 rng(8);
+  StrayMapParams p = on();
+  p.max_entries = 2;
+  StrayMap map;
+  const Eigen::Vector3d a(-0.5, 1.0, 0.4), b(-0.8, -1.2, 0.1), c(0.3, 2.0, 1.0);
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Vector3d eye = eyeAt(3 + i, 0.1 * i);
+    EXPECT_TRUE(map.add(noisyRay(eye, a, 1e-3, rng), p)) << i;
+    EXPECT_TRUE(map.add(noisyRay(eye, b, 1e-3, rng), p)) << i;
+  }
+  ASSERT_EQ(map.entries(), 2U);
+  const std::vector<StraySource> before = map.mapped(kLeds, p);
+  // Full of entries of two rays or more: a ray that meets neither is dropped.
+  EXPECT_FALSE(map.add(noisyRay(eyeAt(7, 0.3), c, 1e-3, rng), p));
+  StrayRay no_sigma = noisyRay(eyeAt(7, 0.3), a, 1e-3, rng);
+  no_sigma.sigma_rad = 0;
+  EXPECT_FALSE(map.add(no_sigma, p));
+  StrayMapParams off = p;
+  off.max_entries = 0;
+  EXPECT_FALSE(map.add(noisyRay(eyeAt(7, 0.3), a, 1e-3, rng), off));
+  const std::vector<StraySource> after = map.mapped(kLeds, p);
+  ASSERT_EQ(after.size(), before.size());
+  for (std::size_t k = 0; k < after.size(); ++k) {
+    EXPECT_EQ(after[k].position_m, before[k].position_m);
+  }
+}
+
 // The gate: the prediction is the projection of the triangulated point, and its sigma grows with
 // the pose's position sigma by the source's parallax against the LEDs (none at the LEDs' depth).
 TEST(StrayMap, PredictionIsTheProjectionWithTheParallaxOfThePoseError) {

@@ -166,10 +166,13 @@ class Pipeline {
   bool mirrorConfirmed(const Fix& fix, const std::array<int, 3>& abc) const;
   struct Last;
   std::optional<AttitudeObservation> alignedAttitude(const FrameInfo& info) const;
-  // Adds a fix of a long enough track to the learned photometry (and, with the frame's raw
-  // attitude, to the learned alignment).
+  // Whether the track behind `last` is confident enough to learn the installation from (the
+  // photometry, the camera-to-IMU alignment, the map of static sources): one rule for all three.
+  bool confidentToLearnFrom(const Last& last) const;
+  // Adds a confident fix (confidentToLearnFrom) to the learned photometry (and, with the frame's
+  // raw attitude, to the learned alignment).
   void learnPhotometry(const Last& last);
-  // Adds the non-LED blobs of a fix of a long enough track to the map of static sources.
+  // Adds the non-LED blobs of a confident fix to the map of static sources.
   void learnStrays(const Last& last);
   // Why the pose of `x` (from blobs abc) contradicts the map of static sources: a mapped source
   // in clear view of the searched area with no blob where the pose puts it, or with an LED's blob

@@ -66,7 +66,9 @@ struct StrayPrediction {
 class StrayMap {
  public:
   // Adds one ray: it joins the entry it meets best (within gate_sigmas), else starts a new one.
-  void add(const StrayRay& ray, const StrayMapParams& p);
+  // True when an entry changed (joined, started or replaced), i.e. mapped() may differ; false
+  // when the ray was dropped (the map off, no sigma, or full of entries of two rays or more).
+  bool add(const StrayRay& ray, const StrayMapParams& p);
   // The entries triangulated from at least min_rays rays whose rays converge (reduced chi^2 of
   // the angular residuals within the gate) and whose uncertainty excludes every LED.
   std::vector<StraySource> mapped(const std::array<Eigen::Vector3d, 3>& leds,
