@@ -82,6 +82,23 @@ std::optional<std::string_view> checkOrientation(const Eigen::Quaterniond& world
   return std::nullopt;
 }
 
+OrientationCheck checkOrientation(const Eigen::Quaterniond& world_from_camera,
+                                  std::int64_t stamp_ns,
+                                  const std::optional<AttitudeObservation>& attitude,
+                                  const std::optional<AttitudeObservation>& raw,
+                                  const OrientationPrior& prior, double pose_sigma_rad) {
+  const auto why = checkOrientation(world_from_camera, stamp_ns, attitude, prior, pose_sigma_rad);
+  if (!why) return {};
+  // The aligned gate is the tighter one; the raw attitude's floor is what held before the
+  // alignment was learned. Between the two the pose is a rival, never a fix.
+  if (attitude && attitude->aligned && raw && !raw->aligned &&
+      !checkOrientation(world_from_camera, stamp_ns, raw, prior)) {
+    return {OrientationVerdict::RivalOnly,
+            "orientation disagrees with the vehicle's attitude (learned alignment)"};
+  }
+  return {OrientationVerdict::Refused, why};
+}
+
 void AttitudeAlignment::add(const Eigen::Vector3d& gravity_pose_camera,
                             const Eigen::Vector3d& gravity_imu_camera) {
   const Eigen::Vector3d g = gravity_imu_camera.normalized();
@@ -92,43 +109,34 @@ void AttitudeAlignment::add(const Eigen::Vector3d& gravity_pose_camera,
   s_.atb += g.cross(r);
   s_.rr += r.squaredNorm();
   ++s_.fixes;
+  solve();
 }
 
-Eigen::Vector3d AttitudeAlignment::rotationRad() const {
-  if (s_.fixes == 0) return Eigen::Vector3d::Zero();
+void AttitudeAlignment::solve() {
+  w_rad_ = Eigen::Vector3d::Zero();
+  sigma_rad_ = 0;
+  if (s_.fixes == 0) return;
   // Pseudo-inverse: the rotation about a gravity direction that never changed is not observable
   // (and does not move that gravity); it is left at 0.
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(s_.ata);
   const double top = eig.eigenvalues().maxCoeff();
-  Eigen::Vector3d w = Eigen::Vector3d::Zero();
   for (int i = 0; i < 3; ++i) {
     const double l = eig.eigenvalues()(i);
     if (l > 1e-3 * top)
-      w += eig.eigenvectors().col(i) * (eig.eigenvectors().col(i).dot(s_.atb) / l);
+      w_rad_ += eig.eigenvectors().col(i) * (eig.eigenvectors().col(i).dot(s_.atb) / l);
   }
-  return w;
-}
-
-namespace {
-// What is left after the rotation w, RMS per tangent axis (two per fix), radians.
-double residualSigmaRad(const AttitudeAlignment::State& s, const Eigen::Vector3d& w) {
-  const double ss = std::max(0.0, s.rr - 2 * w.dot(s.atb) + w.dot(s.ata * w));
-  return std::sqrt(ss / (2.0 * s.fixes));
-}
-}  // namespace
-
-double AttitudeAlignment::sigmaRad() const {
-  if (s_.fixes == 0) return 0;
-  return residualSigmaRad(s_, rotationRad());
+  // What is left after the rotation, RMS per tangent axis (two per fix).
+  const double ss = std::max(0.0, s_.rr - 2 * w_rad_.dot(s_.atb) + w_rad_.dot(s_.ata * w_rad_));
+  sigma_rad_ = std::sqrt(ss / (2.0 * s_.fixes));
 }
 
 AttitudeObservation AttitudeAlignment::correct(const AttitudeObservation& attitude) const {
   AttitudeObservation a = attitude;
-  if (s_.fixes == 0) return a;              // nothing learned: as given, under the mounting floor
-  const Eigen::Vector3d w = rotationRad();  // one eigen-solve a frame, not two
+  if (s_.fixes == 0) return a;  // nothing learned: as given, under the mounting floor
+  const Eigen::Vector3d& w = w_rad_;
   if (w.norm() > 0)
     a.gravity_camera = Eigen::AngleAxisd(w.norm(), w.normalized()) * a.gravity_camera;
-  a.sigma_rad = std::max(a.sigma_rad, residualSigmaRad(s_, w));
+  a.sigma_rad = std::max(a.sigma_rad, sigma_rad_);
   a.aligned = true;
   return a;
 }
@@ -140,6 +148,7 @@ std::optional<AttitudeAlignment> AttitudeAlignment::fromState(const State& state
   }
   AttitudeAlignment a;
   a.s_ = state;
+  a.solve();
   return a;
 }
 

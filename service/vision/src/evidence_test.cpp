@@ -118,6 +118,38 @@ TEST(Evidence, AttitudeAlignmentLearnsTheMountingAndTightensTheGate) {
   const AttitudeObservation none = AttitudeAlignment{}.correct(raw);
   EXPECT_FALSE(none.aligned);
   EXPECT_NEAR(attitudeErrorDeg(truth, none), attitudeErrorDeg(truth, raw), 1e-9);
+
+  // The pipeline's rule in one call: the right pose is accepted; the one only the aligned gate
+  // refuses is a rival only; one outside the raw floor too, or outside a bound, is refused.
+  const auto verdict = [&](const Eigen::Quaterniond& q, const OrientationPrior& pr,
+                           const std::optional<AttitudeObservation>& r) {
+    return checkOrientation(q, 100 * kMs, aligned, r, pr, 0.0);
+  };
+  EXPECT_EQ(verdict(truth, prior, raw).verdict, OrientationVerdict::Accepted);
+  EXPECT_FALSE(verdict(truth, prior, raw).why);
+  EXPECT_EQ(verdict(wrong, prior, raw).verdict, OrientationVerdict::RivalOnly);
+  EXPECT_TRUE(verdict(wrong, prior, raw).why);
+  // Without the raw attitude there is no floor to fall back on.
+  EXPECT_EQ(verdict(wrong, prior, std::nullopt).verdict, OrientationVerdict::Refused);
+  // 5 deg off: outside the raw attitude's 3 deg floor as well.
+  EXPECT_EQ(verdict(camera(4, 8), prior, raw).verdict, OrientationVerdict::Refused);
+  // A roll bound refuses whatever the attitude says.
+  OrientationPrior bounded = prior;
+  bounded.max_abs_roll_deg = 2;
+  EXPECT_EQ(verdict(wrong, bounded, raw).verdict, OrientationVerdict::Refused);
+  // An attitude that is not aligned is its own floor: nothing is a rival only.
+  EXPECT_EQ(checkOrientation(wrong, 100 * kMs, raw, raw, prior, 0.0).verdict,
+            OrientationVerdict::Accepted);
+  EXPECT_EQ(checkOrientation(camera(4, 8), 100 * kMs, raw, raw, prior, 0.0).verdict,
+            OrientationVerdict::Refused);
+
+  // A calibration restored from its state is the same calibration (the solved rotation and
+  // spread are kept with it, not recomputed per frame).
+  const auto restored = AttitudeAlignment::fromState(alignment.state());
+  ASSERT_TRUE(restored.has_value());
+  EXPECT_EQ(restored->rotationRad(), alignment.rotationRad());
+  EXPECT_EQ(restored->sigmaRad(), alignment.sigmaRad());
+  EXPECT_EQ(restored->correct(raw).gravity_camera, aligned.gravity_camera);
 }
 
 RivalEvidence rival(double x, double cost, bool track = false, bool attitude = false) {

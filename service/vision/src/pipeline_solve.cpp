@@ -245,16 +245,14 @@ bool Pipeline::solveTriple(Fix& f, bool recent, const std::optional<AttitudeObse
     input.led_field_cos[i] = in_camera.norm() > 0 ? in_camera.z() / in_camera.norm() : 0.0;
   }
   auto why = checkPlausibility(input, std::nullopt, cfg.plausibility);
-  bool outside_aligned_gate = false;
+  // Outside the aligned gate, inside the raw attitude's mounting floor: checked on as a rival.
+  std::optional<std::string_view> rival_only;
   if (!why) {
-    why = checkOrientation(f.orientation, f.stamp_ns, attitude, cfg.orientation,
-                           f.range_m > 0 ? f.position_sigma_m / f.range_m : 0.0);
-    // Outside the aligned gate, inside the raw attitude's mounting floor: checked on as a rival.
-    if (why && attitude && attitude->aligned && frame_attitude_ &&
-        !checkOrientation(f.orientation, f.stamp_ns, frame_attitude_, cfg.orientation)) {
-      why.reset();
-      outside_aligned_gate = true;
-    }
+    const OrientationCheck o =
+        checkOrientation(f.orientation, f.stamp_ns, attitude, frame_attitude_, cfg.orientation,
+                         f.range_m > 0 ? f.position_sigma_m / f.range_m : 0.0);
+    if (o.verdict == OrientationVerdict::Refused) why = o.why;
+    if (o.verdict == OrientationVerdict::RivalOnly) rival_only = o.why;
   }
   bool photometric = false;
   if (!why) {
@@ -282,9 +280,8 @@ bool Pipeline::solveTriple(Fix& f, bool recent, const std::optional<AttitudeObse
     f = rejected(f, FixStatus::Implausible, *why);
     return photometric;
   }
-  if (outside_aligned_gate) {
-    f = rejected(f, FixStatus::Implausible,
-                 "orientation disagrees with the vehicle's attitude (learned alignment)");
+  if (rival_only) {
+    f = rejected(f, FixStatus::Implausible, *rival_only);
     if (marginal != nullptr) *marginal = true;
     return false;
   }

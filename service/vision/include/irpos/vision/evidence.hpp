@@ -56,9 +56,9 @@ class AttitudeAlignment {
   int fixes() const { return s_.fixes; }
   bool ready(const OrientationPrior& prior) const { return s_.fixes >= prior.alignment_min_fixes; }
   // The learned rotation vector taking the IMU's gravity onto the poses', radians.
-  Eigen::Vector3d rotationRad() const;
+  Eigen::Vector3d rotationRad() const { return w_rad_; }
   // RMS per tangent axis of what is left after the correction (IMU noise, pose noise), radians.
-  double sigmaRad() const;
+  double sigmaRad() const { return sigma_rad_; }
   // The attitude with its gravity corrected and sigma_rad = max(its own, sigmaRad()), aligned
   // (unchanged while nothing is learned).
   AttitudeObservation correct(const AttitudeObservation& attitude) const;
@@ -75,7 +75,12 @@ class AttitudeAlignment {
   static std::optional<AttitudeAlignment> fromState(const State& state);
 
  private:
+  // Solves the normal equations for rotationRad() and sigmaRad(): once per fix added (or state
+  // loaded), not on every frame that is corrected.
+  void solve();
   State s_;
+  Eigen::Vector3d w_rad_ = Eigen::Vector3d::Zero();  // the solved rotation vector, radians
+  double sigma_rad_ = 0;                             // the residual spread after it, radians
 };
 
 std::string validate(const OrientationPrior& prior);
@@ -102,6 +107,30 @@ std::optional<std::string_view> checkOrientation(const Eigen::Quaterniond& world
                                                  const std::optional<AttitudeObservation>& attitude,
                                                  const OrientationPrior& prior,
                                                  double pose_sigma_rad = 0);
+
+// What the orientation evidence says of a pose, given the attitude the gate sees (corrected by
+// the learned alignment once it is ready) and the same attitude as the flight controller gave it.
+enum class OrientationVerdict {
+  Accepted,   // within the roll/pitch bounds and the gate of the attitude
+  RivalOnly,  // outside the aligned attitude's gate, inside the raw attitude's mounting floor:
+              // not a fix (the calibration says no), but it still explains the frame as a rival
+  Refused,    // outside the bounds, or outside every gate: no explanation of the frame
+};
+
+struct OrientationCheck {
+  OrientationVerdict verdict = OrientationVerdict::Accepted;
+  std::optional<std::string_view> why;  // why not Accepted (static text); nullopt if Accepted
+};
+
+// The pipeline's orientation rule in one place: checkOrientation above against `attitude` (with
+// pose_sigma_rad), and, when that is an aligned attitude and refuses the pose, against `raw` (the
+// uncorrected attitude of the same frame, under its mounting floor): passing that one is
+// RivalOnly (docs/vision.md, "learned camera-to-IMU alignment").
+OrientationCheck checkOrientation(const Eigen::Quaterniond& world_from_camera,
+                                  std::int64_t stamp_ns,
+                                  const std::optional<AttitudeObservation>& attitude,
+                                  const std::optional<AttitudeObservation>& raw,
+                                  const OrientationPrior& prior, double pose_sigma_rad);
 
 // When two poses are "the same" for the ambiguity rule: the triples that gave them are the LEDs
 // with a blob swapped, not different explanations of the frame.
