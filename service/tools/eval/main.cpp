@@ -114,32 +114,59 @@ void writeMissedFix(std::FILE* out, const std::string& scenario, std::size_t ind
                fix.blob_count);
   if (s.world_from_camera) {
     const vision::Pose& truth = *s.world_from_camera;
-    std::fprintf(out, " range %.2f roll %.1f pitch %.1f |",
-                 (truth.translation - config.world_from_tripod.translation).norm(),
-                 vision::cameraRollDeg(truth.rotation), vision::cameraPitchDeg(truth.rotation));
     const vision::Pose camera_from_world = truth.inverse();
-    const auto leds = config.leds.imageOrder();
-    for (int k = 0; k < 3; ++k) {
-      const auto px =
-          vision::project(config.camera, camera_from_world * (config.world_from_tripod * leds[k]));
-      if (!px) {
-        std::fprintf(out, " %c:behind", "ABC"[k]);
-        continue;
-      }
-      std::fprintf(out, " %c(%.1f,%.1f)", "ABC"[k], px -> x, px -> y);
-      const vision::Blob* blob = nullptr;
-      if (pipeline) {
-        for (const auto& b : pipeline->lastBlobs()) {
-          if (!blob || cv::norm(b.centroid_px - *px) < cv::norm(blob->centroid_px - *px)) blob = &b;
+    // One set's LEDs: the range to its origin, then each LED's projection and its nearest blob.
+    const auto writeSet = [&](const vision::Pose& world_from_set, const vision::LedLayout& layout) {
+      const auto leds = layout.imageOrder();
+      for (int k = 0; k < 3; ++k) {
+        const auto px =
+            vision::project(config.camera, camera_from_world * (world_from_set * leds[k]));
+        if (!px) {
+          std::fprintf(out, " %c:behind", "ABC"[k]);
+          continue;
+        }
+        std::fprintf(out, " %c(%.1f,%.1f)", "ABC"[k], px -> x, px -> y);
+        const vision::Blob* blob = nullptr;
+        if (pipeline) {
+          for (const auto& b : pipeline->lastBlobs()) {
+            if (!blob || cv::norm(b.centroid_px - *px) < cv::norm(blob->centroid_px - *px)) {
+              blob = &b;
+            }
+          }
+        }
+        if (blob && cv::norm(blob->centroid_px - *px) < 10) {
+          std::fprintf(out, "[r %.1f a %d pk %d fx %.0f el %.2f d %.1f]", blob->radius_px,
+                       blob->area_px, blob->peak_dn, blob->flux_dn, blob->elongation,
+                       cv::norm(blob->centroid_px - *px));
+        } else {
+          std::fprintf(out, "[-]");
         }
       }
-      if (blob && cv::norm(blob->centroid_px - *px) < 10) {
-        std::fprintf(out, "[r %.1f a %d pk %d fx %.0f el %.2f d %.1f]", blob->radius_px,
-                     blob->area_px, blob->peak_dn, blob->flux_dn, blob->elongation,
-                     cv::norm(blob->centroid_px - *px));
-      } else {
-        std::fprintf(out, "[-]");
+    };
+    const auto writeRange = [&](const vision::Pose& world_from_set) {
+      std::fprintf(out, " range %.2f roll %.1f pitch %.1f |",
+                   (truth.translation - world_from_set.translation).norm(),
+                   vision::cameraRollDeg(truth.rotation), vision::cameraPitchDeg(truth.rotation));
+    };
+    if (pipeline && pipeline->site().sets.size() > 1) {
+      // Several sets: the projections of each set whose LEDs the truth has in view.
+      for (const vision::LedSet& set : pipeline->site().sets) {
+        const auto leds = set.leds.imageOrder();
+        bool in_image = true;
+        for (const auto& led : leds) {
+          const auto px =
+              vision::project(config.camera, camera_from_world * (set.world_from_set * led));
+          in_image = in_image && px && px->x >= 0 && px->y >= 0 && px->x < config.camera.width_px &&
+                     px->y < config.camera.height_px;
+        }
+        if (!in_image) continue;
+        std::fprintf(out, " | set %d", set.id);
+        writeRange(set.world_from_set);
+        writeSet(set.world_from_set, set.leds);
       }
+    } else {
+      writeRange(config.world_from_tripod);
+      writeSet(config.world_from_tripod, config.leds);
     }
   }
   // With several LED sets: what each set's pipeline said (the published failure is one of them).
