@@ -195,35 +195,46 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
   ThresholdResult th;
   BlobStatus bs = BlobStatus::Ok;
   TripletResult tr;
-  if (share != nullptr && share->filled_for == share->frame) {
-    // Another set's Pipeline searched this frame already: its stages, at no cost.
+  const bool shared_frame = share != nullptr && share->filled_for == share->frame;
+  if (shared_frame) {
+    // Another set's Pipeline searched this frame already: its threshold and blobs, at no cost.
     th = share->threshold;
     bs = share->blob_status;
     if (share->searched_blobs) blobs_ = share->blobs;
-    tr = share->triplets;
   } else {
     th = histogramThreshold(gray, roi, cfg.threshold, &bright_blocks_);
     f.timings.threshold_us = clock.lap();
-    const bool peak = th.status == ThresholdStatus::Ok;
-    if (peak) {
+    if (th.status == ThresholdStatus::Ok) {
       bs = findBlobs(gray, roi, th.threshold_dn, th.background_dn, cfg.blobs, workspace_, blobs_,
                      &bright_blocks_);
       f.timings.blobs_us = clock.lap();
     }
-    const bool rank = peak && bs != BlobStatus::TooMany;
-    if (rank) {
+    if (share != nullptr) {
+      share->filled_for = share->frame;
+      share->threshold = th;
+      share->searched_blobs = th.status == ThresholdStatus::Ok;
+      share->blob_status = bs;
+      if (share->searched_blobs) share->blobs = blobs_;
+      share->ranked.clear();
+    }
+  }
+  if (th.status == ThresholdStatus::Ok && bs != BlobStatus::TooMany) {
+    // The ranked triples: those of a set with the same gates if one ranked this frame already
+    // (the same geometry), else selected here (and left for the sets of these gates).
+    const SharedSearch::Ranked* done = nullptr;
+    if (share != nullptr) {
+      for (const auto& r : share->ranked) {
+        if (r.params == cfg.triplet) done = &r;
+      }
+    }
+    if (done != nullptr) {
+      tr = done->triplets;
+    } else {
       std::optional<std::array<cv::Point2d, 3>> predicted;
       if (recent && tracking) predicted = last_->fix.image_points_px;
       tr = selectTriplet(blobs_, cfg.triplet, cfg.camera.fx_px, predicted);
       f.timings.triplet_us = clock.lap();
-    }
-    if (share != nullptr) {
-      share->filled_for = share->frame;
-      share->threshold = th;
-      share->searched_blobs = peak;
-      share->blob_status = bs;
-      if (peak) share->blobs = blobs_;
-      share->triplets = tr;
+      if (share != nullptr) share->ranked.push_back({cfg.triplet, tr});
     }
   }
   f.threshold_dn = th.threshold_dn;

@@ -206,6 +206,66 @@ std::vector<std::string> validate(const SiteMap& site, const SiteParams& params)
   return why;
 }
 
+namespace {
+
+// Where B lies relative to A and C seen from direction `towards_camera` (unit, set frame), far
+// field: t along A->C and the distance off the line as a fraction of |AC| (as orderAsLeds).
+struct MiddleView {
+  double t = 0;
+  double offset = 0;
+};
+std::optional<MiddleView> middleView(const LedLayout& leds, const Eigen::Vector3d& towards_camera) {
+  const auto p = leds.imageOrder();
+  // The image plane: the component of each point perpendicular to the viewing direction.
+  const auto flat = [&](const Eigen::Vector3d& v) {
+    return Eigen::Vector3d(v - v.dot(towards_camera) * towards_camera);
+  };
+  const Eigen::Vector3d ac = flat(p[2] - p[0]);
+  const Eigen::Vector3d ab = flat(p[1] - p[0]);
+  const double span2 = ac.squaredNorm();
+  if (span2 < 1e-12) return std::nullopt;
+  return MiddleView{ab.dot(ac) / span2, ab.cross(ac).norm() / span2};
+}
+
+}  // namespace
+
+TripletParams setTripletParams(const TripletParams& configured, const LedLayout& configured_leds,
+                               const LedLayout& set_leds) {
+  if (configured_leds.imageOrder() == set_leds.imageOrder()) return configured;
+  constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  double cfg_offset = 0, cfg_t_min = 1, cfg_t_max = 0;
+  double set_offset = 0, set_t_min = 1, set_t_max = 0;
+  bool any = false;
+  // Every view direction of the hemisphere in front of the set (1 deg steps in azimuth and
+  // elevation; the set's front is +x).
+  for (int az = -89; az <= 89; ++az) {
+    for (int el = -89; el <= 89; ++el) {
+      const Eigen::Vector3d d(std::cos(el * kDeg) * std::cos(az * kDeg),
+                              std::cos(el * kDeg) * std::sin(az * kDeg), std::sin(el * kDeg));
+      const auto c = middleView(configured_leds, d);
+      if (!c || c->t < configured.min_middle_t || c->t > configured.max_middle_t ||
+          c->offset > configured.max_middle_offset) {
+        continue;
+      }
+      const auto s = middleView(set_leds, d);
+      if (!s) continue;
+      any = true;
+      cfg_offset = std::max(cfg_offset, c->offset);
+      cfg_t_min = std::min(cfg_t_min, c->t);
+      cfg_t_max = std::max(cfg_t_max, c->t);
+      set_offset = std::max(set_offset, s->offset);
+      set_t_min = std::min(set_t_min, s->t);
+      set_t_max = std::max(set_t_max, s->t);
+    }
+  }
+  TripletParams p = configured;
+  if (!any || cfg_offset <= 0) return p;
+  p.max_middle_offset = configured.max_middle_offset * std::max(1.0, set_offset / cfg_offset);
+  p.min_middle_t = std::max(0.0, configured.min_middle_t - std::max(0.0, cfg_t_min - set_t_min));
+  p.max_middle_t = std::min(1.0, configured.max_middle_t + std::max(0.0, set_t_max - cfg_t_max));
+  return p;
+}
+
 SiteMap singleSetSite(const VisionConfig& config) {
   return SiteMap{{LedSet{0, config.world_from_tripod, config.leds}}};
 }
@@ -372,6 +432,7 @@ SitePipeline::SitePipeline(const VisionConfig& base, SiteMap site, SiteParams pa
     VisionConfig c = base;
     c.leds = s.leds;
     c.world_from_tripod = s.world_from_set;
+    c.triplet = setTripletParams(base.triplet, base.leds, s.leds);
     pipelines_.push_back(std::make_unique<Pipeline>(c));
     pipelines_.back()->shareSearch(&shared_);
   }

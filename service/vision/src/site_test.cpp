@@ -356,3 +356,71 @@ TEST(SitePipeline, TheSetsShareOneFullFrameSearch) {
 
 }  // namespace
 }  // namespace irpos::vision
+
+namespace irpos::vision {
+namespace {
+
+// The hall's mast geometry (sim/scenario_site.cpp): B 0.4 m out on a 0.3 m mast, 0.6 m arms.
+LedLayout mastLeds() {
+  LedLayout l;
+  l.right_m = {0, -0.6, 0};
+  l.front_m = {0.4, 0, 0.3};
+  l.left_m = {0, 0.6, 0};
+  return l;
+}
+
+// A camera at `range_m` from the set's origin, `azimuth_deg` off its front axis and
+// `elevation_deg` above its LED plane, looking at the origin.
+Pose viewOf(const LedSet& set, double range_m, double azimuth_deg, double elevation_deg) {
+  const double az = azimuth_deg * std::numbers::pi / 180,
+               el = elevation_deg * std::numbers::pi / 180;
+  const Eigen::Vector3d in_set(range_m * std::cos(el) * std::cos(az),
+                               range_m * std::cos(el) * std::sin(az), range_m * std::sin(el));
+  return lookingAt(set.world_from_set * in_set, set.world_from_set.translation);
+}
+
+TEST(SiteTriplets, TheConfiguredGeometryKeepsTheConfiguredGates) {
+  const TripletParams configured;
+  EXPECT_EQ(setTripletParams(configured, LedLayout{}, LedLayout{}), configured);
+  // The mast's front LED stands out of the line AC farther than the tripod's seen from the same
+  // views: its offset gate is wider, its t gates (B nearer the middle than the tripod's) are not
+  // narrowed (seen steeply from above and aside, its raised B moves along AC more than the
+  // tripod's), and nothing else changes.
+  const TripletParams mast = setTripletParams(configured, LedLayout{}, mastLeds());
+  EXPECT_GT(mast.max_middle_offset, configured.max_middle_offset);
+  EXPECT_LT(mast.max_middle_offset, 2 * configured.max_middle_offset);
+  EXPECT_LE(mast.min_middle_t, configured.min_middle_t);
+  EXPECT_GE(mast.max_middle_t, configured.max_middle_t);
+  TripletParams back = mast;
+  back.max_middle_offset = configured.max_middle_offset;
+  back.min_middle_t = configured.min_middle_t;
+  back.max_middle_t = configured.max_middle_t;
+  EXPECT_EQ(back, configured);
+  // A set whose front LED is farther out than the tripod's reaches nearer the ends of AC.
+  LedLayout long_front;
+  long_front.front_m = {0.7, 0, 0};
+  const TripletParams far = setTripletParams(configured, LedLayout{}, long_front);
+  EXPECT_LT(far.min_middle_t, configured.min_middle_t);
+  EXPECT_GT(far.max_middle_t, configured.max_middle_t);
+}
+
+TEST(SitePipeline, AMastSeenFromBelowIsFoundWithItsOwnTripletGates) {
+  // The mast high on a wall seen from 20 deg below its LED plane, 50 deg off its axis, at 4.3 m
+  // (the hall's frames 584-597): its front LED lies 0.55 |AC| off the line AC, where the tripod's
+  // gates refuse the triple (no fix from any set). A tripod elsewhere in the map keeps the
+  // configured gates.
+  LedSet mast = setAt(2, {0, 0, 2.6});
+  mast.leds = mastLeds();
+  const SiteMap site{{setAt(1, {0, 8, 0.5}, -90), mast}};
+  VisionConfig config = volume({0.2, -10, 0.3}, {20, 10, 3.0});
+  config.tracking.enabled = false;
+  SitePipeline p(config, site);
+  const Pose truth = viewOf(mast, 4.3, 50, -20);
+  const Fix f = p.process(render(mast, truth), {1, kFrameNs});
+  ASSERT_TRUE(f.valid()) << f.detail;
+  EXPECT_EQ(f.led_set, 2);
+  EXPECT_LT((f.position_m - truth.translation).norm(), 0.05);
+}
+
+}  // namespace
+}  // namespace irpos::vision

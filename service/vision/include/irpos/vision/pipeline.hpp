@@ -95,7 +95,13 @@ struct SharedSearch {
   bool searched_blobs = false;   // the blob stage ran (the threshold found a peak)
   BlobStatus blob_status = BlobStatus::Ok;
   std::vector<Blob> blobs;  // its blobs
-  TripletResult triplets;   // its ranked triples (no tracking prediction; default: not ranked)
+  // Its ranked triples (no tracking prediction), one entry per distinct triplet gates among the
+  // Pipelines (sets of one LED geometry have one: site.hpp, setTripletParams); empty: not ranked.
+  struct Ranked {
+    TripletParams params;    // the gates they were selected with
+    TripletResult triplets;  // the result
+  };
+  std::vector<Ranked> ranked;
 };
 
 class Pipeline {

@@ -78,6 +78,20 @@ std::vector<std::string> validate(const SiteMap& site, const SiteParams& params 
 // A map of one set: the tripod of `config` (id 0).
 SiteMap singleSetSite(const VisionConfig& config);
 
+// The triplet stage's geometry gates (TripletParams::max_middle_offset, min_middle_t,
+// max_middle_t) for a set whose LEDs are `set_leds`, when `configured` are the gates for
+// `configured_leds` (VisionConfig::leds, default the 0.5 m tripod). The gates bound where the
+// front LED B appears relative to A and C in the image, which depends on the geometry: the mast
+// (B 0.4 m out and 0.3 m up between 0.6 m arms) seen from 20 deg below lies 0.53 |AC| off the
+// line AC, beyond the tripod's 0.5. So: the views (directions from the set, far field) in which
+// the configured layout's own triple passes the configured gates are found, and each gate is
+// widened by as much as the set's triple exceeds the configured layout's over those views (the
+// offset in proportion, t by the difference) — the set is then found from the same views as the
+// configured layout, never from fewer (gates are never narrowed). Every other field is
+// `configured`'s. Equal layouts give `configured` unchanged.
+TripletParams setTripletParams(const TripletParams& configured, const LedLayout& configured_leds,
+                               const LedLayout& set_leds);
+
 // The detail of an Ambiguous fix whose LEDs could belong to more than one set.
 inline constexpr std::string_view kUnknownSetDetail =
     "several LED sets explain the frame: which one is in view cannot be known";

@@ -77,6 +77,8 @@ struct TripletParams {
   int max_ranked = 0;
   double tracking_weight = 1.0;  // weight of the distance to the prediction
   double tracking_gate = 0.5;    // max mean distance to the prediction, fraction of |AC|
+
+  bool operator==(const TripletParams&) const = default;
 };
 
 std::string validate(const TripletParams& params);
