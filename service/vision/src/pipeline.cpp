@@ -332,7 +332,9 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
                                   cfg.plausibility) == TrackRelation::Continues;
       blobs_of[n_plausible] = abc;
       plausible[n_plausible++] = x;
-      if (x.valid() && mirrorConfirmed(x, abc)) mirrored = n_plausible - 1;
+      if (x.valid() && (mirrorConfirmed(x, abc) || otherSetConfirmed(x, abc))) {
+        mirrored = n_plausible - 1;
+      }
       return mirrored.has_value() || n_plausible == kMax;
     };
     const auto swapped = swappedLabelling(blobs_, cand.abc, cfg.triplet.swap_middle_t);

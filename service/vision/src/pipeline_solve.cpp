@@ -56,6 +56,40 @@ bool Pipeline::mirrorConfirmed(const Fix& fix, const std::array<int, 3>& abc) co
   return in_view > 0 && matched == in_view;
 }
 
+bool Pipeline::otherSetConfirmed(const Fix& fix, const std::array<int, 3>& abc) const {
+  if (config_.other_sets_world_m.empty() || blobs_.size() < 6) return false;
+  // Where the other sets' LEDs appear if this pose is right. A rival pose of the same frame
+  // (another set's LEDs taken for this set's, or a look-alike triple) predicts them where there
+  // is nothing, or onto this pose's own blobs.
+  const Pose camera_from_world = Pose{fix.orientation, fix.position_m}.inverse();
+  for (const auto& set : config_.other_sets_world_m) {
+    std::array<int, 3> hit{-1, -1, -1};
+    int in_view = 0;
+    bool all = true;
+    for (int k = 0; k < 3 && all; ++k) {
+      const auto px = project(config_.camera, camera_from_world * set[k]);
+      if (!px || px->x < 0 || px->y < 0 || px->x > config_.camera.width_px - 1 ||
+          px->y > config_.camera.height_px - 1) {
+        continue;  // out of the image: says nothing
+      }
+      ++in_view;
+      for (int b = 0; b < static_cast<int>(blobs_.size()); ++b) {
+        if (b == abc[0] || b == abc[1] || b == abc[2] || b == hit[0] || b == hit[1]) continue;
+        const double reach = std::max(2.0, 0.5 * blobs_[b].radius_px);
+        if (cv::norm(blobs_[b].centroid_px - *px) < reach) {
+          hit[k] = b;
+          break;
+        }
+      }
+      all = hit[k] >= 0;
+    }
+    // Two LEDs where the pose puts them, each within ~2 px: a chance coincidence of two blobs of
+    // the frame is ~1e-6 (40 blobs in 752 x 480 px); one could be a stray.
+    if (all && in_view >= 2) return true;
+  }
+  return false;
+}
+
 std::optional<std::string_view> Pipeline::strayContradiction(const Fix& x,
                                                              const std::array<int, 3>& abc) const {
   if (mapped_strays_.empty()) return std::nullopt;

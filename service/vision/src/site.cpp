@@ -433,6 +433,13 @@ SitePipeline::SitePipeline(const VisionConfig& base, SiteMap site, SiteParams pa
     c.leds = s.leds;
     c.world_from_tripod = s.world_from_set;
     c.triplet = setTripletParams(base.triplet, base.leds, s.leds);
+    for (const LedSet& other : site_.sets) {
+      if (&other == &s) continue;
+      const auto leds = other.leds.imageOrder();
+      c.other_sets_world_m.push_back({other.world_from_set * leds[0],
+                                      other.world_from_set * leds[1],
+                                      other.world_from_set * leds[2]});
+    }
     pipelines_.push_back(std::make_unique<Pipeline>(c));
     pipelines_.back()->shareSearch(&shared_);
   }

@@ -424,3 +424,34 @@ TEST(SitePipeline, AMastSeenFromBelowIsFoundWithItsOwnTripletGates) {
 
 }  // namespace
 }  // namespace irpos::vision
+
+namespace irpos::vision {
+namespace {
+
+TEST(SitePipeline, AnotherSetsLedsWhereThePosePutsThemConfirmIt) {
+  // Two identical tripods 1.5 m apart side by side, both in view from 5 m: each triple alone
+  // gives a plausible pose (the other 1.5 m aside), so one set's Pipeline alone is AMBIGUOUS and
+  // then holds its fixes for RivalParams::ambiguity_memory_s. With the other set's LEDs known
+  // (other_sets_world_m, as SitePipeline fills it) only the true pose puts them onto blobs of
+  // the frame: confirmed, no ambiguity to remember.
+  const LedSet one = setAt(1, {0, 0, 0}), two = setAt(2, {0, 1.5, 0});
+  VisionConfig config = volume({0.2, -10, -1.2}, {20, 10, 1.8});
+  config.tracking.enabled = false;
+  const Pose truth = lookingAt({5, 0.75, 0.3}, {0, 0.75, 0});
+  cv::Mat frame = render(one, truth);
+  frame = cv::max(frame, render(two, truth));
+  Pipeline alone(config);
+  EXPECT_EQ(alone.process(frame, {1, kFrameNs}).status, FixStatus::Ambiguous);
+  const auto leds = two.leds.imageOrder();
+  config.other_sets_world_m.push_back(
+      {two.world_from_set * leds[0], two.world_from_set * leds[1], two.world_from_set * leds[2]});
+  Pipeline told(config);
+  for (int i = 1; i <= 3; ++i) {
+    const Fix f = told.process(frame, {static_cast<std::uint64_t>(i), i * kFrameNs});
+    ASSERT_TRUE(f.valid()) << i << ": " << f.detail;
+    EXPECT_LT((f.position_m - truth.translation).norm(), 0.02);
+  }
+}
+
+}  // namespace
+}  // namespace irpos::vision

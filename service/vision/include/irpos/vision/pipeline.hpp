@@ -62,6 +62,12 @@ struct VisionConfig {
   // the LEDs is a second, equally bright LED triangle; the right pose predicts where it appears,
   // which tells the LEDs from mixed-up triples of LEDs and reflections.
   double led_height_above_floor_m = 1.2;
+  // The LEDs of the site's other LED sets (site.hpp), world frame, metres, three per set; empty
+  // with one set. SitePipeline fills it. A pose that predicts another set's LEDs in the image (at
+  // least two) onto blobs of the frame other than its own triple explains five or six blobs where
+  // a rival explains three: it is confirmed beyond doubt, as by the floor reflection
+  // (otherSetConfirmed).
+  std::vector<std::array<Eigen::Vector3d, 3>> other_sets_world_m;
 };
 
 // Every problem with the configuration, one per line; empty if it is usable.
@@ -170,6 +176,10 @@ class Pipeline {
   // Whether blobs (other than the triple abc) sit where the LEDs' floor reflections would appear
   // if `fix` were right, for every reflection in view.
   bool mirrorConfirmed(const Fix& fix, const std::array<int, 3>& abc) const;
+  // Whether the pose `fix` of triple abc predicts every LED of one of the site's other sets
+  // (VisionConfig::other_sets_world_m) that falls in the image, at least two, onto distinct blobs
+  // of the frame outside abc (within the mirror's reach).
+  bool otherSetConfirmed(const Fix& fix, const std::array<int, 3>& abc) const;
   struct Last;
   std::optional<AttitudeObservation> alignedAttitude(const FrameInfo& info) const;
   // Adds a fix of a long enough track to the learned photometry (and, with the frame's raw
