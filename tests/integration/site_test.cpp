@@ -73,13 +73,29 @@ TEST(Sites, HandoverIsNeverWrongAndHeldToItsFigures) {
   EXPECT_LT(r.handover->max_jump_m, 0.05);
   EXPECT_LE(r.handover->max_gap_frames, 12U);  // target 1
   EXPECT_LE(r.handover->resets, 3U);           // target 0
-  // 96.2 % before the ambiguity memory (449a9a9): it holds 1 s after the mid-turn frames where
-  // two rival triples (both sets and a stray LED in view) explain the image; 85.6 % with it.
-  EXPECT_GE(r.valid_rate, 0.85);
-  // Where both sets give one pose, it is solved from all six LEDs (docs/vision.md, rule 4): 2
-  // such frames at seed 1, joint RMS 0.87 mm against 4.6 mm of the single-set poses.
+  // 96.2 % before the ambiguity memory (449a9a9); 85.6 % with it, which held 1 s after the
+  // mid-turn frames where the other set's LEDs were a rival triple; 97.5 % since another set's
+  // LEDs where the pose puts them confirm it (docs/vision.md, "Several LED sets").
+  EXPECT_GE(r.valid_rate, 0.97);
+  // Where both sets give one pose, it is solved from all six LEDs (docs/vision.md, rule 4): 5
+  // such frames at seed 1 (2 before the confirmation), joint RMS 1.4 mm against 4.3 mm of the
+  // single-set poses.
   ASSERT_TRUE(r.joint);
-  EXPECT_GE(r.joint->frames, 2U);
+  EXPECT_GE(r.joint->frames, 5U);
+  EXPECT_LT(r.joint->rms_m, 0.5 * r.joint->single_set_rms_m);
+}
+
+// Four sets of two geometries over a 30 x 15 m hall: never a fix from the wrong set. The
+// issue's 99 % valid is not met yet (docs/accuracy.md, "Several LED sets", fourth part): the
+// figures reached are held as bounds. 92.9 % and no joint fix while every set had the tripod's
+// triplet gates, which refused the mast sets' own triples seen from below and aside.
+TEST(Sites, HallIsNeverWrongAndHeldToItsFigures) {
+  const eval::Row r = evaluateSite("hall", 1);
+  EXPECT_EQ(r.wrong, 0U);
+  EXPECT_EQ(r.identity_errors, 0U);
+  EXPECT_GE(r.valid_rate, 0.96);  // target 0.99
+  ASSERT_TRUE(r.joint);
+  EXPECT_GE(r.joint->frames, 150U);
   EXPECT_LT(r.joint->rms_m, 0.5 * r.joint->single_set_rms_m);
 }
 
