@@ -265,15 +265,25 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
   // the LEDs are in view: rejecting it must not leave another look-alike triple alone to win.
   std::optional<Fix> photometric_rival;
   StageTimings spent = f.timings;
+  // A blob's refined centre depends on the frame and its blobs only: computed once per frame
+  // (on distractors frames dozens of rival triples share a handful of blobs).
+  std::vector<std::optional<cv::Point2d>> refined(blobs_.size());
+  const auto centreOf = [&](int blob) {
+    std::optional<cv::Point2d>& c = refined[static_cast<std::size_t>(blob)];
+    if (!c) {
+      c = cfg.centroid_halo_fraction > 0
+              ? refineCentroid(gray, blobs_, blob, halo_level, kHaloPadPx)
+              : blobs_[static_cast<std::size_t>(blob)].centroid_px;
+    }
+    return *c;
+  };
   // Blobs abc taken as A, B, C: their radii and (refined) centres, not yet resected.
   const auto candidateFix = [&](const std::array<int, 3>& abc) {
     Fix x = f;
     for (int i = 0; i < 3; ++i) {
       x.blob_radius_px[i] = blobs_[abc[i]].radius_px;
       x.blob_area_cov_px2[i] = blobs_[abc[i]].area_cov_px2;
-      x.image_points_px[i] = cfg.centroid_halo_fraction > 0
-                                 ? refineCentroid(gray, blobs_, abc[i], halo_level, kHaloPadPx)
-                                 : blobs_[abc[i]].centroid_px;
+      x.image_points_px[i] = centreOf(abc[i]);
     }
     return x;
   };
