@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 
 #include "bright_scan.hpp"
@@ -63,11 +65,54 @@ BlobStatus findBlobs(const cv::Mat& gray, const cv::Rect& roi_in, int threshold_
   const int t = std::max(threshold_dn, 1);
   const auto level = static_cast<std::uint8_t>(t);
 
-  // Runs of pixels >= t, row by row.
+  // Runs of pixels >= t, row by row. The run being extended keeps its sums in integers (in
+  // registers) and writes them to its Run when it ends: every partial sum is an integer below
+  // 2^53, so the doubles are those of summing pixel by pixel in double, bit for bit, without a
+  // store and reload of the Run's fields per pixel (a bright window is ~20 000 such pixels).
   auto& runs = ws.runs;
   runs.clear();
   ws.row_start.assign(static_cast<std::size_t>(roi.height) + 1, 0);
   bool overflow = false;
+  const std::int64_t below = t - 1;  // a pixel's weight is v - below
+  int open_y = -1;                   // row of the open run (runs.back()); -1: none
+  int open_end = -2;                 // its last pixel so far
+  std::int64_t sum_v = 0;            // sum of v over its pixels
+  std::int64_t sum_vx = 0;           // sum of v * x
+  int peak = 0;                      // brightest pixel
+  const auto close = [&] {
+    if (open_y < 0) return;
+    BlobWorkspace::Run& r = runs.back();
+    r.x1 = open_end;
+    const std::int64_t count = r.x1 - r.x0 + 1;
+    const std::int64_t sum_x = count * (r.x0 + r.x1) / 2;
+    r.w = static_cast<double>(sum_v - below * count);
+    r.wx = static_cast<double>(sum_vx - below * sum_x);
+    r.peak = peak;
+    r.flux = static_cast<double>(sum_v - background_dn * count);
+    open_y = -1;
+  };
+  // Pixels [a, b] of row y, all >= t: the open run goes on, or a new one starts.
+  const auto addRun = [&](const std::uint8_t* row, int y, int a, int b) {
+    if (open_y != y || open_end != a - 1) {
+      close();
+      if (static_cast<int>(runs.size()) >= params.max_runs) {
+        overflow = true;
+        return;
+      }
+      runs.push_back({y, a, a, 0.0, 0.0, 0, 0.0});
+      open_y = y;
+      sum_v = 0;
+      sum_vx = 0;
+      peak = 0;
+    }
+    for (int x = a; x <= b; ++x) {
+      const int v = row[x];
+      sum_v += v;
+      sum_vx += static_cast<std::int64_t>(v) * x;
+      peak = std::max(peak, v);
+    }
+    open_end = b;
+  };
 #if CV_SIMD128
   const cv::v_uint8x16 level_v = cv::v_setall_u8(level);
 #endif
@@ -75,32 +120,24 @@ BlobStatus findBlobs(const cv::Mat& gray, const cv::Rect& roi_in, int threshold_
     const std::uint8_t* row = gray.ptr<std::uint8_t>(y);
     for (int x = x0; x < x1 && !overflow;) {
       const int end = std::min(x + 16, x1);
+      // Bit i: pixel x + i reaches t. A bright block is mostly background: one SIMD compare
+      // per 16 pixels, and a stretch with none skipped at once.
+      unsigned mask = 0;
 #if CV_SIMD128
-      // A bright block is mostly background: skip 16 pixels at a time where none reaches t. The
-      // runs are the same (a skipped pixel would have ended the run before it anyway).
-      if (end - x == 16 && !cv::v_check_any(cv::v_load(row + x) >= level_v)) {
-        x = end;
-        continue;
-      }
+      if (end - x == 16) {
+        mask = static_cast<unsigned>(cv::v_signmask(cv::v_load(row + x) >= level_v));
+      } else
 #endif
-      for (; x < end; ++x) {
-        const int v = row[x];
-        if (v < t) continue;
-        if (runs.empty() || runs.back().y != y || runs.back().x1 != x - 1) {
-          if (static_cast<int>(runs.size()) >= params.max_runs) {
-            overflow = true;
-            return;
-          }
-          runs.push_back({y, x, x, 0.0, 0.0, 0, 0.0});
-        }
-        BlobWorkspace::Run& r = runs.back();
-        const double w = v - t + 1;
-        r.x1 = x;
-        r.w += w;
-        r.wx += w * x;
-        r.peak = std::max(r.peak, v);
-        r.flux += v - background_dn;
+      {
+        for (int i = 0; i < end - x; ++i) mask |= static_cast<unsigned>(row[x + i] >= t) << i;
       }
+      while (mask != 0 && !overflow) {
+        const int a = std::countr_zero(mask);
+        const int len = std::countr_zero(~(mask >> a));  // the set bits from a on
+        addRun(row, y, x + a, x + a + len - 1);
+        mask &= ~((1u << (a + len)) - 1u);  // a + len <= 16
+      }
+      x = end;
     }
   };
   if (bright_blocks) {
@@ -124,6 +161,7 @@ BlobStatus findBlobs(const cv::Mat& gray, const cv::Rect& roi_in, int threshold_
     }
   }
   if (overflow) return BlobStatus::TooMany;
+  close();
   ws.row_start[roi.height] = static_cast<int>(runs.size());
 
   // Join runs that touch (8-connectivity) in consecutive rows.
