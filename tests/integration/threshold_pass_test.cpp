@@ -1,8 +1,10 @@
 // The threshold stage's single pass (issue #15) against the two-pass version it replaced, kept
 // here as the reference: the same ThresholdResult and the same bright blocks, bit for bit, on the
 // golden frames and on every frame of figure_eight and distractors, over the whole frame and over
-// odd regions (tracking windows, thin strips, SIMD tails). The blob stage likewise: its scan skips
-// dark 16-pixel stretches of a bright block, the reference visits every pixel; the same blobs.
+// odd regions (tracking windows, thin strips, SIMD tails); the reference's dense histogram gives
+// the peak that the single pass finds by bisection. The blob stage likewise: its scan skips dark
+// 16-pixel stretches of a bright block and sums a run in integers, the reference visits every
+// pixel and sums in double; the same blobs.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -395,6 +397,10 @@ TEST_P(ThresholdPassScenario, SameAsTheTwoPassReferenceOnEveryFrame) {
   // Other sample strides move the sample rows and columns against the SIMD blocks.
   vision::ThresholdParams odd_stride;
   odd_stride.sample_step = 5;
+  // The peak is found by bisection on counts of the pixels >= a level, in one count when the
+  // brightest level has peak_pixels pixels (saturated LEDs): more of them make it bisect.
+  vision::ThresholdParams wide_peak;
+  wide_peak.peak_pixels = 30;
   Counts counts;
   for (std::size_t i = 0; i < scenario->frameCount(); ++i) {
     const sim::SimFrame f = scenario->frame(i);
@@ -402,6 +408,9 @@ TEST_P(ThresholdPassScenario, SameAsTheTwoPassReferenceOnEveryFrame) {
     ASSERT_TRUE(samePass(f.image, what, {}, counts));
     if (i % 10 == 0) {
       ASSERT_TRUE(samePass(f.image, what + " (sample_step 5)", odd_stride, counts));
+    }
+    if (i % 10 == 5) {
+      ASSERT_TRUE(samePass(f.image, what + " (peak_pixels 30)", wide_peak, counts));
     }
   }
   EXPECT_GE(counts.frames, static_cast<int>(scenario->frameCount()));

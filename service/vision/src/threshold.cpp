@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
+#include <cstdint>
+#include <opencv2/core/hal/intrin.hpp>
 #include <sstream>
 
 #include "bright_scan.hpp"
@@ -19,6 +22,89 @@ std::string validate(const ThresholdParams& p) {
   }
   return why.str();
 }
+
+namespace {
+
+// The pixels >= the floor of the bright blocks: each 16-pixel stretch that holds one (the SIMD
+// part), the pixels of the narrower rest one by one; their count and the brightest of them.
+// Kept per thread (thread_local below) so that a frame allocates nothing once they have grown.
+class BrightPixels {
+ public:
+  void clear() {
+    stretches_.clear();
+    loose_.clear();
+    count_ = 0;
+    loose_max_ = 0;
+#if CV_SIMD128
+    stretch_max_ = cv::v_setzero_u8();
+#endif
+  }
+
+  // Pixels [p, p + n) of one bright block.
+  void collect(const std::uint8_t* p, int n, std::uint8_t floor_dn) {
+    int x = 0;
+#if CV_SIMD128
+    const cv::v_uint8x16 lv = cv::v_setall_u8(floor_dn);
+    for (; x + 16 <= n; x += 16) {
+      const cv::v_uint8x16 v = cv::v_load(p + x);
+      const int mask = cv::v_signmask(v >= lv);
+      if (mask == 0) continue;
+      stretches_.push_back(p + x);
+      count_ += std::popcount(static_cast<unsigned>(mask));
+      // A pixel brighter than the stretch's one >= floor is >= floor itself.
+      stretch_max_ = cv::v_max(stretch_max_, v);
+    }
+#endif
+    for (; x < n; ++x) {
+      if (p[x] < floor_dn) continue;
+      loose_.push_back(p[x]);
+      ++count_;
+      loose_max_ = std::max(loose_max_, p[x]);
+    }
+  }
+
+  int count() const {
+    return count_;
+  }  // pixels >= floor
+
+  // The brightest pixel (>= floor if count() > 0).
+  int brightest() const {
+    int m = loose_max_;
+#if CV_SIMD128
+    m = std::max<int>(m, cv::v_reduce_max(stretch_max_));
+#endif
+    return m;
+  }
+
+  // Pixels >= level, for a level >= the floor (a stretch's pixels below the floor are below it).
+  int countAtLeast(std::uint8_t level) const {
+    int n = 0;
+    std::size_t i = 0;
+#if CV_SIMD128
+    const cv::v_uint8x16 lv = cv::v_setall_u8(level);
+    while (i < stretches_.size()) {
+      // At most 255 stretches per lane before the 8-bit counts are summed.
+      const std::size_t stop = std::min(stretches_.size(), i + 255);
+      cv::v_uint8x16 acc = cv::v_setzero_u8();
+      for (; i < stop; ++i) acc = cv::v_sub_wrap(acc, cv::v_load(stretches_[i]) >= lv);
+      n += static_cast<int>(cv::v_reduce_sum(acc));
+    }
+#endif
+    for (const std::uint8_t v : loose_) n += v >= level ? 1 : 0;
+    return n;
+  }
+
+ private:
+  std::vector<const std::uint8_t*> stretches_;  // 16-pixel stretches with a pixel >= floor
+  std::vector<std::uint8_t> loose_;             // pixels >= floor outside those stretches
+  int count_ = 0;                               // pixels >= floor
+  std::uint8_t loose_max_ = 0;                  // the brightest of loose_
+#if CV_SIMD128
+  cv::v_uint8x16 stretch_max_ = cv::v_setzero_u8();  // lane-wise maximum of the stretches
+#endif
+};
+
+}  // namespace
 
 ThresholdResult histogramThreshold(const cv::Mat& gray, const cv::Rect& roi_in,
                                    const ThresholdParams& p, std::vector<BrightBlock>* blocks) {
@@ -70,33 +156,50 @@ ThresholdResult histogramThreshold(const cv::Mat& gray, const cv::Rect& roi_in,
     return r;
   }
 
-  // 2. Dense histogram of the pixels that could be LED pixels, from the rows whose maximum
-  // reaches the floor only (a row below it has no bright block): usually a few dozen rows, still
-  // in cache. A frame with many bright rows (a sunlit window) pays a second look at those.
+  // 2. The pixels that could be LED pixels, from the rows whose maximum reaches the floor only
+  // (a row below it has no bright block): usually a few dozen rows, still in cache. A frame with
+  // many bright rows (a sunlit window) pays a second look at those. In the bright blocks, one
+  // SIMD compare per 16 pixels finds the stretches holding a pixel >= floor: they are kept for
+  // step 3, with their count; the few pixels of a row's tail narrower than 16 are kept one by one.
   const int floor_dn = background + p.min_contrast_dn;
   if (floor_dn > 255) return r;
-  std::array<int, 256> bright{};
   const auto level = static_cast<std::uint8_t>(floor_dn);
+  thread_local BrightPixels bright;
+  bright.clear();
   for (int y = roi.y; y < roi.y + roi.height; ++y) {
     if (row_max[y - roi.y] < level) continue;
     const std::uint8_t* row = gray.ptr<std::uint8_t>(y) + roi.x;
     detail::forEachBrightBlock(row, roi.width, level, [&](int x0, int x1) {
-      for (int x = x0; x < x1; ++x) ++bright[row[x]];
+      bright.collect(row + x0, x1 - x0, level);
       if (blocks) blocks->push_back({y, roi.x + x0, roi.x + x1});
     });
   }
-  int total = 0;
-  for (int v = floor_dn; v < 256; ++v) total += bright[v];
-  r.bright_pixels = total;
+  r.bright_pixels = bright.count();
 
-  // 3. The peak: the brightest level that at least peak_pixels pixels reach.
-  int reached = 0;
-  int peak = 255;
-  for (; peak >= floor_dn; --peak) {
-    reached += bright[peak];
-    if (reached >= p.peak_pixels) break;
+  // 3. The peak: the brightest level that at least peak_pixels pixels reach. Counting the pixels
+  // >= a level is one SIMD compare per kept stretch, so the level is found by bisection between
+  // the floor and the brightest pixel (one count when the brightest level alone has enough
+  // pixels, as saturated LEDs do; at most 9): the same level as a histogram's, without one
+  // increment per bright pixel (a sunlit window has ~20 000, most into one bin, each waiting for
+  // the one before).
+  if (bright.count() < p.peak_pixels) return r;  // too few bright pixels: no LED peak
+  const auto enough = [&](int v) {
+    return bright.countAtLeast(static_cast<std::uint8_t>(v)) >= p.peak_pixels;
+  };
+  int peak = bright.brightest();
+  if (!enough(peak)) {
+    int lo = floor_dn;  // enough(lo): count() >= peak_pixels
+    int hi = peak - 1;  // the peak is at most this
+    while (lo < hi) {
+      const int mid = (lo + hi + 1) / 2;
+      if (enough(mid)) {
+        lo = mid;
+      } else {
+        hi = mid - 1;
+      }
+    }
+    peak = lo;
   }
-  if (peak < floor_dn) return r;  // too few bright pixels: no LED peak
   r.peak_dn = peak;
 
   // 4. Just below the peak, at a fixed fraction of the contrast.

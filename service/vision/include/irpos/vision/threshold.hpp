@@ -4,13 +4,14 @@
 // the bright end of the histogram, and the threshold is set below that peak.
 //  1. background b = median of a sparse sample (every `sample_step`-th pixel of every
 //     `sample_step`-th row): the LEDs cover far too few pixels to move it.
-//  2. only pixels >= floor = b + min_contrast can belong to an LED; they are histogrammed densely
-//     (the scan skips dark 64-pixel blocks with SIMD, which is why this is ~20x faster than a full
-//     cv::calcHist).
+//  2. only pixels >= floor = b + min_contrast can belong to an LED; they are counted densely
+//     (the scan skips dark 64-pixel blocks and 16-pixel stretches with SIMD, which is why this is
+//     ~20x faster than a full cv::calcHist).
 // Steps 1 and 2 share one sequential pass over the frame: it takes the sample rows' sample and
 // every row's maximum (SIMD); only the rows whose maximum reaches the floor are then looked at
 // again for their bright blocks. The result is the same as two separate passes, bit for bit.
-//  3. peak P = the brightest level reached by at least `peak_pixels` pixels.
+//  3. peak P = the brightest level reached by at least `peak_pixels` pixels (found by bisection
+//     on SIMD counts of the pixels >= a level: the level a histogram of them gives).
 //  4. threshold T = max(floor, P - contrast_ratio * (P - b)): "just below the peak", at a fixed
 //     fraction of the LED contrast so the blob edge sits at the same relative brightness at any
 //     range (0.5: the half-maximum contour).
