@@ -1,4 +1,6 @@
 // The cv::VideoCapture reader that file:, v4l2: and gst: share, converted to 8-bit mono.
+#include <spdlog/fmt/fmt.h>
+
 #include <condition_variable>
 #include <mutex>
 #include <opencv2/imgcodecs.hpp>
@@ -179,9 +181,9 @@ class CaptureSource final : public FrameSource {
         return std::nullopt;
       case ReadResult::Outcome::kStalled:
         setState(SourceState::kLost,
-                 uri() + ": no frame from the camera for " +
-                     std::to_string(std::chrono::duration<double>(stall_timeout_).count()) +
-                     " s (stalled; camera_stall_timeout_s)");
+                 fmt::format("{}: no frame from the camera for {:g} s (stalled; "
+                             "camera_stall_timeout_s)",
+                             uri(), std::chrono::duration<double>(stall_timeout_).count()));
         return std::nullopt;
     }
     cv::Mat& raw = read.raw;

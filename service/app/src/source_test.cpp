@@ -271,7 +271,7 @@ TEST(GstSource, ACameraThatStallsIsLostAndReopened) {
     while (camera->next()) {
     }
     EXPECT_EQ(camera->state(), SourceState::kLost);
-    EXPECT_NE(camera->lastError().find("no frame from the camera for 0.5"), std::string::npos)
+    EXPECT_NE(camera->lastError().find("no frame from the camera for 0.5 s (stalled"), std::string::npos)
         << camera->lastError();
     EXPECT_NE(camera->lastError().find("camera_stall_timeout_s"), std::string::npos);
 
