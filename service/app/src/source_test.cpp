@@ -271,7 +271,8 @@ TEST(GstSource, ACameraThatStallsIsLostAndReopened) {
     while (camera->next()) {
     }
     EXPECT_EQ(camera->state(), SourceState::kLost);
-    EXPECT_NE(camera->lastError().find("no frame from the camera for 0.5 s (stalled"), std::string::npos)
+    EXPECT_NE(camera->lastError().find("no frame from the camera for 0.5 s (stalled"),
+              std::string::npos)
         << camera->lastError();
     EXPECT_NE(camera->lastError().find("camera_stall_timeout_s"), std::string::npos);
 
@@ -330,14 +331,18 @@ TEST(Sources, OnlyLiveSourcesReconnect) {
   EXPECT_TRUE(sim->next());
 }
 
+// Writes a 5-frame 64x48 colour MJPG clip whose frames differ; false when OpenCV cannot.
+bool writeClip(const std::string& path) {
+  cv::VideoWriter w(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 60, {64, 48}, true);
+  if (!w.isOpened()) return false;
+  for (int i = 0; i < 5; ++i) w.write(cv::Mat(48, 64, CV_8UC3, cv::Scalar(i * 40, 0, 0)));
+  return true;
+}
+
 TEST(FileSource, VideoIsReadAsMono) {
   const TempDir tmp;
   const auto path = (tmp.path() / "clip.avi").string();
-  {
-    cv::VideoWriter w(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 60, {64, 48}, true);
-    if (!w.isOpened()) GTEST_SKIP() << "OpenCV cannot write MJPG AVI here";
-    for (int i = 0; i < 5; ++i) w.write(cv::Mat(48, 64, CV_8UC3, cv::Scalar(i * 40, 0, 0)));
-  }
+  if (!writeClip(path)) GTEST_SKIP() << "OpenCV cannot write MJPG AVI here";
   SourceOptions o;
   o.realtime = false;
   auto src = openSource("file:" + path, o);
@@ -359,11 +364,7 @@ TEST(FileSource, VideoIsReadAsMono) {
 TEST(LiveCapture, ReadsComeFromTheReaderThreadInOrder) {
   const TempDir tmp;
   const auto path = (tmp.path() / "clip.avi").string();
-  {
-    cv::VideoWriter w(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 60, {64, 48}, true);
-    if (!w.isOpened()) GTEST_SKIP() << "OpenCV cannot write MJPG AVI here";
-    for (int i = 0; i < 5; ++i) w.write(cv::Mat(48, 64, CV_8UC3, cv::Scalar(i * 40, 0, 0)));
-  }
+  if (!writeClip(path)) GTEST_SKIP() << "OpenCV cannot write MJPG AVI here";
   auto camera = detail::captureSource("clip", cv::VideoCapture(path, cv::CAP_FFMPEG), true, false);
   std::uint64_t n = 0;
   std::int64_t last_stamp = 0;
