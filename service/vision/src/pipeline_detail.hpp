@@ -6,8 +6,10 @@
 #include <chrono>
 #include <opencv2/core.hpp>
 #include <optional>
+#include <span>
 #include <string_view>
 
+#include "irpos/vision/blobs.hpp"
 #include "irpos/vision/camera_model.hpp"
 #include "irpos/vision/fix.hpp"
 #include "irpos/vision/geometry.hpp"
@@ -43,6 +45,21 @@ inline Fix rejected(Fix f, FixStatus status, std::string_view detail) {
   f.detail = detail;
   return f;
 }
+
+// What a pose predicts besides its own triple (the LEDs' floor reflections, another set's LEDs),
+// checked against the frame: of `points` (metres, in the frame that `camera_from_points` maps to
+// the camera), how many project inside the image and how many of those land on a blob outside
+// the triple `abc`, within max(2 px, half the blob's radius). With `distinct`, each point needs a
+// blob of its own (two LEDs are never one blob); without, a blob may serve several points.
+struct ProjectedMatch {
+  int in_view = 0;  // points that project inside the image
+  int matched = 0;  // of those, points with a blob where they project
+};
+
+ProjectedMatch matchProjected(const CameraModel& camera, const Pose& camera_from_points,
+                              std::span<const Eigen::Vector3d> points,
+                              const std::vector<Blob>& blobs, const std::array<int, 3>& abc,
+                              bool distinct);
 
 // sqrt of the largest eigenvalue of a covariance: the worst-direction 1-sigma.
 double maxSigma(const Eigen::Matrix3d& cov);

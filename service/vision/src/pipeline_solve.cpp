@@ -19,6 +19,32 @@ using detail::rejected;
 
 namespace detail {
 
+ProjectedMatch matchProjected(const CameraModel& camera, const Pose& camera_from_points,
+                              std::span<const Eigen::Vector3d> points,
+                              const std::vector<Blob>& blobs, const std::array<int, 3>& abc,
+                              bool distinct) {
+  ProjectedMatch m;
+  std::vector<int> taken(abc.begin(), abc.end());  // blobs no point may land on
+  for (const Eigen::Vector3d& p : points) {
+    const auto px = project(camera, camera_from_points * p);
+    if (!px || px->x < 0 || px->y < 0 || px->x > camera.width_px - 1 ||
+        px->y > camera.height_px - 1) {
+      continue;  // out of the image: says nothing
+    }
+    ++m.in_view;
+    for (int b = 0; b < static_cast<int>(blobs.size()); ++b) {
+      if (std::find(taken.begin(), taken.end(), b) != taken.end()) continue;
+      const double reach = std::max(2.0, 0.5 * blobs[b].radius_px);
+      if (cv::norm(blobs[b].centroid_px - *px) < reach) {
+        ++m.matched;
+        if (distinct) taken.push_back(b);
+        break;
+      }
+    }
+  }
+  return m;
+}
+
 double maxSigma(const Eigen::Matrix3d& cov) {
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov, Eigen::EigenvaluesOnly);
   return std::sqrt(std::max(0.0, eig.eigenvalues().maxCoeff()));
@@ -33,27 +59,11 @@ bool Pipeline::mirrorConfirmed(const Fix& fix, const std::array<int, 3>& abc) co
   // pose is right. Mixed-up triples predict them where there is nothing.
   const Pose camera_from_tripod =
       (tripod_from_world_ * Pose{fix.orientation, fix.position_m}).inverse();
-  const auto leds = config_.leds.imageOrder();
-  int in_view = 0;
-  int matched = 0;
-  for (const auto& led : leds) {
-    const auto px =
-        project(config_.camera, camera_from_tripod * (led - Eigen::Vector3d(0, 0, 2 * h)));
-    if (!px || px->x < 0 || px->y < 0 || px->x > config_.camera.width_px - 1 ||
-        px->y > config_.camera.height_px - 1) {
-      continue;
-    }
-    ++in_view;
-    for (int b = 0; b < static_cast<int>(blobs_.size()); ++b) {
-      if (b == abc[0] || b == abc[1] || b == abc[2]) continue;
-      const double reach = std::max(2.0, 0.5 * blobs_[b].radius_px);
-      if (cv::norm(blobs_[b].centroid_px - *px) < reach) {
-        ++matched;
-        break;
-      }
-    }
-  }
-  return in_view > 0 && matched == in_view;
+  std::array<Eigen::Vector3d, 3> reflections = config_.leds.imageOrder();
+  for (auto& led : reflections) led -= Eigen::Vector3d(0, 0, 2 * h);
+  const auto m = detail::matchProjected(config_.camera, camera_from_tripod, reflections, blobs_,
+                                        abc, /*distinct=*/false);
+  return m.in_view > 0 && m.matched == m.in_view;
 }
 
 bool Pipeline::otherSetConfirmed(const Fix& fix, const std::array<int, 3>& abc) const {
@@ -63,29 +73,11 @@ bool Pipeline::otherSetConfirmed(const Fix& fix, const std::array<int, 3>& abc) 
   // is nothing, or onto this pose's own blobs.
   const Pose camera_from_world = Pose{fix.orientation, fix.position_m}.inverse();
   for (const auto& set : config_.other_sets_world_m) {
-    std::array<int, 3> hit{-1, -1, -1};
-    int in_view = 0;
-    bool all = true;
-    for (int k = 0; k < 3 && all; ++k) {
-      const auto px = project(config_.camera, camera_from_world * set[k]);
-      if (!px || px->x < 0 || px->y < 0 || px->x > config_.camera.width_px - 1 ||
-          px->y > config_.camera.height_px - 1) {
-        continue;  // out of the image: says nothing
-      }
-      ++in_view;
-      for (int b = 0; b < static_cast<int>(blobs_.size()); ++b) {
-        if (b == abc[0] || b == abc[1] || b == abc[2] || b == hit[0] || b == hit[1]) continue;
-        const double reach = std::max(2.0, 0.5 * blobs_[b].radius_px);
-        if (cv::norm(blobs_[b].centroid_px - *px) < reach) {
-          hit[k] = b;
-          break;
-        }
-      }
-      all = hit[k] >= 0;
-    }
+    const auto m = detail::matchProjected(config_.camera, camera_from_world, set, blobs_, abc,
+                                          /*distinct=*/true);
     // Two LEDs where the pose puts them, each within ~2 px: a chance coincidence of two blobs of
     // the frame is ~1e-6 (40 blobs in 752 x 480 px); one could be a stray.
-    if (all && in_view >= 2) return true;
+    if (m.in_view >= 2 && m.matched == m.in_view) return true;
   }
   return false;
 }

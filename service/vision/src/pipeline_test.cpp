@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 #include <string>
 
+#include "pipeline_detail.hpp"
 #include "test_frames.hpp"
 #include "test_poses.hpp"
 
@@ -353,6 +354,39 @@ TEST(Pipeline, InvalidConfigurationThrowsWithTheReason) {
   config = VisionConfig{};
   config.camera = CameraModel{};  // missing calibration
   EXPECT_THROW(Pipeline{config}, std::invalid_argument);
+}
+
+// What mirrorConfirmed and otherSetConfirmed ask of a pose: points out of the image say nothing,
+// the triple's own blobs never count, and with `distinct` two points never share a blob.
+TEST(MatchProjected, CountsPointsInViewAndTheBlobsWhereTheyLand) {
+  const CameraModel cam = CameraModel::reference();
+  const Pose camera_from_points{};  // the points are in the camera frame
+  const auto at = [&](const Eigen::Vector3d& p) {
+    Blob b;
+    b.centroid_px = *project(cam, p);
+    b.radius_px = 2;
+    return b;
+  };
+  const Eigen::Vector3d on_blob(0.1, 0.0, 5.0);
+  const Eigen::Vector3d on_triple(-0.2, 0.1, 5.0);
+  const Eigen::Vector3d on_nothing(0.0, -0.3, 5.0);
+  const Eigen::Vector3d behind(0.0, 0.0, -5.0);
+  const std::vector<Blob> blobs = {at(on_triple), at(on_blob), at(Eigen::Vector3d(1, 1, 5))};
+  const std::array<int, 3> abc = {0, 5, 6};
+
+  const std::array<Eigen::Vector3d, 4> points = {on_blob, on_triple, on_nothing, behind};
+  auto m = detail::matchProjected(cam, camera_from_points, points, blobs, abc, false);
+  EXPECT_EQ(m.in_view, 3);
+  EXPECT_EQ(m.matched, 1);  // on_triple's blob is the triple's own
+
+  // Two points onto one blob (within its reach of 2 px): both count unless they must be distinct.
+  const Eigen::Vector3d beside = on_blob + Eigen::Vector3d(0.001, 0, 0);
+  const std::array<Eigen::Vector3d, 2> pair = {on_blob, beside};
+  m = detail::matchProjected(cam, camera_from_points, pair, blobs, abc, false);
+  EXPECT_EQ(m.in_view, 2);
+  EXPECT_EQ(m.matched, 2);
+  m = detail::matchProjected(cam, camera_from_points, pair, blobs, abc, true);
+  EXPECT_EQ(m.matched, 1);
 }
 
 }  // namespace
