@@ -31,6 +31,8 @@ FixRecord toFixRecord(const FrameView& frame, std::int64_t now_system_ns) {
   r.orientation = f.orientation;
   r.range_m = f.range_m;
   r.led_set = f.led_set;
+  r.joint_led_set = f.joint_led_set;
+  r.leds_in_pose = f.leds_in_pose;
   r.sigma_m = f.position_cov_m2.diagonal().cwiseMax(0.0).cwiseSqrt();
   r.residual_px = f.residual_px;
   for (std::size_t i = 0; i < 3; ++i) {
@@ -95,6 +97,9 @@ std::string fixJson(const FixRecord& f) {
                {"orientation_q", q ? json{q->w(), q->x(), q->y(), q->z()} : json(nullptr)},
                {"range_m", f.range_m},
                {"led_set", f.led_set == vision::kNoLedSet ? json(nullptr) : json(f.led_set)},
+               {"joint_led_set",
+                f.joint_led_set == vision::kNoLedSet ? json(nullptr) : json(f.joint_led_set)},
+               {"leds_in_pose", f.leds_in_pose},
                {"sigma_m", vec(f.sigma_m)},
                {"residual_px", f.residual_px},
                {"image_points_px", points},

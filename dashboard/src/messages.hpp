@@ -23,6 +23,9 @@ struct FixRecord {
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // world_from_camera
   double range_m = 0;                                               // tripod origin to camera, m
   std::uint8_t led_set = vision::kNoLedSet;  // LED set of the pose (site map id), none: 255
+  // The second set of a pose solved jointly from two sets' LEDs (Fix::joint_led_set), none: 255.
+  std::uint8_t joint_led_set = vision::kNoLedSet;
+  int leds_in_pose = 0;  // LEDs the pose rests on: 3 from one set, 6 from two, 0 without a pose
   Eigen::Vector3d sigma_m = Eigen::Vector3d::Zero();  // sqrt of the covariance diagonal, m
   double residual_px = 0;                             // RMS reprojection error, pixels
   std::array<Eigen::Vector2d, 3> image_points_px{};   // A, B, C (right, front, left), px

@@ -6,6 +6,8 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
+#include "irpos/channels/channels.hpp"
+
 namespace irpos::dashboard {
 namespace {
 
@@ -44,6 +46,8 @@ TEST(Messages, FixRecordAndJson) {
   EXPECT_EQ(j["orientation_q"], json::array({0.5, 0.5, 0.5, 0.5}));
   EXPECT_DOUBLE_EQ(j["range_m"].get<double>(), 3.2);
   EXPECT_EQ(j["led_set"], 2);
+  EXPECT_TRUE(j["joint_led_set"].is_null());  // one set's LEDs
+  EXPECT_EQ(j["leds_in_pose"], 0);
   EXPECT_NEAR(j["sigma_m"][0].get<double>(), 0.02, 1e-12);
   EXPECT_NEAR(j["sigma_m"][2].get<double>(), 0.04, 1e-12);
   EXPECT_EQ(j["image_points_px"][2], json::array({5.0, 6.0}));
@@ -53,6 +57,29 @@ TEST(Messages, FixRecordAndJson) {
 
   const FrameView no_truth{image, fix, blobs, 0, nullptr};
   EXPECT_TRUE(json::parse(fixJson(toFixRecord(no_truth, 0)))["truth_m"].is_null());
+}
+
+// A pose from two sets' LEDs says so (issue #16: the joint fields on the dashboard and in
+// Foxglove), and every field of the fix message is described by the Foxglove channel's schema.
+TEST(Messages, JointFixNamesBothSetsAndTheSchemaDescribesEveryField) {
+  vision::Fix fix;
+  fix.status = vision::FixStatus::Ok;
+  fix.led_set = 1;
+  fix.joint_led_set = 2;
+  fix.leds_in_pose = 6;
+  const cv::Mat image;
+  const std::vector<vision::Blob> blobs;
+  const json j = json::parse(fixJson(toFixRecord({image, fix, blobs, 0, nullptr}, 0)));
+  EXPECT_EQ(j["led_set"], 1);
+  EXPECT_EQ(j["joint_led_set"], 2);
+  EXPECT_EQ(j["leds_in_pose"], 6);
+
+  const channels::Channel* row = channels::findChannel("/irpos/fix_json");
+  ASSERT_NE(row, nullptr);
+  const json schema = json::parse(row->schema);
+  for (const auto& [key, value] : j.items()) {
+    EXPECT_TRUE(schema["properties"].contains(key)) << key << " is not in the fix_json schema";
+  }
 }
 
 TEST(Messages, HelloAndStatus) {

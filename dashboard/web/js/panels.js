@@ -82,9 +82,11 @@ export function showFix(fix) {
   rows.push(row([[sigma, false], ['', true], ['', true]], 'σ x/y/z (mm)'));
   rows.push(row([[fmt(fix.residual_px, 2), false], ['', true], ['', true]], 'residual (px)'));
   // The site map's set whose LEDs gave the pose (fix.led_set; null: no pose, or several sets
-  // explain the frame and none is guessed).
-  rows.push(row([[fix.led_set == null ? DASH : String(fix.led_set), false], ['', true],
-    ['', true]], 'LED set'));
+  // explain the frame and none is guessed), and the second set of a joint solve with its LED count.
+  const sets = fix.led_set == null ? DASH
+    : fix.joint_led_set == null ? String(fix.led_set)
+      : `${fix.led_set} + ${fix.joint_led_set} (${fix.leds_in_pose} LEDs)`;
+  rows.push(row([[sets, false], ['', true], ['', true]], 'LED set'));
   rows.push(row([[`${fmt(fix.latency_ms, 1)} / ${fmt(fix.processing_ms, 2)}`, false], ['', true],
     ['', true]], 'latency / proc. (ms)'));
   byId('fix-rows').replaceChildren(...rows);
