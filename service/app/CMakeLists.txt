@@ -37,7 +37,8 @@ if(IRPOS_BUILD_TESTS)
     src/frame_slot_test.cpp
     src/stats_test.cpp)
   target_link_libraries(irpos_app_tests
-    PRIVATE irpos_service_core irpos_replay irpos_test_support opencv_imgcodecs opencv_videoio CLI11::CLI11
+    PRIVATE irpos_service_core irpos_sim irpos_replay irpos_test_support opencv_imgcodecs opencv_videoio
+    CLI11::CLI11
     GTest::gtest_main irpos_warnings)
   target_compile_definitions(irpos_app_tests PRIVATE
     IRPOS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"

@@ -5,7 +5,8 @@
 
 # Frame source (irpos-service --help lists the same):
 #   sim:<scenario>   built-in simulator at its frame rate (distance_sweep, figure_eight,
-#                    distractors, roll, occlusion)
+#                    distractors, roll, occlusion, ...; hall, handover, look_alike bring their
+#                    own site map of several LED sets, flight volume and roll/pitch bounds)
 #   dir:<folder>     replay folder (docs/replay-format.md) at its recorded pace; unreadable
 #                    frames are skipped
 #   file:<video>     video file, converted to mono, at its frame rate

@@ -215,6 +215,20 @@ SourceOptions sourceOptions(const ServiceConfig& config, const vision::CameraMod
   return o;
 }
 
+std::optional<vision::SiteMap> applySourceSite(ServiceConfig& config) {
+  const SourceUri uri = parseSourceUri(config.source);
+  if (uri.kind->site == nullptr) return std::nullopt;
+  std::optional<SourceSite> own = uri.kind->site(uri.target);
+  if (!own) return std::nullopt;
+  VisionSettings& v = config.vision;
+  v.volume_min_m = own->volume_min_m;
+  v.volume_max_m = own->volume_max_m;
+  v.max_abs_roll_deg = own->max_abs_roll_deg;
+  v.max_abs_pitch_deg = own->max_abs_pitch_deg;
+  v.led_height_above_floor_m = own->led_height_above_floor_m;
+  return std::move(own->map);
+}
+
 bool dropsLateFrames(const ServiceConfig& config) {
   return config.drop_late_frames || parseSourceUri(config.source).kind->live;
 }

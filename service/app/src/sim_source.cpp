@@ -75,11 +75,26 @@ std::unique_ptr<FrameSource> openSim(const std::string& uri, const std::string& 
 }
 
 std::vector<std::string> checkScenario(const std::string& name) {
-  const auto names = sim::scenarioNames();
+  auto names = sim::scenarioNames();
+  const auto site_names = sim::siteScenarioNames();
+  names.insert(names.end(), site_names.begin(), site_names.end());
   if (std::find(names.begin(), names.end(), name) != names.end()) return {};
   std::string known;
   for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
   return {"names unknown scenario '" + name + "' (known: " + known + ")"};
+}
+
+// hall, look_alike, handover: several LED sets, with their own flight area; no floor reflections
+// (the simulator draws none for them: the sets stand at different heights).
+std::optional<SourceSite> scenarioSite(const std::string& name) {
+  const std::optional<sim::SiteSpec> spec = sim::scenarioSite(name);
+  if (!spec) return std::nullopt;
+  return SourceSite{.map = spec->map,
+                    .volume_min_m = spec->volume_min_m,
+                    .volume_max_m = spec->volume_max_m,
+                    .max_abs_roll_deg = spec->max_abs_roll_deg,
+                    .max_abs_pitch_deg = spec->max_abs_pitch_deg,
+                    .led_height_above_floor_m = 0};
 }
 
 }  // namespace
@@ -89,13 +104,15 @@ SourceScheme simScheme() {
           .target = "<scenario>",
           .help =
               "built-in simulator at its frame rate (distance_sweep, figure_eight, "
-              "distractors, roll, occlusion)",
+              "distractors, roll, occlusion, ...; hall, handover, look_alike bring their own "
+              "site map of several LED sets)",
           .default_target = "figure_eight",
           .live = false,
           .truth = true,
           .open = openSim,
           .check = checkScenario,
-          .calibration = nullptr};
+          .calibration = nullptr,
+          .site = scenarioSite};
 }
 
 }  // namespace irpos::app::detail

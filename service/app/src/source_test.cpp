@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "irpos/app/config.hpp"
+#include "irpos/sim/scenario.hpp"
 #include "irpos/testing/temp_dir.hpp"
 #include "sources_detail.hpp"
 
@@ -195,6 +196,42 @@ TEST(Sources, TableIsInTheReadmeAndHelp) {
   EXPECT_TRUE(findSourceScheme("sim")->truth);
   EXPECT_FALSE(ServiceConfig{}.drop_late_frames);
   EXPECT_FALSE(loadConfig(IRPOS_APP_EXAMPLE_YAML).drop_late_frames);
+}
+
+// sim:hall (issue #16): a scenario of several LED sets brings its own flight area, so the service
+// runs it as irpos-eval does; a site map file beside it would be a second scene and is refused.
+TEST(Sources, ASiteScenarioBringsItsOwnFlightArea) {
+  ServiceConfig c;
+  c.source = "sim:hall";
+  EXPECT_TRUE(validate(c).empty());
+  const sim::SiteSpec hall = *sim::scenarioSite("hall");
+  c.vision.led_height_above_floor_m = 1.2;
+  const std::optional<vision::SiteMap> site = applySourceSite(c);
+  ASSERT_TRUE(site.has_value());
+  ASSERT_EQ(site->sets.size(), hall.map.sets.size());
+  EXPECT_EQ(site->sets[3].id, hall.map.sets[3].id);
+  EXPECT_EQ(c.vision.volume_min_m, hall.volume_min_m);
+  EXPECT_EQ(c.vision.volume_max_m, hall.volume_max_m);
+  EXPECT_EQ(c.vision.max_abs_pitch_deg, hall.max_abs_pitch_deg);
+  EXPECT_EQ(c.vision.led_height_above_floor_m, 0);  // the simulator draws no floor there
+
+  SourceOptions o;
+  o.realtime = false;
+  const auto frame = openSource(c.source, o)->next();
+  ASSERT_TRUE(frame.has_value());
+  EXPECT_EQ(frame->image.cols, 752);
+  EXPECT_TRUE(frame->truth.has_value());
+
+  c.site = "site.yaml";
+  const auto problems = validate(c);
+  ASSERT_FALSE(problems.empty());
+  EXPECT_NE(problems.front().find("brings its own site map (4 LED sets)"), std::string::npos)
+      << problems.front();
+
+  ServiceConfig one;  // sim:figure_eight: the one tripod, the config as it is
+  const Eigen::Vector3d volume = one.vision.volume_max_m;
+  EXPECT_FALSE(applySourceSite(one).has_value());
+  EXPECT_EQ(one.vision.volume_max_m, volume);
 }
 
 // gst: a camera behind a GStreamer pipeline. videotestsrc (gstreamer1.0-plugins-base, which

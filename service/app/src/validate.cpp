@@ -177,6 +177,14 @@ std::vector<std::string> validate(const ServiceConfig& c) {
         e.push_back("source: " + q(c.source) + " " + p);
       }
     }
+    // Two site maps would be two scenes: the frames show the source's.
+    if (!c.site.empty() && uri.kind->site != nullptr) {
+      if (const auto own = uri.kind->site(uri.target)) {
+        e.push_back("site: " + q(c.site) + " given, but source " + q(c.source) +
+                    " brings its own site map (" + std::to_string(own->map.sets.size()) +
+                    " LED sets): leave site empty");
+      }
+    }
   } catch (const SourceError& ex) {
     e.push_back(std::string("source: ") + ex.what());
   }

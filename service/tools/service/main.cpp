@@ -63,6 +63,9 @@ int main(int argc, char** argv) {
 
   app::ServiceConfig config;
   vision::CameraModel camera;
+  // A source that defines its own flight area (sim:hall): applied to the config before anything
+  // reads it, so the pipeline, the dashboard and irpos/site all see the source's scene.
+  std::optional<vision::SiteMap> source_site;
   try {
     if (!config_path.empty()) config = app::loadConfig(config_path);
     app::applyOverrides(config, overrides);
@@ -72,6 +75,7 @@ int main(int argc, char** argv) {
       return kExitBadConfig;
     }
     camera = app::resolveCamera(config);
+    source_site = app::applySourceSite(config);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return kExitBadConfig;
@@ -123,7 +127,11 @@ int main(int argc, char** argv) {
 
   runtime::ServiceOptions service_options = runtime::serviceOptions(config);
   if (photometry) service_options.photometry = &*photometry;
-  if (!config.site.empty()) {
+  if (source_site) {
+    spdlog::info("site: {} LED sets of {} (its flight volume and roll/pitch bounds)",
+                 source_site->sets.size(), config.source);
+    service_options.site = std::move(source_site);
+  } else if (!config.site.empty()) {
     vision::SiteMap site;
     if (const auto problems = app::loadSiteMap(config.site, site); !problems.empty()) {
       // validate() read it a moment ago: it changed since.

@@ -247,6 +247,11 @@ vision::CameraModel resolveCamera(const ServiceConfig& config);
 // The options for the service's source: loop, exposure and gain from the config; the camera and
 // tripod of the pipeline (resolveCamera), so simulated frames match what the pipeline expects.
 SourceOptions sourceOptions(const ServiceConfig& config, const vision::CameraModel& camera);
+// A source that defines its own flight area (SourceScheme::site, e.g. sim:hall): its flight
+// volume, level-flight bounds and floor replace the config's (config.vision), and its site map
+// is returned for the pipeline; nullopt (config unchanged) for any other source. For a
+// validated config (validate() refuses a site map file beside such a source).
+std::optional<vision::SiteMap> applySourceSite(ServiceConfig& config);
 // Whether frames the vision thread has not taken yet are dropped (latest wins): for a live source,
 // or when drop_late_frames asks for it. Otherwise the source waits (back-pressure).
 bool dropsLateFrames(const ServiceConfig& config);

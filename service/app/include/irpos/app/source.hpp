@@ -18,6 +18,7 @@
 #include "irpos/app/reconnecting_source.hpp"
 #include "irpos/vision/camera_model.hpp"
 #include "irpos/vision/geometry.hpp"
+#include "irpos/vision/site.hpp"
 
 namespace irpos::app {
 
@@ -43,6 +44,18 @@ struct SourceOptions {
   vision::LedLayout leds;                                         // sim: LED layout
   vision::Pose world_from_tripod;                                 // sim: tripod pose
   std::uint64_t seed = 1;                                         // sim: noise seed
+};
+
+// The flight area a source's frames come from when the source defines it (a simulator scenario
+// of several LED sets): what a site map, the flight volume and the level-flight bounds would
+// otherwise have to say, so that the pipeline expects the frames' scene.
+struct SourceSite {
+  vision::SiteMap map;                                     // the LED sets, world frame
+  Eigen::Vector3d volume_min_m = Eigen::Vector3d::Zero();  // flight volume, world frame, metres
+  Eigen::Vector3d volume_max_m = Eigen::Vector3d::Zero();
+  double max_abs_roll_deg = 90;         // level-flight prior: camera roll bound, degrees
+  double max_abs_pitch_deg = 90;        // and pitch bound, degrees
+  double led_height_above_floor_m = 0;  // LEDs above a reflecting floor, metres (0: no floor)
 };
 
 // One kind of source: a row of the table.
@@ -71,6 +84,9 @@ struct SourceScheme {
   std::optional<std::string> (*frame_size_problem)(const std::string& target,
                                                    const vision::CameraModel& camera,
                                                    const std::string& camera_name) = nullptr;
+  // The flight area the target defines (SourceSite), or nullopt. nullptr: this kind defines none
+  // (the configured site map, or the one tripod, is the scene).
+  std::optional<SourceSite> (*site)(const std::string& target) = nullptr;
 };
 
 // Every kind of source, in the order help texts list them.
