@@ -166,9 +166,11 @@ TEST(Accuracy, EveryRivalResectedWindowPanesGivesNoWrongFix) {
 
 // Without the attitude (no flight-controller link): the scenarios whose look-alikes only the
 // attitude tells apart still give wrong fixes (docs/accuracy.md); every other one gives none.
+// stray_leds_hidden 83 and stray_leds 2 before the photometric spread check
+// (docs/accuracy.md "The three blobs' sizes relative to each other").
 TEST(Accuracy, WithoutTheAttitudeOnlyTheLookAlikeScenariosGiveWrongFixes) {
   const std::map<std::string, std::size_t> known{
-      {"stray_leds", 2}, {"stray_leds_hidden", 83}, {"stray_leds_static", 3}};
+      {"stray_leds", 1}, {"stray_leds_hidden", 60}, {"stray_leds_static", 3}};
   for (const std::string& name : sim::scenarioNames()) {
     const Totals t = total(evaluateScenario(name, 1, Attitude::None));
     const auto k = known.find(name);

@@ -69,6 +69,7 @@ std::string validate(const PhotometricParams& p) {
   if (!(p.gate_sigmas > 0)) why << "gate_sigmas must be > 0; ";
   if (!(p.min_sigma_ln > 0)) why << "min_sigma_ln must be > 0; ";
   if (!(p.decisive_chi2 >= 0)) why << "decisive_chi2 must be >= 0; ";
+  if (!(p.max_spread_chi2 >= 0)) why << "max_spread_chi2 must be >= 0 (0: off); ";
   if (!(p.led_axis_tripod.allFinite() && p.led_axis_tripod.norm() > 1e-9)) {
     why << "led_axis_tripod must be a finite non-zero vector; ";
   }
@@ -296,6 +297,47 @@ std::optional<double> photometricChi2(const std::array<LedSighting, 3>& sighting
     chi2 += (e.ln / e.sigma) * (e.ln / e.sigma);
   }
   return chi2;
+}
+
+std::optional<PhotometricSpread> photometricSpread(const std::array<LedSighting, 3>& sightings,
+                                                   const PhotometricModel& model,
+                                                   const PhotometricParams& params) {
+  if (!params.enabled || !model.ready(params)) return std::nullopt;
+  std::array<double, 3> z{};
+  std::array<double, 3> w{};
+  int n = 0;
+  double sum_w = 0;
+  double sum_wz = 0;
+  for (const LedSighting& s : sightings) {
+    // Only where the model was learned: beyond it the check is one-sided (checkPhotometry).
+    const bool inside = s.range_m >= model.minRangeM() && s.range_m <= model.maxRangeM() &&
+                        s.cos_emission >= model.minCosEmission();
+    if (!inside || !(s.radius_px > 0)) continue;
+    const Excess e = excessOf(s, model, params);
+    // The mean in ln radius, weighted by 1 / sigma^2; deviations then in each blob's sigma.
+    z[n] = e.ln;
+    w[n] = 1.0 / (e.sigma * e.sigma);
+    sum_w += w[n];
+    sum_wz += w[n] * e.ln;
+    ++n;
+  }
+  PhotometricSpread out;
+  if (n < 2) return out;
+  const double mean = sum_wz / sum_w;
+  for (int i = 0; i < n; ++i) out.chi2 += w[i] * (z[i] - mean) * (z[i] - mean);
+  out.degrees_of_freedom = n - 1;
+  return out;
+}
+
+std::optional<std::string_view> checkPhotometricSpread(const std::array<LedSighting, 3>& sightings,
+                                                       const PhotometricModel& model,
+                                                       const PhotometricParams& params) {
+  if (!(params.max_spread_chi2 > 0)) return std::nullopt;
+  const auto spread = photometricSpread(sightings, model, params);
+  if (!spread || spread->degrees_of_freedom < 2 || spread->chi2 <= params.max_spread_chi2) {
+    return std::nullopt;
+  }
+  return "the blobs' sizes disagree with each other at the pose's distances (learned photometry)";
 }
 
 std::optional<std::string_view> checkShape(const std::array<BlobShape, 3>& blobs,

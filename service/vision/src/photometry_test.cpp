@@ -93,6 +93,41 @@ TEST(Photometry, Chi2TellsTheLabellingThatFitsTheSizes) {
   EXPECT_FALSE(photometricChi2(fits, PhotometricModel{}, p).has_value());
 }
 
+TEST(Photometry, SpreadRefusesAStandInWhoseBlobsDisagreeWithEachOther) {
+  const PhotometricParams p;
+  const PhotometricModel m = learned();
+  // Seed 1 frame 377 of stray_leds_hidden: two LEDs 8 m away and a stray beside the hidden one,
+  // resected at 5.65 m. The LEDs' blobs are ~3 sigma smaller than an LED's there, the stray's
+  // ~3 sigma larger: each inside the per-blob gate, not together.
+  const double pose_m = 5.65;
+  const double stray_px = coreRadius(pose_m, 1.0) * std::exp(0.125);
+  const std::array<LedSighting, 3> stand_in{{{pose_m, 1.0, coreRadius(8.0, 1.0)},
+                                             {pose_m, 1.0, coreRadius(8.0, 1.0)},
+                                             {pose_m, 1.0, stray_px}}};
+  EXPECT_FALSE(checkPhotometry(stand_in, m, p).has_value());
+  const auto spread = photometricSpread(stand_in, m, p);
+  ASSERT_TRUE(spread.has_value());
+  EXPECT_EQ(spread->degrees_of_freedom, 2);
+  EXPECT_GT(spread->chi2, p.max_spread_chi2);
+  EXPECT_TRUE(checkPhotometricSpread(stand_in, m, p).has_value());
+  // Three LEDs whose cores all grew alike (a brighter exposure, a lamp's glare behind them):
+  // 4 sigma each, shared, so no spread.
+  std::array<LedSighting, 3> shared{{{6.0, 0.9, 0}, {5.6, 1.0, 0}, {6.0, 0.8, 0}}};
+  for (auto& s : shared) s.radius_px = coreRadius(s.range_m, s.cos_emission) * std::exp(0.16);
+  EXPECT_FALSE(checkPhotometry(shared, m, p).has_value());
+  EXPECT_FALSE(checkPhotometricSpread(shared, m, p).has_value());
+  // A blob outside the learned range is not judged, and two are no verdict (the edge of the
+  // model, where right triples differ most).
+  std::array<LedSighting, 3> edge = stand_in;
+  edge[2].range_m = 20.0;
+  EXPECT_FALSE(checkPhotometricSpread(edge, m, p).has_value());
+  PhotometricParams off = p;
+  off.max_spread_chi2 = 0;
+  EXPECT_FALSE(checkPhotometricSpread(stand_in, m, off).has_value());
+  off.max_spread_chi2 = -1;
+  EXPECT_FALSE(validate(off).empty());
+}
+
 TEST(Photometry, SightingsOfAPose) {
   const std::array<Eigen::Vector3d, 3> leds{Eigen::Vector3d(0, -0.5, 0), Eigen::Vector3d(0.5, 0, 0),
                                             Eigen::Vector3d(0, 0.5, 0)};

@@ -309,6 +309,12 @@ bool Pipeline::solveTriple(Fix& f, bool recent, const std::optional<AttitudeObse
     const double blur_px = recent && last_ ? last_->image_step_px : 0.0;
     why = checkShape(shapes, photometry_, cfg.photometry, blur_px);
   }
+  // Each blob of an LED's size, but not of the sizes relative to each other that the pose gives
+  // the three LEDs: a stray standing in for a hidden LED (stray_leds_hidden). No fix, but a full
+  // rival (as a pose outside the aligned attitude gate): it still explains the frame, so it can
+  // only turn a fix into no fix, never leave another look-alike alone to win (measured: as a
+  // size rival only, stray_leds_static seed 1 gained 4 wrong mirrored poses).
+  if (!why && !rival_only) rival_only = checkPhotometricSpread(seen, photometry_, cfg.photometry);
   f.timings.plausibility_us = clock.lap();
   if (why) {
     f = rejected(f, FixStatus::Implausible, *why);

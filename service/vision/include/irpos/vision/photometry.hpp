@@ -46,6 +46,12 @@ struct PhotometricParams {
   // the simulator's LEDs bloom up to 0.25 more or less than its calibration flight's of the same
   // radius (5 sigma of 0.05), while a window pane is 0.3-0.6 away from an LED's shape.
   double min_sigma_shape = 0.05;
+  // Spread check (checkPhotometricSpread): the part of the three blobs' excesses that they do not
+  // share may have at most this chi^2 (in the sigmas above; 2 degrees of freedom, judged only
+  // when all three blobs lie inside the learned range and angle). 13.8: the chi^2(2) quantile at
+  // 1e-3, twice the largest of ~20 900 right fixes of the simulator (6.9, seeds 1 and 7:
+  // docs/vision.md, "Learned photometry"). 0: off.
+  double max_spread_chi2 = 13.8;
 };
 
 std::string validate(const PhotometricParams& params);
@@ -185,5 +191,28 @@ std::optional<std::string_view> checkShape(const std::array<BlobShape, 3>& blobs
 std::optional<double> photometricChi2(const std::array<LedSighting, 3>& sightings,
                                       const PhotometricModel& model,
                                       const PhotometricParams& params);
+
+// How far the three blobs' sizes disagree with each other at the pose's distances and angles:
+// each blob's excess ln(radius / model radius) over its sigma (as photometricChi2), less the
+// excesses' weighted mean, squared and summed over the blobs inside the learned range and angle.
+// What all three share (an exposure or a background that grows every core alike, a bias of the
+// model at that range) cancels; what is left is one blob unlike the other two where the pose
+// puts them: a stray LED standing in for a hidden one, whose wrong pose gets the LEDs' relative
+// distances wrong. degrees_of_freedom: blobs judged - 1 (0: nothing to compare).
+struct PhotometricSpread {
+  double chi2 = 0;             // sum of squared deviations from the weighted mean excess, sigma^2
+  int degrees_of_freedom = 0;  // blobs inside the learned range and angle, less one
+};
+std::optional<PhotometricSpread> photometricSpread(const std::array<LedSighting, 3>& sightings,
+                                                   const PhotometricModel& model,
+                                                   const PhotometricParams& params);
+
+// The spread check: nullopt when the spread's chi^2 is within params.max_spread_chi2, or the check
+// is off, the model not ready, or a blob lies outside the learned range or angle (at that edge,
+// 1 m and 45 deg off the axis, right triples' blobs differ by up to 12 sigma^2 from the model
+// relative to each other); otherwise why not.
+std::optional<std::string_view> checkPhotometricSpread(const std::array<LedSighting, 3>& sightings,
+                                                       const PhotometricModel& model,
+                                                       const PhotometricParams& params);
 
 }  // namespace irpos::vision
