@@ -69,5 +69,28 @@ if(IRPOS_BUILD_TESTS)
     nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc OpenSSL::SSL OpenSSL::Crypto GTest::gtest_main irpos_warnings)
   target_compile_definitions(irpos_dashboard_tests PRIVATE
     IRPOS_KEYSTORE_TOOL="${PROJECT_SOURCE_DIR}/scripts/irpos-keystore")
-  gtest_discover_tests(irpos_dashboard_tests PROPERTIES LABELS unit TIMEOUT 60)
+  # One test in a ctest entry of its own, for its environment: a dashboard with no file
+  # descriptor left, where UBSan's vptr check cannot work (it needs a pipe() for every vtable it
+  # has not seen yet, and says "invalid vptr" on a live object when there is none);
+  # tests/sanitizers/ubsan_fd_limit.supp turns that one check off for this test only (it names
+  # the reason). The other UBSan checks and ASan stay on; the same sessions and connection table
+  # keep the vptr check in every other dashboard test.
+  set(fd_limit_test DashboardFdLimit.OutOfDescriptorsTheAcceptLoopBacksOffAndRecovers)
+  # gtest runs nothing and passes when --gtest_filter matches no test: a renamed test must not
+  # turn this entry into one that cannot fail.
+  # (Read at configure time; an edit of the file configures again.)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS src/fd_limit_test.cpp)
+  file(READ src/fd_limit_test.cpp fd_limit_source)
+  string(REPLACE "." ", " fd_limit_macro_args "${fd_limit_test}")
+  string(FIND "${fd_limit_source}" "TEST(${fd_limit_macro_args})" fd_limit_found)
+  if(fd_limit_found LESS 0)
+    message(FATAL_ERROR "dashboard/src/fd_limit_test.cpp has no test ${fd_limit_test}: rename it "
+      "in dashboard/CMakeLists.txt too")
+  endif()
+  gtest_discover_tests(irpos_dashboard_tests TEST_FILTER "-${fd_limit_test}"
+    PROPERTIES LABELS unit TIMEOUT 60)
+  add_test(NAME ${fd_limit_test} COMMAND irpos_dashboard_tests --gtest_filter=${fd_limit_test})
+  set_tests_properties(${fd_limit_test} PROPERTIES LABELS unit TIMEOUT 60
+    ENVIRONMENT_MODIFICATION
+    "UBSAN_OPTIONS=string_append::suppressions=${PROJECT_SOURCE_DIR}/tests/sanitizers/ubsan_fd_limit.supp")
 endif()

@@ -35,31 +35,10 @@ double cpuSeconds(pid_t pid) {
   return ticks / static_cast<double>(::sysconf(_SC_CLK_TCK));
 }
 
-// Connects more idle sockets than one address may keep pending, so the server evicts the
-// oldest ones (ConnectionTable::evictOldest: Evictable::hasUnreadBytes and evict on a session),
-// until the first is closed; then closes them all.
-//
-// Why, before the limit: under UBSan (the ASan build) the first check of each virtual call's
-// dynamic type (-fsanitize=vptr) tests the vtable's memory by writing it into a pipe
-// (compiler-rt's IsAccessibleMemoryRange). Out of descriptors, pipe() fails, the check takes the
-// vtable for unreadable and reports "invalid vptr" on a live session (and cannot start its
-// symbolizer either), and the child aborts before it logs anything. Checked pairs are cached, so
-// the virtual calls that the out-of-descriptors path makes are made once here, with descriptors
-// to spare; without UBSan this changes nothing.
-void evictSomePendingConnections(std::uint16_t port) {
-  std::vector<std::unique_ptr<IdleSocket>> idle;
-  for (int i = 0; i < DashboardOptions{}.max_pending_per_address + 2; ++i) {
-    idle.push_back(std::make_unique<IdleSocket>(port, "127.0.0.1"));
-  }
-  for (int attempt = 0; attempt < 600 && !idle.front()->closedByServer(); ++attempt) {
-    std::this_thread::sleep_for(10ms);
-  }
-  EXPECT_TRUE(idle.front()->closedByServer()) << "the warm-up evicted no pending connection";
-}
-
 // A dashboard in a forked child (stdout and stderr into `log`), its descriptor limit set to
-// what it has open plus `spare` once evictSomePendingConnections ran. Stopped (cleanly) by the
-// destructor.
+// what it has open plus `spare`. Stopped (cleanly) by the destructor.
+// Under UBSan (the ASan build) this test runs without the vptr check, which needs a descriptor
+// for every vtable it has not seen yet: tests/sanitizers/ubsan_fd_limit.supp.
 class LimitedServer {
  public:
   explicit LimitedServer(int spare)
@@ -79,21 +58,12 @@ class LimitedServer {
       ::close(out);
       {
         Server server;
-        const int before_warm_up = openDescriptors();
-        const std::uint16_t port = server.port();
-        if (::write(ready[1], &port, sizeof port) != sizeof port) ::_exit(3);
-        char byte;
-        // The parent's warm-up is done (one byte) or it gave up (EOF).
-        if (::read(stop[0], &byte, 1) != 1) ::_exit(4);
-        // Its connections are closed on the client side; the limit counts from the descriptors
-        // the server has once it closed them too (else they would be spares for the flood).
-        for (int i = 0; i < 1000 && openDescriptors() > before_warm_up; ++i) {
-          std::this_thread::sleep_for(10ms);
-        }
         const auto n = static_cast<rlim_t>(openDescriptors() + spare);
         const rlimit limit{n, n};
         ::setrlimit(RLIMIT_NOFILE, &limit);
-        if (::write(ready[1], &byte, 1) != 1) ::_exit(3);
+        const std::uint16_t port = server.port();
+        if (::write(ready[1], &port, sizeof port) != sizeof port) ::_exit(3);
+        char byte;
         while (::read(stop[0], &byte, 1) > 0) {
         }
       }
@@ -103,10 +73,6 @@ class LimitedServer {
     ::close(stop[0]);
     stop_ = stop[1];
     EXPECT_EQ(::read(ready[0], &port_, sizeof port_), static_cast<ssize_t>(sizeof port_));
-    evictSomePendingConnections(port_);
-    char byte = 'L';
-    EXPECT_EQ(::write(stop_, &byte, 1), 1);
-    EXPECT_EQ(::read(ready[0], &byte, 1), 1) << "the child did not set its descriptor limit";
     ::close(ready[0]);
   }
   ~LimitedServer() {
