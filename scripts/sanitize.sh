@@ -2,10 +2,11 @@
 # Sanitizer runs (scripts/test.sh runs both unless IRPOS_SANITIZE=0). Debian's clang 14, a build
 # folder each, and only the test executables each run needs (not the tree: DEVELOPERS.md has what that costs and buys).
 # Usage: scripts/sanitize.sh [asan|tsan]... (default both)
-#   asan  build-asan/: ASan + UBSan over every GoogleTest case of every unit-test executable and
-#         of the integration tests (irpos_integration_tests, the DDS loopback and Cyclone
-#         interop tests): everything ctest labels unit or integration except the command-line
-#         tests of executables, and nothing of tests/system (several processes, browsers, UML).
+#   asan  build-asan/: ASan + UBSan over every GoogleTest case of every unit-test executable
+#         (the dashboard's too) and of the integration tests (irpos_integration_tests, the DDS
+#         loopback and Cyclone interop tests): everything ctest labels unit or integration except
+#         the command-line tests of executables, and nothing of tests/system (several processes,
+#         browsers, UML).
 #   tsan  build-tsan/: TSan over the threaded parts' tests: the latest-frame slot (FrameSlot),
 #         the service's threads and the recorders (Service, FanoutSink, RecorderSink,
 #         McapRecording), the CAN
@@ -14,8 +15,9 @@
 #         and sessions over HTTP, WebSocket and TLS (DashboardServer, DashboardLimits,
 #         DashboardHostile, DashboardHosts, DashboardTls, DashboardFdLimit, DashboardFoxglove).
 # Environment: IRPOS_JOBS (default: nproc) for the build and ctest; IRPOS_CCACHE=0 without ccache;
-# IRPOS_SANITIZE_DASHBOARD=1 adds the dashboard to both runs (below).
-# Suppressions: tests/sanitizers/*.supp, each entry with its reason (none hides our own code).
+# IRPOS_SANITIZE_DASHBOARD=1 adds the dashboard to the tsan run (below).
+# Suppressions: tests/sanitizers/*.supp, each entry with its reason (none hides our own code;
+# ubsan_fd_limit.supp is one test's, set by dashboard/CMakeLists.txt).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD
@@ -27,27 +29,21 @@ asan_targets=(irpos_common_tests irpos_yaml_tests irpos_vision_tests irpos_body_
   irpos_sim_tests irpos_replay_tests irpos_calib_tests irpos_tool_progress_tests irpos_app_tests
   irpos_channels_tests irpos_runtime_tests irpos_dds_unit_tests irpos_dds_security_unit_tests
   irpos_can_frames_tests irpos_can_bridge_tests irpos_mavlink_tests irpos_mavlink_config_tests
-  irpos_mcap_tests irpos_integration_tests irpos_dds_loopback_tests irpos_dds_interop_tests)
+  irpos_mcap_tests irpos_integration_tests irpos_dds_loopback_tests irpos_dds_interop_tests
+  irpos_dashboard_tests)
 tsan_targets=(irpos_app_tests irpos_runtime_tests irpos_can_bridge_tests)
 # The suites of those executables that run threads of ours (the rest are pure functions, which
 # the asan run covers).
 tsan_tests='FrameSlot|Service|FanoutSink|RecorderSink|McapRecording|AttitudeFeed|ReconnectingSource'
 tsan_tests+='|LiveCapture'
 tsan_tests+='|Bridge'
-# The dashboard (irpos_dashboard_tests, its suites below) only with IRPOS_SANITIZE_DASHBOARD=1:
-# its clang build (Boost.Beast, the Foxglove endpoint) has not yet passed once with -Werror, and
-# its objects are the costliest of the build (DEVELOPERS.md). Without it, its suites are excluded
-# by name too, so a stale executable of an earlier run in the folder is not run either.
-dashboard_suites='Annotator|ConnectionTable|Dashboard[A-Za-z]*|FoxgloveProtocol|HostCheck|Messages'
-dashboard_suites+='|Metrics|RequestCheck|StaticFiles|StaticFilesOnDisk'
+# The dashboard's TSan suites only with IRPOS_SANITIZE_DASHBOARD=1: the TSan build of its
+# library is another ~10 min of CPU (its ASan build is shared with the fuzz targets; DEVELOPERS.md).
 exclude='_NOT_BUILT$'
 if [ "${IRPOS_SANITIZE_DASHBOARD:-0}" != 0 ]; then
-  asan_targets+=(irpos_dashboard_tests)
   tsan_targets+=(irpos_dashboard_tests)
   tsan_tests+='|DashboardServer|DashboardLimits|DashboardHostile|DashboardHosts|DashboardTls'
   tsan_tests+='|DashboardFdLimit|DashboardFoxglove'
-else
-  exclude+="|^($dashboard_suites)\\."
 fi
 tsan_tests="^($tsan_tests)\\."
 

@@ -5,7 +5,7 @@
 # (scripts/sanitize.sh asan), every fuzz target for a short fixed time over its corpus in the
 # same clang build (scripts/fuzz.sh) and the TSan run of the threaded parts (scripts/sanitize.sh
 # tsan). Arguments go to the first ctest. DEVELOPERS.md has what each step costs and buys.
-# Environment: IRPOS_SANITIZE=1 adds the clang runs (~28 min on a cold 2-core machine; .ci/run,
+# Environment: IRPOS_SANITIZE=1 adds the clang runs (~34 min on a cold 2-core machine; .ci/run,
 # CI's entry point, sets it);
 # IRPOS_FUZZ_SECONDS=N fuzzes each target N s (default 20; 0: the committed inputs are
 # replayed, nothing fuzzed; they are replayed by ctest's fuzz_corpus.* tests of the GCC build
