@@ -10,6 +10,7 @@ add_library(irpos_vision
   src/stray_map.cpp
   src/pipeline.cpp
   src/pipeline_solve.cpp
+  src/pipeline_neighbours.cpp
   src/site.cpp
   src/joint.cpp
   src/vision_config.cpp)

@@ -450,6 +450,23 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
     return rejected(plausible[chosen_index], FixStatus::Ambiguous,
                     "more look-alike triples than are resected score as well as the best");
   }
+  // A search of the whole frame ranks triples by radius and brightness only, and stops at the
+  // rival margin: a triple that shares two blobs with the chosen one ranks far below it when a
+  // lamp outshines the LED it holds (stray_leds_static, seed 7, 2 m: the LEDs' own triple 34th of
+  // 54), or is no candidate when that LED merged with a stray. Each is resected here; another
+  // plausible pose among them is a second explanation of the frame (docs/vision.md,
+  // "Neighbour rivals"). The tracking window is audited by such a search every few frames.
+  if (!tracking && !mirrored) {
+    const auto t_neighbours = Clock::now();
+    const auto why = neighbourRival(plausible[chosen_index], blobs_of[chosen_index], recent,
+                                    attitude, candidateFix);
+    spent.plausibility_us += microsSince(t_neighbours);
+    if (why) {
+      rival_ambiguous_ = true;
+      plausible[chosen_index].timings = spent;
+      return rejected(plausible[chosen_index], FixStatus::Ambiguous, *why);
+    }
+  }
   Fix& chosen = plausible[chosen_index];
   chosen.timings = spent;
   attitude_confirmed_ = attitude.has_value();

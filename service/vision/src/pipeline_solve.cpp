@@ -202,7 +202,7 @@ std::optional<double> reprojectionResidualPx(const CameraModel& camera,
 }  // namespace detail
 
 bool Pipeline::solveTriple(Fix& f, bool recent, const std::optional<AttitudeObservation>& attitude,
-                           bool* marginal) const {
+                           bool* marginal, bool pose_only) const {
   if (marginal != nullptr) *marginal = false;
   const auto& cfg = config_;
   detail::StageClock clock;
@@ -289,6 +289,21 @@ bool Pipeline::solveTriple(Fix& f, bool recent, const std::optional<AttitudeObse
     if (o.verdict == OrientationVerdict::RivalOnly) rival_only = o.why;
   }
   bool photometric = false;
+  if (pose_only) {
+    f.timings.plausibility_us = clock.lap();
+    if (why) {
+      f = rejected(f, FixStatus::Implausible, *why);
+      return false;
+    }
+    if (rival_only) {
+      f = rejected(f, FixStatus::Implausible, *rival_only);
+      if (marginal != nullptr) *marginal = true;
+      return false;
+    }
+    f.status = FixStatus::Ok;
+    f.detail = {};
+    return false;
+  }
   if (!why) {
     why = checkPhotometry(seen, photometry_, cfg.photometry);
     photometric = why.has_value();

@@ -174,6 +174,44 @@ TEST(Pipeline, RivalsBeyondTheRankedListGiveNoFix) {
   EXPECT_TRUE(alone.valid()) << alone.detail;
 }
 
+// Adds spots of stray point sources (tripod frame) to a frame of render().
+cv::Mat withStrays(const CameraModel& cam, const Pose& tripod_from_camera, cv::Mat img,
+                   const std::vector<Eigen::Vector3d>& strays) {
+  const Pose camera_from_tripod = tripod_from_camera.inverse();
+  for (const Eigen::Vector3d& s : strays) {
+    const Eigen::Vector3d p = camera_from_tripod * s;
+    const auto px = project(cam, p);
+    if (px) testing::addSpot(img, *px, 1.3, 40000.0 / p.squaredNorm());
+  }
+  return img;
+}
+
+// stray_leds_static (seed 7, 6-9.5 m): the front LED's blob merged with a stray beside it, too
+// large for an LED there, and another point stood in for B, while the LEDs' own triple ranked
+// beyond the rival margin (here the margin is 0: only the best triple is resected). The triple
+// that shares two blobs with the chosen one and takes the merged blob as B gives another
+// plausible pose: the LED may be in it, so no fix.
+TEST(Pipeline, MergedBlobWhereAnLedMayBeIsARival) {
+  const CameraModel cam = CameraModel::reference();
+  const Pose truth = lookingAtTripod({6, 0.4, 0.3});
+  // B and a stray 3 cm beside it (one blob); a stand-in point 0.25 m in front of B, aside.
+  const cv::Mat frame = withStrays(cam, truth, render(cam, truth),
+                                   {Eigen::Vector3d(0.5, 0.04, 0.0), Eigen::Vector3d(0.6, 0.2, 0)});
+  // Only the best triple resected, as there (the merged blob is no candidate of the ranking).
+  VisionConfig narrow;
+  narrow.triplet.rival_margin = 0;
+  narrow.triplet.ambiguity_margin = 0;
+  const Fix f = Pipeline{narrow}.process(frame, {});
+  EXPECT_EQ(f.status, FixStatus::Ambiguous) << f.detail;
+  EXPECT_TRUE(f.detail.find("merged") != std::string_view::npos ||
+              f.detail.find("sharing two blobs") != std::string_view::npos)
+      << f.detail;
+  narrow.triplet.max_neighbour_rivals = 0;
+  const Fix before = Pipeline{narrow}.process(frame, {});
+  EXPECT_TRUE(before.valid()) << before.detail;
+  EXPECT_GT((before.position_m - truth.translation).norm(), 0.05 * truth.translation.norm());
+}
+
 TEST(Pipeline, FloorReflectionsAreNotTakenForTheLeds) {
   const CameraModel cam = CameraModel::reference();
   // Low enough that the reflection's pose (2.4 m higher) is still inside the flight volume, so

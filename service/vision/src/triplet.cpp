@@ -14,6 +14,7 @@ std::string validate(const TripletParams& p) {
     why << "need 0 <= min_radius_px < max_radius_px; ";
   }
   if (p.max_candidates < 3 || p.max_candidates > 64) why << "max_candidates must be 3..64; ";
+  if (p.max_neighbour_rivals < 0) why << "max_neighbour_rivals must be >= 0; ";
   if (p.max_ranked < 0 || p.max_ranked > TripletResult::kRankedCapacity) {
     why << "max_ranked must be 0.." << TripletResult::kRankedCapacity << "; ";
   }
@@ -103,6 +104,24 @@ bool radiiFit(std::span<const Blob> blobs, const std::array<int, 3>& abc, const 
   const double ratio = rb / r_ac;
   return ratio >= 1.0 / (1.0 + p.max_radius_deviation) &&
          ratio <= 1.0 + p.max_radius_deviation + p.close_range_gain * angular_size;
+}
+
+// The largest radius the gates allow blob `role` of abc to have, the other two as they are.
+double largestAllowedRadius(std::span<const Blob> blobs, const std::array<int, 3>& abc, int role,
+                            const TripletParams& p, double focal_px) {
+  const cv::Point2d ac = blobs[abc[2]].centroid_px - blobs[abc[0]].centroid_px;
+  const double angular_size = std::sqrt(ac.dot(ac)) / focal_px;
+  if (role == 1) {
+    const double r_ac = 0.5 * (blobs[abc[0]].radius_px + blobs[abc[2]].radius_px);
+    return r_ac * (1.0 + p.max_radius_deviation + p.close_range_gain * angular_size);
+  }
+  // An outer LED: |ra - rc| <= k (ra + rc) / 2 gives r <= r_other (1 + k/2) / (1 - k/2); and B's
+  // ratio bound r_b / r_ac >= 1 / (1 + dev) gives r <= 2 r_b (1 + dev) - r_other.
+  const double k = p.max_radius_deviation + p.outer_close_range_gain * angular_size;
+  const double r_other = blobs[abc[role == 0 ? 2 : 0]].radius_px;
+  const double by_outer = k < 2.0 ? r_other * (1.0 + 0.5 * k) / (1.0 - 0.5 * k) : p.max_radius_px;
+  const double by_b = 2.0 * blobs[abc[1]].radius_px * (1.0 + p.max_radius_deviation) - r_other;
+  return std::min(by_outer, by_b);
 }
 
 int shared(const std::array<int, 3>& x, const std::array<int, 3>& y) {
@@ -210,6 +229,46 @@ TripletResult selectTriplet(std::span<const Blob> blobs, const TripletParams& p,
   }
   result.status = rival ? TripletStatus::Ambiguous : TripletStatus::Ok;
   return result;
+}
+
+std::vector<NeighbourTriple> neighbourTriples(std::span<const Blob> blobs,
+                                              const std::array<int, 3>& abc, const TripletParams& p,
+                                              double focal_px, std::size_t limit) {
+  std::vector<NeighbourTriple> out;
+  const int n = static_cast<int>(blobs.size());
+  const cv::Point2d ac = blobs[abc[2]].centroid_px - blobs[abc[0]].centroid_px;
+  // Only a blob the tracking search would take for the replaced LED moved (within tracking_gate
+  // of its span): a look-alike beside that LED, not any blob that completes a triangle.
+  const double reach = p.tracking_gate * std::sqrt(ac.dot(ac));
+  for (int role = 0; role < 3 && out.size() < limit; ++role) {
+    const int kept0 = abc[(role + 1) % 3];
+    const int kept1 = abc[(role + 2) % 3];
+    for (int k = 0; k < n && out.size() < limit; ++k) {
+      if (k == abc[0] || k == abc[1] || k == abc[2]) continue;
+      const Blob& b = blobs[k];
+      const cv::Point2d off = b.centroid_px - blobs[abc[role]].centroid_px;
+      if (off.dot(off) > reach * reach) continue;
+      if (!(b.radius_px >= p.min_radius_px && b.radius_px <= p.max_radius_px)) continue;
+      const auto order = orderAsLeds(blobs, kept0, kept1, k, p);
+      if (!order) continue;
+      if (radiiFit(blobs, *order, p, focal_px) && ledShaped(b, p)) {
+        out.push_back({*order, false});
+        continue;
+      }
+      // Too large (or too elongated) for an LED there: a merged pair? Two blobs of at most the
+      // largest allowed radius r merge into one of at most twice the area (their cores touch;
+      // the bridge between them lies where both skirts are below the threshold alone), so
+      // radius <= sqrt(2) r. The two kept blobs must fit each other as the gates say.
+      const int role_k =
+          static_cast<int>(std::find(order->begin(), order->end(), k) - order->begin());
+      std::array<int, 3> probe = *order;
+      const double r_max = largestAllowedRadius(blobs, probe, role_k, p, focal_px);
+      if (b.radius_px <= r_max) continue;  // too small, or failing another way: not merged
+      if (b.radius_px > std::sqrt(2.0) * r_max) continue;
+      out.push_back({*order, true});
+    }
+  }
+  return out;
 }
 
 }  // namespace irpos::vision

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <vector>
 
 namespace irpos::vision {
@@ -154,6 +155,37 @@ TEST(Triplet, ShapeChecks) {
 
 // Far off the tripod's axis B sits next to A or C; the same blobs in the other image order (B just
 // outside AC) are a rival labelling, tried only then.
+// Neighbour rivals: triples keeping two blobs of the chosen one, the third a blob beside the one
+// it replaces (within tracking_gate of |AC|); one too large for the gates only as much as a merged
+// pair is marked merged; a lamp larger than that, or a blob across the frame, is none.
+TEST(Triplet, NeighbourTriplesAreLocalAndMarkMergedBlobs) {
+  const std::vector<Blob> blobs{
+      blob(300, 240, 3),   // 0: A
+      blob(400, 250, 3),   // 1: B (the stand-in)
+      blob(500, 240, 3),   // 2: C
+      blob(410, 246, 3),   // 3: a look-alike beside B
+      blob(392, 252, 5),   // 4: a merged pair beside B (5 px: B allows at most 4.4)
+      blob(405, 255, 9),   // 5: a lamp beside B, far larger than a merged pair
+      blob(180, 238, 3)};  // 6: LED-sized, completes a triangle as A, but 120 px from A
+  const std::array<int, 3> abc{0, 1, 2};
+  // A long focal length: the triangle small in angle, so B may be only ~1.47x A and C (4.4 px).
+  constexpr double kLong = 10 * kFocal;
+  const auto n = neighbourTriples(blobs, abc, {}, kLong, 64);
+  const auto has = [&](std::array<int, 3> t, bool merged) {
+    return std::any_of(n.begin(), n.end(),
+                       [&](const NeighbourTriple& x) { return x.abc == t && x.merged == merged; });
+  };
+  EXPECT_TRUE(has({0, 3, 2}, false));
+  EXPECT_TRUE(has({0, 4, 2}, true));
+  for (const NeighbourTriple& x : n) {
+    for (int b : x.abc) {
+      EXPECT_NE(b, 5) << "a lamp larger than two merged LEDs";
+      EXPECT_NE(b, 6) << "a blob far from the LED it would replace";
+    }
+  }
+  EXPECT_EQ(neighbourTriples(blobs, abc, {}, kLong, 1).size(), 1u);
+}
+
 TEST(Triplet, SwappedLabellingOnlyWhenBIsNextToAnEnd) {
   const std::vector<Blob> blobs{blob(100, 200, 3), blob(195, 202, 3), blob(200, 200, 3),
                                 blob(150, 205, 3), blob(104, 201, 3)};

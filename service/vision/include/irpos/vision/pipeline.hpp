@@ -3,6 +3,7 @@
 // fix (Newton start, tracking window, speed check).
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -155,8 +156,18 @@ class Pipeline {
   // of f.blob_radius_px); sets f.status. True when the pose passed everything but the photometry.
   // *marginal (if given): the pose passed everything but the gate of the aligned attitude, and
   // the raw attitude's mounting floor admits it (a rival, not a fix: RivalEvidence::publishable).
+  // pose_only: the blob-size, photometric and shape checks are left out (a merged blob that may
+  // hold an LED is tested as a position only: its size and shape are two sources').
   bool solveTriple(Fix& f, bool recent, const std::optional<AttitudeObservation>& attitude,
-                   bool* marginal = nullptr) const;
+                   bool* marginal = nullptr, bool pose_only = false) const;
+  // Why the pose `chosen` of blobs abc, chosen by a full-frame search, is not the only
+  // explanation of the frame: a triple that shares two of its blobs (neighbourTriples) gives
+  // another plausible pose, or a merged blob where its third LED may be does. `candidate` makes
+  // the unresolved Fix of a triple (radii, refined centres). nullopt: no such neighbour.
+  std::optional<std::string_view> neighbourRival(
+      const Fix& chosen, const std::array<int, 3>& abc, bool recent,
+      const std::optional<AttitudeObservation>& attitude,
+      const std::function<Fix(const std::array<int, 3>&)>& candidate) const;
   // Publishes a valid fix that starts a new track only once confirmed (else Implausible), and
   // keeps the last fix.
   void admitToTrack(Fix& fix);

@@ -30,6 +30,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "irpos/vision/blobs.hpp"
 
@@ -75,6 +76,11 @@ struct TripletParams {
   // last wrong fixes of window_panes but halves the sunny lab's valid fixes with the attitude on
   // the independent renderer (docs/vision.md, "Rivals"; docs/accuracy.md).
   int max_ranked = 0;
+  // Neighbour rivals (Pipeline, docs/vision.md "Neighbour rivals"): after a search of the whole
+  // frame has chosen a triple, up to this many triples sharing two of its blobs
+  // (neighbourTriples) are resected whatever their rank; another plausible pose among them makes
+  // the frame Ambiguous. 0: off.
+  int max_neighbour_rivals = 128;
   double tracking_weight = 1.0;  // weight of the distance to the prediction
   double tracking_gate = 0.5;    // max mean distance to the prediction, fraction of |AC|
 
@@ -127,6 +133,25 @@ struct TripletResult {
   // within TripletParams::rival_margin of a chosen triple's, a rival nobody resected.
   double first_unranked_score = 0;
 };
+
+// A triple that shares two blobs with a chosen one (docs/vision.md, "Neighbour rivals").
+struct NeighbourTriple {
+  std::array<int, 3> abc{-1, -1, -1};  // indices into the blob list of A, B, C
+  // The swapped-in blob is too large for that LED by the radius gates, but no larger than two
+  // sources of the largest size the gates allow merged into one blob (area at most twice that
+  // size's): the LED may be inside it, unresolved from a neighbour.
+  bool merged = false;
+};
+
+// Every triple of the LEDs' geometry (the gates of selectTriplet) that keeps two blobs of abc and
+// takes another blob of the list for the third: a candidate-sized blob that passes the radius
+// gates, or one that is too large for them only as a merged pair would be (NeighbourTriple::
+// merged; blobs beyond max_radius_px stay out). Without the brightness ranking of selectTriplet:
+// a neighbour ranked below the rival margin is still a rival. At most `limit` are returned.
+std::vector<NeighbourTriple> neighbourTriples(std::span<const Blob> blobs,
+                                              const std::array<int, 3>& abc,
+                                              const TripletParams& params, double focal_px,
+                                              std::size_t limit);
 
 // predicted_px: expected image positions of A, B, C (e.g. the last fix's), for tracking.
 // focal_px: the camera's focal length, pixels (for the angular size of the triangle).

@@ -1,0 +1,56 @@
+// Neighbour rivals of a chosen triple (docs/vision.md, "Neighbour rivals"): the triples that share
+// two of its blobs are resected whatever their rank, and one that gives another plausible pose,
+// or a merged blob where the third LED may hide, makes the frame AMBIGUOUS.
+#include "irpos/vision/pipeline.hpp"
+
+namespace irpos::vision {
+
+std::optional<std::string_view> Pipeline::neighbourRival(
+    const Fix& chosen, const std::array<int, 3>& abc, bool recent,
+    const std::optional<AttitudeObservation>& attitude,
+    const std::function<Fix(const std::array<int, 3>&)>& candidate) const {
+  const auto& cfg = config_;
+  if (cfg.triplet.max_neighbour_rivals <= 0) return std::nullopt;
+  const std::vector<NeighbourTriple> neighbours =
+      neighbourTriples(blobs_, abc, cfg.triplet, cfg.camera.fx_px,
+                       static_cast<std::size_t>(cfg.triplet.max_neighbour_rivals));
+  for (const NeighbourTriple& n : neighbours) {
+    Fix x = candidate(n.abc);
+    bool marginal = false;
+    // A merged blob is two sources: only its position is tested (its size and shape are not an
+    // LED's by construction).
+    const bool only_photometry = solveTriple(x, recent, attitude, &marginal, n.merged);
+    // The same rival rule as locate()'s: a pose outside only the aligned attitude gate, or
+    // (without the attitude) one rejected only for its blob sizes, still explains the frame.
+    bool rival = x.valid() || marginal || (only_photometry && !attitude);
+    bool merged = n.merged;
+    if (!rival && !merged && x.status == FixStatus::Implausible) {
+      // Larger than the blob it replaces and refused by a blob check: an LED merged with a
+      // neighbour (a stray beside it) is larger than the LED alone and fails the size checks
+      // for that reason (stray_leds_static, seed 7, 6-7 m: B with a stray 5 px off, r 4.1 px
+      // against 3.1 for the stand-in, refused by the learned photometry). Its position is tested.
+      int added = -1, removed = -1;
+      for (int b : n.abc) {
+        if (b != abc[0] && b != abc[1] && b != abc[2]) added = b;
+      }
+      for (int b : abc) {
+        if (b != n.abc[0] && b != n.abc[1] && b != n.abc[2]) removed = b;
+      }
+      if (blobs_[static_cast<std::size_t>(added)].radius_px >
+          blobs_[static_cast<std::size_t>(removed)].radius_px) {
+        x = candidate(n.abc);
+        solveTriple(x, recent, attitude, &marginal, true);
+        rival = x.valid() || marginal;
+        merged = true;
+      }
+    }
+    if (!rival) continue;
+    if (samePose(x.position_m, chosen.position_m, chosen.range_m, cfg.rivals)) continue;
+    return merged ? "an LED of the chosen triple may be unresolved in a merged blob that gives "
+                      "another plausible pose"
+                    : "a triple sharing two blobs with the chosen one gives another plausible pose";
+  }
+  return std::nullopt;
+}
+
+}  // namespace irpos::vision
