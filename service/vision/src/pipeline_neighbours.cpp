@@ -15,6 +15,10 @@ std::optional<std::string_view> Pipeline::neighbourRival(
       neighbourTriples(blobs_, abc, cfg.triplet, cfg.camera.fx_px,
                        static_cast<std::size_t>(cfg.triplet.max_neighbour_rivals));
   for (const NeighbourTriple& n : neighbours) {
+    // Without the attitude a position-only test is the flight volume alone, which nearly any
+    // triangle of blobs passes: no evidence (measured: distractors at 2 m, seeds 1 / 7, 6 / 2 of
+    // 598 right fixes refused by a lamp beside an LED). So merged blobs need the attitude.
+    if (n.merged && !attitude) continue;
     Fix x = candidate(n.abc);
     bool marginal = false;
     // A merged blob is two sources: only its position is tested (its size and shape are not an
@@ -24,7 +28,7 @@ std::optional<std::string_view> Pipeline::neighbourRival(
     // (without the attitude) one rejected only for its blob sizes, still explains the frame.
     bool rival = x.valid() || marginal || (only_photometry && !attitude);
     bool merged = n.merged;
-    if (!rival && !merged && x.status == FixStatus::Implausible) {
+    if (!rival && !merged && attitude && x.status == FixStatus::Implausible) {
       // Larger than the blob it replaces and refused by a blob check: an LED merged with a
       // neighbour (a stray beside it) is larger than the LED alone and fails the size checks
       // for that reason (stray_leds_static, seed 7, 6-7 m: B with a stray 5 px off, r 4.1 px
@@ -47,8 +51,8 @@ std::optional<std::string_view> Pipeline::neighbourRival(
     if (!rival) continue;
     if (samePose(x.position_m, chosen.position_m, chosen.range_m, cfg.rivals)) continue;
     return merged ? "an LED of the chosen triple may be unresolved in a merged blob that gives "
-                      "another plausible pose"
-                    : "a triple sharing two blobs with the chosen one gives another plausible pose";
+                    "another plausible pose"
+                  : "a triple sharing two blobs with the chosen one gives another plausible pose";
   }
   return std::nullopt;
 }
