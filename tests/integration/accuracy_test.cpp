@@ -96,12 +96,13 @@ std::size_t knownWrongWithImu(const std::string& scenario) {
   // Seed 7, 4 m: one LED and two panes. 4 since 58cdbf8 (was 3): the 40 brightest candidates
   // add one such frame here and remove 99 wrong fixes on the independent renderer's frames and
   // 2 in occlusion_flight (docs/accuracy.md "Frames of an independent renderer"); 2 since the
-  // learned alignment.
-  if (scenario == "window_panes") return 2;
-  // Static strays beside each LED (22 + 120 with the stray map off, the default; with it on,
-  // 0 + 35: Accuracy.StrayLedsStaticTheMappedStraysStandInForNoLed). Seed 7's survey starts on
-  // a wrong track (a stray 0.24 m in front of the front LED) that passes every check.
-  if (scenario == "stray_leds_static") return 142;
+  // learned alignment; 1 since the neighbour rivals.
+  if (scenario == "window_panes") return 1;
+  // Static strays beside each LED, with the stray map off (the default): 22 + 22, stand-ins for
+  // the hidden LED of the snapshots (as stray_leds_hidden). 22 + 120 before the neighbour rivals
+  // (docs/vision.md "Rivals"): seed 7's survey started on a wrong track (a stray 0.24 m in front
+  // of the front LED) that passed every check.
+  if (scenario == "stray_leds_static") return 44;
   return 0;
 }
 
