@@ -2,7 +2,9 @@
 # PID 1 of a user-mode-linux kernel (see run.sh): sets up SocketCAN (can, can-raw, can-dev,
 # vcan modules; vcan0 up), loopback and /dev/shm, runs the command in $irpos_dir/env.sh, writes
 # its exit code to $irpos_dir/result on the host file system (UML's own exit code says nothing
-# about the test) and powers off. `irpos_dir` comes from the kernel command line.
+# about the test) and powers off. `irpos_dir` comes from the kernel command line, and so does
+# the optional `irpos_net=DEV,ADDR/PREFIX`: that network device (a TAP link to the host given
+# to the kernel, run.sh's IRPOS_UML_ARGS) gets the address and is brought up.
 export PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin
 export HOME=/root
 dir="$irpos_dir"
@@ -23,6 +25,11 @@ for m in net/can/can.ko net/can/can-raw.ko drivers/net/can/dev/can-dev.ko \
   insmod "$modules/$m" || fail "insmod $modules/$m"
 done
 ip link set lo up || fail "lo up"
+if [ -n "${irpos_net:-}" ]; then
+  net_dev=${irpos_net%%,*}
+  ip addr add "${irpos_net#*,}" dev "$net_dev" && ip link set up "$net_dev" ||
+    fail "irpos_net=$irpos_net"
+fi
 ip link add dev vcan0 type vcan && ip link set up vcan0 || fail "vcan0"
 . "$dir/env.sh"  # sets irpos_cmd
 cd "$dir" || fail "cd $dir"

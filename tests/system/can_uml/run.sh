@@ -4,6 +4,9 @@
 # command exited 0 inside: init.sh writes its exit code to OUT_DIR/result, checked here.
 # A missing linux.uml fails (scripts/install-deps.sh installs it); never skipped.
 #   run.sh OUT_DIR command...          (IRPOS_UML_TIMEOUT: seconds, default 300)
+# IRPOS_UML_ARGS: more kernel arguments, split at spaces (none by default), e.g. a network
+# device and init.sh's irpos_net (soak_tap.sh: "vec0:transport=tap,ifname=tap0
+# irpos_net=vec0,10.213.0.2/24").
 set -uo pipefail
 out=$1
 shift
@@ -27,7 +30,7 @@ printf 'irpos_cmd=%q\n' "$(printf '%q ' "$@")" > "$out/env.sh"
 
 timeout --kill-after=10 "${IRPOS_UML_TIMEOUT:-300}" "$uml" mem=1024M root=/dev/root \
   rootfstype=hostfs rootflags=/ rw "init=$here/init.sh" "irpos_dir=$out" con=null \
-  con0=fd:0,fd:1 < /dev/null > "$out/uml.log" 2>&1
+  con0=fd:0,fd:1 ${IRPOS_UML_ARGS:-} < /dev/null > "$out/uml.log" 2>&1
 uml_rc=$?
 [ -f "$out/driver.log" ] && cat "$out/driver.log"
 if [ "$uml_rc" -eq 124 ] || [ "$uml_rc" -eq 137 ]; then

@@ -1,0 +1,134 @@
+#!/usr/bin/env bash
+# The dashboard soak with the CAN bridge, the service on the host: irpos-service with
+# soak.mjs's 16 churning viewers and slow WebSocket reader run on the host, only candump and
+# irpos-can-bridge run inside user-mode-linux (soak_tap_bridge.sh, through run.sh), and DDS goes
+# between them over a TAP device. So the emulated CPU carries the bridge only, not the service,
+# Node and the bridge at once (soak.sh: ~8 fps on a loaded host).
+# The network is private: a network namespace made for this run (irpos-soak-PID) with its own
+# lo and tap0 (10.213.0.1/24); UML runs in it with `vec0:transport=tap,ifname=tap0`, its vec0
+# is 10.213.0.2/24 (init.sh's irpos_net); the service, soak.mjs and UML all run in the
+# namespace, DDS whitelists the TAP addresses only (tap-profiles.xml). The namespace (and tap0
+# with it) is deleted on exit, failure or signal included. Needs root (ip netns, /dev/net/tun).
+#   tests/system/can_uml/soak_tap.sh BUILD_DIR OUT_DIR [soak.mjs options: --duration-s ...]
+# IRPOS_UML_NICE: nice increment of the UML side only (default 0; e.g. -5 on a shared host, so
+# the emulated CPU of the bridge is not starved by others' builds).
+# Output in OUT_DIR: soak.json, soak.csv, soak.log, service.log (the service, soak.mjs), load.csv
+# (the host's load average every 60 s), uml/ (bridge.log, bridge.csv, candump.log, uml.log) and
+# can_soak.json: exit 0 only if soak.mjs --check passed, the bridge stopped cleanly, and the
+# service's published fixes, the bridge's received and sent fixes and each of the position,
+# orientation, quality and LED-set frames on vcan0 are one number, candump losing none.
+set -uo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(cd "$here/../../.." && pwd)
+[ $# -ge 2 ] || { echo "usage: $0 BUILD_DIR OUT_DIR [soak.mjs options]"; exit 2; }
+build=$(cd "$1" && pwd) || exit 2
+mkdir -p "$2" && out=$(cd "$2" && pwd) || exit 2
+shift 2
+[ "$(id -u)" = 0 ] || { echo "FAIL: needs root (ip netns, tap device)"; exit 1; }
+xml=$here/tap-profiles.xml
+domain=7  # the namespace has no other DDS participant than these two
+duration=3600
+args=("$@")
+for ((i = 0; i < ${#args[@]}; ++i)); do
+  [ "${args[$i]}" = --duration-s ] && duration=${args[$((i + 1))]}
+done
+ns=irpos-soak-$$
+uml_pid=
+load_pid=
+cleanup() {
+  [ -n "$load_pid" ] && kill "$load_pid" 2> /dev/null
+  # run.sh's linux.uml gets the stop file first; SIGTERM only if it is still up after that.
+  if [ -n "$uml_pid" ] && kill -0 "$uml_pid" 2> /dev/null; then
+    touch "$out/uml/stop"
+    for _ in $(seq 30); do kill -0 "$uml_pid" 2> /dev/null || break; sleep 1; done
+    kill -TERM -- "-$uml_pid" 2> /dev/null
+    wait "$uml_pid" 2> /dev/null
+  fi
+  ip netns pids "$ns" 2> /dev/null | xargs -r kill -KILL 2> /dev/null
+  ip netns del "$ns" 2> /dev/null
+}
+trap cleanup EXIT
+trap 'exit 130' INT TERM
+in_ns() { ip netns exec "$ns" "$@"; }
+ip netns add "$ns" || { echo "FAIL: ip netns add $ns"; exit 1; }
+ip -n "$ns" link set lo up &&
+  in_ns ip tuntap add dev tap0 mode tap &&
+  ip -n "$ns" addr add 10.213.0.1/24 dev tap0 &&
+  ip -n "$ns" link set tap0 up || { echo "FAIL: tap0 in $ns"; exit 1; }
+
+(
+  echo "t_s,load1,load5,load15"
+  start=$(date +%s)
+  while :; do
+    read -r l1 l5 l15 _ < /proc/loadavg
+    echo "$(($(date +%s) - start)),$l1,$l5,$l15"
+    sleep 60
+  done
+) > "$out/load.csv" &
+load_pid=$!
+
+rm -rf "$out/uml"  # no ready/stop file from an earlier run
+# UML's own timeout: the soak, the service's start and the wind-down, with room.
+set -m  # its own process group, so cleanup can stop run.sh and linux.uml together
+IRPOS_UML_TIMEOUT=$((duration + 600)) \
+  IRPOS_UML_ARGS="vec0:transport=tap,ifname=tap0 irpos_net=vec0,10.213.0.2/24" \
+  nice -n "${IRPOS_UML_NICE:-0}" ip netns exec "$ns" \
+  "$here/run.sh" "$out/uml" "$here/soak_tap_bridge.sh" "$build" "$domain" > "$out/run.log" 2>&1 &
+uml_pid=$!
+set +m
+for _ in $(seq 120); do
+  [ -e "$out/uml/ready" ] && break
+  kill -0 "$uml_pid" 2> /dev/null || break
+  sleep 1
+done
+if [ ! -e "$out/uml/ready" ]; then
+  echo "FAIL: the bridge in UML did not start"
+  cat "$out/run.log"
+  tail -20 "$out/uml/uml.log" 2> /dev/null
+  exit 1
+fi
+in_ns node "$root/dashboard/bench/soak.mjs" --service "$build/bin/irpos-service" \
+  --xml-profiles "$xml" --domain-id "$domain" --csv "$out/soak.csv" \
+  --service-log "$out/service.log" --check "$@" > "$out/soak.json" 2> "$out/soak.log"
+soak_rc=$?
+problems=()
+[ "$soak_rc" = 0 ] || problems+=("soak.mjs --check exited $soak_rc (soak.json: problems)")
+
+# The service is stopped; the bridge has nothing in flight after a second.
+sleep 1
+touch "$out/uml/stop"
+wait "$uml_pid"
+uml_rc=$?
+uml_pid=
+cat "$out/run.log"
+[ "$uml_rc" = 0 ] || problems+=("the UML side failed (run.log): exit $uml_rc")
+
+published=$(node -e 'console.log(JSON.parse(require("fs").readFileSync(process.argv[1])).fixes_published ?? "")' "$out/soak.json" 2> /dev/null)
+counts=$(sed -n 's/.*stopped: \([0-9]*\) fixes received, \([0-9]*\) sent, \([0-9]*\) dropped.*/\1 \2 \3/p' "$out/uml/bridge.log")
+read -r received sent dropped <<< "$counts"
+frames() { grep -c " vcan0 $1#" "$out/uml/candump.log"; }
+pos=$(frames 300) ori=$(frames 301) qual=$(frames 302) set=$(frames 304) stat=$(frames 303)
+lost=$(grep -c DROPCOUNT "$out/uml/candump.log")
+[ -n "$published" ] || problems+=("no published count from soak.mjs")
+[ -n "${received:-}" ] || problems+=("no 'stopped:' line in uml/bridge.log")
+[ "${received:-x}" = "$published" ] ||
+  problems+=("the service published $published fixes, the bridge received ${received:-?}")
+[ "${sent:-x}" = "${received:-y}" ] || problems+=("the bridge received ${received:-?} fixes, sent ${sent:-?}")
+[ "${dropped:-x}" = 0 ] || problems+=("the bridge dropped ${dropped:-?} fixes")
+for n in "$pos" "$ori" "$qual" "$set"; do
+  [ "$n" = "${sent:-x}" ] ||
+    problems+=("vcan0 has $pos position, $ori orientation, $qual quality, $set LED-set frames for ${sent:-?} fixes sent")
+done
+[ "$lost" = 0 ] || problems+=("candump reported lost frames ($lost DROPCOUNT lines)")
+{
+  printf '{"fixes_published": %s, "bridge_received": %s, "bridge_sent": %s, "bridge_dropped": %s,\n' \
+    "${published:-null}" "${received:-null}" "${sent:-null}" "${dropped:-null}"
+  printf ' "can_frames": {"position": %s, "orientation": %s, "quality": %s, "led_set": %s, "status": %s},\n' \
+    "$pos" "$ori" "$qual" "$set" "$stat"
+  printf ' "candump_drop_reports": %s, "problems": [' "$lost"
+  sep=''
+  for p in "${problems[@]}"; do printf '%s"%s"' "$sep" "$p"; sep=', '; done
+  printf ']}\n'
+} > "$out/can_soak.json"
+cat "$out/can_soak.json"
+[ ${#problems[@]} -eq 0 ]
