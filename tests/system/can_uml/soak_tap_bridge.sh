@@ -25,27 +25,36 @@ candump_pid=$!
 bridge_pid=$!
 sleep 1
 kill -0 "$bridge_pid" || { echo "irpos-can-bridge did not start"; cat "$out/bridge.log"; exit 1; }
-(
-  echo "t_s,rss_mb,fds,threads"
-  start=$(date +%s)
-  while kill -0 "$bridge_pid" 2> /dev/null; do
-    rss=$(awk '/^VmRSS:/ { printf "%.1f", $2 / 1024 }' "/proc/$bridge_pid/status" 2> /dev/null)
-    thr=$(awk '/^Threads:/ { print $2 }' "/proc/$bridge_pid/status" 2> /dev/null)
-    fds=$(ls "/proc/$bridge_pid/fd" 2> /dev/null | wc -l)
-    echo "$(($(date +%s) - start)),$rss,$fds,$thr"
-    sleep 10
-  done
-) > "$out/bridge.csv" &
-sampler_pid=$!
+# The sampler and the wait for `stop` use bash builtins only: a fork and exec costs the one
+# emulated CPU more than a second's worth of fixes (a first version sampling with awk, ls and
+# sleep took ~20 s per 10 s round). `pause` is a sleep without a process: a read with a timeout
+# on a FIFO nobody writes.
+mkfifo /dev/shm/idle && exec 9<> /dev/shm/idle || { echo "no FIFO in /dev/shm"; exit 1; }
+pause() { read -r -t "$1" -u 9 _; }
+sample() {
+  local key val rest rss=0 thr=
+  while read -r key val rest; do
+    case $key in VmRSS:) rss=$val ;; Threads:) thr=$val ;; esac
+  done < "/proc/$bridge_pid/status"
+  local fds=("/proc/$bridge_pid/fd/"*)
+  printf '%s,%s.%s,%s,%s\n' "$SECONDS" "$((rss / 1024))" "$((rss % 1024 * 10 / 1024))" \
+    "${#fds[@]}" "$thr" >> "$out/bridge.csv"
+}
+echo "t_s,rss_mb,fds,threads" > "$out/bridge.csv"
 touch "$out/ready"
+SECONDS=0
+next=0
 until [ -e "$out/stop" ]; do
   kill -0 "$bridge_pid" 2> /dev/null || break
-  sleep 1
+  if [ "$SECONDS" -ge "$next" ]; then
+    sample
+    next=$((next + 10))
+  fi
+  pause 1
 done
 kill -TERM "$bridge_pid"
 wait "$bridge_pid"
 bridge_rc=$?
-wait "$sampler_pid"
 # candump may lag: stop it once its log stops growing.
 size=-1
 while [ "$(stat -c %s "$dump")" != "$size" ]; do
