@@ -14,6 +14,8 @@
 # the emulated CPU of the bridge is not starved by others' builds).
 # Output in OUT_DIR: soak.json, soak.csv, soak.log, service.log (the service, soak.mjs), load.csv
 # (the host's load average every 60 s), uml/ (bridge.log, bridge.csv, candump.log, uml.log) and
+# can_status.csv (the bridge's irpos/can_status read off tap0 by can_status_capture.py: its
+# fixes_skipped, which neither the dashboard nor the bridge's log shows) and
 # can_soak.json: exit 0 only if soak.mjs --check passed, the bridge stopped cleanly, and the
 # service's published fixes, the bridge's received and sent fixes and each of the position,
 # orientation, quality and LED-set frames on vcan0 are one number, candump losing none.
@@ -25,6 +27,7 @@ build=$(cd "$1" && pwd) || exit 2
 mkdir -p "$2" && out=$(cd "$2" && pwd) || exit 2
 shift 2
 [ "$(id -u)" = 0 ] || { echo "FAIL: needs root (ip netns, tap device)"; exit 1; }
+command -v python3 > /dev/null || { echo "FAIL: python3 missing (can_status_capture.py)"; exit 1; }
 xml=$here/tap-profiles.xml
 domain=7  # the namespace has no other DDS participant than these two
 duration=3600
@@ -35,8 +38,10 @@ done
 ns=irpos-soak-$$
 uml_pid=
 load_pid=
+capture_pid=
 cleanup() {
   [ -n "$load_pid" ] && kill "$load_pid" 2> /dev/null
+  [ -n "$capture_pid" ] && kill "$capture_pid" 2> /dev/null
   # run.sh's linux.uml gets the stop file first; SIGTERM only if it is still up after that.
   if [ -n "$uml_pid" ] && kill -0 "$uml_pid" 2> /dev/null; then
     touch "$out/uml/stop"
@@ -66,6 +71,9 @@ ip -n "$ns" link set lo up &&
   done
 ) > "$out/load.csv" &
 load_pid=$!
+
+in_ns python3 "$here/can_status_capture.py" "$out/can_status.csv" 2> "$out/capture.err" &
+capture_pid=$!
 
 rm -rf "$out/uml"  # no ready/stop file from an earlier run
 # UML's own timeout: the soak, the service's start and the wind-down, with room.
@@ -109,10 +117,18 @@ read -r received sent dropped <<< "$counts"
 frames() { grep -c " vcan0 $1#" "$out/uml/candump.log"; }
 pos=$(frames 300) ori=$(frames 301) qual=$(frames 302) set=$(frames 304) stat=$(frames 303)
 lost=$(grep -c DROPCOUNT "$out/uml/candump.log")
+# The bridge's last irpos/can_status on the wire (at most a second before the service stopped:
+# after that nobody reads it): fixes_skipped, the fixes its latest-wins slot replaced.
+last_status=$(tail -n 1 "$out/can_status.csv" 2> /dev/null)
+skipped=$(cut -d, -f5 <<< "$last_status")
+case $skipped in '' | *[!0-9]*) skipped= ;; esac
+unaccounted=
+[ -n "$published" ] && [ -n "${received:-}" ] && [ -n "$skipped" ] &&
+  unaccounted=$((published - received - skipped))
 [ -n "$published" ] || problems+=("no published count from soak.mjs")
 [ -n "${received:-}" ] || problems+=("no 'stopped:' line in uml/bridge.log")
 [ "${received:-x}" = "$published" ] ||
-  problems+=("the service published $published fixes, the bridge received ${received:-?}")
+  problems+=("the service published $published fixes, the bridge received ${received:-?}: ${skipped:-?} replaced in its latest-wins slot (fixes_skipped), ${unaccounted:-?} not accounted for")
 [ "${sent:-x}" = "${received:-y}" ] || problems+=("the bridge received ${received:-?} fixes, sent ${sent:-?}")
 [ "${dropped:-x}" = 0 ] || problems+=("the bridge dropped ${dropped:-?} fixes")
 for n in "$pos" "$ori" "$qual" "$set"; do
@@ -123,6 +139,8 @@ done
 {
   printf '{"fixes_published": %s, "bridge_received": %s, "bridge_sent": %s, "bridge_dropped": %s,\n' \
     "${published:-null}" "${received:-null}" "${sent:-null}" "${dropped:-null}"
+  printf ' "bridge_skipped_last_status": %s, "unaccounted": %s,\n' "${skipped:-null}" \
+    "${unaccounted:-null}"
   printf ' "can_frames": {"position": %s, "orientation": %s, "quality": %s, "led_set": %s, "status": %s},\n' \
     "$pos" "$ori" "$qual" "$set" "$stat"
   printf ' "candump_drop_reports": %s, "problems": [' "$lost"
