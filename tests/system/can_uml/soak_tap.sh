@@ -122,6 +122,11 @@ lost=$(grep -c DROPCOUNT "$out/uml/candump.log")
 last_status=$(tail -n 1 "$out/can_status.csv" 2> /dev/null)
 skipped=$(cut -d, -f5 <<< "$last_status")
 case $skipped in '' | *[!0-9]*) skipped= ;; esac
+# UDP datagrams UML's sockets dropped (no room in the receive buffer, or bad): the fixes (and
+# discovery traffic) that never reached the bridge's reader.
+udp=$(awk '$1 == "Udp:" { if (!h) { for (i = 2; i <= NF; ++i) col[$i] = i; h = 1 }
+  else print $col["InErrors"], $col["RcvbufErrors"] }' "$out/uml/snmp.txt" 2> /dev/null)
+read -r udp_in_errors udp_rcvbuf_errors <<< "$udp"
 unaccounted=
 [ -n "$published" ] && [ -n "${received:-}" ] && [ -n "$skipped" ] &&
   unaccounted=$((published - received - skipped))
@@ -141,6 +146,8 @@ done
     "${published:-null}" "${received:-null}" "${sent:-null}" "${dropped:-null}"
   printf ' "bridge_skipped_last_status": %s, "unaccounted": %s,\n' "${skipped:-null}" \
     "${unaccounted:-null}"
+  printf ' "uml_udp_in_errors": %s, "uml_udp_rcvbuf_errors": %s,\n' "${udp_in_errors:-null}" \
+    "${udp_rcvbuf_errors:-null}"
   printf ' "can_frames": {"position": %s, "orientation": %s, "quality": %s, "led_set": %s, "status": %s},\n' \
     "$pos" "$ori" "$qual" "$set" "$stat"
   printf ' "candump_drop_reports": %s, "problems": [' "$lost"

@@ -3,7 +3,8 @@
 # link up): candump recording vcan0 and irpos-can-bridge on vcan0, its DDS over the TAP link
 # only (tap-profiles.xml), until the host side creates the file `stop` in the current folder.
 # Writes ready (the bridge is running), candump.log, bridge.log, and bridge.csv (the bridge's
-# RSS, descriptors and threads every 10 s; its fixes sent are in the host's soak.csv, from
+# RSS, descriptors and threads every 10 s), snmp.txt (UML's /proc/net/snmp at the end: UDP
+# datagrams its sockets had no room for, RcvbufErrors, are fixes lost before the bridge; its fixes sent are in the host's soak.csv, from
 # irpos/can_status). candump writes to UML's tmpfs and its log is copied at the end: a write to
 # the host's file system per frame (300 a second) would cost the one emulated CPU more than the
 # bridge itself.
@@ -52,6 +53,7 @@ until [ -e "$out/stop" ]; do
   fi
   pause 1
 done
+cp /proc/net/snmp "$out/snmp.txt"
 kill -TERM "$bridge_pid"
 wait "$bridge_pid"
 bridge_rc=$?
