@@ -18,7 +18,10 @@
 # fixes_skipped, which neither the dashboard nor the bridge's log shows) and
 # can_soak.json: exit 0 only if soak.mjs --check passed, the bridge stopped cleanly, and the
 # service's published fixes, the bridge's received and sent fixes and each of the position,
-# orientation, quality and LED-set frames on vcan0 are one number, candump losing none.
+# orientation, quality and LED-set frames on vcan0 are one number, candump losing none, and the
+# bridge's RSS, descriptors and threads after the first 60 s stay within 4 MB, 2 and 1 of the
+# first 60 s's peaks (IRPOS_BRIDGE_MAX_{RSS_MB,FDS,THREADS}_GROWTH): its sockets and threads are
+# made at the start (a CAN reopen replaces its socket), its DDS history is preallocated.
 set -uo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../../.." && pwd)
@@ -141,6 +144,21 @@ for n in "$pos" "$ori" "$qual" "$set"; do
     problems+=("vcan0 has $pos position, $ori orientation, $qual quality, $set LED-set frames for ${sent:-?} fixes sent")
 done
 [ "$lost" = 0 ] || problems+=("candump reported lost frames ($lost DROPCOUNT lines)")
+# The bridge's growth after the warm-up: max after 60 s minus max within the first 60 s.
+growth=$(awk -F, 'NR > 1 { for (i = 2; i <= 4; ++i) if ($1 <= 60) { if ($i > w[i]) w[i] = $i }
+  else { later = 1; if ($i > l[i]) l[i] = $i } }
+  END { if (later) printf "%.1f %d %d", l[2] - w[2], l[3] - w[3], l[4] - w[4] }' "$out/uml/bridge.csv")
+read -r rss_growth fd_growth thread_growth <<< "$growth"
+if [ -z "$growth" ]; then
+  problems+=("no bridge samples after the warm-up (uml/bridge.csv)")
+else
+  awk -v g="$rss_growth" -v m="${IRPOS_BRIDGE_MAX_RSS_MB_GROWTH:-4}" 'BEGIN { exit !(g <= m) }' ||
+    problems+=("the bridge's RSS grew $rss_growth MB")
+  [ "$fd_growth" -le "${IRPOS_BRIDGE_MAX_FDS_GROWTH:-2}" ] ||
+    problems+=("the bridge's descriptors grew by $fd_growth")
+  [ "$thread_growth" -le "${IRPOS_BRIDGE_MAX_THREADS_GROWTH:-1}" ] ||
+    problems+=("the bridge's threads grew by $thread_growth")
+fi
 {
   printf '{"fixes_published": %s, "bridge_received": %s, "bridge_sent": %s, "bridge_dropped": %s,\n' \
     "${published:-null}" "${received:-null}" "${sent:-null}" "${dropped:-null}"
@@ -148,6 +166,8 @@ done
     "${unaccounted:-null}"
   printf ' "uml_udp_in_errors": %s, "uml_udp_rcvbuf_errors": %s,\n' "${udp_in_errors:-null}" \
     "${udp_rcvbuf_errors:-null}"
+  printf ' "bridge_growth_after_warmup": {"rss_mb": %s, "fds": %s, "threads": %s},\n' \
+    "${rss_growth:-null}" "${fd_growth:-null}" "${thread_growth:-null}"
   printf ' "can_frames": {"position": %s, "orientation": %s, "quality": %s, "led_set": %s, "status": %s},\n' \
     "$pos" "$ori" "$qual" "$set" "$stat"
   printf ' "candump_drop_reports": %s, "problems": [' "$lost"
