@@ -114,6 +114,16 @@ std::optional<std::string> storageTextProblem(std::string_view text) {
   if (const auto nul = text.find('\0'); nul != std::string_view::npos) {
     return "has a NUL byte at offset " + std::to_string(nul) + ": not a text file";
   }
+  // OpenCV reads a text that opens with '<' as XML, and its XML parser reads through a null
+  // pointer when the text ends inside a tag right after an attribute's '=' (SIGSEGV on
+  // "<?xml version=" and a newline at the end of the file: fuzz_calibration, 2026-12-25). A
+  // complete XML document ends with '>' (its closing tag, or a comment after it).
+  constexpr std::string_view kSpace = " \t\r\n";
+  if (const auto first = text.find_first_not_of(kSpace);
+      first != std::string_view::npos && text[first] == '<' &&
+      text[text.find_last_not_of(kSpace)] != '>') {
+    return "is XML (it opens with '<') but does not end with '>': cut off inside a tag?";
+  }
   const std::size_t bound = storageNestingBound(text);
   if (bound > kMaxStorageNesting) {
     return "nests too deep for OpenCV's parser: up to " + std::to_string(bound) +

@@ -112,6 +112,21 @@ TEST(StorageScan, IntegersOpenCvWouldTruncate) {
 
 // OpenCV's XML parser dereferences a null pointer on "<?xml version=" followed by a NUL byte
 // (found by tests/fuzz/fuzz_calibration; the corpus keeps the 15-byte file).
+// OpenCV's XML parser crashed on a text cut off after an attribute's '=' (fuzz_calibration,
+// 2026-12-25); a complete XML text, with trailing space or a comment, passes.
+TEST(StorageScan, XmlThatDoesNotEndWithItsClosingTagIsRefused) {
+  for (const std::string_view cut : {"<?xml version=\n", "<?xml version=", "  <a b=  \n\n",
+                                     "<?xml version=\"1.0\"?>\n<opencv_storage>\n<a type_id="}) {
+    const auto why = storageTextProblem(cut);
+    ASSERT_TRUE(why) << cut;
+    EXPECT_EQ(*why, "is XML (it opens with '<') but does not end with '>': cut off inside a tag?");
+  }
+  EXPECT_FALSE(
+      storageTextProblem("<?xml version=\"1.0\"?>\n<opencv_storage>\n<a>1</a>\n"
+                         "</opencv_storage>\n<!-- a comment -->\n  \n"));
+  EXPECT_FALSE(storageTextProblem(kOpenCvYaml));
+}
+
 TEST(StorageScan, NulBytesAreRefused) {
   const std::string xml("<?xml version=\0", 15);
   const auto why = storageTextProblem(xml);

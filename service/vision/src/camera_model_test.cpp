@@ -272,6 +272,15 @@ TEST(CameraModel, NulByteInTheXmlDeclarationIsRefusedNotACrash) {
   }
 }
 
+// OpenCV's XML parser read through a null pointer on a file ending right after an attribute's
+// '=' (found by fuzz_calibration in CI, 2026-12-25; corpus regress-xml-ends-after-equals.xml).
+TEST(CameraModel, XmlCutOffAfterAnAttributesEqualsIsRefusedNotACrash) {
+  const auto path = writeTemp("cut.xml", "<?xml version=\n");
+  EXPECT_EQ(loadError(path), "calibration '" + path +
+                                 "': is XML (it opens with '<') but does not end with '>': cut "
+                                 "off inside a tag?");
+}
+
 // OpenCV's YAML parser throws std::length_error (not a cv::Exception) on a key with no name
 // inside a mapping (found by fuzz_calibration, 2026-12-24): uncaught, it ended the process.
 TEST(CameraModel, KeyWithNoNameIsAnErrorNotACrash) {
