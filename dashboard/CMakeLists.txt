@@ -6,6 +6,20 @@ find_package(spdlog REQUIRED)
 find_package(OpenSSL REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 
+# The frames and messages without the server (no Boost): the annotated-JPEG hub and its encoder
+# thread, the JSON messages and the counters. A library of its own so that the TSan run
+# (scripts/sanitize.sh) can build the hub's test without the Beast sessions.
+add_library(irpos_dashboard_frames
+  src/frame_hub.cpp
+  src/annotator.cpp
+  src/messages.cpp
+  src/metrics.cpp)
+target_include_directories(irpos_dashboard_frames PUBLIC include)
+target_link_libraries(irpos_dashboard_frames
+  PUBLIC irpos_service_core irpos_vision irpos_channels opencv_core Eigen3::Eigen
+  PRIVATE Threads::Threads spdlog::spdlog nlohmann_json::nlohmann_json opencv_imgproc
+  opencv_imgcodecs irpos_warnings)
+
 add_library(irpos_dashboard
   src/dashboard.cpp
   src/state.cpp
@@ -20,15 +34,12 @@ add_library(irpos_dashboard
   src/host_check.cpp
   src/tls.cpp
   src/connection_table.cpp
-  src/frame_hub.cpp
-  src/annotator.cpp
-  src/static_files.cpp
-  src/messages.cpp
-  src/metrics.cpp)
+  src/static_files.cpp)
 add_library(irpos::dashboard ALIAS irpos_dashboard)
 target_include_directories(irpos_dashboard PUBLIC include)
 target_link_libraries(irpos_dashboard
-  PUBLIC irpos_service_core irpos_vision irpos_channels opencv_core Eigen3::Eigen
+  PUBLIC irpos_dashboard_frames irpos_service_core irpos_vision irpos_channels opencv_core
+  Eigen3::Eigen
   Boost::headers  # request_check.hpp: Beast's request type
   PRIVATE OpenSSL::SSL OpenSSL::Crypto Threads::Threads spdlog::spdlog nlohmann_json::nlohmann_json
   opencv_imgproc opencv_imgcodecs irpos_warnings)
@@ -93,4 +104,10 @@ if(IRPOS_BUILD_TESTS)
   set_tests_properties(${fd_limit_test} PROPERTIES LABELS unit TIMEOUT 60
     ENVIRONMENT_MODIFICATION
     "UBSAN_OPTIONS=string_append::suppressions=${PROJECT_SOURCE_DIR}/tests/sanitizers/ubsan_fd_limit.supp")
+  # The frame hub alone, without the server: its threads under TSan (scripts/sanitize.sh) for
+  # the cost of four small objects, not the dashboard's Beast sessions.
+  add_executable(irpos_frame_hub_tests src/frame_hub_test.cpp)
+  target_link_libraries(irpos_frame_hub_tests PRIVATE
+    irpos_dashboard_frames Threads::Threads GTest::gtest_main irpos_warnings)
+  gtest_discover_tests(irpos_frame_hub_tests PROPERTIES LABELS unit TIMEOUT 60)
 endif()

@@ -11,8 +11,9 @@
 #         the service's threads and the recorders (Service, FanoutSink, RecorderSink,
 #         McapRecording), the CAN
 #         bridge (Bridge), the IMU feed (AttitudeFeed), a camera's reopening
-#         (ReconnectingSource) and its reader thread (LiveCapture); with IRPOS_SANITIZE_DASHBOARD=1 also the dashboard's frame hub
-#         and sessions over HTTP, WebSocket and TLS (DashboardServer, DashboardLimits,
+#         (ReconnectingSource) and its reader thread (LiveCapture), the dashboard's frame hub
+#         (FrameHub, its own small library); with IRPOS_SANITIZE_DASHBOARD=1 also the dashboard's
+#         sessions over HTTP, WebSocket and TLS (DashboardServer, DashboardLimits,
 #         DashboardHostile, DashboardHosts, DashboardTls, DashboardFdLimit, DashboardFoxglove).
 # Environment: IRPOS_JOBS (default: nproc) for the build and ctest; IRPOS_CCACHE=0 without ccache;
 # IRPOS_SANITIZE_DASHBOARD=1 adds the dashboard to the tsan run (below).
@@ -30,13 +31,14 @@ asan_targets=(irpos_common_tests irpos_yaml_tests irpos_vision_tests irpos_body_
   irpos_channels_tests irpos_runtime_tests irpos_dds_unit_tests irpos_dds_security_unit_tests
   irpos_can_frames_tests irpos_can_bridge_tests irpos_mavlink_tests irpos_mavlink_config_tests
   irpos_mcap_tests irpos_integration_tests irpos_dds_loopback_tests irpos_dds_interop_tests
-  irpos_dashboard_tests)
-tsan_targets=(irpos_app_tests irpos_runtime_tests irpos_can_bridge_tests)
+  irpos_dashboard_tests irpos_frame_hub_tests)
+tsan_targets=(irpos_app_tests irpos_runtime_tests irpos_can_bridge_tests irpos_frame_hub_tests)
 # The suites of those executables that run threads of ours (the rest are pure functions, which
 # the asan run covers).
 tsan_tests='FrameSlot|Service|FanoutSink|RecorderSink|McapRecording|AttitudeFeed|ReconnectingSource'
 tsan_tests+='|LiveCapture'
 tsan_tests+='|Bridge'
+tsan_tests+='|FrameHub'
 # The dashboard's TSan suites only with IRPOS_SANITIZE_DASHBOARD=1: the TSan build of its
 # library is another ~10 min of CPU (its ASan build is shared with the fuzz targets; DEVELOPERS.md).
 exclude='_NOT_BUILT$'
