@@ -122,7 +122,9 @@ std::string statusJson(const StatusFigures& s) {
            {"last_error", s.can->last_error},
            {"writer_state", s.can->writer_state},
            {"refused", s.can->refused},
-           {"foreign_writers", s.can->foreign_writers}};
+           {"foreign_writers", s.can->foreign_writers},
+           {"received", s.can->received},
+           {"skipped", s.can->skipped}};
   }
   const app::RecorderCounters& rec = s.stats.recorder;  // as in irpos/status and /metrics
   const json recorder{{"active", rec.active},

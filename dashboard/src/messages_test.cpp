@@ -134,7 +134,7 @@ TEST(Messages, HelloAndStatus) {
   EXPECT_EQ(st["clients"]["ws"], 2);
   EXPECT_EQ(st["clients"]["foxglove"], 3);
   EXPECT_TRUE(st["can"].is_null());
-  f.can = CanStatus{"ok", 10, 1, 0, 2, "can0", "", "conflict", 12, 1};
+  f.can = CanStatus{"ok", 10, 1, 0, 2, "can0", "", "conflict", 12, 1, 40, 29};
   f.can_age_s = 0.5;
   st = json::parse(statusJson(f));
   EXPECT_EQ(st["can"]["state"], "ok");
@@ -146,6 +146,8 @@ TEST(Messages, HelloAndStatus) {
   EXPECT_EQ(st["can"]["writer_state"], "conflict");
   EXPECT_EQ(st["can"]["refused"], 12);
   EXPECT_EQ(st["can"]["foreign_writers"], 1);
+  EXPECT_EQ(st["can"]["received"], 40);
+  EXPECT_EQ(st["can"]["skipped"], 29);
 }
 
 // The recorder's counters, as irpos/status and /metrics have them (issue 17: its drops must show).

@@ -55,6 +55,8 @@ TEST(DashboardCanStatus, ShowsTheBridgeStatusFromDdsAndForgetsAGoneBridge) {
   status.link_state("up");
   status.bridge_state(0);  // BRIDGE_OK
   status.publisher_alive(true);
+  status.fixes_received(45);
+  status.fixes_skipped(6);
   status.fixes_sent(42);
   status.fixes_dropped(1);
   status.write_errors(2);
@@ -67,6 +69,8 @@ TEST(DashboardCanStatus, ShowsTheBridgeStatusFromDdsAndForgetsAGoneBridge) {
   EXPECT_EQ(can["interface"], "vcan0");
   EXPECT_EQ(can["sent"], 42);
   EXPECT_EQ(can["dropped"], 1);
+  EXPECT_EQ(can["received"], 45);
+  EXPECT_EQ(can["skipped"], 6);
   EXPECT_EQ(can["errors"], 5) << "write errors + error frames";
   EXPECT_EQ(can["reconnects"], 4);
   EXPECT_LT(can["age_s"].get<double>(), 5.0);

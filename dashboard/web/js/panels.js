@@ -121,6 +121,7 @@ export function showStatus(status) {
     facts('can-facts', [
       ['interface', can.interface || DASH],
       ['state', can.state ?? DASH, can.state !== 'up' && can.state !== 'ok'],
+      ['received / skipped', `${can.received ?? 0} / ${can.skipped ?? 0}`],
       ['sent / dropped', `${can.sent ?? 0} / ${can.dropped ?? 0}`, can.dropped > 0],
       ['errors', String(can.errors ?? 0), can.errors > 0],
       ['reconnects', String(can.reconnects ?? 0)],

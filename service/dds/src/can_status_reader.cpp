@@ -41,6 +41,8 @@ class CanStatusReader::Listener final
     s.fix_age_s = m.fix_age_s();
     s.fixes_sent = m.fixes_sent();
     s.fixes_dropped = m.fixes_dropped();
+    s.fixes_received = m.fixes_received();
+    s.fixes_skipped = m.fixes_skipped();
     s.errors = m.write_errors() + m.error_frames();
     s.reconnects = m.reconnects();
     s.last_error = m.last_error();

@@ -34,10 +34,10 @@ std::unique_ptr<dds::CanStatusReader> readCanStatus(dds::ServicePublisher* publi
         publisher->participant(), publisher->topics().can_status,
         [&dash](std::optional<dds::CanBridgeStatus> s) {
           if (!s) return dash.setCanStatus(std::nullopt);
-          dash.setCanStatus(dashboard::CanStatus{s->summary(), s->fixes_sent, s->fixes_dropped,
-                                                 s->errors, s->reconnects, s->interface_name,
-                                                 s->last_error, s->fix_writer_state,
-                                                 s->fixes_refused, s->foreign_writers});
+          dash.setCanStatus(dashboard::CanStatus{
+              s->summary(), s->fixes_sent, s->fixes_dropped, s->errors, s->reconnects,
+              s->interface_name, s->last_error, s->fix_writer_state, s->fixes_refused,
+              s->foreign_writers, s->fixes_received, s->fixes_skipped});
         });
   } catch (const std::exception& e) {
     spdlog::warn("dds: {}; the dashboard will show no CAN bridge", e.what());

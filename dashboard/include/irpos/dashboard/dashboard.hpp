@@ -115,6 +115,9 @@ struct CanStatus {
   std::string writer_state;
   std::uint64_t refused = 0;          // samples of other writers refused by the bridge
   std::uint32_t foreign_writers = 0;  // other writers of the fix matched now
+  // Together every fix that reached the bridge over DDS (the soak's "every fix published").
+  std::uint64_t received = 0;  // fixes taken from the bridge's latest-wins slot to send
+  std::uint64_t skipped = 0;   // fixes a newer one replaced in that slot before they were taken
 };
 
 // Cannot bind, bad address, no web root: the message says which.

@@ -22,6 +22,8 @@ struct CanBridgeStatus {
   double fix_age_s = -1;              // time since the bridge's last fix, seconds (-1: none)
   std::uint64_t fixes_sent = 0;       // fixes written to the bus
   std::uint64_t fixes_dropped = 0;    // fixes dropped on a full TX queue
+  std::uint64_t fixes_received = 0;   // fixes taken from DDS
+  std::uint64_t fixes_skipped = 0;    // fixes replaced by a newer one before sending
   std::uint64_t errors = 0;           // write errors + CAN error frames
   std::uint64_t reconnects = 0;       // CAN socket reopenings
   std::string last_error;             // empty if none
