@@ -154,10 +154,10 @@ int main(int argc, char** argv) {
   const can::WriterTrust trust = link->trust();
   link.reset();
   spdlog::info(
-      "stopped: {} fixes received, {} sent, {} dropped, {} frames, {} reconnects, {} "
-      "error frames, {} refused from {} other fix writers",
-      c.fixes_received, c.fixes_sent, c.fixes_dropped, c.frames_sent, c.reconnects, c.error_frames,
-      trust.refused_samples, trust.foreign_seen);
+      "stopped: {} fixes received, {} sent, {} dropped, {} skipped, {} frames, {} reconnects, "
+      "{} error frames, {} refused from {} other fix writers",
+      c.fixes_received, c.fixes_sent, c.fixes_dropped, c.fixes_skipped, c.frames_sent, c.reconnects,
+      c.error_frames, trust.refused_samples, trust.foreign_seen);
   if (!latency_report.empty() &&
       !common::writeLatencyReport(latency_report, bridge.latencies(), kLatencyWhat)) {
     spdlog::error("cannot write the latency report to '{}'", latency_report);

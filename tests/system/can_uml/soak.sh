@@ -5,8 +5,8 @@
 # domain over UML's loopback. Every 10 s it also samples the bridge's RSS, descriptors and
 # threads and the fixes on vcan0 so far (bridge.csv); at the end it checks that every fix the
 # service published reached CAN: the service's published count ("stopped: ... out"), the
-# bridge's received and sent counts ("stopped: N fixes received, M sent, D dropped") and the
-# quality frames (base+2, one per fix) candump saw must all agree (can_soak.json).
+# bridge's received and sent counts ("stopped: N fixes received, M sent, D dropped, S skipped")
+# and the frames per fix candump saw must all agree (soak_counts.sh; can_soak.json).
 # Run on the host (docs/benchmarks.md, "Dashboard soak with the CAN bridge"):
 #   IRPOS_UML_TIMEOUT=4000 tests/system/can_uml/run.sh /tmp/can-soak \
 #     tests/system/can_uml/soak.sh build --duration-s 3600
@@ -15,6 +15,8 @@
 # Exit 0 only if soak.mjs --check passed, both programs stopped cleanly and the counts agree.
 set -uo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
+# shellcheck source=soak_counts.sh
+. "$here/soak_counts.sh"
 root=$(cd "$here/../../.." && pwd)
 build=$(cd "$1" && pwd)
 shift
@@ -70,34 +72,11 @@ done
 kill -TERM "$candump_pid"
 wait "$candump_pid"
 
-published=$(node -e 'console.log(JSON.parse(require("fs").readFileSync(process.argv[1])).fixes_published ?? "")' "$out/soak.json" 2> /dev/null)
-# No process substitution: UML's /dev has no /dev/fd.
-counts=$(sed -n 's/.*stopped: \([0-9]*\) fixes received, \([0-9]*\) sent, \([0-9]*\) dropped.*/\1 \2 \3/p' "$out/bridge.log")
-read -r received sent dropped <<< "$counts"
-frames() { grep -c " vcan0 $1#" "$out/candump.log"; }
-pos=$(frames 300) ori=$(frames 301) qual=$(frames 302) set=$(frames 304) stat=$(frames 303)
-lost=$(grep -c DROPCOUNT "$out/candump.log")
-[ -n "$published" ] || problems+=("no published count from soak.mjs")
-[ -n "${received:-}" ] || problems+=("no 'stopped:' line in bridge.log")
-[ "${received:-x}" = "$published" ] ||
-  problems+=("the service published $published fixes, the bridge received ${received:-?}")
-[ "${sent:-x}" = "${received:-y}" ] || problems+=("the bridge received ${received:-?} fixes, sent ${sent:-?}")
-[ "${dropped:-x}" = 0 ] || problems+=("the bridge dropped ${dropped:-?} fixes")
-for n in "$pos" "$ori" "$qual" "$set"; do
-  [ "$n" = "${sent:-x}" ] ||
-    problems+=("vcan0 has $pos position, $ori orientation, $qual quality, $set LED-set frames for ${sent:-?} fixes sent")
-done
-[ "$lost" = 0 ] || problems+=("candump reported lost frames ($lost DROPCOUNT lines)")
+soak_fix_counts "$out/soak.json" "$out/bridge.log" "$out/candump.log"
 
 {
-  printf '{"fixes_published": %s, "bridge_received": %s, "bridge_sent": %s, "bridge_dropped": %s,\n' \
-    "${published:-null}" "${received:-null}" "${sent:-null}" "${dropped:-null}"
-  printf ' "can_frames": {"position": %s, "orientation": %s, "quality": %s, "led_set": %s, "status": %s},\n' \
-    "$pos" "$ori" "$qual" "$set" "$stat"
-  printf ' "candump_drop_reports": %s, "problems": [' "$lost"
-  sep=''
-  for p in "${problems[@]}"; do printf '%s"%s"' "$sep" "$p"; sep=', '; done
-  printf ']}\n'
+  soak_fix_counts_json
+  soak_problems_json
 } > "$out/can_soak.json"
 cat "$out/can_soak.json"
 [ ${#problems[@]} -eq 0 ]

@@ -15,7 +15,7 @@
 # Output in OUT_DIR: soak.json, soak.csv, soak.log, service.log (the service, soak.mjs), load.csv
 # (the host's load average every 60 s), uml/ (bridge.log, bridge.csv, candump.log, uml.log) and
 # can_status.csv (the bridge's irpos/can_status read off tap0 by can_status_capture.py: its
-# fixes_skipped, which neither the dashboard nor the bridge's log shows) and
+# counters once a second, and the UDP packets each way, as the wire saw them) and
 # can_soak.json: exit 0 only if soak.mjs --check passed, the bridge stopped cleanly, and the
 # service's published fixes, the bridge's received and sent fixes and each of the position,
 # orientation, quality and LED-set frames on vcan0 are one number, candump losing none, and the
@@ -24,6 +24,8 @@
 # made at the start (a CAN reopen replaces its socket), its DDS history is preallocated.
 set -uo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
+# shellcheck source=soak_counts.sh
+. "$here/soak_counts.sh"
 root=$(cd "$here/../../.." && pwd)
 [ $# -ge 2 ] || { echo "usage: $0 BUILD_DIR OUT_DIR [soak.mjs options]"; exit 2; }
 build=$(cd "$1" && pwd) || exit 2
@@ -114,36 +116,12 @@ uml_pid=
 cat "$out/run.log"
 [ "$uml_rc" = 0 ] || problems+=("the UML side failed (run.log): exit $uml_rc")
 
-published=$(node -e 'console.log(JSON.parse(require("fs").readFileSync(process.argv[1])).fixes_published ?? "")' "$out/soak.json" 2> /dev/null)
-counts=$(sed -n 's/.*stopped: \([0-9]*\) fixes received, \([0-9]*\) sent, \([0-9]*\) dropped.*/\1 \2 \3/p' "$out/uml/bridge.log")
-read -r received sent dropped <<< "$counts"
-frames() { grep -c " vcan0 $1#" "$out/uml/candump.log"; }
-pos=$(frames 300) ori=$(frames 301) qual=$(frames 302) set=$(frames 304) stat=$(frames 303)
-lost=$(grep -c DROPCOUNT "$out/uml/candump.log")
-# The bridge's last irpos/can_status on the wire (at most a second before the service stopped:
-# after that nobody reads it): fixes_skipped, the fixes its latest-wins slot replaced.
-last_status=$(tail -n 1 "$out/can_status.csv" 2> /dev/null)
-skipped=$(cut -d, -f5 <<< "$last_status")
-case $skipped in '' | *[!0-9]*) skipped= ;; esac
+soak_fix_counts "$out/soak.json" "$out/uml/bridge.log" "$out/uml/candump.log"
 # UDP datagrams UML's sockets dropped (no room in the receive buffer, or bad): the fixes (and
 # discovery traffic) that never reached the bridge's reader.
 udp=$(awk '$1 == "Udp:" { if (!h) { for (i = 2; i <= NF; ++i) col[$i] = i; h = 1 }
   else print $col["InErrors"], $col["RcvbufErrors"] }' "$out/uml/snmp.txt" 2> /dev/null)
 read -r udp_in_errors udp_rcvbuf_errors <<< "$udp"
-unaccounted=
-[ -n "$published" ] && [ -n "${received:-}" ] && [ -n "$skipped" ] &&
-  unaccounted=$((published - received - skipped))
-[ -n "$published" ] || problems+=("no published count from soak.mjs")
-[ -n "${received:-}" ] || problems+=("no 'stopped:' line in uml/bridge.log")
-[ "${received:-x}" = "$published" ] ||
-  problems+=("the service published $published fixes, the bridge received ${received:-?}: ${skipped:-?} replaced in its latest-wins slot (fixes_skipped), ${unaccounted:-?} not accounted for")
-[ "${sent:-x}" = "${received:-y}" ] || problems+=("the bridge received ${received:-?} fixes, sent ${sent:-?}")
-[ "${dropped:-x}" = 0 ] || problems+=("the bridge dropped ${dropped:-?} fixes")
-for n in "$pos" "$ori" "$qual" "$set"; do
-  [ "$n" = "${sent:-x}" ] ||
-    problems+=("vcan0 has $pos position, $ori orientation, $qual quality, $set LED-set frames for ${sent:-?} fixes sent")
-done
-[ "$lost" = 0 ] || problems+=("candump reported lost frames ($lost DROPCOUNT lines)")
 # The bridge's growth after the warm-up: max after 60 s minus max within the first 60 s.
 growth=$(awk -F, 'NR > 1 { for (i = 2; i <= 4; ++i) if ($1 <= 60) { if ($i > w[i]) w[i] = $i }
   else { later = 1; if ($i > l[i]) l[i] = $i } }
@@ -160,20 +138,12 @@ else
     problems+=("the bridge's threads grew by $thread_growth")
 fi
 {
-  printf '{"fixes_published": %s, "bridge_received": %s, "bridge_sent": %s, "bridge_dropped": %s,\n' \
-    "${published:-null}" "${received:-null}" "${sent:-null}" "${dropped:-null}"
-  printf ' "bridge_skipped_last_status": %s, "unaccounted": %s,\n' "${skipped:-null}" \
-    "${unaccounted:-null}"
+  soak_fix_counts_json
   printf ' "uml_udp_in_errors": %s, "uml_udp_rcvbuf_errors": %s,\n' "${udp_in_errors:-null}" \
     "${udp_rcvbuf_errors:-null}"
   printf ' "bridge_growth_after_warmup": {"rss_mb": %s, "fds": %s, "threads": %s},\n' \
     "${rss_growth:-null}" "${fd_growth:-null}" "${thread_growth:-null}"
-  printf ' "can_frames": {"position": %s, "orientation": %s, "quality": %s, "led_set": %s, "status": %s},\n' \
-    "$pos" "$ori" "$qual" "$set" "$stat"
-  printf ' "candump_drop_reports": %s, "problems": [' "$lost"
-  sep=''
-  for p in "${problems[@]}"; do printf '%s"%s"' "$sep" "$p"; sep=', '; done
-  printf ']}\n'
+  soak_problems_json
 } > "$out/can_soak.json"
 cat "$out/can_soak.json"
 [ ${#problems[@]} -eq 0 ]
