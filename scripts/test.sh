@@ -13,6 +13,12 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
+# A fresh run writes ~9 GB (build/ ~6.7, build-asan/ ~1.6): a short disk is named up front, not
+# left to surface as unrelated test failures ("No space left on device") twenty minutes in.
+free_gb=$(df -Pk . | awk 'NR == 2 { printf "%d", $4 / 1048576 }')
+if [ "${free_gb:-0}" -lt 10 ]; then
+  echo "test.sh: warning: only ${free_gb} GB free in $PWD; a fresh build and test run writes ~9 GB" >&2
+fi
 scripts/check-format.sh
 scripts/build.sh
 (cd build && ctest --output-on-failure -j "$(nproc)" "$@")
