@@ -33,15 +33,8 @@ std::optional<std::string_view> Pipeline::neighbourRival(
       // neighbour (a stray beside it) is larger than the LED alone and fails the size checks
       // for that reason (stray_leds_static, seed 7, 6-7 m: B with a stray 5 px off, r 4.1 px
       // against 3.1 for the stand-in, refused by the learned photometry). Its position is tested.
-      int added = -1, removed = -1;
-      for (int b : n.abc) {
-        if (b != abc[0] && b != abc[1] && b != abc[2]) added = b;
-      }
-      for (int b : abc) {
-        if (b != n.abc[0] && b != n.abc[1] && b != n.abc[2]) removed = b;
-      }
-      if (blobs_[static_cast<std::size_t>(added)].radius_px >
-          blobs_[static_cast<std::size_t>(removed)].radius_px) {
+      if (blobs_[static_cast<std::size_t>(n.added)].radius_px >
+          blobs_[static_cast<std::size_t>(n.replaced)].radius_px) {
         x = candidate(n.abc);
         solveTriple(x, recent, attitude, &marginal, true);
         rival = x.valid() || marginal;

@@ -252,7 +252,7 @@ std::vector<NeighbourTriple> neighbourTriples(std::span<const Blob> blobs,
       const auto order = orderAsLeds(blobs, kept0, kept1, k, p);
       if (!order) continue;
       if (radiiFit(blobs, *order, p, focal_px) && ledShaped(b, p)) {
-        out.push_back({*order, false});
+        out.push_back({*order, abc[role], k, false});
         continue;
       }
       // Too large (or too elongated) for an LED there: a merged pair? Two blobs of at most the
@@ -265,7 +265,7 @@ std::vector<NeighbourTriple> neighbourTriples(std::span<const Blob> blobs,
       const double r_max = largestAllowedRadius(blobs, probe, role_k, p, focal_px);
       if (b.radius_px <= r_max) continue;  // too small, or failing another way: not merged
       if (b.radius_px > std::sqrt(2.0) * r_max) continue;
-      out.push_back({*order, true});
+      out.push_back({*order, abc[role], k, true});
     }
   }
   return out;

@@ -182,7 +182,23 @@ TEST(Triplet, NeighbourTriplesAreLocalAndMarkMergedBlobs) {
       EXPECT_NE(b, 5) << "a lamp larger than two merged LEDs";
       EXPECT_NE(b, 6) << "a blob far from the LED it would replace";
     }
+    // Each names the blob it swapped out and the one it took: abc with the one for the other.
+    std::array<int, 3> expected = abc;
+    const auto slot = std::find(expected.begin(), expected.end(), x.replaced);
+    ASSERT_NE(slot, expected.end()) << "replaced " << x.replaced << " is not of the chosen triple";
+    *slot = x.added;
+    std::array<int, 3> got = x.abc;
+    std::sort(expected.begin(), expected.end());
+    std::sort(got.begin(), got.end());
+    EXPECT_EQ(got, expected) << "replaced " << x.replaced << ", added " << x.added;
   }
+  // The look-alike beside B stands in for B.
+  const auto look_alike = std::find_if(n.begin(), n.end(), [](const NeighbourTriple& x) {
+    return x.abc == std::array<int, 3>{0, 3, 2};
+  });
+  ASSERT_NE(look_alike, n.end());
+  EXPECT_EQ(look_alike->replaced, 1);
+  EXPECT_EQ(look_alike->added, 3);
   EXPECT_EQ(neighbourTriples(blobs, abc, {}, kLong, 1).size(), 1u);
 }
 

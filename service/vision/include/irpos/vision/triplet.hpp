@@ -137,6 +137,8 @@ struct TripletResult {
 // A triple that shares two blobs with a chosen one (docs/vision.md, "Neighbour rivals").
 struct NeighbourTriple {
   std::array<int, 3> abc{-1, -1, -1};  // indices into the blob list of A, B, C
+  int replaced = -1;  // the blob of the chosen triple this one leaves out (index into the list)
+  int added = -1;     // the blob it takes in that one's place (index into the list)
   // The swapped-in blob is too large for that LED by the radius gates, but no larger than two
   // sources of the largest size the gates allow merged into one blob (area at most twice that
   // size's): the LED may be inside it, unresolved from a neighbour.
