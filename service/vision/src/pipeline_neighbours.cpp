@@ -2,6 +2,7 @@
 // two of its blobs are resected whatever their rank, and one that gives another plausible pose,
 // or a merged blob where the third LED may hide, makes the frame AMBIGUOUS.
 #include "irpos/vision/pipeline.hpp"
+#include "pipeline_detail.hpp"
 
 namespace irpos::vision {
 
@@ -21,22 +22,26 @@ std::optional<std::string_view> Pipeline::neighbourRival(
     if (n.merged && !attitude) continue;
     Fix x = candidate(n.abc);
     bool marginal = false;
+    detail::ResectedTriple pose;
+    const bool posed = resolvePose(x, recent, pose);
     // A merged blob is two sources: only its position is tested (its size and shape are not an
     // LED's by construction).
-    const bool only_photometry = solveTriple(x, recent, attitude, &marginal, n.merged);
+    const bool only_photometry = posed && judgePose(x, pose, recent, attitude, &marginal, n.merged);
     // The same rival rule as locate()'s: a pose outside only the aligned attitude gate, or
     // (without the attitude) one rejected only for its blob sizes, still explains the frame.
     bool rival = x.valid() || marginal || (only_photometry && !attitude);
     bool merged = n.merged;
-    if (!rival && !merged && attitude && x.status == FixStatus::Implausible) {
+    if (!rival && !merged && attitude && posed && x.status == FixStatus::Implausible) {
       // Larger than the blob it replaces and refused by a blob check: an LED merged with a
       // neighbour (a stray beside it) is larger than the LED alone and fails the size checks
       // for that reason (stray_leds_static, seed 7, 6-7 m: B with a stray 5 px off, r 4.1 px
       // against 3.1 for the stand-in, refused by the learned photometry). Its position is tested.
       if (blobs_[static_cast<std::size_t>(n.added)].radius_px >
           blobs_[static_cast<std::size_t>(n.replaced)].radius_px) {
-        x = candidate(n.abc);
-        solveTriple(x, recent, attitude, &marginal, true);
+        // The same pose judged again, as a position only: the resection and the pose do not
+        // depend on the checks, so it is not resected again (judgePose sets the verdict anew;
+        // a pose outside the flight volume had no pose to judge, `posed`, and stays none).
+        judgePose(x, pose, recent, attitude, &marginal, true);
         rival = x.valid() || marginal;
         merged = true;
       }

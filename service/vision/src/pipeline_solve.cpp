@@ -196,6 +196,12 @@ std::optional<double> reprojectionResidualPx(const CameraModel& camera,
 bool Pipeline::solveTriple(Fix& f, bool recent, const std::optional<AttitudeObservation>& attitude,
                            bool* marginal, bool pose_only) const {
   if (marginal != nullptr) *marginal = false;
+  detail::ResectedTriple r;
+  if (!resolvePose(f, recent, r)) return false;
+  return judgePose(f, r, recent, attitude, marginal, pose_only);
+}
+
+bool Pipeline::resolvePose(Fix& f, bool recent, detail::ResectedTriple& r) const {
   const auto& cfg = config_;
   detail::StageClock clock;
   const detail::UndistortedTriple u =
@@ -205,8 +211,7 @@ bool Pipeline::solveTriple(Fix& f, bool recent, const std::optional<AttitudeObse
   const LedPoints leds = cfg.leds.imageOrder();
   const std::optional<Eigen::Vector3d> previous =
       recent ? std::optional(last_->tripod_position_m) : std::nullopt;
-  const detail::ResectedTriple r =
-      detail::resectTriple(u.bearings, leds, previous, cfg.newton, cfg.cross_check_every_frame,
+  r = detail::resectTriple(u.bearings, leds, previous, cfg.newton, cfg.cross_check_every_frame,
                            cfg.max_p3p_disagreement_m);
   f.newton_iterations = r.newton.iterations;
   f.p3p_disagreement_m = r.p3p_disagreement_m;
@@ -251,7 +256,16 @@ bool Pipeline::solveTriple(Fix& f, bool recent, const std::optional<AttitudeObse
   // read it from the fix.
   f.position_sigma_m = maxSigma(f.position_cov_m2);
   f.timings.pose_us = clock.lap();
+  return true;
+}
 
+bool Pipeline::judgePose(Fix& f, const detail::ResectedTriple& r, bool recent,
+                         const std::optional<AttitudeObservation>& attitude, bool* marginal,
+                         bool pose_only) const {
+  if (marginal != nullptr) *marginal = false;
+  const auto& cfg = config_;
+  detail::StageClock clock;
+  const LedPoints leds = cfg.leds.imageOrder();
   // Without the motion check: that one is for the chosen pose only (see locate()).
   const double max_sigma = f.position_sigma_m;
   PlausibilityInput input;

@@ -22,6 +22,10 @@
 
 namespace irpos::vision {
 
+namespace detail {
+struct ResectedTriple;  // a resected triple's pose (pipeline_detail.hpp)
+}  // namespace detail
+
 struct TrackingParams {
   bool enabled = true;                // search near the last fix first (WhyCon-style)
   int max_age_frames = 3;             // the last fix is used for tracking this many frames later
@@ -160,6 +164,16 @@ class Pipeline {
   // hold an LED is tested as a position only: its size and shape are two sources').
   bool solveTriple(Fix& f, bool recent, const std::optional<AttitudeObservation>& attitude,
                    bool* marginal = nullptr, bool pose_only = false) const;
+  // solveTriple's two halves, so that one pose can be judged twice without being resected again
+  // (a neighbour rival judged as a pose only after its blob checks refused it). resolvePose:
+  // undistortion, resection and the full pose (f's pose, covariance and residual, and r); false
+  // when there is no pose to judge (f rejected, saying why: no admissible solution, outside the
+  // flight volume, degenerate). judgePose: the plausibility, attitude, photometric and shape
+  // checks of that pose; f.status and f.detail anew, returns as solveTriple.
+  bool resolvePose(Fix& f, bool recent, detail::ResectedTriple& r) const;
+  bool judgePose(Fix& f, const detail::ResectedTriple& r, bool recent,
+                 const std::optional<AttitudeObservation>& attitude, bool* marginal,
+                 bool pose_only) const;
   // Why the pose `chosen` of blobs abc, chosen by a full-frame search, is not the only
   // explanation of the frame: a triple that shares two of its blobs (neighbourTriples) gives
   // another plausible pose, or a merged blob where its third LED may be does. `candidate` makes
