@@ -16,6 +16,8 @@ namespace {
 using detail::Clock;
 using detail::microsSince;
 using detail::rejected;
+using detail::RivalKind;
+using detail::rivalKind;
 
 // How far around a blob's box the centroid refinement looks, pixels.
 constexpr int kHaloPadPx = 3;
@@ -274,8 +276,7 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
   int n_plausible = 0;
   std::optional<Fix> first_failure;
   std::optional<int> mirrored;
-  // Without the attitude, a pose rejected only for its blob sizes still says that look-alikes of
-  // the LEDs are in view: rejecting it must not leave another look-alike triple alone to win.
+  // The first RivalKind::Photometric pose: no fix, but a rival of the chosen one (rivalKind).
   std::optional<Fix> photometric_rival;
   StageTimings spent = f.timings;
   // A blob's refined centre depends on the frame and its blobs only: computed once per frame
@@ -320,12 +321,13 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
         marginal = true;
       }
     }
-    if (only_photometry && !attitude && !photometric_rival) photometric_rival = c;
+    const RivalKind kind = rivalKind(c, marginal, only_photometry, attitude.has_value());
+    if (kind == RivalKind::Photometric && !photometric_rival) photometric_rival = c;
     spent.undistort_us += c.timings.undistort_us;
     spent.resection_us += c.timings.resection_us;
     spent.pose_us += c.timings.pose_us;
     spent.plausibility_us += c.timings.plausibility_us;
-    if (!c.valid() && !marginal) {
+    if (kind != RivalKind::Pose) {
       if (!first_failure) first_failure = c;
       continue;
     }

@@ -46,6 +46,26 @@ inline Fix rejected(Fix f, FixStatus status, std::string_view detail) {
   return f;
 }
 
+// What a resected triple says about the frame, whatever its own verdict: whether it is a rival of
+// the chosen pose (locate()'s ranked triples, neighbourRival's neighbours).
+enum class RivalKind {
+  None,         // no explanation of the frame
+  Pose,         // a plausible pose, or one that is no fix only for a rival's reasons (marginal)
+  Photometric,  // without the attitude: a pose rejected only for its blob sizes
+};
+
+// x: the Fix that solveTriple judged; marginal and only_photometry: what solveTriple said of it
+// (locate() also calls a pose that contradicts the map of static sources marginal);
+// with_attitude: the frame had an attitude. A pose outside only the aligned attitude gate still
+// explains the frame as well as a fix; without the attitude, one rejected only for its blob
+// sizes still says that look-alikes of the LEDs are in view. Either, left out, would let another
+// look-alike triple win alone (stray_leds_hidden).
+inline RivalKind rivalKind(const Fix& x, bool marginal, bool only_photometry, bool with_attitude) {
+  if (x.valid() || marginal) return RivalKind::Pose;
+  if (only_photometry && !with_attitude) return RivalKind::Photometric;
+  return RivalKind::None;
+}
+
 // What a pose predicts besides its own triple (the LEDs' floor reflections, another set's LEDs),
 // checked against the frame: of `points` (metres, in the frame that `camera_from_points` maps to
 // the camera), how many project inside the image and how many of those land on a blob outside

@@ -27,9 +27,9 @@ std::optional<std::string_view> Pipeline::neighbourRival(
     // A merged blob is two sources: only its position is tested (its size and shape are not an
     // LED's by construction).
     const bool only_photometry = posed && judgePose(x, pose, recent, attitude, &marginal, n.merged);
-    // The same rival rule as locate()'s: a pose outside only the aligned attitude gate, or
-    // (without the attitude) one rejected only for its blob sizes, still explains the frame.
-    bool rival = x.valid() || marginal || (only_photometry && !attitude);
+    // The same rival rule as locate()'s (rivalKind).
+    bool rival = detail::rivalKind(x, marginal, only_photometry, attitude.has_value()) !=
+                 detail::RivalKind::None;
     bool merged = n.merged;
     if (!rival && !merged && attitude && posed && x.status == FixStatus::Implausible) {
       // Larger than the blob it replaces and refused by a blob check: an LED merged with a
@@ -41,8 +41,9 @@ std::optional<std::string_view> Pipeline::neighbourRival(
         // The same pose judged again, as a position only: the resection and the pose do not
         // depend on the checks, so it is not resected again (judgePose sets the verdict anew;
         // a pose outside the flight volume had no pose to judge, `posed`, and stays none).
-        judgePose(x, pose, recent, attitude, &marginal, true);
-        rival = x.valid() || marginal;
+        const bool as_merged_photometry = judgePose(x, pose, recent, attitude, &marginal, true);
+        rival = detail::rivalKind(x, marginal, as_merged_photometry, attitude.has_value()) !=
+                detail::RivalKind::None;
         merged = true;
       }
     }

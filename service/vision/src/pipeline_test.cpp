@@ -427,5 +427,22 @@ TEST(MatchProjected, CountsPointsInViewAndTheBlobsWhereTheyLand) {
   EXPECT_EQ(m.matched, 1);
 }
 
+// The one rival rule of locate() and neighbourRival: a fix or a marginal pose is a full rival
+// with or without the attitude; a pose refused only for its blob sizes is one only without it.
+TEST(RivalKind, FixesMarginalPosesAndSizeRejectsWithoutTheAttitude) {
+  Fix ok;
+  ok.status = FixStatus::Ok;
+  const Fix refused = detail::rejected(ok, FixStatus::Implausible, "a check");
+  using detail::RivalKind;
+  using detail::rivalKind;
+  for (const bool with_attitude : {false, true}) {
+    EXPECT_EQ(rivalKind(ok, false, false, with_attitude), RivalKind::Pose);
+    EXPECT_EQ(rivalKind(refused, true, false, with_attitude), RivalKind::Pose);
+    EXPECT_EQ(rivalKind(refused, false, false, with_attitude), RivalKind::None);
+  }
+  EXPECT_EQ(rivalKind(refused, false, true, false), RivalKind::Photometric);
+  EXPECT_EQ(rivalKind(refused, false, true, true), RivalKind::None);
+}
+
 }  // namespace
 }  // namespace irpos::vision
