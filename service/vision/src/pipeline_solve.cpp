@@ -295,47 +295,35 @@ bool Pipeline::judgePose(Fix& f, const detail::ResectedTriple& r, bool recent,
     if (o.verdict == OrientationVerdict::RivalOnly) rival_only = o.why;
   }
   bool photometric = false;
-  if (pose_only) {
-    f.timings.plausibility_us = clock.lap();
-    if (why) {
-      f = rejected(f, FixStatus::Implausible, *why);
-      return false;
+  // pose_only: the blobs' sizes and shapes are left out; the verdict below is the same.
+  if (!pose_only) {
+    if (!why) {
+      why = checkPhotometry(seen, photometry_, cfg.photometry);
+      photometric = why.has_value();
     }
-    if (rival_only) {
-      f = rejected(f, FixStatus::Implausible, *rival_only);
-      if (marginal != nullptr) *marginal = true;
-      return false;
+    // Before anything is learned too: the blobs' sizes against the pose's irradiances, and no
+    // blob two LEDs merged. A size rejection stays a rival, like a photometric one: the rule has a
+    // margin, and a look-alike left alone by removing the triple it rivalled would be published
+    // (stray_leds_hidden). A merged pair is no LED at all, like a blob of another shape.
+    if (!why) {
+      why = checkBlobEvidence(input, cfg.plausibility);
+      photometric = why.has_value() && cfg.plausibility.size_irradiance_ratio > 0 &&
+                    sizeIrradianceExcess(input) > cfg.plausibility.size_irradiance_ratio;
     }
-    f.status = FixStatus::Ok;
-    f.detail = {};
-    return false;
+    // Not a photometric rival: a blob of another shape than an LED's is no LED at all.
+    if (!why) {
+      std::array<BlobShape, 3> shapes;
+      for (std::size_t i = 0; i < 3; ++i) shapes[i] = {f.blob_radius_px[i], f.blob_area_cov_px2[i]};
+      const double blur_px = recent && last_ ? last_->image_step_px : 0.0;
+      why = checkShape(shapes, photometry_, cfg.photometry, blur_px);
+    }
+    // Each blob of an LED's size, but not of the sizes relative to each other that the pose gives
+    // the three LEDs: a stray standing in for a hidden LED (stray_leds_hidden). No fix, but a full
+    // rival (as a pose outside the aligned attitude gate): it still explains the frame, so it can
+    // only turn a fix into no fix, never leave another look-alike alone to win (measured: as a
+    // size rival only, stray_leds_static seed 1 gained 4 wrong mirrored poses).
+    if (!why && !rival_only) rival_only = checkPhotometricSpread(seen, photometry_, cfg.photometry);
   }
-  if (!why) {
-    why = checkPhotometry(seen, photometry_, cfg.photometry);
-    photometric = why.has_value();
-  }
-  // Before anything is learned too: the blobs' sizes against the pose's irradiances, and no
-  // blob two LEDs merged. A size rejection stays a rival, like a photometric one: the rule has a
-  // margin, and a look-alike left alone by removing the triple it rivalled would be published
-  // (stray_leds_hidden). A merged pair is no LED at all, like a blob of another shape.
-  if (!why) {
-    why = checkBlobEvidence(input, cfg.plausibility);
-    photometric = why.has_value() && cfg.plausibility.size_irradiance_ratio > 0 &&
-                  sizeIrradianceExcess(input) > cfg.plausibility.size_irradiance_ratio;
-  }
-  // Not a photometric rival: a blob of another shape than an LED's is no LED at all.
-  if (!why) {
-    std::array<BlobShape, 3> shapes;
-    for (std::size_t i = 0; i < 3; ++i) shapes[i] = {f.blob_radius_px[i], f.blob_area_cov_px2[i]};
-    const double blur_px = recent && last_ ? last_->image_step_px : 0.0;
-    why = checkShape(shapes, photometry_, cfg.photometry, blur_px);
-  }
-  // Each blob of an LED's size, but not of the sizes relative to each other that the pose gives
-  // the three LEDs: a stray standing in for a hidden LED (stray_leds_hidden). No fix, but a full
-  // rival (as a pose outside the aligned attitude gate): it still explains the frame, so it can
-  // only turn a fix into no fix, never leave another look-alike alone to win (measured: as a
-  // size rival only, stray_leds_static seed 1 gained 4 wrong mirrored poses).
-  if (!why && !rival_only) rival_only = checkPhotometricSpread(seen, photometry_, cfg.photometry);
   f.timings.plausibility_us = clock.lap();
   if (why) {
     f = rejected(f, FixStatus::Implausible, *why);
