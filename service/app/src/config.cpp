@@ -94,6 +94,8 @@ ServiceConfig parseConfig(const std::string& yaml, const std::string& name) {
                      {"max_abs_pitch_deg", scalar(v.max_abs_pitch_deg, errors)},
                      {"max_elongation", scalar(v.max_elongation, errors)},
                      {"max_ranked_triples", scalar(v.max_ranked_triples, errors)},
+                     {"max_neighbour_rivals", scalar(v.max_neighbour_rivals, errors)},
+                     {"max_spread_chi2", scalar(v.max_spread_chi2, errors)},
                      {"same_pose_m", scalar(v.same_pose_m, errors)},
                      {"same_pose_range_fraction", scalar(v.same_pose_range_fraction, errors)},
                      {"evidence_margin", scalar(v.evidence_margin, errors)},
@@ -266,6 +268,8 @@ vision::VisionConfig toVisionConfig(const ServiceConfig& c, const vision::Camera
   vc.orientation.max_abs_pitch_deg = c.vision.max_abs_pitch_deg;
   vc.triplet.max_elongation = c.vision.max_elongation;
   vc.triplet.max_ranked = c.vision.max_ranked_triples;
+  vc.triplet.max_neighbour_rivals = c.vision.max_neighbour_rivals;
+  vc.photometry.max_spread_chi2 = c.vision.max_spread_chi2;
   vc.rivals.same_pose_m = c.vision.same_pose_m;
   vc.rivals.same_pose_range_fraction = c.vision.same_pose_range_fraction;
   vc.rivals.evidence_margin = c.vision.evidence_margin;

@@ -71,6 +71,8 @@ TEST(Config, ExampleFileIsTheDefaults) {
   EXPECT_EQ(c.vision.led_height_above_floor_m, d.vision.led_height_above_floor_m);
   EXPECT_EQ(c.vision.evidence_margin, d.vision.evidence_margin);
   EXPECT_EQ(c.vision.ambiguity_memory_s, d.vision.ambiguity_memory_s);
+  EXPECT_EQ(c.vision.max_neighbour_rivals, d.vision.max_neighbour_rivals);
+  EXPECT_EQ(c.vision.max_spread_chi2, d.vision.max_spread_chi2);
   EXPECT_EQ(c.record.dir, d.record.dir);
   EXPECT_EQ(c.record.mcap, d.record.mcap);
   EXPECT_EQ(c.record.queue_frames, d.record.queue_frames);
@@ -433,6 +435,49 @@ TEST(Config, EvidenceKeysReachTheVisionConfig) {
   EXPECT_EQ(vc.rivals.ambiguity_memory_s, 0.25);
   EXPECT_EQ(vc.triplet.max_ranked, 64);
   EXPECT_EQ(vc.stray_map.max_entries, 8);
+}
+
+// The vision core's configuration that a service YAML text gives.
+vision::VisionConfig visionConfigOf(const std::string& yaml) {
+  return toVisionConfig(parseConfig(yaml, "test.yaml"), vision::CameraModel::reference());
+}
+
+// vision.max_neighbour_rivals: read into TripletParams (the default where it is not given), and
+// a count below 0 or beyond the neighbours a frame can have is refused, naming the key.
+TEST(Config, MaxNeighbourRivalsIsReadAndChecked) {
+  EXPECT_EQ(visionConfigOf("vision:\n  max_neighbour_rivals: 16\n").triplet.max_neighbour_rivals,
+            16);
+  EXPECT_EQ(visionConfigOf("vision:\n  max_neighbour_rivals: 0\n").triplet.max_neighbour_rivals, 0);
+  EXPECT_EQ(visionConfigOf("vision:\n  tracking: true\n").triplet.max_neighbour_rivals,
+            vision::TripletParams{}.max_neighbour_rivals);
+  for (const int bad : {-1, 1528}) {
+    ServiceConfig c;
+    c.vision.max_neighbour_rivals = bad;
+    const auto e = validate(c);
+    EXPECT_TRUE(mentions(e, "vision.max_neighbour_rivals: " + std::to_string(bad) + " must be"))
+        << join(e);
+    EXPECT_EQ(e.size(), 1u) << join(e);
+  }
+  ServiceConfig most;
+  most.vision.max_neighbour_rivals = 1527;  // 3 (512 - 3): every neighbour a frame can have
+  EXPECT_TRUE(validate(most).empty()) << join(validate(most));
+}
+
+// vision.max_spread_chi2: read into PhotometricParams (the default where it is not given), and a
+// negative or non-finite bound is refused, naming the key.
+TEST(Config, MaxSpreadChi2IsReadAndChecked) {
+  EXPECT_EQ(visionConfigOf("vision:\n  max_spread_chi2: 20.5\n").photometry.max_spread_chi2, 20.5);
+  EXPECT_EQ(visionConfigOf("vision:\n  max_spread_chi2: 0\n").photometry.max_spread_chi2, 0.0);
+  EXPECT_EQ(visionConfigOf("vision:\n  tracking: true\n").photometry.max_spread_chi2,
+            vision::PhotometricParams{}.max_spread_chi2);
+  for (const double bad :
+       {-1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    ServiceConfig c;
+    c.vision.max_spread_chi2 = bad;
+    const auto e = validate(c);
+    EXPECT_TRUE(mentions(e, "vision.max_spread_chi2: ")) << join(e);
+    EXPECT_EQ(e.size(), 1u) << join(e);
+  }
 }
 
 TEST(Config, BadSourcesAreNamed) {

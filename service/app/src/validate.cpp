@@ -289,6 +289,17 @@ std::vector<std::string> validate(const ServiceConfig& c) {
     e.push_back("vision.max_ranked_triples: " + std::to_string(v.max_ranked_triples) +
                 " must be 0.." + std::to_string(vision::TripletResult::kRankedCapacity));
   }
+  // A frame has at most BlobParams::max_blobs blobs, so a triple at most 3 (max_blobs - 3)
+  // neighbours: a larger count is a typo, not a setting.
+  const int most_neighbours = 3 * (vision::BlobParams{}.max_blobs - 3);
+  if (v.max_neighbour_rivals < 0 || v.max_neighbour_rivals > most_neighbours) {
+    e.push_back("vision.max_neighbour_rivals: " + std::to_string(v.max_neighbour_rivals) +
+                " must be 0.." + std::to_string(most_neighbours) + " (0: off)");
+  }
+  if (!(v.max_spread_chi2 >= 0) || !std::isfinite(v.max_spread_chi2)) {
+    e.push_back("vision.max_spread_chi2: " + fmt(v.max_spread_chi2) +
+                " must be finite and >= 0 (0: off)");
+  }
   bounded("vision.same_pose_m", v.same_pose_m, 0, 10, "must be in [0, 10] m");
   bounded("vision.same_pose_range_fraction", v.same_pose_range_fraction, 0, 1, "must be in [0, 1]");
   bounded("vision.evidence_margin", v.evidence_margin, 0, 10, "must be in [0, 10]");

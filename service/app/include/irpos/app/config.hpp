@@ -60,6 +60,14 @@ struct VisionSettings {
   // of the best plausible triple are resected down to this rank, and a frame whose rivals go on
   // beyond it gives no fix.
   int max_ranked_triples = vision::TripletParams{}.max_ranked;
+  // Neighbour rivals (vision::TripletParams::max_neighbour_rivals): after a full-frame search
+  // chose a pose, up to this many triples sharing two of its blobs are resected whatever their
+  // rank, and another plausible pose among them makes the frame AMBIGUOUS. 0: off.
+  int max_neighbour_rivals = vision::TripletParams{}.max_neighbour_rivals;
+  // Spread check (vision::PhotometricParams::max_spread_chi2): the chi^2 (2 degrees of freedom)
+  // of the part of the three blobs' size excesses they do not share, at most; above it the pose
+  // is no fix but a rival (a stray standing in for a hidden LED). 0: off.
+  double max_spread_chi2 = vision::PhotometricParams{}.max_spread_chi2;
   // Ambiguity rule (vision::RivalParams): poses closer than same_pose_m + same_pose_range_fraction
   // * range are one pose; a rival within evidence_margin of the best evidence makes it ambiguous.
   double same_pose_m = vision::RivalParams{}.same_pose_m;
