@@ -79,6 +79,7 @@ vision:
   max_abs_roll_deg: 90        # camera roll about its optical axis, bound, degrees (<= 180)
   max_abs_pitch_deg: 90       # camera optical axis above/below the horizon, bound, degrees (<= 90)
   max_elongation: 4.0         # LED blobs are rounder than this (long panes, mullion strips are not)
+  max_ranked_triples: 0       # every rival resected down to this rank (0: off, <= 128; README)
   max_neighbour_rivals: 128   # triples sharing two blobs with a chosen one, resected as rivals
                               # whatever their rank (0: off, <= 1527; docs/vision.md)
   max_spread_chi2: 13.8       # spread check of the three blobs' sizes, chi^2 bound (0: off)

@@ -71,6 +71,7 @@ TEST(Config, ExampleFileIsTheDefaults) {
   EXPECT_EQ(c.vision.led_height_above_floor_m, d.vision.led_height_above_floor_m);
   EXPECT_EQ(c.vision.evidence_margin, d.vision.evidence_margin);
   EXPECT_EQ(c.vision.ambiguity_memory_s, d.vision.ambiguity_memory_s);
+  EXPECT_EQ(c.vision.max_ranked_triples, d.vision.max_ranked_triples);
   EXPECT_EQ(c.vision.max_neighbour_rivals, d.vision.max_neighbour_rivals);
   EXPECT_EQ(c.vision.max_spread_chi2, d.vision.max_spread_chi2);
   EXPECT_EQ(c.record.dir, d.record.dir);
