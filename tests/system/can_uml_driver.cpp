@@ -135,12 +135,15 @@ int main(int argc, char** argv) {
 
   check(fixes.waitFor([&] { return fixes.samples.size() >= 240; }, 60s),
         "the DDS recorder got 240 fixes from irpos-service");
+  // check.test.mjs compares at least 150 complete groups before the kill with the recorded
+  // fixes: on a loaded host the bridge's latest-wins slot skips fixes, so 240 recorded fixes do
+  // not imply 150 sent (seen: 137). Wait for the sent count itself, with room for the load.
   check(can_status.waitFor(
             [&] {
-              return !can_status.samples.empty() && can_status.samples.back().fixes_sent() > 100;
+              return !can_status.samples.empty() && can_status.samples.back().fixes_sent() >= 200;
             },
-            20s),
-        "rt/irpos/can_status reports > 100 fixes sent");
+            60s),
+        "rt/irpos/can_status reports >= 200 fixes sent");
   // The service's own dashboard (default 127.0.0.1:8080, UML's own loopback) shows the bridge:
   // irpos-service reads irpos/can_status for its CAN panel.
   nlohmann::json can;

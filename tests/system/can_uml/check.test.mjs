@@ -118,6 +118,7 @@ test('positions and orientations equal the published fixes within the resolution
   const first = fixes[0].t, last = fixes[fixes.length - 1].t;
   const gs = groups(dump1).filter((g) => g.t < events.kill && g.t > first && g.t < last &&
                                          g.q.FixStatus === 0);
+  // The driver waits for 200 fixes sent before the kill; some fall outside [first, last].
   assert.ok(gs.length >= 150, `only ${gs.length} complete valid groups before the kill`);
   const gaps = readerGaps();
   let k = 0, matched = 0, unseen = 0, worstPos = 0, worstAng = 0;
