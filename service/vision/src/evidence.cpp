@@ -177,6 +177,46 @@ bool samePose(const Eigen::Vector3d& a_m, const Eigen::Vector3d& b_m, double ran
   return (a_m - b_m).norm() <= p.same_pose_m + p.same_pose_range_fraction * range_m;
 }
 
+void AmbiguityMemory::remember(std::int64_t stamp_ns, std::span<const Explanation> poses,
+                               const RivalParams& p) {
+  // Entries older than the memory say nothing any more; newer ones are of another flight (a
+  // clock step back).
+  const auto memory_ns = static_cast<std::int64_t>(p.ambiguity_memory_s * 1e9);
+  std::erase_if(entries_, [&](const Entry& e) {
+    return e.stamp_ns > stamp_ns || stamp_ns - e.stamp_ns > memory_ns;
+  });
+  latest_ns_ = stamp_ns;
+  if (poses.empty() || entries_.size() + poses.size() > kMaxEntries) {
+    any_ns_ = stamp_ns;
+    return;
+  }
+  for (const Explanation& x : poses) entries_.push_back({x, stamp_ns});
+}
+
+bool AmbiguityMemory::holds(const Explanation& pose, std::int64_t stamp_ns, double max_speed_mps,
+                            const RivalParams& p) const {
+  if (ambiguityRemembered(any_ns_, stamp_ns, p)) return true;
+  for (const Entry& e : entries_) {
+    if (!ambiguityRemembered(e.stamp_ns, stamp_ns, p)) continue;
+    const double dt = static_cast<double>(stamp_ns - e.stamp_ns) * 1e-9;
+    // Not capped at loss_timeout_s as the track's bound is: the question is not whether to
+    // continue a track but whether this pose can be that explanation moved, and the camera may
+    // have moved that far. 4 sigma of the difference of two noisy poses, and the allowance within
+    // which two poses are the same (samePose).
+    const double reach = max_speed_mps * dt + 4.0 * std::hypot(pose.sigma_m, e.pose.sigma_m) +
+                         p.same_pose_m +
+                         p.same_pose_range_fraction * std::max(pose.range_m, e.pose.range_m);
+    if ((pose.position_m - e.pose.position_m).norm() <= reach) return true;
+  }
+  return false;
+}
+
+void AmbiguityMemory::reset() {
+  entries_.clear();
+  any_ns_.reset();
+  latest_ns_.reset();
+}
+
 RivalChoice resolveRivals(std::span<const RivalEvidence> rivals, const RivalParams& p) {
   RivalChoice choice;
   if (rivals.empty()) return choice;

@@ -231,6 +231,36 @@ TEST(Evidence, AmbiguityIsRememberedForItsMemory) {
   EXPECT_FALSE(ambiguityRemembered(5 * kS, 5 * kS + kS / 30, p));
 }
 
+// A later pose is held only within reach of a remembered explanation: max_speed * dt from it,
+// plus the noise of both and the samePose allowance.
+TEST(Evidence, AmbiguityMemoryHoldsOnlyPosesAnExplanationCanHaveBecome) {
+  RivalParams p;
+  p.ambiguity_memory_s = 1.0;
+  constexpr std::int64_t kS = 1'000'000'000;
+  constexpr double kSpeed = 8.0;
+  AmbiguityMemory m;
+  const std::vector<AmbiguityMemory::Explanation> rivals{{{4, 0, 0}, 0.01, 4},
+                                                         {{8, 2, 0}, 0.01, 8}};
+  m.remember(5 * kS, rivals, p);
+  // 0.1 s later: reach 0.8 + 4 * 0.014 + 0.1 + 0.05 * range.
+  EXPECT_TRUE(m.holds({{4.9, 0, 0}, 0.01, 4.9}, 5 * kS + kS / 10, kSpeed, p));
+  EXPECT_TRUE(m.holds({{8, 3.1, 0}, 0.01, 8.5}, 5 * kS + kS / 10, kSpeed, p));
+  EXPECT_FALSE(m.holds({{5.5, -1, 0}, 0.01, 5.6}, 5 * kS + kS / 10, kSpeed, p));
+  // Noisier poses reach farther.
+  EXPECT_TRUE(m.holds({{5.5, -1, 0}, 0.2, 5.6}, 5 * kS + kS / 10, kSpeed, p));
+  // The reach grows with the time since; the memory still ends.
+  EXPECT_TRUE(m.holds({{5.5, -1, 0}, 0.01, 5.6}, 5 * kS + kS / 5, kSpeed, p));
+  EXPECT_FALSE(m.holds({{4, 0, 0}, 0.01, 4}, 6 * kS + 1, kSpeed, p));
+  EXPECT_FALSE(m.holds({{4, 0, 0}, 0.01, 4}, 4 * kS, kSpeed, p)) << "a clock step back";
+  EXPECT_EQ(m.latestNs(), 5 * kS);
+  // A frame whose poses are not known holds every pose.
+  m.remember(5 * kS + kS / 10, {}, p);
+  EXPECT_TRUE(m.holds({{-3, 7, 0}, 0.01, 7.6}, 5 * kS + kS / 5, kSpeed, p));
+  m.reset();
+  EXPECT_FALSE(m.holds({{4, 0, 0}, 0.01, 4}, 5 * kS + kS / 10, kSpeed, p));
+  EXPECT_FALSE(m.latestNs());
+}
+
 TEST(Evidence, ValidateNamesBadParameters) {
   OrientationPrior prior;
   prior.max_abs_pitch_deg = 120;

@@ -40,7 +40,7 @@ void Pipeline::reset() {
   last_.reset();
   candidate_.reset();
   tracked_since_audit_ = 0;
-  last_ambiguous_ns_.reset();
+  ambiguity_.reset();
 }
 
 std::optional<AttitudeObservation> Pipeline::currentAttitude(const FrameInfo& info) const {
@@ -98,15 +98,37 @@ Fix Pipeline::process(const cv::Mat& frame, const FrameInfo& info) {
 
 void Pipeline::holdAmbiguity(Fix& fix) {
   if (fix.status == FixStatus::Ambiguous && rival_ambiguous_) {
-    last_ambiguous_ns_ = fix.stamp_ns;
-  } else if (fix.valid() && ambiguityRemembered(last_ambiguous_ns_, fix.stamp_ns, config_.rivals)) {
+    ambiguity_.remember(fix.stamp_ns, ambiguous_poses_, config_.rivals);
+  } else if (fix.valid() && !continuesTrackSinceAmbiguity(fix) &&
+             ambiguity_.holds({fix.position_m, fix.position_sigma_m, fix.range_m}, fix.stamp_ns,
+                              config_.plausibility.max_speed_mps, config_.rivals)) {
     // Two explanations of the scene a moment ago, one left: an LED of the true triple may be
     // hidden now (the look-alike then stands in for it), or the look-alike may be. The frame
-    // cannot tell which, so no fix until the memory lapses (FINDINGS.md F7).
+    // cannot tell which, so no fix until the memory lapses (FINDINGS.md F7). A pose that none of
+    // them can have become (out of their reach since) is not one of them left: not held.
     fix = rejected(fix, FixStatus::Ambiguous,
                    "a rival pose of a recent ambiguous frame is out of view: which was right "
                    "cannot be known");
+  } else if (fix.valid() && !continuesTrackSinceAmbiguity(fix) &&
+             ambiguityRemembered(ambiguity_.latestNs(), fix.stamp_ns, config_.rivals)) {
+    // Released by the reach alone: being none of the explanations is no evidence of being the
+    // LEDs, so it is a new track to confirm (admitToTrack), as after a loss.
+    new_track_ = true;
   }
+}
+
+bool Pipeline::continuesTrackSinceAmbiguity(const Fix& fix) const {
+  // The last fix was published after the latest ambiguous frame (so it was out of reach of every
+  // explanation remembered then), and this pose continues it within the motion bound: the same
+  // track moved on, not one of those explanations. Without this, the reach of an explanation,
+  // growing at max_speed_mps, would catch up with the track a few tenths of a second later and
+  // hold it (occlusion_flight: a look-alike 4.6 m off caught the LEDs' track after 0.37 s).
+  const auto latest = ambiguity_.latestNs();
+  return latest && last_ && last_->fix.stamp_ns > *latest && !new_track_ &&
+         lastFixRecent(fix.stamp_ns) &&
+         relateToTrack(fix.position_m, fix.stamp_ns, fix.position_sigma_m,
+                       PreviousFix{last_->fix.position_m, last_->fix.stamp_ns},
+                       config_.plausibility) == TrackRelation::Continues;
 }
 
 std::optional<Fix> Pipeline::auditTrack(const cv::Mat& gray, const Fix& tracked,
@@ -184,6 +206,7 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
   new_track_ = false;
   attitude_confirmed_ = false;
   rival_ambiguous_ = false;
+  ambiguous_poses_.clear();
   search_roi_ = roi;
   const auto& cfg = config_;
 
@@ -394,6 +417,13 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
     first_failure->timings = spent;
     return *first_failure;
   }
+  // Every plausible pose of the frame, as the ambiguity memory keeps them.
+  const auto rememberPlausible = [&] {
+    for (int i = 0; i < n_plausible; ++i) {
+      ambiguous_poses_.push_back(
+          {plausible[i].position_m, plausible[i].position_sigma_m, plausible[i].range_m});
+    }
+  };
   int chosen_index = mirrored.value_or(-1);
   if (!mirrored) {
     const RivalChoice choice = resolveRivals(
@@ -408,6 +438,7 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
                       cfg.rivals) &&
             !sameBlobs(blobs_of[i], blobs_of[0])) {
           rival_ambiguous_ = true;
+          rememberPlausible();
           return rejected(plausible[0], FixStatus::Ambiguous,
                           "two triples of blobs give plausible poses");
         }
@@ -425,6 +456,7 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
                                       plausible[choice.index].range_m, cfg.rivals) &&
                             !sameBlobs(blobs_of[i], blobs_of[choice.index]));
       }
+      if (rival_ambiguous_) rememberPlausible();
       plausible[choice.index].timings = spent;
       return rejected(plausible[choice.index], FixStatus::Ambiguous,
                       "two triples of blobs give plausible poses");
@@ -458,11 +490,14 @@ Fix Pipeline::locate(const cv::Mat& gray, const cv::Rect& roi, bool tracking,
   // "Neighbour rivals"). The tracking window is audited by such a search every few frames.
   if (!tracking && !mirrored) {
     const auto t_neighbours = Clock::now();
+    AmbiguityMemory::Explanation neighbour;
     const auto why = neighbourRival(plausible[chosen_index], blobs_of[chosen_index], recent,
-                                    attitude, candidateFix);
+                                    attitude, candidateFix, &neighbour);
     spent.plausibility_us += microsSince(t_neighbours);
     if (why) {
       rival_ambiguous_ = true;
+      rememberPlausible();
+      ambiguous_poses_.push_back(neighbour);
       plausible[chosen_index].timings = spent;
       return rejected(plausible[chosen_index], FixStatus::Ambiguous, *why);
     }

@@ -8,7 +8,8 @@ namespace irpos::vision {
 std::optional<std::string_view> Pipeline::neighbourRival(
     const Fix& chosen, const std::array<int, 3>& abc, bool recent,
     const std::optional<AttitudeObservation>& attitude,
-    const std::function<Fix(const std::array<int, 3>&)>& candidate) const {
+    const std::function<Fix(const std::array<int, 3>&)>& candidate,
+    AmbiguityMemory::Explanation* rival_pose) const {
   const auto& cfg = config_;
   if (cfg.triplet.max_neighbour_rivals <= 0) return std::nullopt;
   const std::vector<NeighbourTriple> neighbours =
@@ -50,6 +51,7 @@ std::optional<std::string_view> Pipeline::neighbourRival(
     }
     if (!rival) continue;
     if (samePose(x.position_m, chosen.position_m, chosen.range_m, cfg.rivals)) continue;
+    *rival_pose = {x.position_m, x.position_sigma_m, x.range_m};
     return merged ? "an LED of the chosen triple may be unresolved in a merged blob that gives "
                     "another plausible pose"
                   : "a triple sharing two blobs with the chosen one gives another plausible pose";

@@ -155,6 +155,39 @@ TEST(Pipeline, SurvivorOfAnAmbiguousFrameIsNoFix) {
   EXPECT_TRUE(forgetful.process(hidden, {0, kFrame}).valid());
 }
 
+// occlusion_flight (issue #11: fixes back within 3 frames after the LEDs return): with an LED
+// hidden, two look-alike triples of the other blobs make the frame AMBIGUOUS; the LED returns and
+// the LEDs' triple is the only plausible one. It is neither explanation left alone: the camera
+// cannot have moved from either pose to this one since (max_speed_mps), so the memory does not
+// hold it, and the track it starts is not caught later by an explanation's growing reach.
+TEST(Pipeline, APoseNoAmbiguousExplanationCanHaveBecomeIsAFix) {
+  Pipeline pipeline{VisionConfig{}};
+  const CameraModel cam = CameraModel::reference();
+  constexpr std::int64_t kFrame = 33'333'333;
+  cv::Mat both;
+  cv::max(render(cam, lookingAtTripod({4, 0.5, 0.2})),
+          render(cam, lookingAtTripod({8, 2.5, 0.2}, 0, -0.5)), both);
+  std::int64_t t = 0;
+  for (int i = 0; i < 3; ++i, t += kFrame) {
+    ASSERT_EQ(pipeline.process(both, {0, t}).status, FixStatus::Ambiguous);
+  }
+  // 2.7 m from the nearer explanation, flown at 0.3 m/s for the whole memory and beyond.
+  const auto memory_ns = static_cast<std::int64_t>(VisionConfig{}.rivals.ambiguity_memory_s * 1e9);
+  const std::int64_t start = t;
+  for (int i = 0; t <= start + memory_ns + 3 * kFrame; ++i, t += kFrame) {
+    const Eigen::Vector3d eye(5.0 + 0.01 * i, -2.0, 0.2);
+    const Fix f = pipeline.process(render(cam, lookingAtTripod(eye)), {0, t});
+    if (i == 0) {
+      // Being none of the explanations is no evidence of being the LEDs: a new track, confirmed
+      // by the next frame (PlausibilityParams::confirm_frames 2).
+      EXPECT_EQ(f.detail, "new track not confirmed yet");
+      continue;
+    }
+    ASSERT_TRUE(f.valid()) << "frame " << i << " after the ambiguity: " << f.detail;
+    EXPECT_LT((f.position_m - eye).norm(), 0.05);
+  }
+}
+
 // A rival that was never resected cannot make a frame AMBIGUOUS: a pane grid ranks hundreds of
 // triples as well as the LEDs', and the simulator's window_panes (seed 7, with the attitude) chose
 // one LED and two panes while the LEDs' triple ranked below the list. With every rival resected

@@ -12,6 +12,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace irpos::vision {
 
@@ -161,6 +162,45 @@ bool ambiguityRemembered(const std::optional<std::int64_t>& last_ambiguous_ns,
 
 bool samePose(const Eigen::Vector3d& a_m, const Eigen::Vector3d& b_m, double range_m,
               const RivalParams& params);
+
+// The explanations of the recent AMBIGUOUS frames (RivalParams::ambiguity_memory_s), so that a
+// later pose is held only if it may be one of them left alone. A survivor of an explanation is
+// that explanation's triple continued: its pose moves with the camera, at most
+// max_speed_mps * dt from where the ambiguous frame put it (plus both poses' noise and the
+// samePose allowance). A pose farther than that from every remembered explanation is none of
+// them: a triple that was no plausible explanation of those frames, typically the LEDs' own with
+// a blob that was hidden then (occlusion_flight: an LED hidden, two look-alike triples of the
+// other blobs make the frame AMBIGUOUS, the LED returns; docs/vision.md).
+class AmbiguityMemory {
+ public:
+  // One plausible pose of an ambiguous frame.
+  struct Explanation {
+    Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  // world frame
+    double sigma_m = 0;                                    // its 1-sigma position error, metres
+    double range_m = 0;                                    // distance to the tripod, metres
+  };
+  // The frame at stamp_ns was AMBIGUOUS between `poses`. Empty: its poses are not known, and every
+  // pose is held for the memory (ambiguityRemembered), as without the poses.
+  void remember(std::int64_t stamp_ns, std::span<const Explanation> poses, const RivalParams& p);
+  // Whether a pose at stamp_ns may be the survivor of a remembered explanation (then no fix).
+  bool holds(const Explanation& pose, std::int64_t stamp_ns, double max_speed_mps,
+             const RivalParams& p) const;
+  // The stamp of the latest remembered ambiguous frame, if any.
+  std::optional<std::int64_t> latestNs() const { return latest_ns_; }
+  void reset();
+
+ private:
+  struct Entry {
+    Explanation pose;
+    std::int64_t stamp_ns = 0;  // of the ambiguous frame
+  };
+  // More remembered explanations than this (a frame rate far above the simulator's 60 fps with
+  // rivals in every frame) are not kept one by one: every pose is held instead (safe side).
+  static constexpr std::size_t kMaxEntries = 4096;
+  std::vector<Entry> entries_;
+  std::optional<std::int64_t> any_ns_;     // a frame whose poses are not known: hold every pose
+  std::optional<std::int64_t> latest_ns_;  // the latest remembered frame
+};
 
 // One plausible triple, as the rival rule sees it.
 struct RivalEvidence {

@@ -163,18 +163,23 @@ class Pipeline {
   // Why the pose `chosen` of blobs abc, chosen by a full-frame search, is not the only
   // explanation of the frame: a triple that shares two of its blobs (neighbourTriples) gives
   // another plausible pose, or a merged blob where its third LED may be does. `candidate` makes
-  // the unresolved Fix of a triple (radii, refined centres). nullopt: no such neighbour.
+  // the unresolved Fix of a triple (radii, refined centres). nullopt: no such neighbour; else
+  // *rival_pose is the neighbour's pose.
   std::optional<std::string_view> neighbourRival(
       const Fix& chosen, const std::array<int, 3>& abc, bool recent,
       const std::optional<AttitudeObservation>& attitude,
-      const std::function<Fix(const std::array<int, 3>&)>& candidate) const;
+      const std::function<Fix(const std::array<int, 3>&)>& candidate,
+      AmbiguityMemory::Explanation* rival_pose) const;
   // Publishes a valid fix that starts a new track only once confirmed (else Implausible), and
   // keeps the last fix.
   void admitToTrack(Fix& fix);
   // Remembers a frame that two plausible poses explained; a fix within
-  // RivalParams::ambiguity_memory_s after it becomes AMBIGUOUS (one explanation left proves
-  // nothing).
+  // RivalParams::ambiguity_memory_s after it that may be one of them left becomes AMBIGUOUS (one
+  // explanation left proves nothing; AmbiguityMemory).
   void holdAmbiguity(Fix& fix);
+  // Whether `fix` continues a track whose last fix was published after the latest remembered
+  // ambiguous frame (then it is that track moved on, not a survivor of the ambiguity).
+  bool continuesTrackSinceAmbiguity(const Fix& fix) const;
   // A valid tracked fix, or (every TrackingParams::audit_every_frames) the verdict of a
   // full-frame search on it: the same pose keeps it, anything else drops the track.
   std::optional<Fix> auditTrack(const cv::Mat& gray, const Fix& tracked, const FrameInfo& info);
@@ -231,12 +236,15 @@ class Pipeline {
   // The frame's attitude agreed with the chosen pose.
   bool attitude_confirmed_ = false;
   std::optional<AttitudeObservation> attitude_;  // from setAttitude
-  // Stamp of the last frame two plausible poses explained (RivalParams::ambiguity_memory_s).
-  std::optional<std::int64_t> last_ambiguous_ns_;
+  // The explanations of the recent frames two plausible poses explained
+  // (RivalParams::ambiguity_memory_s).
+  AmbiguityMemory ambiguity_;
   bool rival_ambiguous_ = false;  // the last locate() found two plausible poses (AMBIGUOUS)
-  PhotometricModel photometry_;   // learned from confirmed fixes
-  AttitudeAlignment alignment_;   // learned from confirmed fixes with a current attitude
-  StrayMap strays_;               // static non-LED sources, learned from confirmed fixes
+  // Those poses, when rival_ambiguous_ (empty: not known, every pose is held).
+  std::vector<AmbiguityMemory::Explanation> ambiguous_poses_;
+  PhotometricModel photometry_;             // learned from confirmed fixes
+  AttitudeAlignment alignment_;             // learned from confirmed fixes with a current attitude
+  StrayMap strays_;                         // static non-LED sources, learned from confirmed fixes
   std::vector<StraySource> mapped_strays_;  // strays_.mapped(), updated as it learns
   cv::Rect search_roi_;                     // the area the current locate() searches, pixels
   // The current frame's attitude as given (uncorrected), for learning the alignment.
