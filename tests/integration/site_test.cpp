@@ -61,9 +61,11 @@ eval::Row evaluateSite(const std::string& name, std::uint64_t seed) {
 }
 
 // Turning back and forth between a tripod and a mast whose views overlap: never a fix from the
-// wrong set, no jump at a hand-over. The targets (no hand-over losing more than one
-// frame, no restart of the vehicle's filter) are not met yet: the figures reached are held here
-// as bounds, so that they can only get better (docs/accuracy.md, "Several LED sets").
+// wrong set, no jump at a hand-over, and the targets: no hand-over losing more than one
+// frame, no restart of the vehicle's filter at one. 12 frames lost at a hand-over and 2 filter
+// restarts while the set coming into view had no track of its own (it took a mixed triple of
+// both sets' LEDs, refused by the site, as its track); none since it follows the site fix
+// (docs/vision.md, "Several LED sets", rule 0).
 TEST(Sites, HandoverIsNeverWrongAndHeldToItsFigures) {
   const eval::Row r = evaluateSite("handover", 1);
   EXPECT_EQ(r.wrong, 0U);
@@ -71,17 +73,17 @@ TEST(Sites, HandoverIsNeverWrongAndHeldToItsFigures) {
   ASSERT_TRUE(r.handover);
   EXPECT_GE(r.handover->handovers, 6U);
   EXPECT_LT(r.handover->max_jump_m, 0.05);
-  EXPECT_LE(r.handover->max_gap_frames, 12U);  // target 1
-  EXPECT_LE(r.handover->resets, 3U);           // target 0
+  EXPECT_LE(r.handover->max_gap_frames, 1U);
+  EXPECT_EQ(r.handover->resets, 0U);
   // 96.2 % before the ambiguity memory (449a9a9); 85.6 % with it, which held 1 s after the
   // mid-turn frames where the other set's LEDs were a rival triple; 97.5 % since another set's
-  // LEDs where the pose puts them confirm it (docs/vision.md, "Several LED sets").
-  EXPECT_GE(r.valid_rate, 0.97);
-  // Where both sets give one pose, it is solved from all six LEDs (docs/vision.md, rule 4): 5
-  // such frames at seed 1 (2 before the confirmation), joint RMS 1.4 mm against 4.3 mm of the
-  // single-set poses.
+  // LEDs where the pose puts them confirm it; 100 % since the sets follow the site fix.
+  EXPECT_GE(r.valid_rate, 0.99);
+  // Where both sets give one pose, it is solved from all six LEDs (docs/vision.md, rule 4): 35
+  // such frames at seed 1 (5 before the sets followed the site fix), joint RMS 1.9 mm against
+  // 4.9 mm of the single-set poses.
   ASSERT_TRUE(r.joint);
-  EXPECT_GE(r.joint->frames, 5U);
+  EXPECT_GE(r.joint->frames, 30U);
   EXPECT_LT(r.joint->rms_m, 0.5 * r.joint->single_set_rms_m);
 }
 

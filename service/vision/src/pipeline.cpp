@@ -43,6 +43,19 @@ void Pipeline::reset() {
   last_ambiguous_ns_.reset();
 }
 
+std::optional<Fix> Pipeline::recentFix(std::int64_t stamp_ns) const {
+  if (!lastFixRecent(stamp_ns)) return std::nullopt;
+  return last_->fix;
+}
+
+void Pipeline::continueFrom(const Fix& fix, std::uint64_t frames_since, double image_step_px) {
+  // A track of one fix (track_frames 1): nothing is learned from it until the track has been
+  // confirmed by its own frames (confidentToLearnFrom).
+  last_ = Last{fix, tripod_from_world_ * fix.position_m, frames_since, 1, image_step_px};
+  candidate_.reset();
+  tracked_since_audit_ = 0;
+}
+
 std::optional<AttitudeObservation> Pipeline::currentAttitude(const FrameInfo& info) const {
   const std::optional<AttitudeObservation>& a = info.attitude ? info.attitude : attitude_;
   if (a && attitudeCurrent(*a, info.stamp_ns, config_.orientation)) return a;

@@ -393,6 +393,43 @@ std::optional<Fix> joinSets(const Fix& chosen, std::span<const Fix> per_set,
   return j;
 }
 
+std::optional<Fix> predictedFix(const LedSet& set, const SiteTrack& track,
+                                const CameraModel& camera) {
+  const Pose camera_from_world = Pose{track.orientation, track.position_m}.inverse();
+  const auto leds = set.leds.imageOrder();
+  Fix f;
+  f.sequence = track.sequence;
+  f.stamp_ns = track.stamp_ns;
+  f.status = FixStatus::Ok;
+  f.position_m = track.position_m;
+  f.orientation = track.orientation;
+  f.position_sigma_m = track.position_sigma_m;
+  f.position_cov_m2 = Eigen::Matrix3d::Identity() * track.position_sigma_m * track.position_sigma_m;
+  f.range_m = (track.position_m - set.world_from_set.translation).norm();
+  for (std::size_t i = 0; i < 3; ++i) {
+    const auto px = project(camera, camera_from_world * (set.world_from_set * leds[i]));
+    if (!px || px->x < 0 || px->y < 0 || px->x > camera.width_px - 1.0 ||
+        px->y > camera.height_px - 1.0) {
+      return std::nullopt;
+    }
+    f.image_points_px[i] = *px;
+  }
+  return f;
+}
+
+double predictedImageStepPx(const LedSet& set, const SiteTrack& before, const SiteTrack& after,
+                            const CameraModel& camera) {
+  if (after.sequence <= before.sequence) return 0;
+  const auto a = predictedFix(set, before, camera);
+  const auto b = predictedFix(set, after, camera);
+  if (!a || !b) return 0;
+  double step = 0;
+  for (std::size_t i = 0; i < 3; ++i) {
+    step = std::max(step, cv::norm(b->image_points_px[i] - a->image_points_px[i]));
+  }
+  return step / static_cast<double>(after.sequence - before.sequence);
+}
+
 double maxViewAngleRad(const CameraModel& camera) {
   double widest = 0;
   const double w = camera.width_px - 1.0, h = camera.height_px - 1.0;
@@ -471,7 +508,33 @@ void SitePipeline::setAttitude(const AttitudeObservation& attitude) {
 void SitePipeline::reset() {
   for (auto& p : pipelines_) p->reset();
   track_.reset();
+  previous_track_.reset();
   ran_.assign(pipelines_.size(), 1);
+}
+
+std::optional<SitePipeline::Continuation> SitePipeline::continuationOf(
+    std::size_t k, const FrameInfo& info) const {
+  if (!track_ || info.sequence <= track_->sequence) return std::nullopt;
+  const VisionConfig& c = config();
+  // Only a fix recent enough for a set's own track to be tracked from (Pipeline::recentFix).
+  const double dt = static_cast<double>(info.stamp_ns - track_->stamp_ns) * 1e-9;
+  const std::uint64_t frames_since = info.sequence - track_->sequence - 1;
+  if (!(dt > 0 && dt <= c.plausibility.loss_timeout_s) ||
+      frames_since >= static_cast<std::uint64_t>(c.tracking.max_age_frames)) {
+    return std::nullopt;
+  }
+  const LedSet& set = site_.sets[k];
+  auto predicted = predictedFix(set, *track_, c.camera);
+  if (!predicted) return std::nullopt;
+  // A set whose own track continues the site fix keeps it (the published set's own pose, or
+  // another set tracked alongside it); one with no track, or a track of another pose (one the
+  // site refused: a wrong triple that did not continue the fix), follows the site fix.
+  if (const auto own = pipelines_[k]->recentFix(info.stamp_ns)) {
+    if (sameCameraPose(*own, *predicted, c.rivals, params_)) return std::nullopt;
+  }
+  const double step =
+      previous_track_ ? predictedImageStepPx(set, *previous_track_, *track_, c.camera) : 0.0;
+  return Continuation{*predicted, frames_since, step};
 }
 
 Fix SitePipeline::process(const cv::Mat& frame, const FrameInfo& info) {
@@ -512,6 +575,9 @@ Fix SitePipeline::process(const cv::Mat& frame, const FrameInfo& info) {
       // continue the site fix), which is stronger. The learned photometry stays.
       pipelines_[k]->reset();
     }
+    if (const auto from = continuationOf(k, info)) {
+      pipelines_[k]->continueFrom(from->fix, from->frames_since, from->image_step_px);
+    }
     results_[k] = pipelines_[k]->process(frame, info);
     const StageTimings& t = results_[k].timings;
     spent.threshold_us += t.threshold_us;
@@ -549,8 +615,10 @@ Fix SitePipeline::process(const cv::Mat& frame, const FrameInfo& info) {
     if (auto j = joinSets(f, results_, choice.same_pose, site_, c, params_)) f = *j;
   }
   if (f.valid()) {
-    track_ = SiteTrack{f.position_m, f.orientation, f.stamp_ns, choice.index,
-                       maxSigmaOf(f.position_cov_m2)};
+    previous_track_ = track_;
+    track_ = SiteTrack{
+        f.position_m, f.orientation, f.stamp_ns, choice.index, maxSigmaOf(f.position_cov_m2),
+        info.sequence};
   }
   return f;
 }

@@ -448,3 +448,76 @@ TEST(SitePipeline, AnotherSetsLedsWhereThePosePutsThemConfirmIt) {
 
 }  // namespace
 }  // namespace irpos::vision
+
+namespace irpos::vision {
+namespace {
+
+TEST(SiteContinuation, TheSiteFixPredictsAnotherSetsLedsAndTheirImageMotion) {
+  // A camera at (5, 1, 0.3) looking at a set at the origin: the set's LEDs are where the camera
+  // model projects them, and a set behind the camera is not in the image.
+  const CameraModel cam = CameraModel::reference();
+  const LedSet ahead = setAt(1, {0, 0, 0});
+  const Pose pose = lookingAt({5, 1, 0.3}, {0, 0, 0});
+  SiteTrack track{pose.translation, pose.rotation, 7 * kFrameNs, 0, 0.01, 7};
+  const auto f = predictedFix(ahead, track, cam);
+  ASSERT_TRUE(f.has_value());
+  const auto leds = ahead.leds.imageOrder();
+  for (std::size_t i = 0; i < 3; ++i) {
+    const auto px = project(cam, pose.inverse() * leds[i]);
+    ASSERT_TRUE(px.has_value());
+    EXPECT_NEAR(cv::norm(f->image_points_px[i] - *px), 0, 1e-9) << i;
+  }
+  EXPECT_EQ(f->stamp_ns, track.stamp_ns);
+  EXPECT_EQ(f->sequence, 7u);
+  EXPECT_EQ(f->position_m, pose.translation);
+  EXPECT_NEAR(f->range_m, pose.translation.norm(), 1e-12);
+  EXPECT_FALSE(predictedFix(setAt(2, {10, 1, 0.3}, 180), track, cam).has_value());
+  // Turned by 1 deg over two frames: the LEDs move by ~fx * 1 deg / 2 per frame.
+  SiteTrack later = track;
+  later.orientation =
+      track.orientation * Eigen::AngleAxisd(std::numbers::pi / 180, Eigen::Vector3d::UnitY());
+  later.sequence = 9;
+  const double step = predictedImageStepPx(ahead, track, later, cam);
+  EXPECT_NEAR(step, cam.fx_px * std::numbers::pi / 180 / 2, 0.1 * step);
+  EXPECT_EQ(predictedImageStepPx(ahead, later, track, cam), 0);  // sequence not increasing
+}
+
+TEST(SitePipeline, ASetWithoutATrackOfItsOwnFollowsTheSiteFix) {
+  // Two tripods 3 m apart, the second 1.5 m higher (either taken for the other is outside the
+  // volume). The second set's LEDs are hidden for three frames, then on one frame they are where
+  // a camera 1.5 m aside would see them (a ghost), then where they are. Alone, its Pipeline (no
+  // track of its own) takes the ghost's pose; the site refuses it (it does not continue the site
+  // fix), but that pose is its Pipeline's track now, and its true pose on the next frames is
+  // "moved faster than max_speed_mps" until loss_timeout_s, then a new track to confirm (a set
+  // at a hand-over lost frames this way). Following the site fix, the ghost is too fast for it,
+  // and its true pose is a fix from the first frame on: the fixes are joint again at once.
+  const LedSet one = setAt(1, {0, 0, 0}), two = setAt(2, {0, 3, 1.5});
+  const SiteMap site{{one, two}};
+  VisionConfig config = volume({0.2, -10, -0.5}, {20, 10, 1.0});
+  // The ghost is a second explanation of the frame for the first set's full-frame audit (two
+  // triples, AMBIGUOUS): no audit, the first set keeps its tracked fix throughout.
+  config.tracking.audit_every_frames = 0;
+  SitePipeline p(config, site);
+  const auto truthAt = [](int i) { return lookingAt({6, 1.5 + 0.01 * i, 0.3}, {0, 1.5, 0.75}); };
+  constexpr int kGhost = 3;
+  for (int i = 0; i <= 9; ++i) {
+    const Pose truth = truthAt(i);
+    cv::Mat frame = render(one, truth);
+    Pose seen = truth;
+    if (i == kGhost) seen.translation.y() -= 1.5;
+    if (i >= kGhost) frame = cv::max(frame, render(two, seen));
+    const Fix f = p.process(frame, {static_cast<std::uint64_t>(i), i * kFrameNs});
+    ASSERT_TRUE(f.valid()) << i << ": " << f.detail;
+    EXPECT_LT((f.position_m - truth.translation).norm(), 0.05) << i;
+    if (i <= kGhost) {
+      EXPECT_EQ(f.led_set, 1) << i;
+      EXPECT_EQ(f.leds_in_pose, 3) << i;
+      continue;
+    }
+    EXPECT_TRUE(p.setResult(1).valid()) << i << ": " << p.setResult(1).detail;
+    EXPECT_EQ(f.leds_in_pose, 6) << i;
+  }
+}
+
+}  // namespace
+}  // namespace irpos::vision

@@ -124,6 +124,17 @@ class Pipeline {
   // it belongs to the installation, not to the track.
   void reset();
 
+  // The last fix of the track while it is recent enough to track from (within
+  // TrackingParams::max_age_frames and PlausibilityParams::loss_timeout_s of `stamp_ns`).
+  std::optional<Fix> recentFix(std::int64_t stamp_ns) const;
+  // Continue from a pose known from elsewhere, as if it were this track's last fix: another LED
+  // set's fix of the same camera (SitePipeline), whose pose predicts where this set's LEDs are.
+  // `fix` holds that camera pose, its stamp and these LEDs' predicted image points;
+  // `frames_since` frames have been processed since it, and `image_step_px` is the image motion
+  // of an LED per frame the pose's track predicts (the motion blur allowed). The track's own
+  // candidate is dropped; the ambiguity memory and everything learned stay.
+  void continueFrom(const Fix& fix, std::uint64_t frames_since, double image_step_px);
+
   // The LEDs' photometry learned so far (or given), e.g. to save it as the installation's
   // calibration; setPhotometry starts from a saved one.
   const PhotometricModel& photometry() const { return photometry_; }

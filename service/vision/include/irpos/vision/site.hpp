@@ -107,7 +107,21 @@ struct SiteTrack {
   std::int64_t stamp_ns = 0;                                        // capture time
   int set_index = -1;                                               // its set (index into map)
   double position_sigma_m = 0;  // its largest position 1-sigma, metres
+  std::uint64_t sequence = 0;   // its frame's sequence number (FrameInfo::sequence)
 };
+
+// Set `set`'s LEDs as the camera pose of `track` sees them: a fix of that pose (stamp, sequence,
+// position sigma of the track) whose image points are the LEDs' projections and whose range is
+// the distance to the set, or nullopt when an LED does not project into the image. What
+// Pipeline::continueFrom takes: the pose of one set predicts where another set's LEDs are.
+std::optional<Fix> predictedFix(const LedSet& set, const SiteTrack& track,
+                                const CameraModel& camera);
+
+// The largest image motion per frame of `set`'s LEDs between the site fixes `before` and
+// `after` (their projections, over the frames between their sequence numbers), pixels; 0 when
+// an LED does not project into the image at either pose or the sequence numbers do not increase.
+double predictedImageStepPx(const LedSet& set, const SiteTrack& before, const SiteTrack& after,
+                            const CameraModel& camera);
 
 // Whether `fix` continues `track` (SiteParams, motion bound of PlausibilityParams).
 bool continuesSite(const Fix& fix, const SiteTrack& track, const PlausibilityParams& plausibility,
@@ -191,11 +205,22 @@ class SitePipeline {
   const Fix& setResult(std::size_t index) const { return results_.at(index); }
 
  private:
+  // The site fix's prediction of set k's LEDs, for its Pipeline to continue from
+  // (Pipeline::continueFrom), when the site fix is recent and the set's own track is not of its
+  // pose; nullopt: the set's Pipeline keeps its own state.
+  struct Continuation {
+    Fix fix;                     // predictedFix of the set at the site fix
+    std::uint64_t frames_since;  // frames processed since the site fix
+    double image_step_px;        // predictedImageStepPx from the site fix before it
+  };
+  std::optional<Continuation> continuationOf(std::size_t k, const FrameInfo& info) const;
+
   SiteMap site_;
   SiteParams params_;
   std::vector<std::unique_ptr<Pipeline>> pipelines_;  // one per set, in map order
   std::vector<Fix> results_;                          // this frame's result per set
   std::optional<SiteTrack> track_;                    // the last valid site fix
+  std::optional<SiteTrack> previous_track_;           // the valid site fix before it
   std::size_t last_index_ = 0;                        // the set whose result was published
   SharedSearch shared_;                               // the full-frame stages, shared by the sets
   std::vector<char> ran_;      // per set: its Pipeline ran on this frame (else out of view)
