@@ -37,6 +37,7 @@ eval::Row evaluateSite(const std::string& name, std::uint64_t seed) {
   eval::Options options;
   options.site = site.map;
   options.camera = config.camera;
+  options.orientation = config.orientation;
   options.body = body::EstimatorParams{};
   // The published set's own pose, for the joint-vs-single-set figures.
   options.single_set_position = [pipeline](const vision::Fix& fix) {
@@ -88,17 +89,78 @@ TEST(Sites, HandoverIsNeverWrongAndHeldToItsFigures) {
 }
 
 // Four sets of two geometries over a 30 x 15 m hall: never a fix from the wrong set. The
-// issue's 99 % valid is not met yet (docs/accuracy.md, "Several LED sets", fourth part): the
+// issue's 99 % valid is not met yet (docs/accuracy.md, "Several LED sets", fifth part): the
 // figures reached are held as bounds. 92.9 % and no joint fix while every set had the tripod's
-// triplet gates, which refused the mast sets' own triples seen from below and aside.
+// triplet gates, which refused the mast sets' own triples seen from below and aside; 96.4 %
+// while the 23 frames beyond the level-flight prior's 35 deg pitch counted as "fix possible".
 TEST(Sites, HallIsNeverWrongAndHeldToItsFigures) {
   const eval::Row r = evaluateSite("hall", 1);
   EXPECT_EQ(r.wrong, 0U);
   EXPECT_EQ(r.identity_errors, 0U);
-  EXPECT_GE(r.valid_rate, 0.96);  // target 0.99
+  EXPECT_GE(r.valid_rate, 0.975);  // target 0.99
+  EXPECT_EQ(r.beyond_attitude_bounds, 23U);
   ASSERT_TRUE(r.joint);
   EXPECT_GE(r.joint->frames, 150U);
   EXPECT_LT(r.joint->rms_m, 0.5 * r.joint->single_set_rms_m);
+}
+
+}  // namespace
+}  // namespace irpos::integration
+
+namespace irpos::integration {
+namespace {
+
+// Frames with a set in view (the truth expects a fix) whose camera is pitched up by `pitch_deg`.
+class PitchedFrames final : public eval::FrameSource {
+ public:
+  explicit PitchedFrames(std::vector<double> pitch_deg) : pitch_deg_(std::move(pitch_deg)) {}
+  const std::string& name() const override { return name_; }
+  std::size_t size() const override { return pitch_deg_.size(); }
+  eval::FrameSample get(std::size_t i) const override {
+    eval::FrameSample s;
+    s.image = cv::Mat(8, 8, CV_8UC1, cv::Scalar(0));
+    s.info = {i, static_cast<std::int64_t>(i) * 16'666'667};
+    // Looking along +x, the optical axis raised by the pitch, image rows level (x right, y down,
+    // z the optical axis).
+    const double p = pitch_deg_[i] * 3.14159265358979323846 / 180;
+    const Eigen::Vector3d z(std::cos(p), 0, std::sin(p));
+    const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
+    Eigen::Matrix3d r;
+    r << x, z.cross(x), z;
+    s.world_from_camera = vision::Pose{Eigen::Quaterniond(r), {5, 0, 1.5}};
+    s.fix_expected = true;
+    return s;
+  }
+
+ private:
+  std::string name_ = "pitched";
+  std::vector<double> pitch_deg_;
+};
+
+// "Fix possible" honours the pipeline's level-flight prior: a frame whose true pitch is beyond
+// the configured bound is one every pose of which the pipeline refuses by design (the hall lap
+// pitched the camera up to 47 deg against its own 35 deg bound, docs/accuracy.md), so it is
+// counted apart, not as a frame where a fix was possible and none came.
+TEST(Sites, FramesBeyondTheConfiguredAttitudeBoundsAreNoFixPossible) {
+  const PitchedFrames frames({0, 20, 34, 36, 47, -40});
+  const eval::Processor none = [](const cv::Mat&, const vision::FrameInfo& info, bool) {
+    vision::Fix f;
+    f.sequence = info.sequence;
+    f.stamp_ns = info.stamp_ns;
+    f.status = vision::FixStatus::Implausible;
+    return f;
+  };
+  eval::Options options;
+  options.orientation.max_abs_pitch_deg = 35;
+  const auto rows = eval::evaluate(frames, none, options);
+  ASSERT_EQ(rows.size(), 1U);
+  EXPECT_EQ(rows.front().expected, 3U);
+  EXPECT_EQ(rows.front().beyond_attitude_bounds, 3U);
+  EXPECT_EQ(rows.front().missed.begin()->second, 3U);
+  // Without a bound (the default prior) every frame is one where a fix was possible.
+  const auto unbounded = eval::evaluate(frames, none, eval::Options{});
+  EXPECT_EQ(unbounded.front().expected, 6U);
+  EXPECT_EQ(unbounded.front().beyond_attitude_bounds, 0U);
 }
 
 }  // namespace

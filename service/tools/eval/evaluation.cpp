@@ -169,6 +169,14 @@ std::vector<Row> evaluate(const FrameSource& source, const Processor& process, c
       ++g.row.statuses["UNREADABLE"];
       continue;
     }
+    if (s.fix_expected && s.world_from_camera &&
+        vision::checkOrientation(s.world_from_camera->rotation, s.info.stamp_ns, std::nullopt,
+                                 opt.orientation, 0.0)) {
+      // The vehicle is beyond the attitude the pipeline is configured to accept: every pose is
+      // refused there by design, whatever the LEDs in view.
+      s.fix_expected = false;
+      ++g.row.beyond_attitude_bounds;
+    }
     const auto t0 = std::chrono::steady_clock::now();
     const vision::Fix fix = process(s.image, s.info, !s.continues_previous);
     g.times_us.push_back(
@@ -320,6 +328,7 @@ std::string formatJson(const std::vector<Row>& rows, const std::string& pipeline
                               {"expected_frames", r.expected},
                               {"valid", r.valid},
                               {"valid_unexpected", r.valid_unexpected},
+                              {"beyond_attitude_bounds", r.beyond_attitude_bounds},
                               {"wrong", r.wrong},
                               {"unreadable", r.unreadable},
                               {"valid_rate", r.valid_rate},

@@ -111,6 +111,11 @@ struct Row {
   // With Options::site: valid fixes whose set's LEDs, projected with the true pose, are not where
   // the fix found them (a wrong set, or no such set): each also counts as wrong.
   std::optional<std::size_t> identity_errors;
+  // Frames where a fix would otherwise be expected (the truth's fix_expected) but the true camera
+  // roll or pitch is beyond the bounds of Options::orientation: the pipeline refuses every pose
+  // there by design, so no fix is expected (not in `expected`; a valid fix there is
+  // valid_unexpected and is checked for wrong like any other).
+  std::size_t beyond_attitude_bounds = 0;
   std::optional<HandoverFigures> handover;  // with Options::site: the hand-overs between sets
   std::optional<JointFigures> joint;        // with Options::site: joint vs single-set fixes
 };
@@ -124,6 +129,10 @@ struct Options {
   std::optional<vision::SiteMap> site;
   vision::CameraModel camera = vision::CameraModel::reference();
   double identity_px = 3.0;  // the fix's image points within this of its set's true LEDs
+  // The pipeline's level-flight prior (vision::OrientationPrior, its roll/pitch bounds): frames
+  // whose true attitude it refuses are not counted as "fix possible" (Row::
+  // beyond_attitude_bounds). The default bounds are none beyond the pipeline's own default.
+  vision::OrientationPrior orientation;
   // With a site: for a joint fix, the position of the single-set fix it was solved from (the
   // pipeline's own result for Fix::led_set), for JointFigures; unset: no joint figures.
   std::function<std::optional<Eigen::Vector3d>(const vision::Fix&)> single_set_position;

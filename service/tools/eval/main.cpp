@@ -413,6 +413,7 @@ int main(int argc, char** argv) {
       };
     }
     options.world_from_tripod = config.world_from_tripod;
+    options.orientation = config.orientation;
     options.site = site;
     options.camera = config.camera;
     std::shared_ptr<vision::SitePipeline> kept;
