@@ -11,9 +11,11 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <memory>
 #include <string>
@@ -57,7 +59,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   addr.sin_family = AF_INET;
   addr.sin_port = htons(dashboard.port());
   addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (::connect(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) std::abort();
+  // Each input is a new loopback connection: at ~850 inputs/s the TIME_WAIT tuples of closed
+  // ones used up the 28 000 ephemeral ports within 20 s, and connect() failed with
+  // EADDRNOTAVAIL (a harness abort, not a server fault). The close below resets the connection
+  // instead (no TIME_WAIT on either end); should the ports still run short, wait for them.
+  int tries = 0;
+  while (::connect(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) {
+    if (errno != EADDRNOTAVAIL || ++tries > 200) {
+      std::perror("fuzz_dashboard_server: connect to the dashboard");
+      std::abort();
+    }
+    ::usleep(10000);
+  }
   if (data[0] & 1u) {
     static const std::string kUpgrade =
         "GET /ws HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
@@ -76,6 +89,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (::poll(&p, 1, static_cast<int>(left.count())) <= 0) break;
     if (::recv(fd, buffer, sizeof buffer, 0) <= 0) break;
   }
+  const linger reset{1, 0};
+  ::setsockopt(fd, SOL_SOCKET, SO_LINGER, &reset, sizeof reset);
   ::close(fd);
   return 0;
 }
