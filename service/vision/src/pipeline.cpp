@@ -114,9 +114,12 @@ Fix Pipeline::process(const cv::Mat& frame, const FrameInfo& info) {
 void Pipeline::holdAmbiguity(Fix& fix) {
   if (fix.status == FixStatus::Ambiguous && rival_ambiguous_) {
     ambiguity_.remember(fix.stamp_ns, ambiguous_poses_, config_.rivals);
-  } else if (fix.valid() && !continuesTrackSinceAmbiguity(fix) &&
-             ambiguity_.holds({fix.position_m, fix.position_sigma_m, fix.range_m}, fix.stamp_ns,
-                              config_.plausibility.max_speed_mps, config_.rivals)) {
+    return;
+  }
+  // Only a pose that is not the track published since the latest ambiguous frame can be held.
+  if (!fix.valid() || continuesTrackSinceAmbiguity(fix)) return;
+  if (ambiguity_.holds({fix.position_m, fix.position_sigma_m, fix.range_m}, fix.stamp_ns,
+                       config_.plausibility.max_speed_mps, config_.rivals)) {
     // Two explanations of the scene a moment ago, one left: an LED of the true triple may be
     // hidden now (the look-alike then stands in for it), or the look-alike may be. The frame
     // cannot tell which, so no fix until the memory lapses (FINDINGS.md F7). A pose that none of
@@ -124,8 +127,7 @@ void Pipeline::holdAmbiguity(Fix& fix) {
     fix = rejected(fix, FixStatus::Ambiguous,
                    "a rival pose of a recent ambiguous frame is out of view: which was right "
                    "cannot be known");
-  } else if (fix.valid() && !continuesTrackSinceAmbiguity(fix) &&
-             ambiguityRemembered(ambiguity_.latestNs(), fix.stamp_ns, config_.rivals)) {
+  } else if (ambiguityRemembered(ambiguity_.latestNs(), fix.stamp_ns, config_.rivals)) {
     // Released by the reach alone: being none of the explanations is no evidence of being the
     // LEDs, so it is a new track to confirm (admitToTrack), as after a loss.
     new_track_ = true;
