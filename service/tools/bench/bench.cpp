@@ -11,6 +11,7 @@
 // the vision thread's hand-over (recorder_publish), the recorder thread's work (mcap_record_frame:
 // every channel's message of the frame, the annotated JPEG included, written to a file) and the
 // MCAP writer alone (mcap_writer_only: those messages' bytes into chunks, indexes and CRCs).
+// ambiguity_memory_holds/N: one AmbiguityMemory::holds call over N remembered explanations.
 // OpenCV runs single-threaded (cv::setNumThreads(1)); pin the process to one core with taskset.
 #include <benchmark/benchmark.h>
 #include <spdlog/spdlog.h>
@@ -421,6 +422,29 @@ void mcap_writer_only(benchmark::State& state) {
       static_cast<double>(bytes) / static_cast<double>(state.iterations());
 }
 
+// AmbiguityMemory::holds on the frames after an ambiguity: it walks every remembered explanation
+// (up to kMaxEntries, 4096). Arg: the entries, remembered 10 at a time over the last 0.9 s; the
+// pose asked about is 50 m from all of them, so every call walks them all (the worst case).
+void ambiguity_memory_holds(benchmark::State& state) {
+  const auto entries = static_cast<int>(state.range(0));
+  const vision::RivalParams params;
+  vision::AmbiguityMemory memory;
+  constexpr std::int64_t kNow = 10'000'000'000;
+  std::vector<vision::AmbiguityMemory::Explanation> poses(10);
+  for (int i = 0; i < entries; i += 10) {
+    for (int k = 0; k < 10; ++k) poses[k] = {Eigen::Vector3d(0.1 * k, 0.01 * i, 1.5), 0.02, 5.0};
+    const std::int64_t stamp = kNow - 900'000'000 + 900'000'000LL * i / std::max(entries, 1);
+    memory.remember(stamp, poses, params);
+  }
+  const vision::AmbiguityMemory::Explanation far{Eigen::Vector3d(50, 0, 1.5), 0.02, 50.0};
+  std::size_t held = 0;
+  for (auto _ : state) {
+    held += memory.holds(far, kNow, 3.0, params);
+    benchmark::DoNotOptimize(held);
+  }
+  state.counters["held"] = static_cast<double>(held);
+}
+
 // The recorder thread taking frames and doing nothing with them.
 class NullRecording final : public runtime::RecordingWriter {
  public:
@@ -462,6 +486,7 @@ BENCHMARK(stage_blobs);
 BENCHMARK(mcap_record_frame);
 BENCHMARK(mcap_writer_only);
 BENCHMARK(recorder_publish);
+BENCHMARK(ambiguity_memory_holds)->Arg(180)->Arg(4090);
 
 }  // namespace
 
