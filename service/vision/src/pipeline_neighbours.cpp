@@ -49,6 +49,9 @@ std::optional<std::string_view> Pipeline::neighbourRival(
       }
     }
     if (!rival) continue;
+    // No strayContradiction here, unlike locate()'s ranked triples: there a pose the stray map
+    // contradicts becomes a marginal rejection, and rivalKind makes that a Pose rival as it makes
+    // a valid pose one, so the verdict would be the same (a rival) either way.
     if (samePose(x.position_m, chosen.position_m, chosen.range_m, cfg.rivals)) continue;
     *rival_pose = {x.position_m, x.position_sigma_m, x.range_m};
     return merged ? "an LED of the chosen triple may be unresolved in a merged blob that gives "
