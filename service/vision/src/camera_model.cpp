@@ -224,6 +224,13 @@ CameraModel parseCameraModel(std::string text, const std::string& path) {
                              "': the top level is not a mapping of fields (image_width, "
                              "image_height, camera_matrix, distortion_coefficients)");
     }
+    // FileStorage::operator[] searches every document of a YAML stream in turn, and asserts on
+    // the first that is not a mapping (a field missing from the first one, then "---" and a
+    // sequence: found by fuzz_calibration). One calibration is one document, as for the configs.
+    if (!fs.root(1).empty()) {
+      throw CalibrationError("calibration '" + path +
+                             "': holds more than one YAML document ('---'); give one calibration");
+    }
   } catch (const cv::Exception& e) {
     throw CalibrationError("calibration '" + path + "': cannot parse: " + e.err);
   } catch (const std::length_error& e) {
@@ -233,11 +240,12 @@ CameraModel parseCameraModel(std::string text, const std::string& path) {
                            "': cannot parse: OpenCV's parser failed inside (" + e.what() +
                            "), e.g. on a key with no name");
   }
+  const cv::FileNode top = fs.root();
   CameraModel c;
-  c.width_px = readPositiveInt(fs["image_width"], path, "image_width");
-  c.height_px = readPositiveInt(fs["image_height"], path, "image_height");
+  c.width_px = readPositiveInt(top["image_width"], path, "image_width");
+  c.height_px = readPositiveInt(top["image_height"], path, "image_height");
 
-  const cv::Mat k = readMatrix(fs["camera_matrix"], path, "camera_matrix");
+  const cv::Mat k = readMatrix(top["camera_matrix"], path, "camera_matrix");
   if (k.rows != 3 || k.cols != 3) fail(path, "camera_matrix", "must be 3x3");
   if (!cv::checkRange(k)) fail(path, "camera_matrix", "has a value that is not finite");
   // The pinhole model here has no skew: [fx 0 cx; 0 fy cy; 0 0 1].
@@ -253,7 +261,7 @@ CameraModel parseCameraModel(std::string text, const std::string& path) {
   c.cx_px = k.at<double>(0, 2);
   c.cy_px = k.at<double>(1, 2);
 
-  const cv::FileNode model = fs["distortion_model"];
+  const cv::FileNode model = top["distortion_model"];
   if (!model.empty() && model.isString()) {
     const std::string name = static_cast<std::string>(model);
     if (name != "plumb_bob" && name != "rational_polynomial") {
@@ -261,7 +269,7 @@ CameraModel parseCameraModel(std::string text, const std::string& path) {
            common::quoteValue(name) + " is not supported (plumb_bob, rational_polynomial)");
     }
   }
-  const cv::Mat d = readMatrix(fs["distortion_coefficients"], path, "distortion_coefficients");
+  const cv::Mat d = readMatrix(top["distortion_coefficients"], path, "distortion_coefficients");
   if (d.rows != 1 && d.cols != 1) fail(path, "distortion_coefficients", "must be a vector");
   if (!cv::checkRange(d)) fail(path, "distortion_coefficients", "has a value that is not finite");
   c.distortion.assign(d.begin<double>(), d.end<double>());

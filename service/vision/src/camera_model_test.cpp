@@ -290,6 +290,22 @@ TEST(CameraModel, KeyWithNoNameIsAnErrorNotACrash) {
                                  "(basic_string::_M_create), e.g. on a key with no name");
 }
 
+// OpenCV searches every document of a YAML stream for a field and asserts (an uncaught
+// cv::Exception: the process ends) on one that is not a mapping (found by fuzz_calibration). A
+// calibration is one document: a second one is refused, named, whatever it holds.
+TEST(CameraModel, SecondYamlDocumentIsAnErrorNotACrash) {
+  const std::string why = "': holds more than one YAML document ('---'); give one calibration";
+  const auto sequence =
+      writeTemp("two_docs.yaml", "%YAML:1.0\n---\nimage_height: 480\n...\n---\n- a\n");
+  EXPECT_EQ(loadError(sequence), "calibration '" + sequence + why);
+  // What the service writes, then a second document.
+  const auto two = writeTemp("valid_then_more.yaml", "");
+  saveCameraModel(CameraModel::reference(), two);
+  EXPECT_NO_THROW(loadCameraModel(two));
+  std::ofstream(two, std::ios::app) << "...\n---\nimage_width: 640\n";
+  EXPECT_EQ(loadError(two), "calibration '" + two + why);
+}
+
 TEST(CameraModel, SpecialFilesAreNamed) {
   EXPECT_EQ(loadError("/dev/zero"),
             "calibration '/dev/zero': is a character device, not a regular file");
