@@ -42,10 +42,36 @@ void sendAll(int fd, const void* data, std::size_t size) {
   const auto* p = static_cast<const char*>(data);
   while (size > 0) {
     const ssize_t n = ::send(fd, p, size, MSG_NOSIGNAL);
-    if (n <= 0) return;  // the server closed: its answer is still read
+    if (n < 0 && errno == EINTR) continue;  // libFuzzer's timer signal
+    if (n <= 0) return;                     // the server closed: its answer is still read
     p += n;
     size -= static_cast<std::size_t>(n);
   }
+}
+
+// Each input is a new loopback connection: at ~850 inputs/s the TIME_WAIT tuples of closed ones
+// used up the 28 000 ephemeral ports within 20 s, and connect() failed with EADDRNOTAVAIL (a
+// harness abort, not a server fault). The close in LLVMFuzzerTestOneInput resets the connection
+// instead (no TIME_WAIT on either end); should the ports still run short, wait for them.
+// libFuzzer's timer (SIGALRM) can interrupt the blocking connect() (EINTR, a harness abort in
+// the hour's run of 2026-12-25): the attempt goes on, a repeated connect() says EALREADY until it
+// is done and EISCONN after, so wait for it.
+bool connectToDashboard(int fd, const sockaddr_in& addr) {
+  for (int tries = 0; tries <= 200; ++tries) {
+    if (::connect(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) == 0 ||
+        errno == EISCONN) {
+      return true;
+    }
+    if (errno == EINTR || errno == EALREADY) {
+      pollfd p{fd, POLLOUT, 0};
+      ::poll(&p, 1, 10);
+    } else if (errno == EADDRNOTAVAIL) {
+      ::usleep(10000);
+    } else {
+      return false;
+    }
+  }
+  return false;
 }
 
 }  // namespace
@@ -59,17 +85,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   addr.sin_family = AF_INET;
   addr.sin_port = htons(dashboard.port());
   addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  // Each input is a new loopback connection: at ~850 inputs/s the TIME_WAIT tuples of closed
-  // ones used up the 28 000 ephemeral ports within 20 s, and connect() failed with
-  // EADDRNOTAVAIL (a harness abort, not a server fault). The close below resets the connection
-  // instead (no TIME_WAIT on either end); should the ports still run short, wait for them.
-  int tries = 0;
-  while (::connect(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) {
-    if (errno != EADDRNOTAVAIL || ++tries > 200) {
-      std::perror("fuzz_dashboard_server: connect to the dashboard");
-      std::abort();
-    }
-    ::usleep(10000);
+  if (!connectToDashboard(fd, addr)) {
+    std::perror("fuzz_dashboard_server: connect to the dashboard");
+    std::abort();
   }
   if (data[0] & 1u) {
     static const std::string kUpgrade =
@@ -86,8 +104,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0) break;
     pollfd p{fd, POLLIN, 0};
-    if (::poll(&p, 1, static_cast<int>(left.count())) <= 0) break;
-    if (::recv(fd, buffer, sizeof buffer, 0) <= 0) break;
+    const int ready = ::poll(&p, 1, static_cast<int>(left.count()));
+    if (ready < 0 && errno == EINTR) continue;
+    if (ready <= 0) break;
+    const ssize_t n = ::recv(fd, buffer, sizeof buffer, 0);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
   }
   const linger reset{1, 0};
   ::setsockopt(fd, SOL_SOCKET, SO_LINGER, &reset, sizeof reset);
