@@ -127,6 +127,18 @@ TEST(StorageScan, XmlThatDoesNotEndWithItsClosingTagIsRefused) {
   EXPECT_FALSE(storageTextProblem(kOpenCvYaml));
 }
 
+TEST(StorageScan, DashLinesThatAreNoDocumentMarkerAreRefused) {
+  // fuzz_calibration's hang, minimised: OpenCV's YAML parser did not return on it.
+  const auto why = storageTextProblem("%YAML:1.0\n----X\n-\n-");
+  ASSERT_TRUE(why);
+  EXPECT_EQ(*why,
+            "line 2 starts with '---' and more: a YAML document marker is '---' alone (OpenCV's "
+            "parser does not return on some such lines)");
+  EXPECT_TRUE(storageTextProblem("a: 1\n---x\n"));
+  EXPECT_FALSE(storageTextProblem("%YAML:1.0\n---\na: 1\n--- # next\n---\t\n---\r\n"));
+  EXPECT_FALSE(storageTextProblem(kOpenCvYaml));
+}
+
 TEST(StorageScan, NulBytesAreRefused) {
   const std::string xml("<?xml version=\0", 15);
   const auto why = storageTextProblem(xml);
