@@ -79,15 +79,17 @@ std::optional<std::string> outOfRangeInteger(std::string_view text) {
   return std::nullopt;
 }
 
-// The 1-based line of `text` that starts with "---" followed by more than blanks, or 0. OpenCV's
-// YAML parser never returns on such a line followed by a line "-" ("----X", "-", "-": over 15 s
-// in fuzz_calibration, 2026-12-25); a YAML document marker is "---" alone or before a blank.
-std::size_t dashMarkerLineWithMore(std::string_view text) {
+// The 1-based line of `text` that starts with a YAML document marker ("---" or "...") followed by
+// more than blanks, or 0. OpenCV's YAML parser never returns on some such lines ("----X", "-",
+// "-"; "a: 1", "...-", "b: 2": over 15 s in fuzz_calibration, 2026-12-25); a marker is "---" or
+// "..." alone or before a blank.
+std::size_t markerLineWithMore(std::string_view text) {
   std::size_t line = 1;
   for (std::size_t at = 0; at < text.size(); ++line) {
     const std::size_t end = std::min(text.find('\n', at), text.size());
     const std::string_view l = text.substr(at, end - at);
-    if (l.starts_with("---") && l.size() > 3 && l[3] != ' ' && l[3] != '\t' && l[3] != '\r') {
+    if ((l.starts_with("---") || l.starts_with("...")) && l.size() > 3 && l[3] != ' ' &&
+        l[3] != '\t' && l[3] != '\r') {
       return line;
     }
     at = end + 1;
@@ -140,10 +142,10 @@ std::optional<std::string> storageTextProblem(std::string_view text) {
       text[text.find_last_not_of(kSpace)] != '>') {
     return "is XML (it opens with '<') but does not end with '>': cut off inside a tag?";
   }
-  if (const std::size_t line = dashMarkerLineWithMore(text); line > 0) {
+  if (const std::size_t line = markerLineWithMore(text); line > 0) {
     return "line " + std::to_string(line) +
-           " starts with '---' and more: a YAML document marker is '---' alone (OpenCV's parser "
-           "does not return on some such lines)";
+           " starts with '---' or '...' and more: a YAML document marker stands alone (OpenCV's "
+           "parser does not return on some such lines)";
   }
   const std::size_t bound = storageNestingBound(text);
   if (bound > kMaxStorageNesting) {

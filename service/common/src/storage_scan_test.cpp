@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+#include <utility>
+
 namespace irpos::common {
 namespace {
 
@@ -127,15 +130,18 @@ TEST(StorageScan, XmlThatDoesNotEndWithItsClosingTagIsRefused) {
   EXPECT_FALSE(storageTextProblem(kOpenCvYaml));
 }
 
-TEST(StorageScan, DashLinesThatAreNoDocumentMarkerAreRefused) {
-  // fuzz_calibration's hang, minimised: OpenCV's YAML parser did not return on it.
-  const auto why = storageTextProblem("%YAML:1.0\n----X\n-\n-");
-  ASSERT_TRUE(why);
-  EXPECT_EQ(*why,
-            "line 2 starts with '---' and more: a YAML document marker is '---' alone (OpenCV's "
-            "parser does not return on some such lines)");
+TEST(StorageScan, MarkerLinesWithMoreAreRefused) {
+  // fuzz_calibration's hangs, minimised: OpenCV's YAML parser did not return on them.
+  for (const auto& [text, line] :
+       {std::pair{"%YAML:1.0\n----X\n-\n-", 2}, {"a: 1\n...-\nb: 2\n", 2}}) {
+    const auto why = storageTextProblem(text);
+    ASSERT_TRUE(why) << text;
+    EXPECT_EQ(*why, "line " + std::to_string(line) +
+                        " starts with '---' or '...' and more: a YAML document marker stands alone "
+                        "(OpenCV's parser does not return on some such lines)");
+  }
   EXPECT_TRUE(storageTextProblem("a: 1\n---x\n"));
-  EXPECT_FALSE(storageTextProblem("%YAML:1.0\n---\na: 1\n--- # next\n---\t\n---\r\n"));
+  EXPECT_FALSE(storageTextProblem("%YAML:1.0\n---\na: 1\n--- # next\n---\t\n---\r\n...\n... \n"));
   EXPECT_FALSE(storageTextProblem(kOpenCvYaml));
 }
 
