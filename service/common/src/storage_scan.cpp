@@ -79,22 +79,33 @@ std::optional<std::string> outOfRangeInteger(std::string_view text) {
   return std::nullopt;
 }
 
-// The 1-based line of `text` that starts with a YAML document marker ("---" or "...") followed by
-// more than blanks, or 0. OpenCV's YAML parser never returns on some such lines ("----X", "-",
-// "-"; "a: 1", "...-", "b: 2": over 15 s in fuzz_calibration, 2026-12-25); a marker is "---" or
-// "..." alone or before a blank.
-std::size_t markerLineWithMore(std::string_view text) {
-  std::size_t line = 1;
+// A problem with the YAML document markers of `text`, or nullopt. OpenCV's YAML parser never
+// returns (over 15 s in fuzz_calibration, 2026-12-25) on some lines that start with a marker
+// ("---" or "...") and go on ("----X", "-", "-"; "a: 1", "...-", "b: 2"), and on a line that
+// starts with '-' after the document's end marker ("a: 1", "...", "- x"). A marker stands alone
+// or before a blank, and a calibration is one document: after "..." only blank lines and
+// comments.
+std::optional<std::string> markerProblem(std::string_view text) {
+  std::size_t line = 1, end_marker = 0;
   for (std::size_t at = 0; at < text.size(); ++line) {
     const std::size_t end = std::min(text.find('\n', at), text.size());
     const std::string_view l = text.substr(at, end - at);
-    if ((l.starts_with("---") || l.starts_with("...")) && l.size() > 3 && l[3] != ' ' &&
-        l[3] != '\t' && l[3] != '\r') {
-      return line;
-    }
     at = end + 1;
+    const bool marker = l.starts_with("---") || l.starts_with("...");
+    if (marker && l.size() > 3 && l[3] != ' ' && l[3] != '\t' && l[3] != '\r') {
+      return "line " + std::to_string(line) +
+             " starts with '---' or '...' and more: a YAML document marker stands alone "
+             "(OpenCV's parser does not return on some such lines)";
+    }
+    const auto first = l.find_first_not_of(" \t\r");
+    if (end_marker > 0 && first != std::string_view::npos && l[first] != '#') {
+      return "line " + std::to_string(line) +
+             " follows the end of the YAML document ('...' on line " + std::to_string(end_marker) +
+             "): a calibration is one document";
+    }
+    if (marker && l.starts_with("...")) end_marker = line;
   }
-  return 0;
+  return std::nullopt;
 }
 
 }  // namespace
@@ -142,11 +153,7 @@ std::optional<std::string> storageTextProblem(std::string_view text) {
       text[text.find_last_not_of(kSpace)] != '>') {
     return "is XML (it opens with '<') but does not end with '>': cut off inside a tag?";
   }
-  if (const std::size_t line = markerLineWithMore(text); line > 0) {
-    return "line " + std::to_string(line) +
-           " starts with '---' or '...' and more: a YAML document marker stands alone (OpenCV's "
-           "parser does not return on some such lines)";
-  }
+  if (auto why = markerProblem(text)) return why;
   const std::size_t bound = storageNestingBound(text);
   if (bound > kMaxStorageNesting) {
     return "nests too deep for OpenCV's parser: up to " + std::to_string(bound) +

@@ -141,7 +141,14 @@ TEST(StorageScan, MarkerLinesWithMoreAreRefused) {
                         "(OpenCV's parser does not return on some such lines)");
   }
   EXPECT_TRUE(storageTextProblem("a: 1\n---x\n"));
-  EXPECT_FALSE(storageTextProblem("%YAML:1.0\n---\na: 1\n--- # next\n---\t\n---\r\n...\n... \n"));
+  // The third hang: a line starting with '-' after the end marker.
+  const auto after = storageTextProblem("a: 1\n...\n- x\n");
+  ASSERT_TRUE(after);
+  EXPECT_EQ(*after,
+            "line 3 follows the end of the YAML document ('...' on line 2): a calibration is one "
+            "document");
+  EXPECT_FALSE(storageTextProblem("a: 1\n...\n\n  # a comment\n"));
+  EXPECT_FALSE(storageTextProblem("%YAML:1.0\n---\na: 1\n--- # next\n---\t\n---\r\n... \n"));
   EXPECT_FALSE(storageTextProblem(kOpenCvYaml));
 }
 

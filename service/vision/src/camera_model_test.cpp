@@ -292,18 +292,21 @@ TEST(CameraModel, KeyWithNoNameIsAnErrorNotACrash) {
 
 // OpenCV searches every document of a YAML stream for a field and asserts (an uncaught
 // cv::Exception: the process ends) on one that is not a mapping (found by fuzz_calibration). A
-// calibration is one document: a second one is refused, named, whatever it holds.
+// calibration is one document: text after the end marker is refused by the pre-scan (OpenCV's
+// parser can also hang there), a second document OpenCV finds some other way after the parse.
 TEST(CameraModel, SecondYamlDocumentIsAnErrorNotACrash) {
-  const std::string why = "': holds more than one YAML document ('---'); give one calibration";
   const auto sequence =
       writeTemp("two_docs.yaml", "%YAML:1.0\n---\nimage_height: 480\n...\n---\n- a\n");
-  EXPECT_EQ(loadError(sequence), "calibration '" + sequence + why);
+  EXPECT_EQ(loadError(sequence), "calibration '" + sequence +
+                                     "': line 5 follows the end of the YAML document ('...' on "
+                                     "line 4): a calibration is one document");
   // What the service writes, then a second document.
   const auto two = writeTemp("valid_then_more.yaml", "");
   saveCameraModel(CameraModel::reference(), two);
   EXPECT_NO_THROW(loadCameraModel(two));
   std::ofstream(two, std::ios::app) << "...\n---\nimage_width: 640\n";
-  EXPECT_EQ(loadError(two), "calibration '" + two + why);
+  const std::string why = loadError(two);
+  EXPECT_TRUE(why.find("follows the end of the YAML document") != std::string::npos) << why;
 }
 
 TEST(CameraModel, SpecialFilesAreNamed) {
