@@ -225,8 +225,9 @@ CameraModel parseCameraModel(std::string text, const std::string& path) {
                              "image_height, camera_matrix, distortion_coefficients)");
     }
     // FileStorage::operator[] searches every document of a YAML stream in turn, and asserts on
-    // the first that is not a mapping (a field missing from the first one, then "---" and a
-    // sequence: found by fuzz_calibration). One calibration is one document, as for the configs.
+    // the first that is not a mapping (a field missing from the first one, then "...", "---" and
+    // a sequence: found by fuzz_calibration). The pre-scan now refuses text after "..."; this
+    // stays for a second document OpenCV may find otherwise. One calibration is one document.
     if (!fs.root(1).empty()) {
       throw CalibrationError("calibration '" + path +
                              "': holds more than one YAML document ('---'); give one calibration");
